@@ -1,0 +1,34 @@
+# passivewalk developer targets. `make test` is the one command that runs every test.
+PYTHON ?= python3
+
+.PHONY: test test-rust test-python build-dev bench lint fmt
+
+test: test-rust test-python
+
+test-rust:
+	cargo test --locked
+
+test-python:
+	$(PYTHON) -m pip install -q -r tests/requirements.txt
+	$(PYTHON) -c "import passivewalk._core" 2>/dev/null || $(PYTHON) -m pip install -q .
+	$(PYTHON) -m pytest -q tests
+
+build-dev:
+	$(PYTHON) -m pip install -q -r requirements-dev.txt
+	maturin develop --release
+
+bench:
+	cargo bench --bench stride
+	$(PYTHON) benches/compare_scipy.py
+
+lint:
+	cargo fmt --check
+	cargo clippy --all-targets -- -D warnings
+	cargo clippy --all-targets --features python -- -D warnings
+	ruff check python tests benches
+	ruff format --check python tests benches
+	mypy python/passivewalk
+
+fmt:
+	cargo fmt
+	ruff check --fix python tests benches

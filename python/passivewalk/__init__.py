@@ -1,0 +1,26 @@
+"""passivewalk: passive-dynamic walking models with a Rust core.
+
+Walkers with no motors and no control that walk down a slope on gravity
+alone: their stride maps, gait cycles, stability and more.
+"""
+
+from __future__ import annotations
+
+from ._core import EngineError
+from ._core import __version__ as __version__
+from .gait import Gait, GaitNotFound, find_gait
+from .models import Model, RimlessWheel, Simplest
+from .results import Step, Strides, Trajectory
+
+__all__ = [
+    "EngineError",
+    "Gait",
+    "GaitNotFound",
+    "Model",
+    "RimlessWheel",
+    "Simplest",
+    "Step",
+    "Strides",
+    "Trajectory",
+    "find_gait",
+]

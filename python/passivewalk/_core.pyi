@@ -1,0 +1,57 @@
+"""Type stubs of the Rust engine (passivewalk._core)."""
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__version__: str
+
+class EngineError(Exception): ...
+
+class Engine:
+    @staticmethod
+    def simplest(slope: float) -> Engine: ...
+    @staticmethod
+    def rimless(slope: float, half_angle: float) -> Engine: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def dim(self) -> int: ...
+    @property
+    def section_dim(self) -> int: ...
+    def stride(
+        self,
+        x: NDArray[np.float64],
+        rtol: float = 1e-10,
+        atol: float = 1e-10,
+        t_max: float | None = None,
+        method: str = "dop853",
+        jacobian: bool = False,
+    ) -> dict[str, Any]: ...
+    def strides(
+        self,
+        xs: NDArray[np.float64],
+        rtol: float = 1e-10,
+        atol: float = 1e-10,
+        t_max: float | None = None,
+        method: str = "dop853",
+        threads: int | None = None,
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.uint8], list[str]]: ...
+    def simulate(
+        self,
+        x: NDArray[np.float64],
+        steps: int = 1,
+        rtol: float = 1e-10,
+        atol: float = 1e-10,
+        t_max: float | None = None,
+        method: str = "dop853",
+        dt: float = 0.0,
+    ) -> dict[str, Any]: ...
+    def lift(self, z: NDArray[np.float64]) -> NDArray[np.float64]: ...
+    def project(self, x: NDArray[np.float64]) -> NDArray[np.float64]: ...
+    def lift_jacobian(self, z: NDArray[np.float64]) -> NDArray[np.float64]: ...
+    def project_jacobian(self, x: NDArray[np.float64]) -> NDArray[np.float64]: ...
+    def rhs(self, x: NDArray[np.float64], mode: int = 0) -> NDArray[np.float64]: ...
+    def energy(self, x: NDArray[np.float64], mode: int = 0) -> float: ...
+    def kinetic_energy(self, x: NDArray[np.float64], mode: int = 0) -> float: ...

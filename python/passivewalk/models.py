@@ -1,0 +1,274 @@
+"""Walker models: thin Python fronts over the Rust engine."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from . import _core, asymptotics
+from . import _validate as v
+from ._validate import FloatArray
+from .results import Step, Strides, Trajectory, step_from_dict
+
+
+class Model:
+    """A walker: the stride map and its section, computed by the engine.
+
+    Subclasses set ``_engine`` and ``_params`` and name their state entries.
+    """
+
+    state_names: tuple[str, ...] = ()
+    section_names: tuple[str, ...] = ()
+    _engine: Any
+    _params: dict[str, float]
+
+    # ----- parameters -------------------------------------------------
+    @property
+    def params(self) -> dict[str, float]:
+        return dict(self._params)
+
+    def replace(self, **changes: Any) -> Model:
+        """A copy with some parameters changed (ValueError for an unknown name)."""
+        unknown = set(changes) - set(self._params)
+        if unknown:
+            raise ValueError(
+                f"param: unknown parameter(s) {sorted(unknown)} for {type(self).__name__}; "
+                f"known: {sorted(self._params)}"
+            )
+        p = self.params
+        p.update(changes)
+        return type(self)(**p)
+
+    @property
+    def slope(self) -> float:
+        return float(self._params["slope"])
+
+    @property
+    def dim(self) -> int:
+        return int(self._engine.dim)
+
+    @property
+    def section_dim(self) -> int:
+        return int(self._engine.section_dim)
+
+    def __repr__(self) -> str:
+        args = ", ".join(f"{k}={val!r}" for k, val in self._params.items())
+        return f"{type(self).__name__}({args})"
+
+    # ----- the stride map ---------------------------------------------
+    def stride(
+        self,
+        x: Any,
+        rtol: float = 1e-10,
+        atol: float = 1e-10,
+        *,
+        t_max: float | None = None,
+        method: str = "dop853",
+        jacobian: bool = False,
+    ) -> Step:
+        """One step from section state ``x`` to just after the next heelstrike."""
+        x = v.as_vector(x, "x", self.dim)
+        d = self._engine.stride(
+            x, v.tolerance(rtol, "rtol"), v.tolerance(atol, "atol"), t_max, method, jacobian
+        )
+        return step_from_dict(d)
+
+    def strides(
+        self,
+        X: Any,
+        rtol: float = 1e-10,
+        atol: float = 1e-10,
+        *,
+        t_max: float | None = None,
+        method: str = "dop853",
+        threads: int | None = None,
+    ) -> Strides:
+        """One stride from every row of ``X``, in parallel with the GIL released.
+
+        Identical, bit for bit, to calling :meth:`stride` row by row.
+        """
+        X = v.as_matrix(X, "X", self.dim)
+        if threads is not None:
+            threads = v.positive_int(threads, "threads")
+        states, periods, codes, reasons = self._engine.strides(
+            X, v.tolerance(rtol, "rtol"), v.tolerance(atol, "atol"), t_max, method, threads
+        )
+        return Strides(states=states, periods=periods, codes=codes, reasons=tuple(reasons))
+
+    def simulate(
+        self,
+        x: Any,
+        steps: int = 1,
+        rtol: float = 1e-10,
+        atol: float = 1e-10,
+        *,
+        t_max: float | None = None,
+        method: str = "dop853",
+        dt: float = 0.0,
+    ) -> Trajectory:
+        """``steps`` consecutive strides with the motion recorded (samples every
+        ``dt`` when dt > 0, otherwise every accepted integrator step)."""
+        x = v.as_vector(x, "x", self.dim)
+        steps = v.positive_int(steps, "steps")
+        d = self._engine.simulate(
+            x,
+            steps,
+            v.tolerance(rtol, "rtol"),
+            v.tolerance(atol, "atol"),
+            t_max,
+            method,
+            v.non_negative(dt, "dt"),
+        )
+        return Trajectory(
+            times=d["times"],
+            states=d["states"],
+            modes=d["modes"],
+            event_times=d["event_times"],
+            event_kinds=tuple(d["event_kinds"]),
+            section_states=d["section_states"],
+            periods=d["periods"],
+            status=str(d["status"]),
+            reason=str(d["reason"]),
+            model=self,
+        )
+
+    # ----- the section ------------------------------------------------
+    def lift(self, z: Any) -> FloatArray:
+        """Independent section coordinates -> full state just after heelstrike."""
+        return np.asarray(self._engine.lift(v.as_vector(z, "z", self.section_dim)))
+
+    def project(self, x: Any) -> FloatArray:
+        """Full state -> independent section coordinates."""
+        return np.asarray(self._engine.project(v.as_vector(x, "x", self.dim)))
+
+    def lift_jacobian(self, z: Any) -> FloatArray:
+        return np.asarray(self._engine.lift_jacobian(v.as_vector(z, "z", self.section_dim)))
+
+    def project_jacobian(self, x: Any) -> FloatArray:
+        return np.asarray(self._engine.project_jacobian(v.as_vector(x, "x", self.dim)))
+
+    def energy(self, x: Any, mode: int = 0) -> float:
+        """Total mechanical energy at state ``x``."""
+        return float(self._engine.energy(v.as_vector(x, "x", self.dim), mode))
+
+    def kinetic_energy(self, x: Any, mode: int = 0) -> float:
+        """Kinetic energy at state ``x``."""
+        return float(self._engine.kinetic_energy(v.as_vector(x, "x", self.dim), mode))
+
+    def rhs(self, x: Any, mode: int = 0) -> FloatArray:
+        return np.asarray(self._engine.rhs(v.as_vector(x, "x", self.dim), mode))
+
+    def guess(self, gait: str = "long") -> FloatArray:
+        raise NotImplementedError
+
+    # ----- geometry for drawing and gait characteristics ---------------
+    def total_mass(self) -> float:
+        return 1.0
+
+    def gravity(self) -> float:
+        return 1.0
+
+    def step_length(self, before_impact: FloatArray) -> float:
+        """Distance along the slope between the two contact points at heelstrike."""
+        raise NotImplementedError
+
+    def skeleton(self, x: FloatArray) -> list[FloatArray]:
+        """Polylines (arrays of points, slope frame, stance contact at the origin)."""
+        raise NotImplementedError
+
+
+class Simplest(Model):
+    """The simplest walking model (Garcia, Chatterjee, Ruina & Coleman 1998).
+
+    A point mass at the hip, infinitesimal point-mass feet, massless rigid
+    legs of unit length (l = g = M = 1). State ``(theta, theta_dot, phi,
+    phi_dot)``: stance-leg angle from the slope normal and the angle between
+    the legs; independent section coordinates ``(theta, theta_dot)``.
+    """
+
+    state_names = ("theta", "theta_dot", "phi", "phi_dot")
+    section_names = ("theta", "theta_dot")
+
+    def __init__(self, slope: float = 0.009) -> None:
+        s = v.slope(slope)
+        self._params = {"slope": s}
+        self._engine = _core.Engine.simplest(s)
+
+    def guess(self, gait: str = "long") -> FloatArray:
+        """Section state from the small-slope formulas ("long" or "short" period gait)."""
+        s = self.slope
+        if s <= 0:
+            raise ValueError(f"slope: the small-slope formulas need slope > 0, got {s}")
+        z = np.array([asymptotics.stance_angle(s, gait), asymptotics.stance_rate(s, gait)])
+        return self.lift(z)
+
+    def step_length(self, before_impact: FloatArray) -> float:
+        return 2.0 * abs(math.sin(float(before_impact[0])))
+
+    def skeleton(self, x: FloatArray) -> list[FloatArray]:
+        th, ph = float(x[0]), float(x[2])
+        hip = np.array([-math.sin(th), math.cos(th)])
+        sw = th - ph
+        foot = hip + np.array([math.sin(sw), -math.cos(sw)])
+        return [np.array([[0.0, 0.0], hip]), np.array([hip, foot])]
+
+    def skeleton_masses(self, x: FloatArray) -> FloatArray:
+        th = float(x[0])
+        return np.array([[-math.sin(th), math.cos(th)]])
+
+
+class RimlessWheel(Model):
+    """The rimless wheel: spokes of unit length, half-angle ``half_angle``
+    between neighbours, a point mass at the hub (l = g = 1).
+
+    State ``(theta, theta_dot)`` of the stance spoke; section coordinate
+    ``theta_dot`` (theta = half_angle just after a spoke lands).
+    """
+
+    state_names = ("theta", "theta_dot")
+    section_names = ("theta_dot",)
+
+    def __init__(self, slope: float = 0.1, half_angle: float = math.pi / 8) -> None:
+        s = v.slope(slope)
+        a = v.finite(half_angle, "half_angle")
+        self._params = {"slope": s, "half_angle": a}
+        self._engine = _core.Engine.rimless(s, a)
+
+    @property
+    def half_angle(self) -> float:
+        return float(self._params["half_angle"])
+
+    def rolling_rate(self) -> float:
+        """Closed-form fixed point: theta_dot* = -cot(2a) sqrt(4 sin a sin slope)."""
+        a = self.half_angle
+        return -math.sqrt(4 * math.sin(a) * math.sin(self.slope)) / math.tan(2 * a)
+
+    def map_slope(self) -> float:
+        """Closed-form slope of the return map at its fixed point, cos^2(2a)."""
+        return math.cos(2 * self.half_angle) ** 2
+
+    def guess(self, gait: str = "rolling") -> FloatArray:
+        if self.slope <= 0:
+            raise ValueError(
+                f"slope: the rimless wheel rolls steadily only for slope > 0, got {self.slope}"
+            )
+        return self.lift(np.array([self.rolling_rate()]))
+
+    def step_length(self, before_impact: FloatArray) -> float:
+        return 2.0 * math.sin(self.half_angle)
+
+    def skeleton(self, x: FloatArray) -> list[FloatArray]:
+        th = float(x[0])
+        hub = np.array([-math.sin(th), math.cos(th)])
+        spokes = []
+        k = int(round(math.pi / self.half_angle))
+        for i in range(k):
+            a = th + 2 * self.half_angle * i
+            spokes.append(np.array([hub, hub + np.array([math.sin(a), -math.cos(a)])]))
+        return spokes
+
+    def skeleton_masses(self, x: FloatArray) -> FloatArray:
+        th = float(x[0])
+        return np.array([[-math.sin(th), math.cos(th)]])

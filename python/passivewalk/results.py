@@ -1,0 +1,122 @@
+"""Result types: a Step of the stride map, a batch of strides, a Trajectory."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ._validate import FloatArray
+
+if TYPE_CHECKING:
+    from .models import Model
+
+
+def _fmt(a: FloatArray) -> str:
+    return np.array2string(np.asarray(a), precision=6, separator=", ", suppress_small=False)
+
+
+@dataclass(frozen=True)
+class Step:
+    """One application of the stride map.
+
+    ``state`` is the state just after the next heelstrike (or where the walker
+    fell), ``before_impact`` just before it, ``period`` the step time.
+    ``status`` is "ok" or "fell"; ``reason`` says how it fell.
+    """
+
+    state: FloatArray
+    before_impact: FloatArray
+    period: float
+    status: str
+    reason: str = ""
+    events: tuple[tuple[float, str], ...] = ()
+    jacobian: FloatArray | None = None
+    period_gradient: FloatArray | None = None
+    rhs_evaluations: int = 0
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    @property
+    def fell(self) -> bool:
+        return self.status == "fell"
+
+    def __repr__(self) -> str:
+        extra = f", reason={self.reason!r}" if self.reason else ""
+        return f"Step(status={self.status!r}{extra}, period={self.period:.10g}, state={_fmt(self.state)})"
+
+
+@dataclass(frozen=True)
+class Strides:
+    """A batch of strides, one per input row. ``codes``: 0 ok, 1 fell, 2 numerical failure."""
+
+    states: FloatArray
+    periods: FloatArray
+    codes: np.ndarray
+    reasons: tuple[str, ...]
+
+    @property
+    def status(self) -> list[str]:
+        names = {0: "ok", 1: "fell", 2: "failed"}
+        return [names[int(c)] for c in self.codes]
+
+    @property
+    def ok(self) -> np.ndarray:
+        return np.asarray(self.codes == 0)
+
+    def __len__(self) -> int:
+        return int(self.periods.shape[0])
+
+    def __repr__(self) -> str:
+        return (
+            f"Strides(n={len(self)}, ok={int(self.ok.sum())}, fell={int((self.codes == 1).sum())})"
+        )
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Consecutive strides with the motion recorded, for plotting.
+
+    ``states[i]`` is the state at ``times[i]``; at each event two rows share
+    its time (just before, just after). ``section_states`` are the states
+    just after each heelstrike, starting with the initial state.
+    """
+
+    times: FloatArray
+    states: FloatArray
+    modes: np.ndarray
+    event_times: FloatArray
+    event_kinds: tuple[str, ...]
+    section_states: FloatArray
+    periods: FloatArray
+    status: str
+    reason: str = ""
+    model: Model | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def steps(self) -> int:
+        return int(self.periods.shape[0])
+
+    def __repr__(self) -> str:
+        extra = f", reason={self.reason!r}" if self.reason else ""
+        return (
+            f"Trajectory(steps={self.steps}, samples={self.times.shape[0]}, "
+            f"duration={float(self.times[-1]) if self.times.size else 0.0:.6g}, status={self.status!r}{extra})"
+        )
+
+
+def step_from_dict(d: dict[str, Any]) -> Step:
+    return Step(
+        state=d["state"],
+        before_impact=d["before_impact"],
+        period=float(d["period"]),
+        status=str(d["status"]),
+        reason=str(d["reason"]),
+        events=tuple((float(t), str(k)) for t, k in d["events"]),
+        jacobian=d["jacobian"],
+        period_gradient=d["period_gradient"],
+        rhs_evaluations=int(d["rhs_evaluations"]),
+    )

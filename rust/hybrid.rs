@@ -1,0 +1,651 @@
+//! Walkers as hybrid dynamical systems, and the stride (walking) map.
+//!
+//! A walker model supplies, for each mode (phase of a step), a vector field,
+//! its Jacobian, guard functions whose zero crossings are events, and the
+//! reset (impact) maps with their Jacobians. [`stride`] integrates from the
+//! Poincare section (just after heelstrike) to the next heelstrike and, when
+//! asked, integrates the variational equations alongside and composes them
+//! with the saltation matrix of every event: the exact stride-map Jacobian.
+
+use crate::error::CoreError;
+use crate::integrator::{Method, Stepper, bracketed_root};
+
+/// Which zero crossings of a guard count.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// From negative to positive.
+    Rising,
+    /// From positive to negative.
+    Falling,
+}
+
+/// A guard of a mode: an event function, named by what its root means.
+#[derive(Clone, Copy, Debug)]
+pub struct Guard {
+    pub id: usize,
+    pub direction: Direction,
+    pub kind: &'static str,
+}
+
+/// What happens at an accepted event.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Transition {
+    /// Apply the reset and continue the step in `mode`.
+    Continue { mode: usize },
+    /// Apply the reset: the step ends here, on the Poincare section.
+    EndStride,
+    /// The walker fell: the step ends with this reason.
+    Fall(&'static str),
+}
+
+/// How a stride ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    Ok,
+    Fell(String),
+}
+
+impl Status {
+    pub fn code(&self) -> u8 {
+        match self {
+            Status::Ok => 0,
+            Status::Fell(_) => 1,
+        }
+    }
+    pub fn label(&self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Fell(_) => "fell",
+        }
+    }
+    pub fn reason(&self) -> &str {
+        match self {
+            Status::Ok => "",
+            Status::Fell(r) => r,
+        }
+    }
+}
+
+/// A walker model as a hybrid system. Matrices are row-major slices.
+pub trait HybridModel: Send + Sync {
+    /// Size of the full state.
+    fn dim(&self) -> usize;
+    /// Number of independent coordinates on the Poincare section.
+    fn section_dim(&self) -> usize;
+    /// Mode in which a stride starts from section state `x`.
+    fn initial_mode(&self, _x: &[f64]) -> usize {
+        0
+    }
+    fn rhs(&self, mode: usize, x: &[f64], dx: &mut [f64]);
+    /// d rhs / d x, n x n.
+    fn rhs_jacobian(&self, mode: usize, x: &[f64], jac: &mut [f64]);
+    fn guards(&self, mode: usize) -> &'static [Guard];
+    fn guard(&self, mode: usize, id: usize, x: &[f64]) -> f64;
+    fn guard_gradient(&self, mode: usize, id: usize, x: &[f64], grad: &mut [f64]);
+    /// Extra condition at a root (e.g. the swing foot is ahead): a crossing
+    /// that fails it is ignored (foot scuffing near mid-stance).
+    fn guard_accepts(&self, _mode: usize, _id: usize, _x: &[f64]) -> bool {
+        true
+    }
+    fn transition(&self, mode: usize, id: usize) -> Transition;
+    /// Reset map of event `id` in `mode`: x- -> x+.
+    fn reset(&self, mode: usize, id: usize, x: &[f64], out: &mut [f64]);
+    /// d reset / d x, n x n.
+    fn reset_jacobian(&self, mode: usize, id: usize, x: &[f64], jac: &mut [f64]);
+    /// Independent section coordinates -> full section state.
+    fn lift(&self, z: &[f64], x: &mut [f64]);
+    /// Full state -> independent section coordinates.
+    fn project(&self, x: &[f64], z: &mut [f64]);
+    /// d lift / d z, n x k.
+    fn lift_jacobian(&self, z: &[f64], jac: &mut [f64]);
+    /// d project / d x, k x n.
+    fn project_jacobian(&self, x: &[f64], jac: &mut [f64]);
+    /// Total mechanical energy, potential measured from the stance contact
+    /// point (for conservation checks and plots).
+    fn energy(&self, mode: usize, x: &[f64]) -> f64;
+    /// Kinetic energy (its drop across an impact is the collision loss).
+    fn kinetic_energy(&self, mode: usize, x: &[f64]) -> f64;
+    /// Integration time after which a stride without heelstrike is a fall.
+    fn default_t_max(&self) -> f64;
+}
+
+/// Options of one stride.
+#[derive(Clone, Copy, Debug)]
+pub struct StrideOptions {
+    pub rtol: f64,
+    pub atol: f64,
+    pub t_max: Option<f64>,
+    pub method: Method,
+    pub jacobian: bool,
+    /// Sample spacing of a recorded trajectory (0: record accepted steps only).
+    pub sample_dt: f64,
+    pub record: bool,
+}
+
+impl Default for StrideOptions {
+    fn default() -> Self {
+        StrideOptions {
+            rtol: 1e-10,
+            atol: 1e-10,
+            t_max: None,
+            method: Method::Dop853,
+            jacobian: false,
+            sample_dt: 0.0,
+            record: false,
+        }
+    }
+}
+
+impl StrideOptions {
+    pub fn validate(&self) -> Result<(), CoreError> {
+        for (name, v) in [("rtol", self.rtol), ("atol", self.atol)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(CoreError::invalid(
+                    name,
+                    format!("must be positive and finite, got {v}"),
+                ));
+            }
+        }
+        if self.rtol < 1e-15 {
+            return Err(CoreError::invalid(
+                "rtol",
+                format!("must be at least 1e-15, got {}", self.rtol),
+            ));
+        }
+        if let Some(t) = self.t_max
+            && !(t.is_finite() && t > 0.0)
+        {
+            return Err(CoreError::invalid(
+                "t_max",
+                format!("must be positive and finite, got {t}"),
+            ));
+        }
+        if !(self.sample_dt.is_finite() && self.sample_dt >= 0.0) {
+            return Err(CoreError::invalid(
+                "dt",
+                format!("must be non-negative and finite, got {}", self.sample_dt),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// An event that happened during a stride.
+#[derive(Clone, Debug)]
+pub struct EventRecord {
+    pub time: f64,
+    pub kind: &'static str,
+}
+
+/// The outcome of one stride.
+#[derive(Clone, Debug)]
+pub struct StrideOutcome {
+    pub status: Status,
+    /// State just after the final event (the next heelstrike), or at the fall.
+    pub state: Vec<f64>,
+    /// State just before the final event.
+    pub before_impact: Vec<f64>,
+    pub period: f64,
+    pub events: Vec<EventRecord>,
+    /// d state / d x0 (n x n), when requested and the stride ended on the section.
+    pub jacobian: Option<Vec<f64>>,
+    /// d period / d x0, when requested.
+    pub period_gradient: Option<Vec<f64>>,
+    pub times: Vec<f64>,
+    /// Recorded states, row-major (times.len() x n).
+    pub states: Vec<f64>,
+    pub modes: Vec<usize>,
+    pub rhs_evaluations: usize,
+}
+
+/// Threshold under which a guard at the start of a segment counts as zero.
+const START_ZERO: f64 = 1e-9;
+
+/// Check a state: right size, finite.
+pub fn check_state(model: &dyn HybridModel, x: &[f64], name: &str) -> Result<(), CoreError> {
+    if x.len() != model.dim() {
+        return Err(CoreError::invalid(
+            name,
+            format!("must have {} entries, got {}", model.dim(), x.len()),
+        ));
+    }
+    if let Some(v) = x.iter().find(|v| !v.is_finite()) {
+        return Err(CoreError::invalid(
+            name,
+            format!("must be finite, found {v}"),
+        ));
+    }
+    Ok(())
+}
+
+fn matmul(a: &[f64], b: &[f64], out: &mut [f64], n: usize) {
+    for i in 0..n {
+        for j in 0..n {
+            let mut s = 0.0;
+            for k in 0..n {
+                s += a[i * n + k] * b[k * n + j];
+            }
+            out[i * n + j] = s;
+        }
+    }
+}
+
+/// Preallocated buffers of a stride; reusable across strides of one model
+/// with the same method and Jacobian flag (one per thread in a batch).
+pub struct Workspace {
+    n: usize,
+    aug: usize,
+    method: Method,
+    stepper: Stepper,
+    y: Vec<f64>,
+    y_next: Vec<f64>,
+    a_mat: Vec<f64>,
+    grad: Vec<f64>,
+    fx: Vec<f64>,
+    xr: Vec<f64>,
+    xn: Vec<f64>,
+    buf: Vec<f64>,
+    dr: Vec<f64>,
+    tmp: Vec<f64>,
+    dt: Vec<f64>,
+    g_prev: Vec<f64>,
+    g_new: Vec<f64>,
+    candidates: Vec<(f64, usize)>,
+}
+
+impl Workspace {
+    pub fn new(model: &dyn HybridModel, opts: &StrideOptions) -> Self {
+        let n = model.dim();
+        let aug = if opts.jacobian { n + n * n } else { n };
+        Workspace {
+            n,
+            aug,
+            method: opts.method,
+            stepper: Stepper::new(opts.method, aug),
+            y: vec![0.0; aug],
+            y_next: vec![0.0; aug],
+            a_mat: vec![0.0; n * n],
+            grad: vec![0.0; n],
+            fx: vec![0.0; n],
+            xr: vec![0.0; aug],
+            xn: vec![0.0; n],
+            buf: vec![0.0; n],
+            dr: vec![0.0; n * n],
+            tmp: vec![0.0; n * n],
+            dt: vec![0.0; n],
+            g_prev: Vec::with_capacity(4),
+            g_new: Vec::with_capacity(4),
+            candidates: Vec::with_capacity(4),
+        }
+    }
+
+    fn fits(&self, model: &dyn HybridModel, opts: &StrideOptions) -> bool {
+        let n = model.dim();
+        self.n == n
+            && self.method == opts.method
+            && self.aug == if opts.jacobian { n + n * n } else { n }
+    }
+}
+
+/// One stride of `model` from section state `x0`.
+pub fn stride(
+    model: &dyn HybridModel,
+    x0: &[f64],
+    opts: &StrideOptions,
+) -> Result<StrideOutcome, CoreError> {
+    let mut ws = Workspace::new(model, opts);
+    stride_with(&mut ws, model, x0, opts)
+}
+
+/// One stride using the buffers of `ws` (see [`Workspace`]).
+pub fn stride_with(
+    ws: &mut Workspace,
+    model: &dyn HybridModel,
+    x0: &[f64],
+    opts: &StrideOptions,
+) -> Result<StrideOutcome, CoreError> {
+    opts.validate()?;
+    check_state(model, x0, "x")?;
+    if !ws.fits(model, opts) {
+        *ws = Workspace::new(model, opts);
+    }
+    let n = model.dim();
+    let aug = ws.aug;
+    let t_max = opts.t_max.unwrap_or_else(|| model.default_t_max());
+    let Workspace {
+        stepper,
+        y,
+        y_next,
+        a_mat,
+        grad,
+        fx,
+        xr,
+        xn,
+        buf,
+        dr,
+        tmp,
+        dt,
+        g_prev,
+        g_new,
+        candidates,
+        ..
+    } = ws;
+    stepper.nfev = 0;
+    y.fill(0.0);
+    y[..n].copy_from_slice(x0);
+    if opts.jacobian {
+        for i in 0..n {
+            y[n + i * n + i] = 1.0;
+        }
+    }
+    let mut mode = model.initial_mode(x0);
+    let mut t_seg0 = 0.0; // stride time at the start of the current segment
+    let mut out = StrideOutcome {
+        status: Status::Ok,
+        state: Vec::new(),
+        before_impact: Vec::new(),
+        period: 0.0,
+        events: Vec::new(),
+        jacobian: None,
+        period_gradient: if opts.jacobian {
+            Some(vec![0.0; n])
+        } else {
+            None
+        },
+        times: Vec::new(),
+        states: Vec::new(),
+        modes: Vec::new(),
+        rhs_evaluations: 0,
+    };
+    let mut next_sample = 0.0;
+
+    loop {
+        // the vector field of this mode, plain or with the variational equations
+        let mut f = |s: &[f64], ds: &mut [f64]| {
+            model.rhs(mode, &s[..n], &mut ds[..n]);
+            if aug > n {
+                model.rhs_jacobian(mode, &s[..n], a_mat);
+                let phi = &s[n..];
+                let dphi = &mut ds[n..];
+                for i in 0..n {
+                    for j in 0..n {
+                        let mut acc = 0.0;
+                        for k in 0..n {
+                            acc += a_mat[i * n + k] * phi[k * n + j];
+                        }
+                        dphi[i * n + j] = acc;
+                    }
+                }
+            }
+        };
+        stepper.reset(&mut f, 0.0, y, opts.rtol, opts.atol);
+        let guards = model.guards(mode);
+        // signs of the guards at the start; a guard starting on its surface
+        // takes the sign it has just after the start.
+        g_prev.clear();
+        for g in guards {
+            let v = model.guard(mode, g.id, &y[..n]);
+            g_prev.push(if v.abs() > START_ZERO {
+                v
+            } else {
+                model.guard_gradient(mode, g.id, &y[..n], grad);
+                model.rhs(mode, &y[..n], fx);
+                let d: f64 = grad.iter().zip(fx.iter()).map(|(a, b)| a * b).sum();
+                if d == 0.0 {
+                    0.0
+                } else {
+                    d.signum() * f64::MIN_POSITIVE
+                }
+            });
+        }
+        if opts.record {
+            out.times.push(t_seg0);
+            out.states.extend_from_slice(&y[..n]);
+            out.modes.push(mode);
+            next_sample = t_seg0 + opts.sample_dt;
+        }
+        let event = loop {
+            stepper.step(&mut f)?;
+            candidates.clear();
+            g_new.clear();
+            for (gi, g) in guards.iter().enumerate() {
+                let v = model.guard(mode, g.id, &stepper.y[..n]);
+                g_new.push(v);
+                let crossed = match g.direction {
+                    Direction::Rising => g_prev[gi] < 0.0 && v >= 0.0,
+                    Direction::Falling => g_prev[gi] > 0.0 && v <= 0.0,
+                };
+                if crossed {
+                    candidates.push((f64::NAN, gi));
+                }
+            }
+            if !candidates.is_empty() {
+                stepper.prepare_dense(&mut f);
+                for c in candidates.iter_mut() {
+                    let g = guards[c.1];
+                    let st = &*stepper;
+                    let root = bracketed_root(
+                        |t| {
+                            st.interpolate(t, buf, n);
+                            model.guard(mode, g.id, buf)
+                        },
+                        stepper.t_old,
+                        stepper.t,
+                        g_prev[c.1],
+                        g_new[c.1],
+                    );
+                    c.0 = root;
+                }
+                candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+            }
+            let mut hit = None;
+            for &(tr, gi) in candidates.iter() {
+                stepper.interpolate(tr, xr, aug);
+                if model.guard_accepts(mode, guards[gi].id, &xr[..n]) {
+                    hit = Some((tr, gi));
+                    break;
+                }
+            }
+            let t_end = hit.map(|h| h.0).unwrap_or(stepper.t);
+            if opts.record {
+                if opts.sample_dt > 0.0 {
+                    stepper.prepare_dense(&mut f);
+                    while next_sample - t_seg0 < t_end {
+                        stepper.interpolate(next_sample - t_seg0, buf, n);
+                        out.times.push(next_sample);
+                        out.states.extend_from_slice(buf);
+                        out.modes.push(mode);
+                        next_sample += opts.sample_dt;
+                    }
+                } else if hit.is_none() {
+                    out.times.push(t_seg0 + stepper.t);
+                    out.states.extend_from_slice(&stepper.y[..n]);
+                    out.modes.push(mode);
+                }
+            }
+            if let Some(h) = hit {
+                break Some(h);
+            }
+            std::mem::swap(g_prev, g_new);
+            if t_seg0 + stepper.t > t_max {
+                break None;
+            }
+        };
+        out.rhs_evaluations = stepper.nfev;
+        let Some((t_ev, gi)) = event else {
+            // no heelstrike in time
+            out.status = Status::Fell(format!("no heelstrike before t_max = {t_max}"));
+            out.period = t_seg0 + stepper.t;
+            out.state = stepper.y[..n].to_vec();
+            out.before_impact = out.state.clone();
+            return Ok(out);
+        };
+        let guard = guards[gi];
+        let t_abs = t_seg0 + t_ev;
+        out.events.push(EventRecord {
+            time: t_abs,
+            kind: guard.kind,
+        });
+        let xm = xr[..n].to_vec();
+        if opts.record {
+            out.times.push(t_abs);
+            out.states.extend_from_slice(&xm);
+            out.modes.push(mode);
+        }
+        let transition = model.transition(mode, guard.id);
+        if let Transition::Fall(reason) = transition {
+            out.status = Status::Fell(reason.to_string());
+            out.period = t_abs;
+            out.state = xm.clone();
+            out.before_impact = xm;
+            return Ok(out);
+        }
+        model.reset(mode, guard.id, &xm, xn);
+        if let Some(v) = xn.iter().find(|v| !v.is_finite()) {
+            return Err(CoreError::Numerical(format!(
+                "{} produced a non-finite state ({v})",
+                guard.kind
+            )));
+        }
+        y_next.fill(0.0);
+        y_next[..n].copy_from_slice(xn);
+        if opts.jacobian {
+            // saltation: d x-/d x0 = (I - f g^T / (g.f)) Phi, then the reset Jacobian
+            model.rhs(mode, &xm, fx);
+            model.guard_gradient(mode, guard.id, &xm, grad);
+            let denom: f64 = grad.iter().zip(fx.iter()).map(|(a, b)| a * b).sum();
+            if denom.abs() < 1e-300 || !denom.is_finite() {
+                return Err(CoreError::Numerical(format!(
+                    "{} is grazing (zero crossing speed)",
+                    guard.kind
+                )));
+            }
+            let phi = &xr[n..];
+            for (j, d) in dt.iter_mut().enumerate() {
+                let mut s = 0.0;
+                for k in 0..n {
+                    s += grad[k] * phi[k * n + j];
+                }
+                *d = -s / denom;
+            }
+            for i in 0..n {
+                for j in 0..n {
+                    tmp[i * n + j] = phi[i * n + j] + fx[i] * dt[j];
+                }
+            }
+            model.reset_jacobian(mode, guard.id, &xm, dr);
+            matmul(dr, tmp, &mut y_next[n..], n);
+            if let Some(pg) = out.period_gradient.as_mut() {
+                for j in 0..n {
+                    pg[j] += dt[j];
+                }
+            }
+        }
+        if opts.record {
+            out.times.push(t_abs);
+            out.states.extend_from_slice(xn);
+        }
+        match transition {
+            Transition::EndStride => {
+                if opts.record {
+                    out.modes.push(mode);
+                }
+                out.period = t_abs;
+                out.state = xn.clone();
+                out.before_impact = xm;
+                if opts.jacobian {
+                    out.jacobian = Some(y_next[n..].to_vec());
+                }
+                return Ok(out);
+            }
+            Transition::Continue { mode: m } => {
+                mode = m;
+                if opts.record {
+                    out.modes.push(mode);
+                }
+                t_seg0 = t_abs;
+                std::mem::swap(y, y_next);
+            }
+            Transition::Fall(_) => unreachable!(),
+        }
+    }
+}
+
+/// A run of consecutive strides, stopped at the first fall.
+#[derive(Clone, Debug)]
+pub struct Walk {
+    pub status: Status,
+    pub times: Vec<f64>,
+    pub states: Vec<f64>,
+    pub modes: Vec<usize>,
+    pub events: Vec<EventRecord>,
+    /// State just after each completed heelstrike.
+    pub section_states: Vec<f64>,
+    pub periods: Vec<f64>,
+}
+
+/// Simulate `steps` consecutive strides from `x0`, recording the trajectory.
+pub fn simulate(
+    model: &dyn HybridModel,
+    x0: &[f64],
+    steps: usize,
+    opts: &StrideOptions,
+) -> Result<Walk, CoreError> {
+    let mut o = *opts;
+    o.record = true;
+    o.jacobian = false;
+    let n = model.dim();
+    let mut walk = Walk {
+        status: Status::Ok,
+        times: Vec::new(),
+        states: Vec::new(),
+        modes: Vec::new(),
+        events: Vec::new(),
+        section_states: x0.to_vec(),
+        periods: Vec::new(),
+    };
+    let mut x = x0.to_vec();
+    let mut t0 = 0.0;
+    for _ in 0..steps {
+        let r = stride(model, &x, &o)?;
+        walk.times.extend(r.times.iter().map(|t| t + t0));
+        walk.states.extend_from_slice(&r.states);
+        walk.modes.extend_from_slice(&r.modes);
+        walk.events.extend(r.events.iter().map(|e| EventRecord {
+            time: e.time + t0,
+            kind: e.kind,
+        }));
+        t0 += r.period;
+        if r.status != Status::Ok {
+            walk.status = r.status;
+            break;
+        }
+        walk.periods.push(r.period);
+        walk.section_states.extend_from_slice(&r.state);
+        x = r.state;
+        debug_assert_eq!(x.len(), n);
+    }
+    Ok(walk)
+}
+
+/// Many strides in parallel (rayon), one per row of `xs` (row-major, n wide).
+/// Each row runs the same code as [`stride`], so results are identical bit for bit.
+pub fn strides(
+    model: &dyn HybridModel,
+    xs: &[f64],
+    opts: &StrideOptions,
+) -> Result<Vec<Result<StrideOutcome, CoreError>>, CoreError> {
+    use rayon::prelude::*;
+    opts.validate()?;
+    let n = model.dim();
+    if !xs.len().is_multiple_of(n) {
+        return Err(CoreError::invalid("X", format!("must have {n} columns")));
+    }
+    Ok(xs
+        .par_chunks(n)
+        .map_init(
+            || Workspace::new(model, opts),
+            |ws, x| stride_with(ws, model, x, opts),
+        )
+        .collect())
+}

@@ -1,0 +1,4 @@
+//! Walker models.
+
+pub mod rimless;
+pub mod simplest;

@@ -1,0 +1,408 @@
+//! Python bindings (pyo3 + rust-numpy). Thin: argument checks, conversion,
+//! GIL release around the engine, panics turned into exceptions.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyException, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::error::CoreError;
+use crate::hybrid::{self, HybridModel, StrideOptions};
+use crate::integrator::Method;
+use crate::models::rimless::RimlessWheel;
+use crate::models::simplest::Simplest;
+
+create_exception!(
+    _core,
+    EngineError,
+    PyException,
+    "The engine failed numerically."
+);
+
+fn to_py(e: CoreError) -> PyErr {
+    match e {
+        CoreError::InvalidArgument { .. } => PyValueError::new_err(e.to_string()),
+        CoreError::Numerical(_) => EngineError::new_err(e.to_string()),
+    }
+}
+
+/// Run `f`, turning a Rust panic into an EngineError instead of letting it cross.
+fn shielded<T>(f: impl FnOnce() -> Result<T, CoreError>) -> PyResult<T> {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(r) => r.map_err(to_py),
+        Err(p) => {
+            let msg = p
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "unknown".into());
+            Err(EngineError::new_err(format!(
+                "internal error in the engine: {msg}"
+            )))
+        }
+    }
+}
+
+fn vector<'a>(a: &'a PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<&'a [f64]> {
+    a.as_slice().map_err(|_| {
+        PyValueError::new_err(format!("{name}: must be a contiguous 1-D float64 array"))
+    })
+}
+
+/// A walker model held by the engine.
+#[pyclass(module = "passivewalk._core", frozen)]
+pub struct Engine {
+    model: Box<dyn HybridModel>,
+    name: &'static str,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn options(
+    rtol: f64,
+    atol: f64,
+    t_max: Option<f64>,
+    method: &str,
+    jacobian: bool,
+    dt: f64,
+) -> PyResult<StrideOptions> {
+    let o = StrideOptions {
+        rtol,
+        atol,
+        t_max,
+        method: Method::parse(method).map_err(to_py)?,
+        jacobian,
+        sample_dt: dt,
+        record: false,
+    };
+    o.validate().map_err(to_py)?;
+    Ok(o)
+}
+
+#[pymethods]
+impl Engine {
+    /// The simplest walker on slope `slope` (radians).
+    #[staticmethod]
+    fn simplest(slope: f64) -> PyResult<Self> {
+        Ok(Engine {
+            model: Box::new(Simplest::new(slope).map_err(to_py)?),
+            name: "simplest",
+        })
+    }
+
+    /// The rimless wheel on slope `slope` with spoke half-angle `half_angle`.
+    #[staticmethod]
+    fn rimless(slope: f64, half_angle: f64) -> PyResult<Self> {
+        Ok(Engine {
+            model: Box::new(RimlessWheel::new(slope, half_angle).map_err(to_py)?),
+            name: "rimless",
+        })
+    }
+
+    #[getter]
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    #[getter]
+    fn dim(&self) -> usize {
+        self.model.dim()
+    }
+
+    #[getter]
+    fn section_dim(&self) -> usize {
+        self.model.section_dim()
+    }
+
+    /// One stride; returns a dict (state, before_impact, period, status, reason,
+    /// events, jacobian, period_gradient, rhs_evaluations).
+    #[pyo3(signature = (x, rtol=1e-10, atol=1e-10, t_max=None, method="dop853", jacobian=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn stride<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+        rtol: f64,
+        atol: f64,
+        t_max: Option<f64>,
+        method: &str,
+        jacobian: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let opts = options(rtol, atol, t_max, method, jacobian, 0.0)?;
+        let x0 = vector(&x, "x")?.to_vec();
+        let model = &*self.model;
+        let r = py.detach(|| shielded(|| hybrid::stride(model, &x0, &opts)))?;
+        let n = model.dim();
+        let d = PyDict::new(py);
+        d.set_item("state", r.state.into_pyarray(py))?;
+        d.set_item("before_impact", r.before_impact.into_pyarray(py))?;
+        d.set_item("period", r.period)?;
+        d.set_item("status", r.status.label())?;
+        d.set_item("reason", r.status.reason())?;
+        let events: Vec<(f64, &str)> = r.events.iter().map(|e| (e.time, e.kind)).collect();
+        d.set_item("events", events)?;
+        d.set_item("rhs_evaluations", r.rhs_evaluations)?;
+        match r.jacobian {
+            Some(j) => {
+                let a = Array2::from_shape_vec((n, n), j)
+                    .map_err(|e| EngineError::new_err(e.to_string()))?;
+                d.set_item("jacobian", a.into_pyarray(py))?;
+            }
+            None => d.set_item("jacobian", py.None())?,
+        }
+        match r.period_gradient {
+            Some(g) if r.status == hybrid::Status::Ok => {
+                d.set_item("period_gradient", g.into_pyarray(py))?
+            }
+            _ => d.set_item("period_gradient", py.None())?,
+        }
+        Ok(d)
+    }
+
+    /// Strides from every row of `X` in parallel with the GIL released;
+    /// returns (states, periods, status codes, reasons). Status 0 = ok, 1 = fell,
+    /// 2 = numerical failure (reason says why).
+    #[pyo3(signature = (xs, rtol=1e-10, atol=1e-10, t_max=None, method="dop853", threads=None))]
+    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
+    fn strides<'py>(
+        &self,
+        py: Python<'py>,
+        xs: PyReadonlyArray2<'py, f64>,
+        rtol: f64,
+        atol: f64,
+        t_max: Option<f64>,
+        method: &str,
+        threads: Option<usize>,
+    ) -> PyResult<(
+        Bound<'py, numpy::PyArray2<f64>>,
+        Bound<'py, numpy::PyArray1<f64>>,
+        Bound<'py, numpy::PyArray1<u8>>,
+        Vec<String>,
+    )> {
+        let opts = options(rtol, atol, t_max, method, false, 0.0)?;
+        let n = self.model.dim();
+        let shape = xs.as_array().shape().to_vec();
+        if shape.len() != 2 || shape[1] != n {
+            return Err(PyValueError::new_err(format!(
+                "X: must be a 2-D array with {n} columns, got shape {shape:?}"
+            )));
+        }
+        let rows = shape[0];
+        let flat = xs
+            .as_slice()
+            .map_err(|_| PyValueError::new_err("X: must be a C-contiguous float64 array"))?
+            .to_vec();
+        if let Some(t) = threads
+            && t == 0
+        {
+            return Err(PyValueError::new_err("threads: must be at least 1"));
+        }
+        let model = &*self.model;
+        let results = py.detach(|| {
+            shielded(|| {
+                let run = || hybrid::strides(model, &flat, &opts);
+                match threads {
+                    Some(t) => {
+                        let pool = rayon::ThreadPoolBuilder::new()
+                            .num_threads(t)
+                            .build()
+                            .map_err(|e| CoreError::Numerical(e.to_string()))?;
+                        pool.install(run)
+                    }
+                    None => run(),
+                }
+            })
+        })?;
+        let mut states = vec![f64::NAN; rows * n];
+        let mut periods = vec![f64::NAN; rows];
+        let mut codes = vec![0u8; rows];
+        let mut reasons = vec![String::new(); rows];
+        for (i, r) in results.into_iter().enumerate() {
+            match r {
+                Ok(o) => {
+                    states[i * n..(i + 1) * n].copy_from_slice(&o.state);
+                    periods[i] = o.period;
+                    codes[i] = o.status.code();
+                    reasons[i] = o.status.reason().to_string();
+                }
+                Err(CoreError::InvalidArgument { name, reason }) => {
+                    return Err(PyValueError::new_err(format!(
+                        "X row {i}: {name}: {reason}"
+                    )));
+                }
+                Err(e) => {
+                    codes[i] = 2;
+                    reasons[i] = e.to_string();
+                }
+            }
+        }
+        let s = Array2::from_shape_vec((rows, n), states)
+            .map_err(|e| EngineError::new_err(e.to_string()))?;
+        Ok((
+            s.into_pyarray(py),
+            periods.into_pyarray(py),
+            codes.into_pyarray(py),
+            reasons,
+        ))
+    }
+
+    /// Consecutive strides with the trajectory recorded (every accepted
+    /// integrator step, or samples every `dt` when dt > 0).
+    #[pyo3(signature = (x, steps=1, rtol=1e-10, atol=1e-10, t_max=None, method="dop853", dt=0.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+        steps: usize,
+        rtol: f64,
+        atol: f64,
+        t_max: Option<f64>,
+        method: &str,
+        dt: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let opts = options(rtol, atol, t_max, method, false, dt)?;
+        let x0 = vector(&x, "x")?.to_vec();
+        let model = &*self.model;
+        let w = py.detach(|| shielded(|| hybrid::simulate(model, &x0, steps, &opts)))?;
+        let n = model.dim();
+        let m = w.times.len();
+        let k = w.section_states.len() / n;
+        let d = PyDict::new(py);
+        d.set_item("times", w.times.into_pyarray(py))?;
+        let s = Array2::from_shape_vec((m, n), w.states)
+            .map_err(|e| EngineError::new_err(e.to_string()))?;
+        d.set_item("states", s.into_pyarray(py))?;
+        d.set_item("modes", w.modes.into_pyarray(py))?;
+        d.set_item(
+            "event_times",
+            w.events
+                .iter()
+                .map(|e| e.time)
+                .collect::<Vec<_>>()
+                .into_pyarray(py),
+        )?;
+        d.set_item(
+            "event_kinds",
+            w.events.iter().map(|e| e.kind).collect::<Vec<_>>(),
+        )?;
+        let sec = Array2::from_shape_vec((k, n), w.section_states)
+            .map_err(|e| EngineError::new_err(e.to_string()))?;
+        d.set_item("section_states", sec.into_pyarray(py))?;
+        d.set_item("periods", w.periods.into_pyarray(py))?;
+        d.set_item("status", w.status.label())?;
+        d.set_item("reason", w.status.reason())?;
+        Ok(d)
+    }
+
+    /// Independent section coordinates -> full section state.
+    fn lift<'py>(
+        &self,
+        py: Python<'py>,
+        z: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        let z = vector(&z, "z")?;
+        let k = self.model.section_dim();
+        if z.len() != k {
+            return Err(PyValueError::new_err(format!(
+                "z: must have {k} entries, got {}",
+                z.len()
+            )));
+        }
+        let mut x = vec![0.0; self.model.dim()];
+        self.model.lift(z, &mut x);
+        Ok(x.into_pyarray(py))
+    }
+
+    /// Full state -> independent section coordinates.
+    fn project<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        let x = vector(&x, "x")?;
+        hybrid::check_state(&*self.model, x, "x").map_err(to_py)?;
+        let mut z = vec![0.0; self.model.section_dim()];
+        self.model.project(x, &mut z);
+        Ok(z.into_pyarray(py))
+    }
+
+    /// d lift / d z (n x k).
+    fn lift_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        z: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        let z = vector(&z, "z")?;
+        let (n, k) = (self.model.dim(), self.model.section_dim());
+        if z.len() != k {
+            return Err(PyValueError::new_err(format!(
+                "z: must have {k} entries, got {}",
+                z.len()
+            )));
+        }
+        let mut j = vec![0.0; n * k];
+        self.model.lift_jacobian(z, &mut j);
+        let a =
+            Array2::from_shape_vec((n, k), j).map_err(|e| EngineError::new_err(e.to_string()))?;
+        Ok(a.into_pyarray(py))
+    }
+
+    /// d project / d x (k x n).
+    fn project_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        let x = vector(&x, "x")?;
+        hybrid::check_state(&*self.model, x, "x").map_err(to_py)?;
+        let (n, k) = (self.model.dim(), self.model.section_dim());
+        let mut j = vec![0.0; n * k];
+        self.model.project_jacobian(x, &mut j);
+        let a =
+            Array2::from_shape_vec((k, n), j).map_err(|e| EngineError::new_err(e.to_string()))?;
+        Ok(a.into_pyarray(py))
+    }
+
+    /// The vector field at `x` in `mode`.
+    #[pyo3(signature = (x, mode=0))]
+    fn rhs<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+        mode: usize,
+    ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        let x = vector(&x, "x")?;
+        hybrid::check_state(&*self.model, x, "x").map_err(to_py)?;
+        let mut dx = vec![0.0; self.model.dim()];
+        self.model.rhs(mode, x, &mut dx);
+        Ok(dx.into_pyarray(py))
+    }
+
+    /// Total mechanical energy at `x`.
+    #[pyo3(signature = (x, mode=0))]
+    fn energy(&self, x: PyReadonlyArray1<'_, f64>, mode: usize) -> PyResult<f64> {
+        let x = vector(&x, "x")?;
+        hybrid::check_state(&*self.model, x, "x").map_err(to_py)?;
+        Ok(self.model.energy(mode, x))
+    }
+
+    /// Kinetic energy at `x`.
+    #[pyo3(signature = (x, mode=0))]
+    fn kinetic_energy(&self, x: PyReadonlyArray1<'_, f64>, mode: usize) -> PyResult<f64> {
+        let x = vector(&x, "x")?;
+        hybrid::check_state(&*self.model, x, "x").map_err(to_py)?;
+        Ok(self.model.kinetic_energy(mode, x))
+    }
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Engine>()?;
+    m.add("EngineError", m.py().get_type::<EngineError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
