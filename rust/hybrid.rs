@@ -68,8 +68,29 @@ impl Status {
 
 /// A walker model as a hybrid system. Matrices are row-major slices.
 pub trait HybridModel: Send + Sync {
-    /// Size of the full state.
+    /// Size of the internal state the equations of motion use.
     fn dim(&self) -> usize;
+    /// Size of the state on the Poincare section, as users see it (a stride
+    /// takes and returns these); by default the internal state.
+    fn state_dim(&self) -> usize {
+        self.dim()
+    }
+    /// Section state -> internal state at the start of a stride.
+    fn enter(&self, x: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(x);
+    }
+    /// d enter / d x (dim x state_dim).
+    fn enter_jacobian(&self, _x: &[f64], jac: &mut [f64]) {
+        identity(jac, self.dim());
+    }
+    /// Internal state just after heelstrike -> section state.
+    fn leave(&self, x: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(x);
+    }
+    /// d leave / d x (state_dim x dim).
+    fn leave_jacobian(&self, _x: &[f64], jac: &mut [f64]) {
+        identity(jac, self.dim());
+    }
     /// Number of independent coordinates on the Poincare section.
     fn section_dim(&self) -> usize;
     /// Mode in which a stride starts from section state `x`.
@@ -107,6 +128,13 @@ pub trait HybridModel: Send + Sync {
     fn kinetic_energy(&self, mode: usize, x: &[f64]) -> f64;
     /// Integration time after which a stride without heelstrike is a fall.
     fn default_t_max(&self) -> f64;
+}
+
+fn identity(jac: &mut [f64], n: usize) {
+    jac.fill(0.0);
+    for i in 0..n {
+        jac[i * n + i] = 1.0;
+    }
 }
 
 /// Options of one stride.
@@ -187,7 +215,7 @@ pub struct StrideOutcome {
     pub before_impact: Vec<f64>,
     pub period: f64,
     pub events: Vec<EventRecord>,
-    /// d state / d x0 (n x n), when requested and the stride ended on the section.
+    /// d state / d x0 (state_dim x state_dim), when requested and the stride ended on the section.
     pub jacobian: Option<Vec<f64>>,
     /// d period / d x0, when requested.
     pub period_gradient: Option<Vec<f64>>,
@@ -201,12 +229,17 @@ pub struct StrideOutcome {
 /// Threshold under which a guard at the start of a segment counts as zero.
 const START_ZERO: f64 = 1e-9;
 
-/// Check a state: right size, finite.
+/// Check a section state: right size, finite.
 pub fn check_state(model: &dyn HybridModel, x: &[f64], name: &str) -> Result<(), CoreError> {
-    if x.len() != model.dim() {
+    check_sized(x, model.state_dim(), name)
+}
+
+/// Check a state of size `n`: right size, finite.
+pub fn check_sized(x: &[f64], n: usize, name: &str) -> Result<(), CoreError> {
+    if x.len() != n {
         return Err(CoreError::invalid(
             name,
-            format!("must have {} entries, got {}", model.dim(), x.len()),
+            format!("must have {n} entries, got {}", x.len()),
         ));
     }
     if let Some(v) = x.iter().find(|v| !v.is_finite()) {
@@ -331,14 +364,20 @@ pub fn stride_with(
         ..
     } = ws;
     stepper.nfev = 0;
+    let ns = model.state_dim();
     y.fill(0.0);
-    y[..n].copy_from_slice(x0);
+    model.enter(x0, &mut y[..n]);
     if opts.jacobian {
         for i in 0..n {
             y[n + i * n + i] = 1.0;
         }
     }
-    let mut mode = model.initial_mode(x0);
+    let leave = |x: &[f64]| {
+        let mut o = vec![0.0; ns];
+        model.leave(x, &mut o);
+        o
+    };
+    let mut mode = model.initial_mode(&y[..n]);
     let mut t_seg0 = 0.0; // stride time at the start of the current segment
     let mut out = StrideOutcome {
         status: Status::Ok,
@@ -476,7 +515,7 @@ pub fn stride_with(
             // no heelstrike in time
             out.status = Status::Fell(format!("no heelstrike before t_max = {t_max}"));
             out.period = t_seg0 + stepper.t;
-            out.state = stepper.y[..n].to_vec();
+            out.state = leave(&stepper.y[..n]);
             out.before_impact = out.state.clone();
             return Ok(out);
         };
@@ -496,8 +535,8 @@ pub fn stride_with(
         if let Transition::Fall(reason) = transition {
             out.status = Status::Fell(reason.to_string());
             out.period = t_abs;
-            out.state = xm.clone();
-            out.before_impact = xm;
+            out.state = leave(&xm);
+            out.before_impact = out.state.clone();
             return Ok(out);
         }
         model.reset(mode, guard.id, &xm, xn);
@@ -551,10 +590,34 @@ pub fn stride_with(
                     out.modes.push(mode);
                 }
                 out.period = t_abs;
-                out.state = xn.clone();
-                out.before_impact = xm;
+                out.state = leave(xn);
+                out.before_impact = leave(&xm);
                 if opts.jacobian {
-                    out.jacobian = Some(y_next[n..].to_vec());
+                    // section coordinates: leave' * Phi * enter'
+                    let mut e = vec![0.0; n * ns];
+                    let mut l = vec![0.0; ns * n];
+                    model.enter_jacobian(x0, &mut e);
+                    model.leave_jacobian(xn, &mut l);
+                    let phi = &y_next[n..];
+                    let mut pe = vec![0.0; n * ns];
+                    for i in 0..n {
+                        for j in 0..ns {
+                            pe[i * ns + j] = (0..n).map(|k| phi[i * n + k] * e[k * ns + j]).sum();
+                        }
+                    }
+                    let mut jac = vec![0.0; ns * ns];
+                    for i in 0..ns {
+                        for j in 0..ns {
+                            jac[i * ns + j] = (0..n).map(|k| l[i * n + k] * pe[k * ns + j]).sum();
+                        }
+                    }
+                    out.jacobian = Some(jac);
+                    if let Some(pg) = out.period_gradient.as_mut() {
+                        let g: Vec<f64> = (0..ns)
+                            .map(|j| (0..n).map(|k| pg[k] * e[k * ns + j]).sum())
+                            .collect();
+                        *pg = g;
+                    }
                 }
                 return Ok(out);
             }
@@ -594,7 +657,7 @@ pub fn simulate(
     let mut o = *opts;
     o.record = true;
     o.jacobian = false;
-    let n = model.dim();
+    let n = model.state_dim();
     let mut walk = Walk {
         status: Status::Ok,
         times: Vec::new(),
@@ -637,7 +700,7 @@ pub fn strides(
 ) -> Result<Vec<Result<StrideOutcome, CoreError>>, CoreError> {
     use rayon::prelude::*;
     opts.validate()?;
-    let n = model.dim();
+    let n = model.state_dim();
     if !xs.len().is_multiple_of(n) {
         return Err(CoreError::invalid("X", format!("must have {n} columns")));
     }

@@ -10,6 +10,7 @@ from ._core import EngineError
 from ._core import __version__ as __version__
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model, RimlessWheel, Simplest
+from .planar import Segment, Walker2D, combine_segments
 from .results import Step, Strides, Trajectory
 
 __all__ = [
@@ -18,9 +19,12 @@ __all__ = [
     "GaitNotFound",
     "Model",
     "RimlessWheel",
+    "Segment",
     "Simplest",
     "Step",
     "Strides",
     "Trajectory",
+    "Walker2D",
+    "combine_segments",
     "find_gait",
 ]

@@ -64,7 +64,14 @@ class Gait:
     step_length: float = math.nan
     speed: float = math.nan
     collision_loss: float = math.nan
+    heelstrike_loss: float = math.nan
+    kneestrike_loss: float = 0.0
     cost_of_transport: float = math.nan
+    min_foot_clearance: float = math.nan
+    min_knee_torque: float = math.nan
+    heelstrike_impulse: tuple[float, float] = (math.nan, math.nan)
+    knee_impulse: float = math.nan
+    flags: tuple[str, ...] = ()
     cycle_states: FloatArray | None = field(default=None, repr=False)
     model: Model | None = field(default=None, repr=False, compare=False)
 
@@ -111,7 +118,14 @@ class Gait:
             "step_length": self.step_length,
             "speed": self.speed,
             "collision_loss": self.collision_loss,
+            "heelstrike_loss": self.heelstrike_loss,
+            "kneestrike_loss": self.kneestrike_loss,
             "cost_of_transport": self.cost_of_transport,
+            "min_foot_clearance": self.min_foot_clearance,
+            "min_knee_torque": self.min_knee_torque,
+            "heelstrike_impulse": list(self.heelstrike_impulse),
+            "knee_impulse": self.knee_impulse,
+            "flags": list(self.flags),
         }
 
 
@@ -307,10 +321,28 @@ def _gait_at(
     assert jz is not None
     step_periods = tuple(float(s.period) for s in steps)
     total = float(sum(step_periods))
-    lengths = [model.step_length(s.before_impact) for s in steps]
-    losses = [model.kinetic_energy(s.before_impact) - model.kinetic_energy(s.state) for s in steps]
+    starts = [x0] + [s.state for s in steps[:-1]]
+    lengths = [
+        model.step_length(s.before_impact, start) for s, start in zip(steps, starts, strict=True)
+    ]
+    heel = [model.kinetic_energy(s.before_impact) - model.kinetic_energy(s.state) for s in steps]
+    extra: dict[str, Any] = {}
+    knee_loss = 0.0
+    characteristics = getattr(model, "characteristics", None)
+    if characteristics is not None:
+        per_step = [characteristics(x) for x in starts]
+        knee_loss = float(np.mean([c["kneestrike_loss"] for c in per_step]))
+        extra = {
+            "min_foot_clearance": min(c["min_foot_clearance"] for c in per_step),
+            "min_knee_torque": min(c["min_knee_torque"] for c in per_step),
+            "heelstrike_impulse": per_step[0]["heelstrike_impulse"],
+            "knee_impulse": per_step[0]["knee_impulse"],
+            "flags": tuple(sorted({f for c in per_step for f in c["flags"]})),
+        }
     dist = float(sum(lengths))
     weight = model.total_mass() * model.gravity()
+    heel_loss = float(sum(heel)) / len(steps)
+    loss = heel_loss + knee_loss
     return Gait(
         state=x0,
         period=total,
@@ -325,8 +357,11 @@ def _gait_at(
         step_periods=step_periods,
         step_length=dist / len(steps),
         speed=dist / total,
-        collision_loss=float(sum(losses)) / len(steps),
-        cost_of_transport=float(sum(losses)) / (weight * dist) if dist > 0 else math.nan,
+        collision_loss=loss,
+        heelstrike_loss=heel_loss,
+        kneestrike_loss=knee_loss,
+        cost_of_transport=loss * len(steps) / (weight * dist) if dist > 0 else math.nan,
         cycle_states=np.array([x0] + [s.state for s in steps[:-1]]),
         model=model,
+        **extra,
     )

@@ -22,11 +22,11 @@ class Model:
     state_names: tuple[str, ...] = ()
     section_names: tuple[str, ...] = ()
     _engine: Any
-    _params: dict[str, float]
+    _params: dict[str, Any]
 
     # ----- parameters -------------------------------------------------
     @property
-    def params(self) -> dict[str, float]:
+    def params(self) -> dict[str, Any]:
         return dict(self._params)
 
     def replace(self, **changes: Any) -> Model:
@@ -47,7 +47,24 @@ class Model:
 
     @property
     def dim(self) -> int:
+        """Size of a state on the Poincare section (what strides take and return)."""
+        return int(self._engine.state_dim)
+
+    @property
+    def internal_dim(self) -> int:
+        """Size of the state the equations of motion use (trajectory rows)."""
         return int(self._engine.dim)
+
+    def internal_state(self, x: Any) -> FloatArray:
+        """A section state, or an internal state, as an internal state."""
+        a = v.as_vector(x, "x")
+        if a.shape[0] == self.internal_dim:
+            return a
+        if a.shape[0] == self.dim:
+            return np.asarray(self._engine.enter(a))
+        raise ValueError(
+            f"x: must have {self.dim} or {self.internal_dim} entries, got {a.shape[0]}"
+        )
 
     @property
     def section_dim(self) -> int:
@@ -150,15 +167,17 @@ class Model:
         return np.asarray(self._engine.project_jacobian(v.as_vector(x, "x", self.dim)))
 
     def energy(self, x: Any, mode: int = 0) -> float:
-        """Total mechanical energy at state ``x``."""
-        return float(self._engine.energy(v.as_vector(x, "x", self.dim), mode))
+        """Total mechanical energy at state ``x`` (section or internal state),
+        potential measured from the stance contact point."""
+        return float(self._engine.energy(self.internal_state(x), mode))
 
     def kinetic_energy(self, x: Any, mode: int = 0) -> float:
-        """Kinetic energy at state ``x``."""
-        return float(self._engine.kinetic_energy(v.as_vector(x, "x", self.dim), mode))
+        """Kinetic energy at state ``x`` (section or internal state)."""
+        return float(self._engine.kinetic_energy(self.internal_state(x), mode))
 
     def rhs(self, x: Any, mode: int = 0) -> FloatArray:
-        return np.asarray(self._engine.rhs(v.as_vector(x, "x", self.dim), mode))
+        """The vector field at internal state ``x`` in ``mode``."""
+        return np.asarray(self._engine.rhs(v.as_vector(x, "x", self.internal_dim), mode))
 
     def guess(self, gait: str = "long") -> FloatArray:
         raise NotImplementedError
@@ -170,13 +189,22 @@ class Model:
     def gravity(self) -> float:
         return 1.0
 
-    def step_length(self, before_impact: FloatArray) -> float:
-        """Distance along the slope between the two contact points at heelstrike."""
+    def step_length(self, before_impact: FloatArray, start: FloatArray | None = None) -> float:
+        """Advance of the contact point over the step that starts at ``start``
+        and reaches heelstrike at ``before_impact``."""
         raise NotImplementedError
 
     def skeleton(self, x: FloatArray) -> list[FloatArray]:
-        """Polylines (arrays of points, slope frame, stance contact at the origin)."""
+        """Polylines (arrays of points in the slope frame) drawing the walker."""
         raise NotImplementedError
+
+    def angle_names(self) -> tuple[str, ...]:
+        """Names of the angles of the internal state (the first half of it)."""
+        return self.state_names[: self.internal_dim // 2]
+
+    def contact_origin(self, start: FloatArray) -> float:
+        """Where :meth:`skeleton` puts the stance contact at the start of a step."""
+        return 0.0
 
 
 class Simplest(Model):
@@ -204,7 +232,7 @@ class Simplest(Model):
         z = np.array([asymptotics.stance_angle(s, gait), asymptotics.stance_rate(s, gait)])
         return self.lift(z)
 
-    def step_length(self, before_impact: FloatArray) -> float:
+    def step_length(self, before_impact: FloatArray, start: FloatArray | None = None) -> float:
         return 2.0 * abs(math.sin(float(before_impact[0])))
 
     def skeleton(self, x: FloatArray) -> list[FloatArray]:
@@ -256,7 +284,7 @@ class RimlessWheel(Model):
             )
         return self.lift(np.array([self.rolling_rate()]))
 
-    def step_length(self, before_impact: FloatArray) -> float:
+    def step_length(self, before_impact: FloatArray, start: FloatArray | None = None) -> float:
         return 2.0 * math.sin(self.half_angle)
 
     def skeleton(self, x: FloatArray) -> list[FloatArray]:

@@ -35,8 +35,9 @@ def plot_angles(traj: Trajectory, ax: Axes | None = None, title: str | None = No
         ax.plot(t, x[:, 0] - x[:, 2], label=r"swing leg $\theta-\phi$")
     else:
         n = x.shape[1] // 2
+        labels = model.angle_names() if model is not None else tuple(f"q{i}" for i in range(n))
         for i in range(n):
-            ax.plot(t, x[:, i], label=names[i] if i < len(names) else f"q{i}")
+            ax.plot(t, x[:, i], label=labels[i] if i < len(labels) else f"q{i}")
     for te in traj.event_times:
         ax.axvline(te, color="0.7", lw=0.8, ls=":")
     ax.set_xlabel(r"time $[\sqrt{l/g}]$")
@@ -66,7 +67,7 @@ def plot_strobe(
     contacts = [0.0]
     for k in range(traj.steps):
         before = _state_before_event(traj, k)
-        contacts.append(contacts[-1] + model.step_length(before))
+        contacts.append(contacts[-1] + model.step_length(before, traj.section_states[k]))
     t = traj.times
     picks = np.unique(np.linspace(0, len(t) - 1, max(frames, 2)).round().astype(int))
     events = list(traj.event_times)
@@ -76,7 +77,9 @@ def plot_strobe(
         # the sample just before an event belongs to the old step
         if k > 0 and i + 1 < len(t) and t[i] == events[k - 1] and (i == 0 or t[i - 1] != t[i]):
             k -= 1
-        origin = np.array([contacts[min(k, len(contacts) - 1)], 0.0])
+        kk = min(k, len(contacts) - 1, traj.section_states.shape[0] - 1)
+        shift = model.contact_origin(traj.section_states[kk])
+        origin = np.array([contacts[min(k, len(contacts) - 1)] - shift, 0.0])
         color = cmap(j / max(len(picks) - 1, 1))
         for line in model.skeleton(traj.states[i]):
             w = _rotate(line + origin, slope)

@@ -1,4 +1,5 @@
 //! Walker models.
 
+pub mod planar;
 pub mod rimless;
 pub mod simplest;

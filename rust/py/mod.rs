@@ -13,6 +13,7 @@ use pyo3::types::PyDict;
 use crate::error::CoreError;
 use crate::hybrid::{self, HybridModel, StrideOptions};
 use crate::integrator::Method;
+use crate::models::planar::{PlanarParams, PlanarWalker, Segment};
 use crate::models::rimless::RimlessWheel;
 use crate::models::simplest::Simplest;
 
@@ -58,6 +59,25 @@ fn vector<'a>(a: &'a PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<&'a [f64
 pub struct Engine {
     model: Box<dyn HybridModel>,
     name: &'static str,
+    planar: Option<PlanarWalker>,
+}
+
+fn segment(t: (f64, f64, f64, f64, f64)) -> Segment {
+    Segment {
+        mass: t.0,
+        gyration: t.1,
+        length: t.2,
+        com: t.3,
+        com_offset: t.4,
+    }
+}
+
+impl Engine {
+    fn planar_model(&self) -> PyResult<&PlanarWalker> {
+        self.planar.as_ref().ok_or_else(|| {
+            PyValueError::new_err(format!("model: {} is not a planar walker", self.name))
+        })
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -90,6 +110,7 @@ impl Engine {
         Ok(Engine {
             model: Box::new(Simplest::new(slope).map_err(to_py)?),
             name: "simplest",
+            planar: None,
         })
     }
 
@@ -99,7 +120,142 @@ impl Engine {
         Ok(Engine {
             model: Box::new(RimlessWheel::new(slope, half_angle).map_err(to_py)?),
             name: "rimless",
+            planar: None,
         })
+    }
+
+    /// A planar walker of linked rigid bodies. Segments are tuples
+    /// (mass, gyration, length, com, com_offset); `shank=None` for straight legs.
+    #[staticmethod]
+    #[pyo3(signature = (slope, thigh, shank=None, hip_mass=0.0, foot_radius=0.0, foot_offset=0.0, knee_stop=0.0, gravity=1.0, hip_stiffness=0.0, hip_damping=0.0, lock_knees=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn planar(
+        slope: f64,
+        thigh: (f64, f64, f64, f64, f64),
+        shank: Option<(f64, f64, f64, f64, f64)>,
+        hip_mass: f64,
+        foot_radius: f64,
+        foot_offset: f64,
+        knee_stop: f64,
+        gravity: f64,
+        hip_stiffness: f64,
+        hip_damping: f64,
+        lock_knees: bool,
+    ) -> PyResult<Self> {
+        let w = PlanarWalker::new(PlanarParams {
+            slope,
+            gravity,
+            hip_mass,
+            thigh: segment(thigh),
+            shank: shank.map(segment),
+            foot_radius,
+            foot_offset,
+            knee_stop,
+            hip_stiffness,
+            hip_damping,
+            lock_knees,
+        })
+        .map_err(to_py)?;
+        Ok(Engine {
+            model: Box::new(w.clone()),
+            name: "planar",
+            planar: Some(w),
+        })
+    }
+
+    #[getter]
+    fn state_dim(&self) -> usize {
+        self.model.state_dim()
+    }
+
+    /// Section state -> internal state.
+    fn enter<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        let x = vector(&x, "x")?;
+        hybrid::check_state(&*self.model, x, "x").map_err(to_py)?;
+        let mut out = vec![0.0; self.model.dim()];
+        self.model.enter(x, &mut out);
+        Ok(out.into_pyarray(py))
+    }
+
+    /// Planar walkers: (hip, stance foot centre, swing foot centre, stance contact,
+    /// swing contact) at internal state `x`, slope frame, as a (5, 2) array.
+    fn points<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        let w = self.planar_model()?;
+        let x = vector(&x, "x")?;
+        hybrid::check_sized(x, w.dim(), "x").map_err(to_py)?;
+        let (h, c1, c2) = w.points(x);
+        let s = w.stance_contact(x);
+        let c = w.swing_contact(x);
+        let v = vec![h.0, h.1, c1.0, c1.1, c2.0, c2.1, s.0, s.1, c.0, c.1];
+        Ok(Array2::from_shape_vec((5, 2), v)
+            .map_err(|e| EngineError::new_err(e.to_string()))?
+            .into_pyarray(py))
+    }
+
+    /// Planar walkers: (swing foot height, swing foot ahead of stance foot,
+    /// stance knee locking torque, swing knee stop torque) at internal state `x`.
+    #[pyo3(signature = (x, mode=2))]
+    fn monitors(
+        &self,
+        x: PyReadonlyArray1<'_, f64>,
+        mode: usize,
+    ) -> PyResult<(f64, f64, f64, f64)> {
+        let w = self.planar_model()?;
+        let x = vector(&x, "x")?;
+        hybrid::check_sized(x, w.dim(), "x").map_err(to_py)?;
+        let (_, c1, c2) = w.points(x);
+        let height = w.guard(mode, crate::models::planar::HEELSTRIKE, x);
+        let (ks, kw) = w.knee_torques(mode, x);
+        Ok((height, c2.0 - c1.0, ks, kw))
+    }
+
+    /// Planar walkers: heelstrike from internal pre-impact state `x`: dict with
+    /// impulse, knee impulses, takeoff speed, kinetic energy before and after.
+    fn heelstrike_report<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let w = self.planar_model()?;
+        let x = vector(&x, "x")?;
+        hybrid::check_sized(x, w.dim(), "x").map_err(to_py)?;
+        let r = w.heelstrike_report(x);
+        let d = PyDict::new(py);
+        d.set_item("impulse", (r.impulse[0], r.impulse[1]))?;
+        d.set_item("stance_knee_impulse", r.stance_knee_impulse)?;
+        d.set_item("swing_knee_impulse", r.swing_knee_impulse)?;
+        d.set_item("takeoff_speed", r.takeoff_speed)?;
+        d.set_item("kinetic_before", r.kinetic_before)?;
+        d.set_item("kinetic_after", r.kinetic_after)?;
+        Ok(d)
+    }
+
+    /// Planar walkers: angular momentum of the whole walker about `about`, of the
+    /// swing leg about the hip and of the stance leg about the hip.
+    fn angular_momenta(
+        &self,
+        x: PyReadonlyArray1<'_, f64>,
+        about: (f64, f64),
+    ) -> PyResult<(f64, f64, f64)> {
+        let w = self.planar_model()?;
+        let x = vector(&x, "x")?;
+        hybrid::check_sized(x, w.dim(), "x").map_err(to_py)?;
+        Ok(w.angular_momenta(x, about))
+    }
+
+    /// Planar walkers: (total mass, leg length, beta), beta the angle of the
+    /// hip-to-foot-centre line from the thigh axis.
+    fn planar_constants(&self) -> PyResult<(f64, f64, f64)> {
+        let w = self.planar_model()?;
+        Ok((w.total_mass(), w.leg_length(), w.beta()))
     }
 
     #[getter]
@@ -135,7 +291,7 @@ impl Engine {
         let x0 = vector(&x, "x")?.to_vec();
         let model = &*self.model;
         let r = py.detach(|| shielded(|| hybrid::stride(model, &x0, &opts)))?;
-        let n = model.dim();
+        let n = model.state_dim();
         let d = PyDict::new(py);
         d.set_item("state", r.state.into_pyarray(py))?;
         d.set_item("before_impact", r.before_impact.into_pyarray(py))?;
@@ -183,7 +339,7 @@ impl Engine {
         Vec<String>,
     )> {
         let opts = options(rtol, atol, t_max, method, false, 0.0)?;
-        let n = self.model.dim();
+        let n = self.model.state_dim();
         let shape = xs.as_array().shape().to_vec();
         if shape.len() != 2 || shape[1] != n {
             return Err(PyValueError::new_err(format!(
@@ -270,7 +426,8 @@ impl Engine {
         let w = py.detach(|| shielded(|| hybrid::simulate(model, &x0, steps, &opts)))?;
         let n = model.dim();
         let m = w.times.len();
-        let k = w.section_states.len() / n;
+        let ns = model.state_dim();
+        let k = w.section_states.len() / ns;
         let d = PyDict::new(py);
         d.set_item("times", w.times.into_pyarray(py))?;
         let s = Array2::from_shape_vec((m, n), w.states)
@@ -289,7 +446,7 @@ impl Engine {
             "event_kinds",
             w.events.iter().map(|e| e.kind).collect::<Vec<_>>(),
         )?;
-        let sec = Array2::from_shape_vec((k, n), w.section_states)
+        let sec = Array2::from_shape_vec((k, ns), w.section_states)
             .map_err(|e| EngineError::new_err(e.to_string()))?;
         d.set_item("section_states", sec.into_pyarray(py))?;
         d.set_item("periods", w.periods.into_pyarray(py))?;
@@ -312,7 +469,7 @@ impl Engine {
                 z.len()
             )));
         }
-        let mut x = vec![0.0; self.model.dim()];
+        let mut x = vec![0.0; self.model.state_dim()];
         self.model.lift(z, &mut x);
         Ok(x.into_pyarray(py))
     }
@@ -337,7 +494,7 @@ impl Engine {
         z: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
         let z = vector(&z, "z")?;
-        let (n, k) = (self.model.dim(), self.model.section_dim());
+        let (n, k) = (self.model.state_dim(), self.model.section_dim());
         if z.len() != k {
             return Err(PyValueError::new_err(format!(
                 "z: must have {k} entries, got {}",
@@ -359,7 +516,7 @@ impl Engine {
     ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
         let x = vector(&x, "x")?;
         hybrid::check_state(&*self.model, x, "x").map_err(to_py)?;
-        let (n, k) = (self.model.dim(), self.model.section_dim());
+        let (n, k) = (self.model.state_dim(), self.model.section_dim());
         let mut j = vec![0.0; n * k];
         self.model.project_jacobian(x, &mut j);
         let a =
@@ -376,7 +533,7 @@ impl Engine {
         mode: usize,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
         let x = vector(&x, "x")?;
-        hybrid::check_state(&*self.model, x, "x").map_err(to_py)?;
+        hybrid::check_sized(x, self.model.dim(), "x").map_err(to_py)?;
         let mut dx = vec![0.0; self.model.dim()];
         self.model.rhs(mode, x, &mut dx);
         Ok(dx.into_pyarray(py))
@@ -386,7 +543,7 @@ impl Engine {
     #[pyo3(signature = (x, mode=0))]
     fn energy(&self, x: PyReadonlyArray1<'_, f64>, mode: usize) -> PyResult<f64> {
         let x = vector(&x, "x")?;
-        hybrid::check_state(&*self.model, x, "x").map_err(to_py)?;
+        hybrid::check_sized(x, self.model.dim(), "x").map_err(to_py)?;
         Ok(self.model.energy(mode, x))
     }
 
@@ -394,7 +551,7 @@ impl Engine {
     #[pyo3(signature = (x, mode=0))]
     fn kinetic_energy(&self, x: PyReadonlyArray1<'_, f64>, mode: usize) -> PyResult<f64> {
         let x = vector(&x, "x")?;
-        hybrid::check_state(&*self.model, x, "x").map_err(to_py)?;
+        hybrid::check_sized(x, self.model.dim(), "x").map_err(to_py)?;
         Ok(self.model.kinetic_energy(mode, x))
     }
 }

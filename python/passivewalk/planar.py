@@ -1,0 +1,573 @@
+"""The general planar walker: linked rigid bodies with round feet and knees.
+
+One description covers McGeer's straight-legged and kneed walkers, the
+point-foot compass gait and Garcia's physical kneed walker. The equations of
+motion come from the engine's recursive Newton-Euler pass (MODELS.md section 4).
+
+Section state (just after heelstrike, both knees locked):
+``(q_stance, q_swing, rate_stance, rate_swing)``, absolute angles from the
+slope normal; independent coordinates ``(q_stance, rate_stance, rate_swing)``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import _core, asymptotics
+from . import _validate as v
+from ._validate import FloatArray
+from .models import Model
+
+DEG = math.pi / 180.0
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One rigid segment of a leg.
+
+    ``com`` is the distance of the centre of mass from the segment's proximal
+    joint along the segment, ``com_offset`` its fore-aft offset (w, along the
+    forward normal), ``gyration`` the radius of gyration about the centre of mass.
+    """
+
+    mass: float
+    gyration: float
+    length: float
+    com: float
+    com_offset: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("mass", "gyration", "length", "com", "com_offset"):
+            v.finite(getattr(self, name), name)
+        v.non_negative(self.mass, "mass")
+        v.non_negative(self.gyration, "gyration")
+        v.positive(self.length, "length")
+
+    def as_tuple(self) -> tuple[float, float, float, float, float]:
+        return (
+            float(self.mass),
+            float(self.gyration),
+            float(self.length),
+            float(self.com),
+            float(self.com_offset),
+        )
+
+    @property
+    def inertia(self) -> float:
+        """Moment of inertia about the centre of mass."""
+        return self.mass * self.gyration**2
+
+
+def combine_segments(thigh: Segment, shank: Segment, knee_stop: float = 0.0) -> Segment:
+    """The one rigid segment equal to thigh and shank locked at ``knee_stop``
+    (same mass, centre of mass and moment of inertia), in the thigh's frame."""
+    if abs(knee_stop) > 0.0:
+        raise ValueError("knee_stop: combining segments needs a straight knee (knee_stop = 0)")
+    m = thigh.mass + shank.mass
+    if m <= 0:
+        raise ValueError("mass: the combined segment has no mass")
+    ct, wt = thigh.com, thigh.com_offset
+    cs, ws = thigh.length + shank.com, shank.com_offset
+    c = (thigh.mass * ct + shank.mass * cs) / m
+    w = (thigh.mass * wt + shank.mass * ws) / m
+    inertia = thigh.inertia + thigh.mass * ((ct - c) ** 2 + (wt - w) ** 2)
+    inertia += shank.inertia + shank.mass * ((cs - c) ** 2 + (ws - w) ** 2)
+    return Segment(m, math.sqrt(inertia / m), thigh.length + shank.length, c, w)
+
+
+class Walker2D(Model):
+    """A planar walker: hip point mass, two identical legs of one segment
+    (straight) or two (thigh, shank, knee with a hyperextension stop at
+    relative angle ``knee_stop``), round feet of radius ``foot_radius`` whose
+    centre lies ``length - foot_radius`` along the last segment and
+    ``foot_offset`` forward of its axis, optional hip spring and damper.
+
+    Units are whatever the parameters are in (``gravity=1`` and unit leg
+    length for the dimensionless models, SI for the physical ones).
+    """
+
+    state_names = ("q_stance", "q_swing", "rate_stance", "rate_swing")
+    section_names = ("q_stance", "rate_stance", "rate_swing")
+
+    def __init__(
+        self,
+        slope: float,
+        thigh: Segment,
+        shank: Segment | None,
+        hip_mass: float = 0.0,
+        foot_radius: float = 0.0,
+        foot_offset: float = 0.0,
+        knee_stop: float = 0.0,
+        gravity: float = 1.0,
+        hip_stiffness: float = 0.0,
+        hip_damping: float = 0.0,
+        lock_knees: bool = False,
+        reference_gait: tuple[float, ...] | None = None,
+        source: str = "",
+    ) -> None:
+        if not isinstance(thigh, Segment):
+            raise ValueError(f"thigh: must be a passivewalk.Segment, got {type(thigh).__name__}")
+        if shank is not None and not isinstance(shank, Segment):
+            raise ValueError(
+                f"shank: must be a passivewalk.Segment or None, got {type(shank).__name__}"
+            )
+        s = v.slope(slope)
+        self._params = {
+            "slope": s,
+            "thigh": thigh,
+            "shank": shank,
+            "hip_mass": v.non_negative(hip_mass, "hip_mass"),
+            "foot_radius": v.non_negative(foot_radius, "foot_radius"),
+            "foot_offset": v.finite(foot_offset, "foot_offset"),
+            "knee_stop": v.finite(knee_stop, "knee_stop"),
+            "gravity": v.positive(gravity, "gravity"),
+            "hip_stiffness": v.non_negative(hip_stiffness, "hip_stiffness"),
+            "hip_damping": v.non_negative(hip_damping, "hip_damping"),
+            "lock_knees": bool(lock_knees),
+        }
+        self.reference_gait = (
+            None if reference_gait is None else tuple(float(x) for x in reference_gait)
+        )
+        self.source = source
+        self._engine = _core.Engine.planar(
+            s,
+            thigh.as_tuple(),
+            None if shank is None else shank.as_tuple(),
+            self._params["hip_mass"],
+            self._params["foot_radius"],
+            self._params["foot_offset"],
+            self._params["knee_stop"],
+            self._params["gravity"],
+            self._params["hip_stiffness"],
+            self._params["hip_damping"],
+            self._params["lock_knees"],
+        )
+        self._mass, self._leg_length, self._beta = self._engine.planar_constants()
+
+    # ----- construction ------------------------------------------------
+    @classmethod
+    def straight(
+        cls,
+        slope: float,
+        leg: Segment,
+        hip_mass: float = 0.0,
+        foot_radius: float = 0.0,
+        foot_offset: float = 0.0,
+        gravity: float = 1.0,
+        hip_stiffness: float = 0.0,
+        hip_damping: float = 0.0,
+        **kw: Any,
+    ) -> Walker2D:
+        """A walker with one-segment (straight) legs."""
+        return cls(
+            slope,
+            leg,
+            None,
+            hip_mass=hip_mass,
+            foot_radius=foot_radius,
+            foot_offset=foot_offset,
+            gravity=gravity,
+            hip_stiffness=hip_stiffness,
+            hip_damping=hip_damping,
+            **kw,
+        )
+
+    def replace(self, **changes: Any) -> Walker2D:
+        """A copy with parameters changed; segment fields as ``"thigh.mass"`` etc."""
+        p = dict(self._params)
+        for key, val in changes.items():
+            if "." in key:
+                seg, field = key.split(".", 1)
+                if seg not in ("thigh", "shank") or p.get(seg) is None:
+                    raise ValueError(f"param: unknown parameter {key!r} for Walker2D")
+                if field not in {f.name for f in dataclasses.fields(Segment)}:
+                    raise ValueError(f"param: unknown parameter {key!r} for Walker2D")
+                p[seg] = dataclasses.replace(p[seg], **{field: val})
+            elif key in p:
+                p[key] = val
+            else:
+                raise ValueError(
+                    f"param: unknown parameter {key!r} for Walker2D; known: {sorted(p)}"
+                )
+        return Walker2D(**p, source=self.source)
+
+    @property
+    def kneed(self) -> bool:
+        return self._params["shank"] is not None
+
+    @property
+    def beta(self) -> float:
+        """Angle of the hip-to-foot-centre line from the (locked) leg's thigh axis."""
+        return float(self._beta)
+
+    def total_mass(self) -> float:
+        return float(self._mass)
+
+    def gravity(self) -> float:
+        return float(self._params["gravity"])
+
+    @property
+    def leg_length(self) -> float:
+        return float(self._leg_length)
+
+    def __repr__(self) -> str:
+        p = self._params
+        parts = [f"slope={p['slope']!r}"]
+        if self.kneed:
+            parts += [f"thigh={p['thigh']!r}", f"shank={p['shank']!r}"]
+        else:
+            parts += [f"leg={p['thigh']!r}"]
+        for k in (
+            "hip_mass",
+            "foot_radius",
+            "foot_offset",
+            "knee_stop",
+            "gravity",
+            "hip_stiffness",
+            "hip_damping",
+        ):
+            if p[k]:
+                parts.append(f"{k}={p[k]!r}")
+        if p["lock_knees"]:
+            parts.append("lock_knees=True")
+        return f"Walker2D({', '.join(parts)})"
+
+    # ----- presets -----------------------------------------------------
+    @classmethod
+    def compass_goswami(cls, slope: float = 3 * DEG) -> Walker2D:
+        """Goswami, Thuilot & Espiau (1998) compass gait: legs of mass 5 with
+        the centre of mass 0.5 from the hip, no inertia about it, hip mass 10,
+        l = 1, g = 9.81 (SI), point feet. Their angles are from the vertical;
+        ours from the slope normal: ours = theirs + slope. Their period-one gait
+        at 3 degrees, [swing, stance, swing rate, stance rate] =
+        [-0.32339, 0.21867, -0.37737, -1.09238], is the reference guess."""
+        ref = (0.21867 + 3 * DEG, -0.32339 + 3 * DEG, -1.09238, -0.37737)
+        return cls.straight(
+            slope,
+            Segment(5.0, 0.0, 1.0, 0.5),
+            hip_mass=10.0,
+            gravity=9.81,
+            reference_gait=ref,
+            source="Goswami, Thuilot & Espiau 1998",
+        )
+
+    @classmethod
+    def point_foot(cls, beta: float = 0.01, slope: float = 0.009) -> Walker2D:
+        """Garcia's point-foot straight-legged walker: hip mass 1, a point mass
+        ``beta`` at each foot, massless legs of length 1, g = 1. It tends to the
+        simplest walker as beta -> 0 (the mass ratio must be > 0 here)."""
+        b = v.positive(beta, "beta")
+        return cls.straight(
+            slope,
+            Segment(b, 0.0, 1.0, 1.0),
+            hip_mass=1.0,
+            gravity=1.0,
+            source="Garcia et al. 1998, foot mass ratio beta",
+        )
+
+    @classmethod
+    def mcgeer_kneed(cls, slope: float = 0.0456, foot_offset: float = 0.04) -> Walker2D:
+        """McGeer (1990) "Passive walking with knees", nominal walker: thigh
+        m = 0.1, r = 0.135, l = 0.46, c = 0.20; shank m = 0.062, r = 0.186,
+        l = 0.54, c = 0.24, w = 0.01; foot radius 0.2; 68% of the mass at the
+        hip (0.6885); slope 0.0456; l = g = 1. The foot-centre offset is not
+        printed in the paper: ``foot_offset`` (default 0, on the shank axis)."""
+        return cls(
+            slope,
+            Segment(0.1, 0.135, 0.46, 0.20),
+            Segment(0.062, 0.186, 0.54, 0.24, 0.01),
+            hip_mass=0.6885,
+            foot_radius=0.2,
+            foot_offset=foot_offset,
+            gravity=1.0,
+            source="McGeer 1990, passive walking with knees",
+        )
+
+    @classmethod
+    def mcgeer_straight(cls, slope: float = 0.0456, foot_offset: float = 0.04) -> Walker2D:
+        """McGeer's nominal kneed walker with its knees locked, as one rigid
+        straight leg (same mass, centre of mass and inertia; see
+        :func:`combine_segments`)."""
+        k = cls.mcgeer_kneed(slope, foot_offset)
+        leg = combine_segments(k._params["thigh"], k._params["shank"])
+        return cls.straight(
+            slope,
+            leg,
+            hip_mass=0.6885,
+            foot_radius=0.2,
+            foot_offset=foot_offset,
+            gravity=1.0,
+            source="McGeer 1990 nominal walker, knees locked",
+        )
+
+    @classmethod
+    def hsu_chen_kneed(cls, slope: float = 0.0504) -> Walker2D:
+        """Hsu Chen (2007) point-foot kneed walker: hip mass 0.5; thigh mass 0.5,
+        length 0.5, centre of mass 0.325 below the hip; shank mass 0.05, length
+        0.5, centre of mass 0.125 below the knee; point masses (no inertia),
+        g = 9.81, slope 0.0504. Their angles are from the vertical: ours =
+        theirs + slope. Published gait: stance 0.1877, swing -0.2884, rates
+        -1.1014 and -0.0399 (the reference guess)."""
+        ref = (0.1877 + 0.0504, -0.2884 + 0.0504, -1.1014, -0.0399)
+        return cls(
+            slope,
+            Segment(0.5, 0.0, 0.5, 0.325),
+            Segment(0.05, 0.0, 0.5, 0.125),
+            hip_mass=0.5,
+            gravity=9.81,
+            reference_gait=ref,
+            source="Hsu Chen 2007",
+        )
+
+    @classmethod
+    def garcia_physical(cls, slope: float = 0.036, epsilon_t: float = 0.097) -> Walker2D:
+        """Garcia's physical kneed walker (thesis fig. 4.3, SI): thigh
+        l = 0.35, m = 2.345, r = 0.099, c = 0.091; shank l = 0.46, w = 0.025,
+        m = 1.013, r = 0.197, c = 0.17; foot radius 0.2; g = 9.81. ``epsilon_t``
+        is the angle between the stance thigh and the line from the hip to the
+        foot centre; it fixes the fore-aft foot-centre offset:
+        foot_offset = (l_t + l_s - R) tan(epsilon_t), forward."""
+        lt, ls, r = 0.35, 0.46, 0.2
+        offset = (lt + ls - r) * math.tan(v.finite(epsilon_t, "epsilon_t"))
+        return cls(
+            slope,
+            Segment(2.345, 0.099, lt, 0.091, 0.0),
+            Segment(1.013, 0.197, ls, 0.17, 0.025),
+            foot_radius=r,
+            foot_offset=offset,
+            gravity=9.81,
+            source="Garcia 1999 thesis, fig. 4.3",
+        )
+
+    @classmethod
+    def tuned(
+        cls,
+        slope: float,
+        thigh: Segment,
+        shank: Segment | None = None,
+        hip_mass: float = 0.0,
+        foot_radius: float = 0.0,
+        foot_offset: float = 0.0,
+        gravity: float = 1.0,
+        **kw: Any,
+    ) -> Walker2D:
+        """A tuned walker (thesis ch. 4): at zero slope it can stand with the
+        stance leg locked, the swing leg free, legs parallel and the hip above
+        the contact. The centre of mass of each leg (knee locked) is moved onto
+        the line through the hip and the foot centre by setting the fore-aft
+        offset of the last segment's centre of mass; the foot centre is on that
+        line by construction."""
+        last = shank if shank is not None else thigh
+        lf = last.length - foot_radius
+        along = (thigh.length + lf) if shank is not None else lf
+        if along <= 0:
+            raise ValueError("foot_radius: the foot centre must lie below the hip")
+        slope_of_line = foot_offset / along  # fore-aft per unit distance down the leg
+        if shank is None:
+            leg = dataclasses.replace(thigh, com_offset=thigh.com * slope_of_line)
+            return cls(
+                slope,
+                leg,
+                None,
+                hip_mass=hip_mass,
+                foot_radius=foot_radius,
+                foot_offset=foot_offset,
+                gravity=gravity,
+                source="tuned",
+                **kw,
+            )
+        # thigh + shank: put the combined centre of mass on the line
+        mt, ms = thigh.mass, shank.mass
+        if ms <= 0:
+            raise ValueError("shank.mass: tuning moves the shank's centre of mass; it needs mass")
+        c_total = (mt * thigh.com + ms * (thigh.length + shank.com)) / (mt + ms)
+        w_needed = c_total * slope_of_line * (mt + ms)
+        ws = (w_needed - mt * thigh.com_offset) / ms
+        return cls(
+            slope,
+            thigh,
+            dataclasses.replace(shank, com_offset=ws),
+            hip_mass=hip_mass,
+            foot_radius=foot_radius,
+            foot_offset=foot_offset,
+            gravity=gravity,
+            source="tuned",
+            **kw,
+        )
+
+    def is_tuned(self, tol: float = 1e-12) -> bool:
+        """Whether the leg's centre of mass (knee locked) lies on the hip-to-foot-centre line."""
+        th, sh = self._params["thigh"], self._params["shank"]
+        leg = th if sh is None else combine_segments(th, sh)
+        return abs(leg.com_offset - leg.com * math.tan(self.beta)) <= tol * max(1.0, leg.length)
+
+    # ----- gaits -------------------------------------------------------
+    def guess(self, gait: str = "long") -> FloatArray:
+        """A section state to start a gait search from: the preset's published
+        gait when it has one at this slope ("reference"), otherwise the
+        simplest walker's small-slope formulas scaled by sqrt(g / leg length)."""
+        if gait == "reference":
+            if self.reference_gait is None:
+                raise ValueError("gait: this walker has no reference gait")
+            return np.array(self.reference_gait, dtype=float)
+        if gait not in asymptotics.GAITS:
+            raise ValueError(f"gait: must be 'long', 'short' or 'reference', got {gait!r}")
+        s = self.slope
+        if s <= 0:
+            raise ValueError(f"slope: the small-slope formulas need slope > 0, got {s}")
+        th = asymptotics.stance_angle(s, gait)
+        rate = asymptotics.stance_rate(s, gait) * math.sqrt(self.gravity() / self.leg_length)
+        return self.lift(np.array([th - self.beta, rate, rate * math.cos(2 * th)]))
+
+    # ----- geometry and characteristics ---------------------------------
+    def points(self, x: Any) -> FloatArray:
+        """(hip, stance foot centre, swing foot centre, stance contact, swing
+        contact) in the slope frame, for a section or internal state."""
+        return np.asarray(self._engine.points(self.internal_state(x)))
+
+    def step_length(self, before_impact: FloatArray, start: FloatArray | None = None) -> float:
+        """Advance of the contact point over a step: from the stance contact at
+        the start of the step (``start``; at heelstrike when omitted) to the new
+        contact at heelstrike. With round feet this includes the rolling."""
+        p = self.points(before_impact)
+        length = float(p[4, 0] - p[3, 0])
+        if start is not None:
+            stop = self._params["knee_stop"] if self.kneed else 0.0
+            s = v.as_vector(start, "start")
+            length += self._params["foot_radius"] * (
+                (float(s[0]) + stop) - (float(before_impact[0]) + stop)
+            )
+        return length
+
+    def monitors(self, x: Any, mode: int = 2) -> tuple[float, float, float, float]:
+        """(swing foot height, swing foot ahead of the stance foot, stance knee
+        locking torque, swing knee stop torque) at an internal state in ``mode``."""
+        return tuple(self._engine.monitors(self.internal_state(x), int(mode)))  # type: ignore[return-value]
+
+    def heelstrike_report(self, before_impact: Any) -> dict[str, Any]:
+        """Impulses and energies of the heelstrike from a pre-impact state."""
+        return dict(self._engine.heelstrike_report(self.internal_state(before_impact)))
+
+    def angular_momenta(self, x: Any, about: tuple[float, float]) -> tuple[float, float, float]:
+        """(whole walker about ``about``, swing leg about the hip, stance leg about the hip)."""
+        return tuple(
+            self._engine.angular_momenta(self.internal_state(x), (float(about[0]), float(about[1])))
+        )  # type: ignore[return-value]
+
+    def skeleton(self, x: FloatArray) -> list[FloatArray]:
+        xi = self.internal_state(x)
+        p = self._params
+        th = p["thigh"]
+        pts = self.points(xi)
+        hip = pts[0]
+
+        def d(a: float) -> FloatArray:
+            return np.array([math.sin(a), -math.cos(a)])
+
+        lines = []
+        if self.kneed:
+            a_st, a_sw, a_sh = xi[0], xi[1], xi[2]
+            k1 = hip + th.length * d(a_st)
+            k2 = hip + th.length * d(a_sw)
+            lines += [
+                np.array([hip, k1, _foot_axis_end(k1, a_st + p["knee_stop"], p["shank"].length)]),
+                np.array([hip, k2, _foot_axis_end(k2, a_sh, p["shank"].length)]),
+            ]
+            feet = [(pts[1], a_st + p["knee_stop"]), (pts[2], a_sh)]
+        else:
+            lines += [
+                np.array([hip, hip + th.length * d(xi[0])]),
+                np.array([hip, hip + th.length * d(xi[1])]),
+            ]
+            feet = [(pts[1], xi[0]), (pts[2], xi[1])]
+        r = p["foot_radius"]
+        if r > 0:
+            for c, a in feet:
+                ang = np.linspace(-0.9, 0.9, 25) + a - math.pi / 2
+                lines.append(c + r * np.column_stack([np.cos(ang), np.sin(ang)]))
+        return lines
+
+    def angle_names(self) -> tuple[str, ...]:
+        if self.kneed:
+            return ("stance leg", "swing thigh", "swing shank")
+        return ("stance leg", "swing leg")
+
+    def contact_origin(self, start: FloatArray) -> float:
+        stop = self._params["knee_stop"] if self.kneed else 0.0
+        return -self._params["foot_radius"] * (float(start[0]) + stop)
+
+    def skeleton_masses(self, x: FloatArray) -> FloatArray:
+        return self.points(x)[:1]
+
+    def characteristics(
+        self, gait_state: FloatArray, rtol: float = 1e-10, atol: float = 1e-10
+    ) -> dict[str, Any]:
+        """Foot clearance, knee torques, impulses and flags of the step from
+        ``gait_state``, from a densely sampled simulation of one step."""
+        traj = self.simulate(
+            gait_state, steps=1, rtol=rtol, atol=atol, dt=0.002 * self._time_unit()
+        )
+        out: dict[str, Any] = {}
+        hs = [i for i, k in enumerate(traj.event_kinds) if k == "heelstrike"]
+        t_hs = traj.event_times[hs[0]] if hs else traj.times[-1]
+        rows = [i for i in range(len(traj.times)) if traj.times[i] < t_hs]
+        mon = np.array([self._engine.monitors(traj.states[i], int(traj.modes[i])) for i in rows])
+        height, ahead, knee_st, _ = mon.T
+        passed = np.nonzero(ahead > 0)[0]
+        flags: list[str] = []
+        if passed.size:
+            i0 = int(passed[0])
+            j = i0 + int(np.argmax(height[i0:]))
+            out["min_foot_clearance"] = float(np.min(height[i0 : j + 1]))
+        else:
+            out["min_foot_clearance"] = math.nan
+        if out["min_foot_clearance"] < -1e-9:
+            flags.append(
+                "scuffing: the swing foot dips below the slope after passing the stance foot"
+            )
+        if self.kneed:
+            out["min_knee_torque"] = float(np.min(knee_st))
+            if out["min_knee_torque"] < 0:
+                flags.append("stance knee would buckle (negative locking torque)")
+        else:
+            out["min_knee_torque"] = math.nan
+        before = traj.states[rows[-1] + 1] if hs else traj.states[-1]
+        rep = self.heelstrike_report(before)
+        out["heelstrike_impulse"] = tuple(rep["impulse"])
+        out["knee_impulse"] = float(rep["swing_knee_impulse"])
+        out["stance_knee_impulse"] = float(rep["stance_knee_impulse"])
+        out["takeoff_speed"] = float(rep["takeoff_speed"])
+        if rep["impulse"][1] <= 0:
+            flags.append("heelstrike impulse pulls the foot into the ground")
+        if rep["takeoff_speed"] <= 0:
+            flags.append("the trailing foot does not leave the ground")
+        if self.kneed and rep["swing_knee_impulse"] < 0:
+            flags.append(
+                "the impulsive torque holding the new swing knee at heelstrike would unlock it"
+            )
+        if self.kneed and rep["stance_knee_impulse"] < 0:
+            flags.append(
+                "the impulsive torque holding the new stance knee at heelstrike would unlock it"
+            )
+        kinds = list(traj.event_kinds)
+        out["kneestrike_loss"] = 0.0
+        if "kneestrike" in kinds:
+            tk = traj.event_times[kinds.index("kneestrike")]
+            ik = np.nonzero(traj.times == tk)[0]
+            out["kneestrike_loss"] = self.kinetic_energy(traj.states[ik[0]]) - self.kinetic_energy(
+                traj.states[ik[-1]]
+            )
+        out["flags"] = tuple(flags)
+        return out
+
+    def _time_unit(self) -> float:
+        return math.sqrt(self.leg_length / self.gravity())
+
+
+def _foot_axis_end(knee: FloatArray, angle: float, length: float) -> FloatArray:
+    return knee + length * np.array([math.sin(angle), -math.cos(angle)])

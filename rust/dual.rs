@@ -1,0 +1,298 @@
+//! Forward-mode automatic differentiation: a dual number carrying N partial
+//! derivatives, and the small real-number trait the generic model code uses.
+//! Evaluating a function on duals seeded with the identity gives its value and
+//! its exact Jacobian in one pass.
+
+#![allow(clippy::needless_range_loop)]
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// What model code needs from a scalar: arithmetic, sin/cos, sqrt, and the
+/// plain value for branching (pivoting, comparisons).
+pub trait Real:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
+{
+    fn cst(v: f64) -> Self;
+    fn value(self) -> f64;
+    fn sin(self) -> Self;
+    fn cos(self) -> Self;
+    fn sin_cos(self) -> (Self, Self) {
+        (self.sin(), self.cos())
+    }
+    fn sqrt(self) -> Self;
+}
+
+impl Real for f64 {
+    #[inline(always)]
+    fn cst(v: f64) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn value(self) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn sin(self) -> Self {
+        f64::sin(self)
+    }
+    #[inline(always)]
+    fn cos(self) -> Self {
+        f64::cos(self)
+    }
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        f64::sin_cos(self)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+}
+
+/// A value with N partial derivatives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dual<const N: usize> {
+    pub v: f64,
+    pub d: [f64; N],
+}
+
+impl<const N: usize> Dual<N> {
+    pub fn constant(v: f64) -> Self {
+        Dual { v, d: [0.0; N] }
+    }
+    /// The i-th independent variable with value v.
+    pub fn variable(v: f64, i: usize) -> Self {
+        let mut d = [0.0; N];
+        d[i] = 1.0;
+        Dual { v, d }
+    }
+    #[inline(always)]
+    fn chain(self, v: f64, dv: f64) -> Self {
+        let mut d = self.d;
+        for x in d.iter_mut() {
+            *x *= dv;
+        }
+        Dual { v, d }
+    }
+}
+
+impl<const N: usize> Add for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        let mut d = self.d;
+        for i in 0..N {
+            d[i] += o.d[i];
+        }
+        Dual { v: self.v + o.v, d }
+    }
+}
+
+impl<const N: usize> Sub for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        let mut d = self.d;
+        for i in 0..N {
+            d[i] -= o.d[i];
+        }
+        Dual { v: self.v - o.v, d }
+    }
+}
+
+impl<const N: usize> Mul for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        let mut d = [0.0; N];
+        for i in 0..N {
+            d[i] = self.d[i] * o.v + self.v * o.d[i];
+        }
+        Dual { v: self.v * o.v, d }
+    }
+}
+
+impl<const N: usize> Div for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        let inv = 1.0 / o.v;
+        let v = self.v * inv;
+        let mut d = [0.0; N];
+        for i in 0..N {
+            d[i] = (self.d[i] - v * o.d[i]) * inv;
+        }
+        Dual { v, d }
+    }
+}
+
+impl<const N: usize> Neg for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        let mut d = self.d;
+        for x in d.iter_mut() {
+            *x = -*x;
+        }
+        Dual { v: -self.v, d }
+    }
+}
+
+impl<const N: usize> Add<f64> for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: f64) -> Self {
+        Dual {
+            v: self.v + o,
+            d: self.d,
+        }
+    }
+}
+
+impl<const N: usize> Sub<f64> for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: f64) -> Self {
+        Dual {
+            v: self.v - o,
+            d: self.d,
+        }
+    }
+}
+
+impl<const N: usize> Mul<f64> for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: f64) -> Self {
+        let mut d = self.d;
+        for x in d.iter_mut() {
+            *x *= o;
+        }
+        Dual { v: self.v * o, d }
+    }
+}
+
+impl<const N: usize> Div<f64> for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn div(self, o: f64) -> Self {
+        self * (1.0 / o)
+    }
+}
+
+impl<const N: usize> Real for Dual<N> {
+    fn cst(v: f64) -> Self {
+        Dual::constant(v)
+    }
+    fn value(self) -> f64 {
+        self.v
+    }
+    fn sin(self) -> Self {
+        let (s, c) = self.v.sin_cos();
+        self.chain(s, c)
+    }
+    fn cos(self) -> Self {
+        let (s, c) = self.v.sin_cos();
+        self.chain(c, -s)
+    }
+    fn sin_cos(self) -> (Self, Self) {
+        let (s, c) = self.v.sin_cos();
+        (self.chain(s, c), self.chain(c, -s))
+    }
+    fn sqrt(self) -> Self {
+        let r = self.v.sqrt();
+        self.chain(r, 0.5 / r)
+    }
+}
+
+/// Solve A X = B in place by Gaussian elimination with partial pivoting
+/// (A: n x n row-major, B: n x m row-major). Returns false when A is singular.
+pub fn solve<T: Real>(a: &mut [T], b: &mut [T], n: usize, m: usize) -> bool {
+    for col in 0..n {
+        let mut piv = col;
+        let mut best = a[col * n + col].value().abs();
+        for r in col + 1..n {
+            let v = a[r * n + col].value().abs();
+            if v > best {
+                best = v;
+                piv = r;
+            }
+        }
+        if best.is_nan() || best <= 1e-300 || !best.is_finite() {
+            return false;
+        }
+        if piv != col {
+            for k in 0..n {
+                a.swap(col * n + k, piv * n + k);
+            }
+            for k in 0..m {
+                b.swap(col * m + k, piv * m + k);
+            }
+        }
+        let p = a[col * n + col];
+        for r in col + 1..n {
+            let f = a[r * n + col] / p;
+            if f.value() == 0.0 {
+                continue;
+            }
+            for k in col..n {
+                a[r * n + k] = a[r * n + k] - f * a[col * n + k];
+            }
+            for k in 0..m {
+                b[r * m + k] = b[r * m + k] - f * b[col * m + k];
+            }
+        }
+    }
+    for col in (0..n).rev() {
+        let p = a[col * n + col];
+        for k in 0..m {
+            let mut s = b[col * m + k];
+            for j in col + 1..n {
+                s = s - a[col * n + j] * b[j * m + k];
+            }
+            b[col * m + k] = s / p;
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn derivatives_of_a_composite_function() {
+        // f(x, y) = sin(x y) / sqrt(x) + cos(y)
+        let (x0, y0) = (0.7, 1.3);
+        let x = Dual::<2>::variable(x0, 0);
+        let y = Dual::<2>::variable(y0, 1);
+        let f = (x * y).sin() / x.sqrt() + y.cos();
+        let fx = y0 * (x0 * y0).cos() / x0.sqrt() - 0.5 * (x0 * y0).sin() * x0.powf(-1.5);
+        let fy = x0 * (x0 * y0).cos() / x0.sqrt() - y0.sin();
+        assert!((f.v - ((x0 * y0).sin() / x0.sqrt() + y0.cos())).abs() < 1e-15);
+        assert!((f.d[0] - fx).abs() < 1e-14);
+        assert!((f.d[1] - fy).abs() < 1e-14);
+    }
+
+    #[test]
+    fn linear_solve_with_pivoting() {
+        let mut a = [0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0];
+        let mut b = [3.0, 2.0, 4.0];
+        assert!(solve(&mut a, &mut b, 3, 1));
+        for (v, e) in b.iter().zip([1.0, 1.0, 1.0]) {
+            assert!((v - e).abs() < 1e-14);
+        }
+        let mut s = [1.0, 2.0, 2.0, 4.0];
+        let mut r = [1.0, 1.0];
+        assert!(!solve(&mut s, &mut r, 2, 1));
+    }
+}

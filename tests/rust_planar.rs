@@ -1,0 +1,148 @@
+//! Engine-level checks of the linked-rigid-body planar walker.
+use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
+use _core::models::planar::{
+    FREE, HEELSTRIKE, KNEESTRIKE, LOCKED, PlanarParams, PlanarWalker, Segment,
+};
+
+fn mcgeer(hip_stiffness: f64) -> PlanarWalker {
+    PlanarWalker::new(PlanarParams {
+        slope: 0.0456,
+        gravity: 1.0,
+        hip_mass: 0.6885,
+        thigh: Segment {
+            mass: 0.1,
+            gyration: 0.135,
+            length: 0.46,
+            com: 0.2,
+            com_offset: 0.0,
+        },
+        shank: Some(Segment {
+            mass: 0.062,
+            gyration: 0.186,
+            length: 0.54,
+            com: 0.24,
+            com_offset: 0.01,
+        }),
+        foot_radius: 0.2,
+        foot_offset: 0.04,
+        knee_stop: 0.0,
+        hip_stiffness,
+        hip_damping: 0.0,
+        lock_knees: false,
+    })
+    .unwrap()
+}
+
+const X: [f64; 6] = [0.21, -0.15, -0.32, -0.35, 0.6, -0.1];
+
+fn fd_check(f: impl Fn(&[f64], &mut [f64]), jac: &[f64], x: &[f64], tol: f64) {
+    let n = x.len();
+    let h = 1e-6;
+    for j in 0..n {
+        let mut xp = x.to_vec();
+        let mut xm = x.to_vec();
+        xp[j] += h;
+        xm[j] -= h;
+        let mut fp = vec![0.0; n];
+        let mut fm = vec![0.0; n];
+        f(&xp, &mut fp);
+        f(&xm, &mut fm);
+        for i in 0..n {
+            let d = (fp[i] - fm[i]) / (2.0 * h);
+            assert!(
+                (d - jac[i * n + j]).abs() < tol,
+                "J[{i},{j}] = {} vs fd {d}",
+                jac[i * n + j]
+            );
+        }
+    }
+}
+
+#[test]
+fn dual_number_jacobians_match_finite_differences() {
+    let w = mcgeer(0.3);
+    for mode in [FREE, LOCKED] {
+        let mut x = X;
+        if mode == LOCKED {
+            x[2] = x[1];
+            x[5] = x[4];
+        }
+        let mut j = vec![0.0; 36];
+        w.rhs_jacobian(mode, &x, &mut j);
+        fd_check(|a, o| w.rhs(mode, a, o), &j, &x, 1e-7);
+    }
+    let mut j = vec![0.0; 36];
+    w.reset_jacobian(FREE, KNEESTRIKE, &X, &mut j);
+    fd_check(|a, o| w.reset(FREE, KNEESTRIKE, a, o), &j, &X, 1e-7);
+    let mut xl = X;
+    xl[2] = xl[1];
+    xl[5] = xl[4];
+    w.reset_jacobian(LOCKED, HEELSTRIKE, &xl, &mut j);
+    fd_check(|a, o| w.reset(LOCKED, HEELSTRIKE, a, o), &j, &xl, 1e-7);
+}
+
+#[test]
+fn newton_euler_dynamics_conserve_the_extended_energy() {
+    // d/dt (kinetic + potential + spring) = 0 along the vector field, with the
+    // kinetic energy from the extended (free-base) mass matrix: checks the
+    // recursive pass against an independent formulation.
+    let w = mcgeer(0.3);
+    let mut dx = [0.0; 6];
+    w.rhs(FREE, &X, &mut dx);
+    let h = 1e-6;
+    let mut xp = X;
+    let mut xm = X;
+    for i in 0..6 {
+        xp[i] += h * dx[i];
+        xm[i] -= h * dx[i];
+    }
+    let de = (w.energy(FREE, &xp) - w.energy(FREE, &xm)) / (2.0 * h);
+    assert!(de.abs() < 1e-8, "energy rate {de}");
+}
+
+#[test]
+fn a_kneed_stride_runs_through_kneestrike_and_heelstrike() {
+    let w = mcgeer(0.0);
+    let x = [0.311762341, -0.411679133, -0.367128844, -0.174536353];
+    let o = StrideOptions {
+        jacobian: true,
+        ..Default::default()
+    };
+    let r = stride(&w, &x, &o).unwrap();
+    assert_eq!(r.status, Status::Ok);
+    let kinds: Vec<&str> = r.events.iter().map(|e| e.kind).collect();
+    assert_eq!(kinds, ["kneestrike", "heelstrike"]);
+    // the section relation holds after heelstrike: q_sw = -q_st - 2 beta
+    assert!((r.state[1] + r.state[0] + 2.0 * w.beta()).abs() < 1e-9);
+    assert_eq!(r.jacobian.unwrap().len(), 16);
+}
+
+#[test]
+fn bad_parameters_are_rejected_by_name() {
+    let mut p = PlanarParams {
+        slope: 0.01,
+        gravity: 1.0,
+        hip_mass: 1.0,
+        thigh: Segment {
+            mass: 1.0,
+            gyration: 0.1,
+            length: 1.0,
+            com: 0.5,
+            com_offset: 0.0,
+        },
+        shank: None,
+        foot_radius: 0.0,
+        foot_offset: 0.0,
+        knee_stop: 0.0,
+        hip_stiffness: 0.0,
+        hip_damping: 0.0,
+        lock_knees: false,
+    };
+    p.thigh.mass = -1.0;
+    let e = PlanarWalker::new(p.clone()).unwrap_err().to_string();
+    assert!(e.contains("leg.mass"), "{e}");
+    p.thigh.mass = 1.0;
+    p.foot_radius = 2.0;
+    let e = PlanarWalker::new(p.clone()).unwrap_err().to_string();
+    assert!(e.contains("foot_radius"), "{e}");
+}
