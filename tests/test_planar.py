@@ -181,6 +181,11 @@ def test_garcia_physical_walker_is_pinned():
     w = pw.Walker2D.garcia_physical(slope=0.07)
     g = pw.find_gait(w, [0.265, -0.459, -1.501, -0.694])
     np.testing.assert_allclose(g.state, GARCIA_070, atol=1e-7)
+    np.testing.assert_allclose(
+        g.section_eigenvalues,
+        [0.64401417 + 0.20547625j, 0.64401417 - 0.20547625j, 0.03156987],
+        atol=1e-6,
+    )
     assert g.stable
     work = w.total_mass() * w.gravity() * g.step_length * math.sin(w.slope)
     assert g.collision_loss == pytest.approx(work, rel=1e-9)
@@ -296,3 +301,23 @@ def test_strobe_and_angle_plots_draw_knees_and_feet(tmp_path, mcgeer):
     assert len(b.lines) > 8 * 4
     fig.savefig(tmp_path / "k.png")
     plt.close(fig)
+
+
+def test_equivalent_legs_match_mass_centre_and_inertia():
+    from passivewalk.design import Body, combined, equivalent_legs
+
+    a = Body(1.2, (0.01, 0.31), 0.05)
+    b = Body(0.9, (-0.02, 0.40), 0.03)
+    eq = equivalent_legs(a, b)
+    for body, add in zip((a, b), eq.additions, strict=True):
+        c = combined(body, add)
+        assert c.mass == pytest.approx(eq.mass, abs=1e-12)
+        np.testing.assert_allclose(c.com, eq.com, atol=1e-12)
+        assert c.inertia == pytest.approx(eq.inertia, abs=1e-12)
+        assert all(p.mass > 0 for p in add)
+    bigger = equivalent_legs(a, b, mass=2.0, inertia=eq.inertia * 3)
+    assert combined(b, bigger.additions[1]).inertia == pytest.approx(eq.inertia * 3, abs=1e-12)
+    with pytest.raises(ValueError, match="inertia"):
+        equivalent_legs(a, b, inertia=1e-6)
+    with pytest.raises(ValueError, match="mass"):
+        equivalent_legs(a, b, mass=1.0)

@@ -6,6 +6,7 @@ alone: their stride maps, gait cycles, stability and more.
 
 from __future__ import annotations
 
+from . import design as design
 from ._core import EngineError
 from ._core import __version__ as __version__
 from .gait import Gait, GaitNotFound, find_gait
