@@ -214,6 +214,45 @@ impl<const N: usize> Real for Dual<N> {
     }
 }
 
+/// Solve the 2 x 2 system A x = b (row-major A) by Cramer's rule; false if singular.
+#[inline]
+pub fn solve2<T: Real>(a: &[T; 4], b: &mut [T; 2]) -> bool {
+    let det = a[0] * a[3] - a[1] * a[2];
+    if det.value() == 0.0 || !det.value().is_finite() {
+        return false;
+    }
+    let x0 = (b[0] * a[3] - a[1] * b[1]) / det;
+    let x1 = (a[0] * b[1] - b[0] * a[2]) / det;
+    b[0] = x0;
+    b[1] = x1;
+    true
+}
+
+/// Solve the 3 x 3 system A x = b (row-major A) with the adjugate; false if singular.
+#[inline]
+pub fn solve3<T: Real>(a: &[T], b: &mut [T]) -> bool {
+    let c00 = a[4] * a[8] - a[5] * a[7];
+    let c01 = a[5] * a[6] - a[3] * a[8];
+    let c02 = a[3] * a[7] - a[4] * a[6];
+    let det = a[0] * c00 + a[1] * c01 + a[2] * c02;
+    if det.value() == 0.0 || !det.value().is_finite() {
+        return false;
+    }
+    let c10 = a[2] * a[7] - a[1] * a[8];
+    let c11 = a[0] * a[8] - a[2] * a[6];
+    let c12 = a[1] * a[6] - a[0] * a[7];
+    let c20 = a[1] * a[5] - a[2] * a[4];
+    let c21 = a[2] * a[3] - a[0] * a[5];
+    let c22 = a[0] * a[4] - a[1] * a[3];
+    let x0 = (c00 * b[0] + c10 * b[1] + c20 * b[2]) / det;
+    let x1 = (c01 * b[0] + c11 * b[1] + c21 * b[2]) / det;
+    let x2 = (c02 * b[0] + c12 * b[1] + c22 * b[2]) / det;
+    b[0] = x0;
+    b[1] = x1;
+    b[2] = x2;
+    true
+}
+
 /// Solve A X = B in place by Gaussian elimination with partial pivoting
 /// (A: n x n row-major, B: n x m row-major). Returns false when A is singular.
 pub fn solve<T: Real>(a: &mut [T], b: &mut [T], n: usize, m: usize) -> bool {
@@ -281,6 +320,24 @@ mod tests {
         assert!((f.v - ((x0 * y0).sin() / x0.sqrt() + y0.cos())).abs() < 1e-15);
         assert!((f.d[0] - fx).abs() < 1e-14);
         assert!((f.d[1] - fy).abs() < 1e-14);
+    }
+
+    #[test]
+    fn small_closed_form_solves() {
+        let a = [4.0, 1.0, 0.5, 1.0, 3.0, 0.2, 0.5, 0.2, 2.0];
+        let mut b = [1.0, 2.0, 3.0];
+        let (mut g, mut gb) = (a, b);
+        assert!(solve3(&a, &mut b));
+        assert!(solve(&mut g, &mut gb, 3, 1));
+        for (x, y) in b.iter().zip(gb) {
+            assert!((x - y).abs() < 1e-14);
+        }
+        let a2 = [2.0, 1.0, 1.0, 3.0];
+        let mut b2 = [1.0, 2.0];
+        assert!(solve2(&a2, &mut b2));
+        assert!(
+            (2.0 * b2[0] + b2[1] - 1.0).abs() < 1e-15 && (b2[0] + 3.0 * b2[1] - 2.0).abs() < 1e-15
+        );
     }
 
     #[test]

@@ -17,7 +17,7 @@
 // `!(x > 0.0)` is meant: it rejects NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::dual::{Dual, Real, solve};
+use crate::dual::{Dual, Real, solve, solve2, solve3};
 use crate::error::{CoreError, non_negative, positive, slope as check_slope};
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
 
@@ -477,9 +477,9 @@ impl PlanarWalker {
         self.mass_and_bias(q, qd, &mut m, &mut h);
         if k == 3 && mode != FREE {
             // knee locked: q3 = q2 + stop, reduce with T = [[1,0],[0,1],[0,1]]
-            let mut mr = [m[0], m[1] + m[2], m[3] + m[6], m[4] + m[5] + m[7] + m[8]];
+            let mr = [m[0], m[1] + m[2], m[3] + m[6], m[4] + m[5] + m[7] + m[8]];
             let mut br = [-h[0], -(h[1] + h[2])];
-            if !solve(&mut mr, &mut br, 2, 1) {
+            if !solve2(&mr, &mut br) {
                 return false;
             }
             qdd[0] = br[0];
@@ -488,7 +488,15 @@ impl PlanarWalker {
             true
         } else {
             let mut b = [-h[0], -h[1], -h[2]];
-            if !solve(&mut m[..k * k], &mut b[..k], k, 1) {
+            let ok = if k == 3 {
+                solve3(&m, &mut b)
+            } else {
+                let mut b2 = [b[0], b[1]];
+                let r = solve2(&[m[0], m[1], m[2], m[3]], &mut b2);
+                b[..2].copy_from_slice(&b2);
+                r
+            };
+            if !ok {
                 return false;
             }
             qdd[..k].copy_from_slice(&b[..k]);
@@ -881,24 +889,22 @@ impl PlanarWalker {
         (c1.0, 0.0)
     }
 
+    /// Jacobian of `f` at `x` (n = N entries) by one pass on dual numbers;
+    /// no heap allocation.
     fn jacobian_of<const N: usize>(
         &self,
         x: &[f64],
         jac: &mut [f64],
         f: impl Fn(&[Dual<N>], &mut [Dual<N>]),
     ) {
-        let n = x.len();
-        let xd: Vec<Dual<N>> = x
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| Dual::variable(v, i))
-            .collect();
-        let mut out = vec![Dual::<N>::constant(0.0); n];
+        let mut xd = [Dual::<N>::constant(0.0); N];
+        for (i, d) in xd.iter_mut().enumerate() {
+            *d = Dual::variable(x[i], i);
+        }
+        let mut out = [Dual::<N>::constant(0.0); N];
         f(&xd, &mut out);
-        for i in 0..n {
-            for j in 0..n {
-                jac[i * n + j] = out[i].d[j];
-            }
+        for i in 0..N {
+            jac[i * N..(i + 1) * N].copy_from_slice(&out[i].d);
         }
     }
 
@@ -908,13 +914,11 @@ impl PlanarWalker {
         grad: &mut [f64],
         f: impl Fn(&[Dual<N>]) -> Dual<N>,
     ) {
-        let xd: Vec<Dual<N>> = x
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| Dual::variable(v, i))
-            .collect();
-        let g = f(&xd);
-        grad[..x.len()].copy_from_slice(&g.d[..x.len()]);
+        let mut xd = [Dual::<N>::constant(0.0); N];
+        for (i, d) in xd.iter_mut().enumerate() {
+            *d = Dual::variable(x[i], i);
+        }
+        grad[..N].copy_from_slice(&f(&xd).d);
     }
 }
 
