@@ -8,6 +8,7 @@ pub mod error;
 pub mod hybrid;
 pub mod integrator;
 pub mod models;
+pub mod sweep;
 pub mod tableau;
 
 #[cfg(feature = "python")]

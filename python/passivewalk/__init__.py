@@ -8,11 +8,15 @@ from __future__ import annotations
 
 from ._core import EngineError
 from ._core import __version__ as __version__
+from .continuation import BifurcationPoint, Branch, continuation
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model, RimlessWheel, Simplest
 from .results import Step, Strides, Trajectory
 
 __all__ = [
+    "BifurcationPoint",
+    "Branch",
+    "continuation",
     "EngineError",
     "Gait",
     "GaitNotFound",

@@ -11,7 +11,9 @@ class EngineError(Exception): ...
 
 class Engine:
     @staticmethod
-    def simplest(slope: float) -> Engine: ...
+    def simplest(
+        slope: float, swings: int = 1, impulse: float = 0.0, hip_stiffness: float = 0.0
+    ) -> Engine: ...
     @staticmethod
     def rimless(slope: float, half_angle: float) -> Engine: ...
     @property
@@ -55,3 +57,15 @@ class Engine:
     def rhs(self, x: NDArray[np.float64], mode: int = 0) -> NDArray[np.float64]: ...
     def energy(self, x: NDArray[np.float64], mode: int = 0) -> float: ...
     def kinetic_energy(self, x: NDArray[np.float64], mode: int = 0) -> float: ...
+
+def bifurcation_sweep(
+    engines: list[Engine],
+    x0: NDArray[np.float64],
+    transient: int,
+    keep: int,
+    chunk_len: int,
+    rtol: float = 1e-10,
+    atol: float = 1e-10,
+    t_max: float | None = None,
+    method: str = "dop853",
+) -> tuple[NDArray[np.float64], NDArray[np.int64], list[str]]: ...

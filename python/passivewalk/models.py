@@ -29,6 +29,10 @@ class Model:
     def params(self) -> dict[str, float]:
         return dict(self._params)
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # the engine does not pickle; rebuild the model from its parameters
+        return (_rebuild, (type(self), self.params))
+
     def replace(self, **changes: Any) -> Model:
         """A copy with some parameters changed (ValueError for an unknown name)."""
         unknown = set(changes) - set(self._params)
@@ -179,6 +183,10 @@ class Model:
         raise NotImplementedError
 
 
+def _rebuild(cls: type[Model], params: dict[str, float]) -> Model:
+    return cls(**params)
+
+
 class Simplest(Model):
     """The simplest walking model (Garcia, Chatterjee, Ruina & Coleman 1998).
 
@@ -186,15 +194,33 @@ class Simplest(Model):
     legs of unit length (l = g = M = 1). State ``(theta, theta_dot, phi,
     phi_dot)``: stance-leg angle from the slope normal and the angle between
     the legs; independent section coordinates ``(theta, theta_dot)``.
+
+    Optional (off by default, and then exactly the plain model):
+    ``swings = n`` counts heelstrike only at the n-th accepted crossing of the
+    heelstrike guard (multiple-swing gaits); ``impulse = P`` is a push-off
+    impulse along the trailing leg just before heelstrike, adding
+    ``P sin(2 theta-)`` to the new stance rate (P > 0 speeds the walker up);
+    ``hip_stiffness = k`` is a hip spring, ``phi_ddot`` gets ``-k phi``.
     """
 
     state_names = ("theta", "theta_dot", "phi", "phi_dot")
     section_names = ("theta", "theta_dot")
 
-    def __init__(self, slope: float = 0.009) -> None:
+    def __init__(
+        self,
+        slope: float = 0.009,
+        swings: int = 1,
+        impulse: float = 0.0,
+        hip_stiffness: float = 0.0,
+    ) -> None:
         s = v.slope(slope)
-        self._params = {"slope": s}
-        self._engine = _core.Engine.simplest(s)
+        n = v.positive_int(swings, "swings")
+        if n > 16:
+            raise ValueError(f"swings: must be at most 16, got {n}")
+        p = v.finite(impulse, "impulse")
+        k = v.finite(hip_stiffness, "hip_stiffness")
+        self._params = {"slope": s, "swings": n, "impulse": p, "hip_stiffness": k}
+        self._engine = _core.Engine.simplest(s, n, p, k)
 
     def guess(self, gait: str = "long") -> FloatArray:
         """Section state from the small-slope formulas ("long" or "short" period gait)."""

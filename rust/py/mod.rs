@@ -16,6 +16,8 @@ use crate::integrator::Method;
 use crate::models::rimless::RimlessWheel;
 use crate::models::simplest::Simplest;
 
+mod sweep;
+
 create_exception!(
     _core,
     EngineError,
@@ -84,11 +86,16 @@ fn options(
 
 #[pymethods]
 impl Engine {
-    /// The simplest walker on slope `slope` (radians).
+    /// The simplest walker on slope `slope` (radians); heelstrike at the
+    /// `swings`-th guard crossing, a push-off `impulse` in the heelstrike
+    /// reset, a hip spring of stiffness `hip_stiffness`.
     #[staticmethod]
-    fn simplest(slope: f64) -> PyResult<Self> {
+    #[pyo3(signature = (slope, swings=1, impulse=0.0, hip_stiffness=0.0))]
+    fn simplest(slope: f64, swings: usize, impulse: f64, hip_stiffness: f64) -> PyResult<Self> {
         Ok(Engine {
-            model: Box::new(Simplest::new(slope).map_err(to_py)?),
+            model: Box::new(
+                Simplest::with_options(slope, swings, impulse, hip_stiffness).map_err(to_py)?,
+            ),
             name: "simplest",
         })
     }
@@ -404,5 +411,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Engine>()?;
     m.add("EngineError", m.py().get_type::<EngineError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    sweep::register(m)?;
     Ok(())
 }

@@ -1,0 +1,430 @@
+"""Pseudo-arclength continuation of gait cycles in any model parameter, with
+stability tracked along the branch, folds and period doublings located, and
+switching onto the period-2 branch born at a period doubling."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _validate as v
+from ._common import SectionMap, check_gait, check_param, model_at
+from ._validate import FloatArray
+from .gait import Gait, GaitNotFound, find_gait
+from .models import Model
+
+
+@dataclass(frozen=True)
+class BifurcationPoint:
+    """A fold ("fold": an eigenvalue through +1, the branch turns back) or a
+    period doubling ("period doubling": an eigenvalue through -1) on a branch.
+
+    ``value`` is the parameter there, ``state`` the full section state,
+    ``eigenvalues`` the section eigenvalues, ``eigenvector`` the section
+    eigenvector of the critical eigenvalue, ``index`` the branch point just
+    before it.
+    """
+
+    kind: str
+    value: float
+    state: FloatArray
+    eigenvalues: np.ndarray
+    eigenvector: FloatArray
+    index: int
+
+    def __repr__(self) -> str:
+        return f"BifurcationPoint({self.kind!r}, value={self.value:.10g})"
+
+
+@dataclass(frozen=True)
+class Branch:
+    """A branch of gait cycles (fixed points of the ``strides``-fold map).
+
+    Per point ``i``: ``values[i]`` the parameter, ``states[i]`` the full
+    section state, ``periods[i]`` the cycle time, ``eigenvalues[i]`` the
+    section eigenvalues sorted by modulus, ``stable[i]``.
+    """
+
+    param: str
+    values: FloatArray
+    states: FloatArray
+    periods: FloatArray
+    eigenvalues: np.ndarray
+    stable: np.ndarray
+    folds: list[BifurcationPoint]
+    period_doublings: list[BifurcationPoint]
+    strides: int
+    end_reason: str
+    model: Model = field(repr=False, compare=False)
+    options: dict[str, float] = field(default_factory=dict, repr=False, compare=False)
+
+    def __len__(self) -> int:
+        return int(self.values.shape[0])
+
+    @property
+    def max_abs_eigenvalue(self) -> FloatArray:
+        return np.asarray(np.max(np.abs(self.eigenvalues), axis=1))
+
+    def __repr__(self) -> str:
+        return (
+            f"Branch({self.param} from {self.values[0]:.6g} to {self.values[-1]:.6g}, "
+            f"points={len(self)}, strides={self.strides}, folds={[f.value for f in self.folds]}, "
+            f"period_doublings={[p.value for p in self.period_doublings]}, end={self.end_reason!r})"
+        )
+
+    def gait(self, i: int) -> Gait:
+        """The gait at branch point ``i`` (recomputed by find_gait)."""
+        m = model_at(self.model, self.param, float(self.values[i]))
+        return find_gait(m, self.states[i], period=self.strides)
+
+    def switch(
+        self,
+        point: BifurcationPoint,
+        stop: float | None = None,
+        step: float | None = None,
+        offset: float | None = None,
+    ) -> Branch:
+        """The period-2 branch born at the period doubling ``point``, continued
+        to ``stop`` (default: this branch's stop when it lies on the side the
+        new branch exists, else back across the start of this branch).
+
+        Finds a period-2 gait just past the bifurcation (parameter ``point.value
+        +- offset``) from states displaced along the -1 eigenvector, then
+        continues it."""
+        if point.kind != "period doubling":
+            raise ValueError(f"point: must be a period doubling, got a {point.kind}")
+        opts = self.options
+        off = float(offset) if offset is not None else 0.01 * abs(point.value) + 1e-6
+        vec = point.eigenvector / np.linalg.norm(point.eigenvector)
+        base = self.model
+        last: Exception | None = None
+        for side in (+1.0, -1.0):
+            p = point.value + side * off
+            m = model_at(base, self.param, p)
+            try:
+                g1 = find_gait(m, point.state, period=self.strides)
+            except GaitNotFound as exc:
+                last = exc
+                continue
+            z1 = m.project(g1.state)
+            for amp in (1e-3, 3e-3, 1e-2, 3e-2, 6e-2):
+                for sgn in (1.0, -1.0):
+                    try:
+                        g2 = find_gait(m, z1 + sgn * amp * vec, period=2 * self.strides)
+                    except GaitNotFound as exc:
+                        last = exc
+                        continue
+                    assert g2.cycle_states is not None
+                    split = float(
+                        np.max(np.abs(g2.cycle_states[0] - g2.cycle_states[self.strides]))
+                    )
+                    if split > 1e-7:
+                        target = stop
+                        if target is None:
+                            own = float(opts["stop"])
+                            target = (
+                                own
+                                if (own - point.value) * side > 0
+                                else point.value + side * 10 * off
+                            )
+                        # start with steps small against the orbit's split, so the
+                        # corrector cannot fall back onto the period-1 branch
+                        h = step if step is not None else min(float(opts["step"]), split / 4)
+                        return continuation(
+                            base,
+                            g2,
+                            self.param,
+                            stop=target,
+                            step=h,
+                            max_step=20 * h,
+                            max_points=int(opts["max_points"]),
+                            _start_value=p,
+                        )
+        raise GaitNotFound(
+            "no convergence",
+            f"no period-2 gait found near the period doubling at {self.param} = {point.value:.8g} ({last})",
+            math.nan,
+            point.state,
+        )
+
+
+def _sort(ev: np.ndarray) -> np.ndarray:
+    ev = np.asarray(ev, dtype=complex)
+    return ev[np.lexsort((-ev.imag, -ev.real, -np.abs(ev)))]
+
+
+class _Problem:
+    """F(z, p) = f^n(z; p) - z and its Jacobian in u = (z, p)."""
+
+    def __init__(self, model: Model, param: str, strides: int, rtol: float, atol: float) -> None:
+        self.model = model
+        self.param = param
+        self.strides = strides
+        self.rtol = rtol
+        self.atol = atol
+
+    def map(self, p: float) -> SectionMap:
+        return SectionMap(model_at(self.model, self.param, p), self.strides, self.rtol, self.atol)
+
+    def residual(self, u: FloatArray) -> FloatArray | None:
+        r = self.map(float(u[-1]))(u[:-1])
+        return None if r is None else r[0] - u[:-1]
+
+    def jacobian(self, u: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, float] | None:
+        """(F, dF/du (k x k+1), J_z, period), None when the walker fell."""
+        z, p = u[:-1], float(u[-1])
+        r = self.map(p)(z, True)
+        if r is None:
+            return None
+        z1, jz, period, _ = r
+        assert jz is not None
+        h = 1e-6 * max(abs(p), 1e-3)
+        rp = self.map(p + h)(z)
+        rm = self.map(p - h)(z)
+        if rp is None or rm is None:
+            return None
+        fp = (rp[0] - rm[0]) / (2 * h)
+        k = z.shape[0]
+        d = np.hstack([jz - np.eye(k), fp[:, None]])
+        return z1 - z, d, jz, period
+
+
+@dataclass
+class _Point:
+    u: FloatArray
+    jz: FloatArray
+    period: float
+    tangent: FloatArray
+
+
+def _tangent(d: FloatArray, previous: FloatArray | None, direction: float) -> FloatArray:
+    """Unit null vector of the k x (k+1) matrix d, oriented along ``previous``
+    (or with sign(dp) = direction for the first point)."""
+    _, _, vh = np.linalg.svd(d)
+    t = vh[-1]
+    if previous is not None:
+        if float(t @ previous) < 0:
+            t = -t
+    elif t[-1] * direction < 0:
+        t = -t
+    return np.asarray(t / np.linalg.norm(t))
+
+
+def _correct(
+    prob: _Problem, u_pred: FloatArray, t: FloatArray | None, tol: float, max_iter: int = 10
+) -> tuple[FloatArray, tuple[FloatArray, FloatArray, FloatArray, float], int] | None:
+    """Newton on F = 0 with the arclength condition t.(u - u_pred) = 0 (or
+    with the parameter held when t is None)."""
+    u = u_pred.copy()
+    for it in range(max_iter + 1):
+        j = prob.jacobian(u)
+        if j is None:
+            return None
+        f, d, _, _ = j
+        if float(np.max(np.abs(f))) <= tol:
+            return u, j, it
+        if it == max_iter:
+            return None
+        k = f.shape[0]
+        if t is None:
+            a = d[:, :k]
+            if np.linalg.cond(a) > 1e14:
+                return None
+            du = np.append(np.linalg.solve(a, -f), 0.0)
+        else:
+            a = np.vstack([d, t[None, :]])
+            if not np.all(np.isfinite(a)) or np.linalg.cond(a) > 1e14:
+                return None
+            du = np.linalg.solve(a, np.append(-f, 0.0))
+        u = u + du
+        if not np.all(np.isfinite(u)):
+            return None
+    return None
+
+
+def _tests(jz: FloatArray) -> tuple[float, float]:
+    """Test functions: det(J - I) (fold) and det(J + I) (period doubling)."""
+    k = jz.shape[0]
+    return float(np.linalg.det(jz - np.eye(k))), float(np.linalg.det(jz + np.eye(k)))
+
+
+def _locate(
+    prob: _Problem,
+    a: _Point,
+    b: _Point,
+    which: int,
+    tol: float,
+) -> tuple[FloatArray, FloatArray] | None:
+    """The point between a and b where test function ``which`` (0 fold, 1 period
+    doubling) vanishes: Illinois regula falsi on the arclength from a."""
+    s_b = float(a.tangent @ (b.u - a.u))
+    if s_b == 0.0:
+        return None
+
+    def at(s: float) -> tuple[float, FloatArray, FloatArray] | None:
+        u_pred = a.u + s * a.tangent
+        r = _correct(prob, u_pred, a.tangent, tol)
+        if r is None:
+            return None
+        u, j, _ = r
+        return _tests(j[2])[which], u, j[2]
+
+    lo, hi = 0.0, s_b
+    f_lo = _tests(a.jz)[which]
+    f_hi = _tests(b.jz)[which]
+    best = (b.u, b.jz)
+    side = 0
+    for _ in range(60):
+        s = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+        r = at(s)
+        if r is None:
+            return None
+        f, u, jz = r
+        best = (u, jz)
+        if abs(hi - lo) < 1e-13 * (1 + abs(s_b)) or f == 0.0:
+            break
+        if (f > 0) == (f_hi > 0):
+            hi, f_hi = s, f
+            if side == -1:
+                f_lo /= 2
+            side = -1
+        else:
+            lo, f_lo = s, f
+            if side == 1:
+                f_hi /= 2
+            side = 1
+        if abs(f) < 1e-13:
+            break
+    return best
+
+
+def continuation(
+    model: Model,
+    gait: Gait,
+    param: str = "slope",
+    stop: float | None = None,
+    step: float = 2e-3,
+    *,
+    max_step: float | None = None,
+    min_step: float = 1e-7,
+    max_points: int = 2000,
+    tol: float = 1e-11,
+    rtol: float = 1e-12,
+    atol: float = 1e-12,
+    _start_value: float | None = None,
+) -> Branch:
+    """Continue ``gait`` (a fixed point of ``model``'s stride map, from
+    :func:`find_gait`) in the model parameter ``param`` up to ``param = stop``
+    by pseudo-arclength continuation (arclength ``step`` in the space of
+    section coordinates and parameter, adapted between ``min_step`` and
+    ``max_step``).
+
+    Returns a :class:`Branch`: every point a fixed point to ``tol``, its
+    eigenvalues and stability; folds and period doublings located on the
+    branch by regula falsi on det(J - I) and det(J + I).
+    """
+    param = check_param(model, param)
+    if stop is None:
+        raise ValueError("stop: the parameter value to continue to is required")
+    stop = v.finite(stop, "stop")
+    step = v.positive(step, "step")
+    max_step = v.positive(max_step, "max_step") if max_step is not None else 5 * step
+    min_step = v.positive(min_step, "min_step")
+    max_points = v.positive_int(max_points, "max_points")
+    tol = v.tolerance(tol, "tol")
+    p0 = float(model.params[param]) if _start_value is None else float(_start_value)
+    start_model = model_at(model, param, p0)
+    check_gait(start_model, gait)
+    # the branch may start from an unpacked Gait of another model instance
+    base = model
+    prob = _Problem(base, param, gait.strides, rtol, atol)
+    direction = 1.0 if stop >= p0 else -1.0
+    z0 = start_model.project(gait.state)
+    first = _correct(prob, np.append(z0, p0), None, tol)
+    if first is None:
+        raise ValueError(f"gait: Newton on the given gait failed at {param} = {p0}")
+    u, j, _ = first
+    t = _tangent(j[1], None, direction)
+    points = [_Point(u, j[2], j[3], t)]
+    folds: list[BifurcationPoint] = []
+    doublings: list[BifurcationPoint] = []
+    h = step
+    end = "reached stop"
+    while True:
+        if len(points) >= max_points:
+            end = "max_points"
+            break
+        a = points[-1]
+        if (a.u[-1] - stop) * direction >= 0:
+            break
+        pred = a.u + h * a.tangent
+        r = _correct(prob, pred, a.tangent, tol)
+        # a corrector that moves far from the predictor may have jumped branches
+        if r is not None and float(np.linalg.norm(r[0] - pred)) > 0.5 * h:
+            r = None
+        if r is None:
+            h /= 2
+            if h < min_step:
+                end = f"step below min_step at {param} = {a.u[-1]:.10g} (the walker falls or the corrector fails)"
+                break
+            continue
+        u, j, its = r
+        # crossed the stop: land exactly on it with the parameter held
+        if (u[-1] - stop) * direction > 0 and a.tangent[-1] * direction > 0:
+            w = (stop - a.u[-1]) / (u[-1] - a.u[-1])
+            guess = a.u + w * (u - a.u)
+            guess[-1] = stop
+            rs = _correct(prob, guess, None, tol)
+            if rs is not None:
+                u, j, its = rs
+        tn = _tangent(j[1], a.tangent, direction)
+        b = _Point(u, j[2], j[3], tn)
+        fa, fb = _tests(a.jz), _tests(b.jz)
+        for which, kind, store in ((0, "fold", folds), (1, "period doubling", doublings)):
+            if fa[which] * fb[which] < 0:
+                loc = _locate(prob, a, b, which, tol)
+                if loc is not None:
+                    store.append(_point(base, param, kind, loc, len(points) - 1))
+        points.append(b)
+        if its <= 3:
+            h = min(h * 1.5, max_step)
+        elif its >= 6:
+            h = max(h / 2, min_step)
+    us = np.array([pt.u for pt in points])
+    states = np.array([model_at(base, param, float(uu[-1])).lift(uu[:-1]) for uu in us])
+    eig = np.array([_sort(np.linalg.eigvals(pt.jz)) for pt in points])
+    return Branch(
+        param=param,
+        values=us[:, -1].copy(),
+        states=states,
+        periods=np.array([pt.period for pt in points]),
+        eigenvalues=eig,
+        stable=np.max(np.abs(eig), axis=1) < 1.0,
+        folds=folds,
+        period_doublings=doublings,
+        strides=gait.strides,
+        end_reason=end,
+        model=base,
+        options={"step": step, "stop": stop, "max_points": max_points},
+    )
+
+
+def _point(
+    model: Model, param: str, kind: str, loc: tuple[FloatArray, FloatArray], index: int
+) -> BifurcationPoint:
+    u, jz = loc
+    w, vecs = np.linalg.eig(jz)
+    target = 1.0 if kind == "fold" else -1.0
+    i = int(np.argmin(np.abs(w - target)))
+    vec = np.real(vecs[:, i])
+    m = model_at(model, param, float(u[-1]))
+    return BifurcationPoint(
+        kind=kind,
+        value=float(u[-1]),
+        state=m.lift(u[:-1]),
+        eigenvalues=_sort(w),
+        eigenvector=vec,
+        index=index,
+    )

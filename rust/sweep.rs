@@ -1,0 +1,188 @@
+//! Brute-force sweeps of the stride map: bifurcation diagrams.
+//!
+//! One model per parameter value. The values are cut into chunks of
+//! consecutive values; chunks run in parallel (rayon), each chunk runs its
+//! values in order and starts each value from the last state of the one
+//! before it (its attractor), so the diagram follows one attractor across the
+//! parameter range. The first value of a chunk, and any value whose
+//! predecessor fell, starts from its own row of `starts` (one start state per
+//! value, e.g. the period-one gait there). The split depends only on
+//! `chunk_len`, so a chunk run anywhere (another thread, another machine)
+//! gives the same numbers bit for bit.
+
+use crate::error::CoreError;
+use crate::hybrid::{HybridModel, Status, StrideOptions, Workspace, check_state, stride_with};
+
+/// The strides of one parameter value.
+#[derive(Clone, Debug)]
+pub struct Orbit {
+    /// The kept section states, `keep` x n row-major; NaN after a fall.
+    pub points: Vec<f64>,
+    /// Index of the stride (0-based, transient included) at which the walker
+    /// fell, if it did.
+    pub fell_at: Option<usize>,
+    /// Why it fell, or which numerical failure stopped it.
+    pub reason: String,
+    /// State after the last stride (the start of the next value).
+    pub last: Vec<f64>,
+}
+
+/// Iterate the stride map of `model` from `x0`: `transient` strides thrown
+/// away, then `keep` kept. A fall (or a numerical failure) stops the orbit.
+pub fn orbit(
+    ws: &mut Workspace,
+    model: &dyn HybridModel,
+    x0: &[f64],
+    transient: usize,
+    keep: usize,
+    opts: &StrideOptions,
+) -> Orbit {
+    let n = model.dim();
+    let mut points = vec![f64::NAN; keep * n];
+    let mut x = x0.to_vec();
+    for i in 0..transient + keep {
+        match stride_with(ws, model, &x, opts) {
+            Ok(r) if r.status == Status::Ok => {
+                x = r.state;
+                if i >= transient {
+                    let k = i - transient;
+                    points[k * n..(k + 1) * n].copy_from_slice(&x);
+                }
+            }
+            Ok(r) => {
+                return Orbit {
+                    points,
+                    fell_at: Some(i),
+                    reason: r.status.reason().to_string(),
+                    last: x,
+                };
+            }
+            Err(e) => {
+                return Orbit {
+                    points,
+                    fell_at: Some(i),
+                    reason: e.to_string(),
+                    last: x,
+                };
+            }
+        }
+    }
+    Orbit {
+        points,
+        fell_at: None,
+        reason: String::new(),
+        last: x,
+    }
+}
+
+/// Run the values of one chunk in order, each from the previous value's last
+/// state (from its row of `starts` for the first one and after a fall).
+pub fn chunk(
+    models: &[&dyn HybridModel],
+    starts: &[f64],
+    transient: usize,
+    keep: usize,
+    opts: &StrideOptions,
+) -> Vec<Orbit> {
+    let mut out: Vec<Orbit> = Vec::with_capacity(models.len());
+    let Some(first) = models.first() else {
+        return out;
+    };
+    let n = first.dim();
+    let mut ws = Workspace::new(*first, opts);
+    for (i, m) in models.iter().enumerate() {
+        let start = match out.last() {
+            Some(o) if o.fell_at.is_none() => o.last.clone(),
+            _ => starts[i * n..(i + 1) * n].to_vec(),
+        };
+        out.push(orbit(&mut ws, *m, &start, transient, keep, opts));
+    }
+    out
+}
+
+/// The whole sweep: chunks of `chunk_len` consecutive values run in parallel.
+pub fn bifurcation_sweep(
+    models: &[&dyn HybridModel],
+    starts: &[f64],
+    transient: usize,
+    keep: usize,
+    chunk_len: usize,
+    opts: &StrideOptions,
+) -> Result<Vec<Orbit>, CoreError> {
+    use rayon::prelude::*;
+    opts.validate()?;
+    if chunk_len == 0 {
+        return Err(CoreError::invalid("chunk_len", "must be at least 1"));
+    }
+    if keep == 0 {
+        return Err(CoreError::invalid("keep", "must be at least 1"));
+    }
+    let Some(first) = models.first() else {
+        return Err(CoreError::invalid("values", "must not be empty"));
+    };
+    let n = first.dim();
+    if models.iter().any(|m| m.dim() != n) {
+        return Err(CoreError::invalid(
+            "models",
+            "must all have the same state size",
+        ));
+    }
+    if starts.len() != models.len() * n {
+        return Err(CoreError::invalid(
+            "x0",
+            format!("must hold one state of {n} entries per value"),
+        ));
+    }
+    for row in starts.chunks(n) {
+        check_state(*first, row, "x0")?;
+    }
+    let chunks: Vec<Vec<Orbit>> = models
+        .par_chunks(chunk_len)
+        .zip(starts.par_chunks(chunk_len * n))
+        .map(|(c, s)| chunk(c, s, transient, keep, opts))
+        .collect();
+    Ok(chunks.into_iter().flatten().collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::rimless::RimlessWheel;
+
+    #[test]
+    fn rimless_wheel_sweep_lands_on_the_closed_form_and_chunks_do_not_matter() {
+        let slopes = [0.05, 0.06, 0.07, 0.08, 0.09];
+        let models: Vec<RimlessWheel> = slopes
+            .iter()
+            .map(|&s| RimlessWheel::new(s, 0.3).unwrap())
+            .collect();
+        let refs: Vec<&dyn HybridModel> = models.iter().map(|m| m as &dyn HybridModel).collect();
+        let opts = StrideOptions::default();
+        let starts = [0.3, -1.0].repeat(slopes.len());
+        let a = bifurcation_sweep(&refs, &starts, 200, 3, 2, &opts).unwrap();
+        let b = bifurcation_sweep(&refs, &starts, 200, 3, 5, &opts).unwrap();
+        for (i, m) in models.iter().enumerate() {
+            assert!(a[i].fell_at.is_none());
+            let w = a[i].points[5];
+            assert!((w - m.fixed_point_rate()).abs() < 1e-9, "{w}");
+        }
+        // every value reaches the same (unique) attractor, so the split only
+        // changes digits below the convergence level
+        for (p, q) in a.iter().zip(b.iter()) {
+            for (x, y) in p.points.iter().zip(q.points.iter()) {
+                assert!((x - y).abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn a_fall_is_marked_and_the_rest_is_nan() {
+        // rolling backwards uphill: the wheel cannot get over the next spoke
+        let m = RimlessWheel::new(0.01, 0.3).unwrap();
+        let refs: Vec<&dyn HybridModel> = vec![&m];
+        let o =
+            bifurcation_sweep(&refs, &[0.3, -0.05], 0, 4, 1, &StrideOptions::default()).unwrap();
+        assert_eq!(o[0].fell_at, Some(0));
+        assert!(o[0].points.iter().all(|v| v.is_nan()));
+    }
+}
