@@ -8,12 +8,31 @@ from __future__ import annotations
 
 from ._core import EngineError
 from ._core import __version__ as __version__
+from .analysis import Basin, Diagram, basin, bifurcation_diagram
+from .chaos import (
+    BoxCounting,
+    Lyapunov,
+    PoincareSection,
+    box_counting_dimension,
+    lyapunov_exponent,
+    poincare_section,
+)
 from .continuation import BifurcationPoint, Branch, continuation
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model, RimlessWheel, Simplest
 from .results import Step, Strides, Trajectory
 
 __all__ = [
+    "Basin",
+    "BoxCounting",
+    "Diagram",
+    "Lyapunov",
+    "PoincareSection",
+    "basin",
+    "bifurcation_diagram",
+    "box_counting_dimension",
+    "lyapunov_exponent",
+    "poincare_section",
     "BifurcationPoint",
     "Branch",
     "continuation",
