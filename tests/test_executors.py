@@ -30,7 +30,7 @@ def test_models_pickle():
     m = pw.Simplest(0.0123, swings=2, impulse=0.01)
     m2 = pickle.loads(pickle.dumps(m))
     assert type(m2) is pw.Simplest and m2.params == m.params
-    x = m.guess()
+    x = pw.Simplest(0.0123).guess()
     assert m2.stride(x).state.tolist() == m.stride(x).state.tolist()
 
 

@@ -18,11 +18,15 @@ from .chaos import (
     poincare_section,
 )
 from .continuation import BifurcationPoint, Branch, continuation
+from .control import ControlledWalk, Controller, stabilize
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model, RimlessWheel, Simplest
 from .results import Step, Strides, Trajectory
 
 __all__ = [
+    "ControlledWalk",
+    "Controller",
+    "stabilize",
     "Basin",
     "BoxCounting",
     "Diagram",

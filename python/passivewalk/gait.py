@@ -211,6 +211,7 @@ def find_gait(
     max_iter: int = 50,
     fd_step: float = 1e-6,
     t_max: float | None = None,
+    swings: int | None = None,
 ) -> Gait:
     """Find a gait cycle: a fixed point of the ``period``-fold stride map.
 
@@ -220,7 +221,14 @@ def find_gait(
     step halving while the residual grows; the Jacobian is the exact
     variational one (``method="variational"``) or central differences
     (``method="fd"``). Raises :class:`GaitNotFound` saying why it failed.
+
+    ``swings = n`` searches a multiple-swing gait of a model with a ``swings``
+    parameter (heelstrike at the n-th crossing of the heelstrike guard).
     """
+    if swings is not None:
+        if "swings" not in model.params:
+            raise ValueError(f"swings: {type(model).__name__} has no multiple-swing option")
+        model = model.replace(swings=v.positive_int(swings, "swings"))
     if method not in METHODS:
         raise ValueError(f"method: must be one of {METHODS}, got {method!r}")
     period = v.positive_int(period, "period")

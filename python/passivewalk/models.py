@@ -223,7 +223,12 @@ class Simplest(Model):
         self._engine = _core.Engine.simplest(s, n, p, k)
 
     def guess(self, gait: str = "long") -> FloatArray:
-        """Section state from the small-slope formulas ("long" or "short" period gait)."""
+        """Section state from the small-slope formulas ("long" or "short" period gait);
+        with ``swings > 1`` a grid search for a multiple-swing step."""
+        if self._params["swings"] > 1:
+            from .swings import multi_swing_guess
+
+            return multi_swing_guess(self, gait)
         s = self.slope
         if s <= 0:
             raise ValueError(f"slope: the small-slope formulas need slope > 0, got {s}")

@@ -1,0 +1,175 @@
+"""Step-to-step stabilisation of an unstable gait cycle: linear feedback on
+one control input per step (a push-off impulse at heelstrike or a hip-spring
+stiffness) placing the eigenvalues of the section map inside the unit circle."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import _validate as v
+from ._common import SectionMap, check_gait, model_at
+from ._validate import FloatArray
+from .gait import Gait
+from .models import Model
+
+CONTROLS = ("impulse", "hip_stiffness")
+
+
+@dataclass(frozen=True)
+class ControlledWalk:
+    """Section states ``points[i]`` (independent coordinates) just after each
+    heelstrike of a controlled walk, the inputs ``inputs[i]`` used on step
+    ``i``, and how it ended."""
+
+    points: FloatArray
+    states: FloatArray
+    inputs: FloatArray
+    status: str
+    reason: str = ""
+
+    @property
+    def steps(self) -> int:
+        return int(self.inputs.shape[0])
+
+
+@dataclass(frozen=True)
+class Controller:
+    """Step-to-step feedback u_k = nominal - gain @ (z_k - z*), where z are the
+    section's independent coordinates just after heelstrike and u the model
+    parameter ``control`` used during step k. ``A``, ``B`` linearise the
+    section map in state and input at the cycle; ``closed_loop_eigenvalues``
+    are those of A - B gain."""
+
+    control: str
+    nominal: float
+    gain: FloatArray
+    A: FloatArray
+    B: FloatArray
+    target: FloatArray
+    open_loop_eigenvalues: np.ndarray
+    closed_loop_eigenvalues: np.ndarray
+    gait: Gait = field(repr=False, compare=False)
+    model: Model = field(repr=False, compare=False)
+    rtol: float = 1e-12
+    atol: float = 1e-12
+
+    def input(self, z: Any) -> float:
+        z = v.as_vector(z, "z", self.target.shape[0])
+        return float(self.nominal - self.gain @ (z - self.target))
+
+    def step(self, x: FloatArray) -> tuple[FloatArray | None, float]:
+        """One controlled stride from full section state ``x``: (next state or
+        None when the walker fell, input used)."""
+        u = self.input(self.model.project(x))
+        m = model_at(self.model, self.control, u)
+        s = m.stride(x, self.rtol, self.atol)
+        return (s.state if s.ok else None), u
+
+    def simulate(self, x0: Any, steps: int = 100) -> ControlledWalk:
+        """``steps`` controlled strides from full section state ``x0``."""
+        x = v.as_vector(x0, "x0", self.model.dim)
+        steps = v.positive_int(steps, "steps")
+        states = [x]
+        inputs = []
+        status, reason = "ok", ""
+        for _ in range(steps):
+            nxt, u = self.step(x)
+            inputs.append(u)
+            if nxt is None:
+                status, reason = "fell", "the walker fell"
+                break
+            x = nxt
+            states.append(x)
+        st = np.array(states)
+        return ControlledWalk(
+            points=np.array([self.model.project(s) for s in st]),
+            states=st,
+            inputs=np.array(inputs),
+            status=status,
+            reason=reason,
+        )
+
+
+def _ackermann(a: FloatArray, b: FloatArray, poles: np.ndarray) -> FloatArray:
+    k = a.shape[0]
+    c = np.column_stack([np.linalg.matrix_power(a, i) @ b for i in range(k)])
+    if np.linalg.cond(c) > 1e12:
+        raise ValueError(
+            "control: this input cannot move every eigenvalue (the linearised map is not controllable)"
+        )
+    phi = np.eye(k, dtype=complex)
+    for p in poles:
+        phi = phi @ (a - p * np.eye(k))
+    e = np.zeros(k)
+    e[-1] = 1.0
+    gain = e @ np.linalg.solve(c, np.real_if_close(phi, tol=1e6).real)
+    return np.asarray(gain, dtype=np.float64)
+
+
+def stabilize(
+    model: Model,
+    gait: Gait,
+    control: str = "impulse",
+    poles: Any = None,
+    *,
+    fd_step: float = 1e-6,
+    rtol: float = 1e-12,
+    atol: float = 1e-12,
+) -> Controller:
+    """Linear step-to-step feedback on the model parameter ``control`` (for the
+    simplest walker "impulse", a push-off impulse in the heelstrike reset, or
+    "hip_stiffness", a hip spring during the swing) that places the
+    eigenvalues of the section map of ``gait`` (a period-one gait of
+    ``model``) at ``poles`` (default: all at 0, deadbeat), by Ackermann's
+    formula. A = exact section Jacobian; B = d(next z)/du by central
+    differences with step ``fd_step``."""
+    if not isinstance(control, str) or control not in model.params:
+        raise ValueError(
+            f"control: {control!r} is not a parameter of {type(model).__name__}; "
+            f"use one of {[c for c in CONTROLS if c in model.params]}"
+        )
+    check_gait(model, gait)
+    if gait.strides != 1:
+        raise ValueError(f"gait: must be a period-one gait, got {gait.strides} strides")
+    k = model.section_dim
+    if poles is None:
+        pl = np.zeros(k, dtype=complex)
+    else:
+        pl = np.atleast_1d(np.asarray(poles, dtype=complex))
+        if pl.shape != (k,) or not np.all(np.isfinite(pl)):
+            raise ValueError(f"poles: must be {k} finite numbers, got {poles!r}")
+        if np.any(np.abs(pl) >= 1):
+            raise ValueError(f"poles: must lie inside the unit circle, got {poles!r}")
+        if not np.allclose(np.sort_complex(pl), np.sort_complex(pl.conj())):
+            raise ValueError("poles: complex poles must come in conjugate pairs")
+    h = v.tolerance(fd_step, "fd_step")
+    u0 = float(model.params[control])
+    z0 = model.project(gait.state)
+    r = SectionMap(model, 1, rtol, atol)(z0, True)
+    assert r is not None  # check_gait passed
+    a = r[1]
+    assert a is not None
+    rp = SectionMap(model_at(model, control, u0 + h), 1, rtol, atol)(z0)
+    rm = SectionMap(model_at(model, control, u0 - h), 1, rtol, atol)(z0)
+    if rp is None or rm is None:
+        raise ValueError(f"fd_step: the walker falls when {control} changes by {h}")
+    b = (rp[0] - rm[0]) / (2 * h)
+    gain = _ackermann(a, b, pl)
+    closed = np.linalg.eigvals(a - np.outer(b, gain))
+    return Controller(
+        control=control,
+        nominal=u0,
+        gain=gain,
+        A=a,
+        B=b,
+        target=z0,
+        open_loop_eigenvalues=np.linalg.eigvals(a),
+        closed_loop_eigenvalues=closed,
+        gait=gait,
+        model=model,
+        rtol=rtol,
+        atol=atol,
+    )
