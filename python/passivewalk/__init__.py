@@ -22,8 +22,13 @@ from .control import ControlledWalk, Controller, stabilize
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model, RimlessWheel, Simplest
 from .results import Step, Strides, Trajectory
+from .scaling import GaitScaling, PowerLaw, gait_scaling, power_law_fit
 
 __all__ = [
+    "GaitScaling",
+    "PowerLaw",
+    "gait_scaling",
+    "power_law_fit",
     "ControlledWalk",
     "Controller",
     "stabilize",

@@ -1,4 +1,5 @@
-"""Command line: ``passivewalk demo`` and ``passivewalk gait``."""
+"""Command line: ``passivewalk demo``, ``gait``, and the analyses ``continue``,
+``bifurcate``, ``basin``."""
 
 from __future__ import annotations
 
@@ -105,6 +106,9 @@ def main(argv: list[str] | None = None) -> int:
     )
     g.add_argument("--json", action="store_true", help="machine-readable output")
     g.set_defaults(func=cmd_gait)
+    from . import cli_analysis
+
+    cli_analysis.add_commands(sub)
     args = p.parse_args(argv)
     try:
         return int(args.func(args))

@@ -106,3 +106,159 @@ def _state_before_event(traj: Trajectory, k: int) -> np.ndarray:
     te = traj.event_times[k]
     idx = np.nonzero(traj.times == te)[0]
     return np.asarray(traj.states[idx[0]])
+
+
+# ----- gait analyses (continuation, bifurcations, chaos, basins) -------------
+
+
+def plot_branch(
+    branch: Any,
+    ax: Axes | None = None,
+    coordinate: int = 0,
+    quantity: str = "state",
+    title: str | None = None,
+) -> Axes:
+    """A continuation branch against its parameter: a state coordinate
+    (``quantity="state"``), the step period ("period") or the largest
+    eigenvalue modulus ("max_eigenvalue"); stable parts solid, unstable
+    dashed, folds and period doublings marked."""
+    ax = _axes(ax)
+    x = branch.values
+    if quantity == "state":
+        y = branch.states[:, coordinate]
+        names = branch.model.state_names
+        label = names[coordinate] if coordinate < len(names) else f"x{coordinate}"
+    elif quantity == "period":
+        y, label = branch.periods, "cycle period"
+    elif quantity == "max_eigenvalue":
+        y, label = branch.max_abs_eigenvalue, r"max $|\lambda|$"
+        ax.axhline(1.0, color="0.6", lw=0.8)
+    else:
+        raise ValueError(f"quantity: one of state, period, max_eigenvalue; got {quantity!r}")
+    st = np.asarray(branch.stable)
+    ys = np.where(st, y, np.nan)
+    yu = np.where(~st, y, np.nan)
+    for i in np.nonzero(st[1:] != st[:-1])[0]:
+        yu[i : i + 2] = y[i : i + 2]  # the dashed part joins the solid one
+    ax.plot(x, ys, "-", color="C0", lw=1.8, label=f"stable (period {branch.strides})")
+    ax.plot(x, yu, "--", color="C0", lw=1.2, label="unstable")
+    for p in branch.period_doublings:
+        ax.axvline(p.value, color="C3", lw=0.8, ls=":")
+    for p in branch.folds:
+        ax.axvline(p.value, color="C2", lw=0.8, ls=":")
+    ax.set_xlabel(branch.param)
+    ax.set_ylabel(label)
+    ax.legend(loc="best", fontsize=8)
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def plot_eigenvalue_locus(branch: Any, ax: Axes | None = None, title: str | None = None) -> Axes:
+    """The section eigenvalues along a branch in the complex plane, coloured by
+    the parameter, with the unit circle."""
+    ax = _axes(ax)
+    t = np.linspace(0, 2 * math.pi, 400)
+    ax.plot(np.cos(t), np.sin(t), color="0.6", lw=0.8)
+    ev = branch.eigenvalues
+    vals = np.repeat(branch.values[:, None], ev.shape[1], axis=1)
+    sc = ax.scatter(ev.real.ravel(), ev.imag.ravel(), c=vals.ravel(), s=8, cmap=_cmap())
+    ax.figure.colorbar(sc, ax=ax, label=branch.param)
+    ax.set_aspect("equal")
+    ax.set_xlabel(r"Re $\lambda$")
+    ax.set_ylabel(r"Im $\lambda$")
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def plot_bifurcation_diagram(
+    diagram: Any, ax: Axes | None = None, coordinate: int = 0, title: str | None = None
+) -> Axes:
+    """Kept section states against the parameter (one dot per stride)."""
+    ax = _axes(ax)
+    keep = diagram.points.shape[1]
+    x = np.repeat(diagram.values, keep)
+    y = diagram.points[:, :, coordinate].ravel()
+    ax.plot(x, y, ",", color="k", alpha=0.6)
+    if np.any(diagram.fell):
+        ax.plot(
+            diagram.values[diagram.fell],
+            np.full(int(diagram.fell.sum()), np.nanmin(y) if np.isfinite(y).any() else 0.0),
+            "|",
+            color="C3",
+            label="falls",
+        )
+        ax.legend(loc="best", fontsize=8)
+    names = diagram.model.state_names
+    ax.set_xlabel(diagram.param)
+    ax.set_ylabel(names[coordinate] if coordinate < len(names) else f"x{coordinate}")
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def plot_poincare_section(section: Any, ax: Axes | None = None, title: str | None = None) -> Axes:
+    """Section points (first two independent coordinates)."""
+    ax = _axes(ax)
+    p = section.points
+    ax.plot(p[:, 0], p[:, 1], ",", color="k")
+    names = section.model.section_names
+    ax.set_xlabel(names[0] if names else "z0")
+    ax.set_ylabel(names[1] if len(names) > 1 else "z1")
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def plot_box_counting(result: Any, ax: Axes | None = None, title: str | None = None) -> Axes:
+    """log N against log(1/box size), the scaling range and the fitted line."""
+    ax = _axes(ax)
+    s, n = result.sizes, result.counts
+    ax.loglog(1 / s, n, "o", color="0.5", ms=4, label="box counts")
+    lo, hi = result.fit_range
+    use = (s >= lo) & (s <= hi)
+    xs = 1 / s[use]
+    ax.loglog(
+        xs,
+        np.exp(result.intercept) * xs**result.dimension,
+        "-",
+        color="C3",
+        label=f"fit: dimension {result.dimension:.3f}",
+    )
+    ax.set_xlabel("1 / box size")
+    ax.set_ylabel("occupied boxes")
+    ax.legend(loc="best", fontsize=8)
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def plot_basin(basin: Any, ax: Axes | None = None, title: str | None = None) -> Axes:
+    """The basin map: converged (blue), fell (light), undecided (grey); the
+    gait cycle marked."""
+    ax = _axes(ax)
+    from matplotlib.colors import ListedColormap
+
+    cmap = ListedColormap(["0.55", "C0", "#f3e6c8"])
+    ax.imshow(
+        basin.codes,
+        origin="lower",
+        extent=(basin.x[0], basin.x[-1], basin.y[0], basin.y[-1]),
+        aspect="auto",
+        cmap=cmap,
+        vmin=0,
+        vmax=2,
+        interpolation="nearest",
+    )
+    z = basin.model.project(basin.gait.state)
+    names = basin.model.section_names
+    ia = names.index(basin.axes[0]) if basin.axes[0] in names else 0
+    ib = names.index(basin.axes[1]) if basin.axes[1] in names else 1
+    ax.plot(z[ia], z[ib], "x", color="C3", ms=8, label="gait cycle")
+    ax.set_xlabel(basin.axes[0])
+    ax.set_ylabel(basin.axes[1])
+    ax.legend(loc="best", fontsize=8)
+    if title:
+        ax.set_title(title)
+    return ax
