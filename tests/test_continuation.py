@@ -82,3 +82,62 @@ def test_bad_input():
     # a gait of another slope is not a fixed point here
     with pytest.raises(ValueError, match="gait: not a fixed point"):
         pw.continuation(pw.Simplest(0.01), g, "slope", stop=0.011)
+
+
+class FoldMap(pw.Model):
+    """A one-dimensional map with a fold: z -> z + p - z^2 (fixed points
+    z = +-sqrt(p), meeting at p = 0 where the eigenvalue is +1)."""
+
+    state_names = ("z",)
+    section_names = ("z",)
+
+    def __init__(self, p: float = 0.04) -> None:
+        self._params = {"p": float(p)}
+        self._engine = None
+
+    @property
+    def dim(self) -> int:
+        return 1
+
+    @property
+    def section_dim(self) -> int:
+        return 1
+
+    def stride(self, x, rtol=1e-10, atol=1e-10, *, t_max=None, method="dop853", jacobian=False):
+        z = float(np.asarray(x)[0])
+        p = self._params["p"]
+        nxt = np.array([z + p - z * z])
+        jac = np.array([[1.0 - 2.0 * z]]) if jacobian else None
+        return pw.Step(state=nxt, before_impact=nxt, period=1.0, status="ok", jacobian=jac)
+
+    def lift(self, z):
+        return np.asarray(z, dtype=float).copy()
+
+    def project(self, x):
+        return np.asarray(x, dtype=float).copy()
+
+    def lift_jacobian(self, z):
+        return np.eye(1)
+
+    def project_jacobian(self, x):
+        return np.eye(1)
+
+    def kinetic_energy(self, x, mode=0):
+        return 0.0
+
+    def step_length(self, before_impact):
+        return 1.0
+
+
+def test_a_fold_is_located_where_the_eigenvalue_is_plus_one():
+    m = FoldMap(0.04)
+    g = pw.find_gait(m, np.array([0.19]))
+    assert g.state[0] == pytest.approx(0.2, abs=1e-12)
+    b = pw.continuation(m, g, "p", stop=-0.01, step=0.02, max_points=40)
+    assert b.period_doublings == [] and len(b.folds) == 1
+    f = b.folds[0]
+    assert abs(f.value) < 1e-10 and abs(f.state[0]) < 1e-5
+    assert abs(f.eigenvalues[0] - 1.0) < 1e-5
+    # past the fold the branch comes back on the other (unstable) side
+    assert b.states[-1][0] < 0 and b.values[-1] > 0 and not b.stable[-1]
+    assert np.all(b.stable[b.states[:, 0] > 0.01])
