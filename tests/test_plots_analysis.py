@@ -17,12 +17,17 @@ def test_branch_plot_splits_stable_and_unstable_parts():
     fig, ax = plt.subplots()
     plotting.plot_branch(b, ax=ax)
     solid, dashed = ax.lines[0], ax.lines[1]
+    xs = np.asarray(solid.get_xdata())
     ys = np.asarray(solid.get_ydata())
     yd = np.asarray(dashed.get_ydata())
-    assert np.all(np.isfinite(ys[b.stable])) and np.all(np.isnan(ys[~b.stable]))
-    assert np.all(np.isfinite(yd[~b.stable]))
-    # the period doubling is marked where it was located
-    assert any(np.allclose(ln.get_xdata(), b.period_doublings[0].value) for ln in ax.lines[2:])
+    pd = b.period_doublings[0]
+    # the branch points plus the located period doubling, on the curve
+    np.testing.assert_array_equal(np.delete(xs, pd.index + 1), b.values)
+    assert xs[pd.index + 1] == pd.value and ys[pd.index + 1] == pd.state[0]
+    # solid exactly up to the period doubling, dashed from it on
+    assert np.all(np.isfinite(ys[xs <= pd.value])) and np.all(np.isnan(ys[xs > pd.value]))
+    assert np.all(np.isfinite(yd[xs >= pd.value])) and np.all(np.isnan(yd[xs < pd.value]))
+    assert any(np.allclose(ln.get_xdata(), pd.value) for ln in ax.lines[2:])
     fig2, ax2 = plt.subplots()
     plotting.plot_eigenvalue_locus(b, ax=ax2)
     off = ax2.collections[0].get_offsets()

@@ -117,31 +117,46 @@ def plot_branch(
     coordinate: int = 0,
     quantity: str = "state",
     title: str | None = None,
+    color: str | None = None,
 ) -> Axes:
     """A continuation branch against its parameter: a state coordinate
-    (``quantity="state"``), the step period ("period") or the largest
+    (``quantity="state"``), the cycle period ("period") or the largest
     eigenvalue modulus ("max_eigenvalue"); stable parts solid, unstable
-    dashed, folds and period doublings marked."""
+    dashed, folds and period doublings marked (dotted lines) and put on the
+    curve where they were located."""
     ax = _axes(ax)
-    x = branch.values
+    x = np.asarray(branch.values, dtype=float)
+    st = np.asarray(branch.stable, dtype=bool)
+    marks = sorted(branch.period_doublings + branch.folds, key=lambda p: p.index)
     if quantity == "state":
-        y = branch.states[:, coordinate]
+        y = np.asarray(branch.states[:, coordinate], dtype=float)
         names = branch.model.state_names
         label = names[coordinate] if coordinate < len(names) else f"x{coordinate}"
+        extra = [float(p.state[coordinate]) for p in marks]
     elif quantity == "period":
-        y, label = branch.periods, "cycle period"
+        y, label = np.asarray(branch.periods, dtype=float), "cycle period"
+        marks, extra = [], []
     elif quantity == "max_eigenvalue":
-        y, label = branch.max_abs_eigenvalue, r"max $|\lambda|$"
+        y, label = np.asarray(branch.max_abs_eigenvalue, dtype=float), r"max $|\lambda|$"
+        extra = [float(np.max(np.abs(p.eigenvalues))) for p in marks]
         ax.axhline(1.0, color="0.6", lw=0.8)
     else:
         raise ValueError(f"quantity: one of state, period, max_eigenvalue; got {quantity!r}")
-    st = np.asarray(branch.stable)
-    ys = np.where(st, y, np.nan)
-    yu = np.where(~st, y, np.nan)
-    for i in np.nonzero(st[1:] != st[:-1])[0]:
-        yu[i : i + 2] = y[i : i + 2]  # the dashed part joins the solid one
-    ax.plot(x, ys, "-", color="C0", lw=1.8, label=f"stable (period {branch.strides})")
-    ax.plot(x, yu, "--", color="C0", lw=1.2, label="unstable")
+    # insert the located bifurcation points; they belong to both styles
+    xs, ys, flags = list(x), list(y), [int(v) for v in st]
+    for k, p in enumerate(reversed(marks)):
+        at = p.index + 1
+        xs.insert(at, p.value)
+        ys.insert(at, extra[len(marks) - 1 - k])
+        flags.insert(at, 2)
+    xa, ya, fl = np.array(xs), np.array(ys), np.array(flags)
+    solid = np.where(fl >= 1, ya, np.nan)
+    dashed = np.where(fl != 1, ya, np.nan)
+    for i in np.nonzero((fl[1:] != fl[:-1]) & (fl[1:] != 2) & (fl[:-1] != 2))[0]:
+        dashed[i : i + 2] = ya[i : i + 2]
+    c = color or f"C{int(round(math.log2(max(branch.strides, 1))))}"
+    ax.plot(xa, solid, "-", color=c, lw=1.8, label=f"period {branch.strides}, stable")
+    ax.plot(xa, dashed, "--", color=c, lw=1.0, label=f"period {branch.strides}, unstable")
     for p in branch.period_doublings:
         ax.axvline(p.value, color="C3", lw=0.8, ls=":")
     for p in branch.folds:
