@@ -68,6 +68,13 @@ def test_both_families_continue_down_to_slope_1e_5(name):
     assert b.states[-1][0] == pytest.approx(c1 * g ** (1 / 3) + c2 * g, rel=2e-3)
     ref = pw.find_gait(pw.Simplest(1e-5), b.states[-1])
     np.testing.assert_allclose(b.states[-1], ref.state, atol=1e-9)
+    # eigenvalues tend to {1, 0.486...} (long) and {2, 1} (short) as the slope -> 0
+    limit = {"long": [1.0, 0.486], "short": [2.0, 1.0]}[name]
+    np.testing.assert_allclose(b.eigenvalues[-1].real, limit, atol=0.04)
+    if name == "long":
+        # the long-period pair turns from complex to real near slope 0.00014
+        cx = np.abs(b.eigenvalues[:, 0].imag) > 0
+        assert np.all(cx[b.values > 2e-4]) and not np.any(cx[b.values < 1e-4])
 
 
 def test_bad_input():
