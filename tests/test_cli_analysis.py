@@ -20,13 +20,13 @@ def test_continue_writes_branches_with_the_period_doubling(tmp_path, capsys):
 
 
 def test_bifurcate_and_basin(tmp_path, capsys):
-    args = ["bifurcate", "--from", "0.015", "--to", "0.0195", "--values", "12"]
+    args = ["bifurcate", "--from", "0.013", "--to", "0.0195", "--values", "12"]
     args += ["--transient", "100", "--keep", "16", "--out", str(tmp_path)]
     assert cli.main(args) == 0
     d = np.load(tmp_path / "bifurcation.npz")
     assert d["points"].shape == (12, 16, 4)
     assert d["fell_at"][-1] >= 0 and d["fell_at"][0] == -1
-    g = pw.find_gait(pw.Simplest(0.015), "long")
+    g = pw.find_gait(pw.Simplest(0.013), "long")
     np.testing.assert_allclose(d["points"][0, -1], g.state, atol=1e-6)
     assert (tmp_path / "bifurcation.png").stat().st_size > 5000
     args = ["basin", "--resolution", "20", "--strides", "20", "--out", str(tmp_path)]

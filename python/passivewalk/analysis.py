@@ -24,6 +24,9 @@ Progress = Callable[[int, int], None]
 #: (not machine dependent), so every executor computes the same numbers.
 DEFAULT_CHUNKS = 64
 
+#: Relative offset of a chunk's start from the period-one gait found there.
+START_OFFSET = 1e-3
+
 
 @dataclass(frozen=True)
 class Diagram:
@@ -84,7 +87,7 @@ def _non_negative_int(value: Any, name: str) -> int:
 def _starts(model: Model, param: str, values: FloatArray, chunk_len: int, x0: Any) -> FloatArray:
     """One start state per value: ``x0`` (one state or one per value), or the
     period-one gait at each chunk's first value (the model's default guess,
-    then the previous chunk's gait)."""
+    then the previous chunk's gait), displaced by START_OFFSET (relative)."""
     n = model.dim
     if x0 is not None:
         a = np.asarray(x0, dtype=np.float64)
@@ -110,7 +113,10 @@ def _starts(model: Model, param: str, values: FloatArray, chunk_len: int, x0: An
                 )
             state = prev
         prev = state
-        out[s : s + chunk_len] = state
+        # start a little off the cycle: an unstable one (past a period doubling)
+        # would otherwise hold the orbit for longer than the transient
+        z = m.project(state)
+        out[s : s + chunk_len] = m.lift(z + START_OFFSET * np.maximum(np.abs(z), 1e-3))
     return out
 
 
@@ -163,8 +169,8 @@ def bifurcation_diagram(
     range cut into 64 chunks); inside a chunk each value starts from the last
     state of the previous one, so the diagram follows an attractor. The first
     value of a chunk (and any value after a fall) starts from ``x0`` (one
-    state, or one per value; default: the period-one gait found at the
-    chunk's first value). Chunks run in parallel in the Rust core with the
+    state, or one per value; default: near the period-one gait found at the
+    chunk's first value, 0.1% off it so that an unstable cycle is left). Chunks run in parallel in the Rust core with the
     GIL released, or on ``executor`` (a concurrent.futures.Executor or a dask
     Client), with identical results. A fall is marked (``fell_at``), not raised.
     """
