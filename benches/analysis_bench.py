@@ -55,17 +55,26 @@ def main() -> None:
     p.add_argument("--grid", type=int, default=200)
     p.add_argument("--basin-strides", type=int, default=30)
     p.add_argument("--sample", type=int, default=40, help="strides timed with SciPy per workload")
+    p.add_argument("--tol", type=float, default=1e-10, help="rtol = atol of every stride")
     args = p.parse_args()
-    tol = 1e-10
+    tol = args.tol
     rng = np.random.default_rng(0)
     print(f"cores: {os.cpu_count()}, rtol = atol = {tol:g}")
+    cpu0 = time.process_time()
 
     vals = np.linspace(0.014, 0.0192, args.values)
     t0 = time.perf_counter()
     d = pw.bifurcation_diagram(
-        pw.Simplest(0.014), "slope", vals, transient=args.transient, keep=args.keep
+        pw.Simplest(0.014),
+        "slope",
+        vals,
+        transient=args.transient,
+        keep=args.keep,
+        rtol=tol,
+        atol=tol,
     )
     t_diag = time.perf_counter() - t0
+    cpu_diag = time.process_time() - cpu0
     per = args.transient + args.keep
     ran = int(np.where(d.fell_at >= 0, d.fell_at + 1, per).sum())
     ok = np.nonzero(~d.fell)[0]
@@ -81,13 +90,26 @@ def main() -> None:
     print(f"  SciPy estimate:              {sp * ran:8.0f} s   ({sp * 1e6:.0f} us per stride)")
     print(f"  ratio:                       {sp * ran / t_diag:8.0f}x")
     print(
+        f"  CPU time {cpu_diag:.1f} s, {cpu_diag / t_diag:.2f} cores busy on average "
+        "(fewer than the cores here: the machine is shared, the wall time is not all ours)"
+    )
+    print(
         f"  falls at {int(d.fell.sum())} slopes (first at {vals[d.fell][0] if d.fell.any() else math.nan:.5f})"
     )
 
     m = pw.Simplest(0.009)
     g = pw.find_gait(m, "long")
     t0 = time.perf_counter()
-    b = pw.basin(m, g, (0, 1), ((0.17, 0.23), (-0.22, -0.18)), args.grid, args.basin_strides)
+    b = pw.basin(
+        m,
+        g,
+        (0, 1),
+        ((0.17, 0.23), (-0.22, -0.18)),
+        args.grid,
+        args.basin_strides,
+        rtol=tol,
+        atol=tol,
+    )
     t_basin = time.perf_counter() - t0
     ran_b = int(b.strides.sum())
     cells = rng.integers(0, args.grid, size=(args.sample, 2))

@@ -65,3 +65,15 @@ def test_bad_input():
         pw.bifurcation_diagram(m, "slope", [0.01], keep=0)
     with pytest.raises(ValueError, match="x0"):
         pw.bifurcation_diagram(m, "slope", [0.01, 0.011], x0=np.zeros((3, 4)))
+
+
+def test_engine_sweep_rejects_mixed_models_and_bad_starts():
+    from passivewalk import _core
+
+    e = pw.Simplest(0.01)._engine
+    with pytest.raises(ValueError, match="models"):
+        _core.bifurcation_sweep([e, pw.RimlessWheel(0.1)._engine], np.zeros((2, 4)), 1, 1, 1)
+    with pytest.raises(ValueError, match="x0"):
+        _core.bifurcation_sweep([e], np.zeros((1, 3)), 1, 1, 1)
+    with pytest.raises(ValueError, match="chunk_len"):
+        _core.bifurcation_sweep([e], np.zeros((1, 4)), 1, 1, 0)
