@@ -57,6 +57,8 @@ def test_push_off_speeds_the_walker_up():
 def test_bad_input(simplest, gaits):
     with pytest.raises(ValueError, match="control"):
         pw.stabilize(simplest, gaits["short"], "ankle")
+    with pytest.raises(ValueError, match="control"):
+        pw.stabilize(simplest, gaits["short"], "swings")
     with pytest.raises(ValueError, match="poles"):
         pw.stabilize(simplest, gaits["short"], poles=[1.5, 0.0])
     with pytest.raises(ValueError, match="gait: not a fixed point"):

@@ -131,6 +131,8 @@ def stabilize(
             f"control: {control!r} is not a parameter of {type(model).__name__}; "
             f"use one of {[c for c in CONTROLS if c in model.params]}"
         )
+    if isinstance(model.params[control], int):
+        raise ValueError(f"control: {control!r} is an integer setting, not a continuous input")
     check_gait(model, gait)
     if gait.strides != 1:
         raise ValueError(f"gait: must be a period-one gait, got {gait.strides} strides")
