@@ -9,12 +9,44 @@ from __future__ import annotations
 from . import design as design
 from ._core import EngineError
 from ._core import __version__ as __version__
+from .analysis import Basin, Diagram, basin, bifurcation_diagram
+from .chaos import (
+    BoxCounting,
+    Lyapunov,
+    PoincareSection,
+    box_counting_dimension,
+    lyapunov_exponent,
+    poincare_section,
+)
+from .continuation import BifurcationPoint, Branch, continuation
+from .control import ControlledWalk, Controller, stabilize
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model, RimlessWheel, Simplest
 from .planar import Segment, Walker2D, combine_segments
 from .results import Step, Strides, Trajectory
+from .scaling import GaitScaling, PowerLaw, gait_scaling, power_law_fit
 
 __all__ = [
+    "GaitScaling",
+    "PowerLaw",
+    "gait_scaling",
+    "power_law_fit",
+    "ControlledWalk",
+    "Controller",
+    "stabilize",
+    "Basin",
+    "BoxCounting",
+    "Diagram",
+    "Lyapunov",
+    "PoincareSection",
+    "basin",
+    "bifurcation_diagram",
+    "box_counting_dimension",
+    "lyapunov_exponent",
+    "poincare_section",
+    "BifurcationPoint",
+    "Branch",
+    "continuation",
     "EngineError",
     "Gait",
     "GaitNotFound",
