@@ -4,7 +4,7 @@ use std::hint::black_box;
 
 use _core::hybrid::HybridModel;
 use _core::hybrid::{StrideOptions, stride, strides};
-use _core::models::planar::{FREE, PlanarParams, PlanarWalker, Segment};
+use _core::models::planar::{FREE, PlanarParams, PlanarWalker};
 use _core::models::simplest::Simplest;
 
 const LONG: [f64; 4] = [
@@ -38,32 +38,7 @@ fn simplest(c: &mut Criterion) {
 }
 
 fn mcgeer_kneed(c: &mut Criterion) {
-    let w = PlanarWalker::new(PlanarParams {
-        slope: 0.0456,
-        gravity: 1.0,
-        hip_mass: 0.6885,
-        thigh: Segment {
-            mass: 0.1,
-            gyration: 0.135,
-            length: 0.46,
-            com: 0.2,
-            com_offset: 0.0,
-        },
-        shank: Some(Segment {
-            mass: 0.062,
-            gyration: 0.186,
-            length: 0.54,
-            com: 0.24,
-            com_offset: 0.01,
-        }),
-        foot_radius: 0.2,
-        foot_offset: 0.04,
-        knee_stop: 0.0,
-        hip_stiffness: 0.0,
-        hip_damping: 0.0,
-        lock_knees: false,
-    })
-    .unwrap();
+    let w = PlanarWalker::new(PlanarParams::mcgeer_kneed(0.04)).unwrap();
     let gait = [0.311762341, -0.411679133, -0.367128844, -0.174536353];
     let x6 = [0.21, -0.15, -0.32, -0.35, 0.6, -0.1];
     let opts = StrideOptions::default();

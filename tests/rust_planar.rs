@@ -6,29 +6,8 @@ use _core::models::planar::{
 
 fn mcgeer(hip_stiffness: f64) -> PlanarWalker {
     PlanarWalker::new(PlanarParams {
-        slope: 0.0456,
-        gravity: 1.0,
-        hip_mass: 0.6885,
-        thigh: Segment {
-            mass: 0.1,
-            gyration: 0.135,
-            length: 0.46,
-            com: 0.2,
-            com_offset: 0.0,
-        },
-        shank: Some(Segment {
-            mass: 0.062,
-            gyration: 0.186,
-            length: 0.54,
-            com: 0.24,
-            com_offset: 0.01,
-        }),
-        foot_radius: 0.2,
-        foot_offset: 0.04,
-        knee_stop: 0.0,
         hip_stiffness,
-        hip_damping: 0.0,
-        lock_knees: false,
+        ..PlanarParams::mcgeer_kneed(0.04)
     })
     .unwrap()
 }

@@ -24,12 +24,23 @@ from .gait import Gait, GaitNotFound, find_gait
 from .models import Model, RimlessWheel, Simplest
 from .planar import Segment, Walker2D, combine_segments
 from .results import Step, Strides, Trajectory
-from .scaling import GaitScaling, PowerLaw, gait_scaling, power_law_fit
+from .scaling import (
+    Crossover,
+    GaitScaling,
+    PowerLaw,
+    foot_mass_crossover,
+    gait_family,
+    gait_scaling,
+    power_law_fit,
+)
 
 __all__ = [
     "GaitScaling",
     "PowerLaw",
     "gait_scaling",
+    "foot_mass_crossover",
+    "gait_family",
+    "Crossover",
     "power_law_fit",
     "ControlledWalk",
     "Controller",

@@ -121,4 +121,108 @@ def gait_scaling(
     )
 
 
-__all__ = ["GaitScaling", "PowerLaw", "gait_scaling", "power_law_fit"]
+__all__ = [
+    "Crossover",
+    "GaitScaling",
+    "PowerLaw",
+    "foot_mass_crossover",
+    "gait_family",
+    "gait_scaling",
+    "power_law_fit",
+]
+
+
+@dataclass(frozen=True)
+class Crossover:
+    """Where a point-foot walker with foot mass ratio ``beta`` changes scaling.
+
+    With feet of mass beta > 0 the short-step gait has step length ~ slope at
+    the smallest slopes and ~ slope^(1/3) (the simplest walker's law) above a
+    critical slope (thesis figs. 4.5, 4.11). ``estimate`` balances the two
+    laws, a * slope = b * slope^(1/3) -> slope = (b / a)^(3/2), with ``a`` from
+    the computed family at its smallest slopes and ``b = 2 C1`` from the
+    simplest walker's asymptotics; ``computed`` is where the family's local
+    log-log slope of step length passes 2/3.
+    """
+
+    beta: float
+    family: str
+    slopes: FloatArray
+    step_length: FloatArray
+    local_exponent: FloatArray
+    linear_prefactor: float
+    cube_root_prefactor: float
+    estimate: float
+    computed: float
+
+    def __repr__(self) -> str:
+        return (
+            f"Crossover(beta={self.beta:g}, family={self.family!r}, estimate={self.estimate:.4g}, "
+            f"computed={self.computed:.4g})"
+        )
+
+
+def gait_family(make: Any, family: Any, slopes: Any) -> list[Gait]:
+    """The gait ``family`` (a guess name or state) followed along ``slopes``
+    (in the given order) for models ``make(slope)``; each search starts from a
+    linear extrapolation of the previous two section states."""
+    s = np.asarray(slopes, dtype=float)
+    if s.ndim != 1 or s.size < 2 or not np.all(np.isfinite(s)) or np.any(s <= 0):
+        raise ValueError("slopes: must be at least two positive finite values")
+    gaits: list[Gait] = []
+    zs: list[FloatArray] = []
+    for val in s:
+        m = make(float(val))
+        if not zs:
+            guess: Any = family
+        elif len(zs) == 1:
+            guess = zs[-1]
+        else:
+            guess = 2 * zs[-1] - zs[-2]
+        g = find_gait(m, guess)
+        gaits.append(g)
+        zs.append(m.project(g.state))
+    return gaits
+
+
+def foot_mass_crossover(beta: float, family: str = "short", slopes: Any = None) -> Crossover:
+    """Critical slope of the point-foot walker with foot mass ratio ``beta``
+    (``Walker2D.point_foot``), estimated and computed; see :class:`Crossover`."""
+    from . import asymptotics
+    from .planar import Walker2D
+
+    if family not in asymptotics.GAITS:
+        raise ValueError(f"family: must be 'long' or 'short', got {family!r}")
+    s = np.geomspace(0.009, 1e-5, 31) if slopes is None else np.asarray(slopes, dtype=float)
+    gaits = gait_family(lambda x: Walker2D.point_foot(beta, x), family, s)
+    d = np.array([g.step_length for g in gaits])
+    ls, ld = np.log(s), np.log(d)
+    local = np.diff(ld) / np.diff(ls)
+    mids = np.exp(0.5 * (ls[1:] + ls[:-1]))
+    smallest = np.argsort(s)[:3]
+    a = float(np.exp(np.mean(ld[smallest] - ls[smallest])))
+    b = 2.0 * asymptotics.COEFFICIENTS[family].C1
+    estimate = (b / a) ** 1.5
+    order = np.argsort(mids)
+    m_sorted, e_sorted = mids[order], local[order]
+    crossing = math.nan
+    for i in range(len(e_sorted) - 1):
+        if (e_sorted[i] - 2 / 3) * (e_sorted[i + 1] - 2 / 3) <= 0 and e_sorted[i] != e_sorted[
+            i + 1
+        ]:
+            t = (2 / 3 - e_sorted[i]) / (e_sorted[i + 1] - e_sorted[i])
+            crossing = float(
+                np.exp(np.log(m_sorted[i]) + t * (np.log(m_sorted[i + 1]) - np.log(m_sorted[i])))
+            )
+            break
+    return Crossover(
+        beta=float(beta),
+        family=family,
+        slopes=s,
+        step_length=d,
+        local_exponent=local,
+        linear_prefactor=a,
+        cube_root_prefactor=b,
+        estimate=float(estimate),
+        computed=crossing,
+    )

@@ -126,6 +126,38 @@ pub struct PlanarParams {
     pub lock_knees: bool,
 }
 
+impl PlanarParams {
+    /// McGeer's (1990) nominal kneed walker (l = g = 1); the foot-centre offset
+    /// is not printed in the paper (the Python preset documents the choice).
+    pub fn mcgeer_kneed(foot_offset: f64) -> Self {
+        PlanarParams {
+            slope: 0.0456,
+            gravity: 1.0,
+            hip_mass: 0.6885,
+            thigh: Segment {
+                mass: 0.1,
+                gyration: 0.135,
+                length: 0.46,
+                com: 0.2,
+                com_offset: 0.0,
+            },
+            shank: Some(Segment {
+                mass: 0.062,
+                gyration: 0.186,
+                length: 0.54,
+                com: 0.24,
+                com_offset: 0.01,
+            }),
+            foot_radius: 0.2,
+            foot_offset,
+            knee_stop: 0.0,
+            hip_stiffness: 0.0,
+            hip_damping: 0.0,
+            lock_knees: false,
+        }
+    }
+}
+
 /// What a heelstrike did.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct ImpactReport {
@@ -189,6 +221,19 @@ fn point_acc<T: Real>(acc: V2<T>, al: T, w: T, r: V2<T>) -> V2<T> {
         acc.0 - al * r.1 - w * w * r.0,
         acc.1 + al * r.0 - w * w * r.1,
     )
+}
+
+/// A segment of the walker as the impact and momentum code sees it.
+#[derive(Clone, Copy)]
+struct Body {
+    seg: Segment,
+    /// Index of its angle among (stance thigh, stance shank, swing thigh, swing shank).
+    angle: usize,
+    /// Its angle's column among the extended coordinates' angles.
+    col: usize,
+    /// (angle, column) of the thigh it hangs from (shanks), or None (thighs hang from the hip).
+    parent: Option<(usize, usize)>,
+    swing: bool,
 }
 
 /// Results of one Newton-Euler pass.
@@ -575,38 +620,78 @@ impl PlanarWalker {
         2 + if self.kneed { 4 } else { 2 }
     }
 
+    /// The segments: four for kneed legs, two for straight ones.
+    fn bodies(&self) -> Vec<Body> {
+        let th = self.p.thigh;
+        match self.p.shank {
+            Some(sh) => vec![
+                Body {
+                    seg: th,
+                    angle: 0,
+                    col: 0,
+                    parent: None,
+                    swing: false,
+                },
+                Body {
+                    seg: sh,
+                    angle: 1,
+                    col: 1,
+                    parent: Some((0, 0)),
+                    swing: false,
+                },
+                Body {
+                    seg: th,
+                    angle: 2,
+                    col: 2,
+                    parent: None,
+                    swing: true,
+                },
+                Body {
+                    seg: sh,
+                    angle: 3,
+                    col: 3,
+                    parent: Some((2, 2)),
+                    swing: true,
+                },
+            ],
+            None => vec![
+                Body {
+                    seg: th,
+                    angle: 0,
+                    col: 0,
+                    parent: None,
+                    swing: false,
+                },
+                Body {
+                    seg: th,
+                    angle: 2,
+                    col: 1,
+                    parent: None,
+                    swing: true,
+                },
+            ],
+        }
+    }
+
     /// Extended mass matrix (ne x ne) at angles a, row-major.
     fn ext_mass<T: Real>(&self, a: &[T; 4], me: &mut [T]) {
         let ne = self.ext_dim();
-        let na = ne - 2;
         for v in me.iter_mut() {
             *v = T::cst(0.0);
         }
         let sc: [V2<T>; 4] = a.map(|v| v.sin_cos());
         let th = self.p.thigh;
-        // bodies: (segment, angle col index of its own angle, optional parent (col, length))
-        let mut bodies: Vec<(Segment, usize, Option<usize>)> = Vec::new();
-        if self.kneed {
-            let sh = self.p.shank.expect("shank");
-            bodies.push((th, 0, None));
-            bodies.push((sh, 1, Some(0)));
-            bodies.push((th, 2, None));
-            bodies.push((sh, 3, Some(2)));
-        } else {
-            bodies.push((th, 0, None));
-            bodies.push((th, 1, None));
-        }
-        let angle_sc = |col: usize| if self.kneed { sc[col] } else { sc[col * 2] };
-        let mut jc = vec![(T::cst(0.0), T::cst(0.0)); ne];
-        for (seg, col, parent) in bodies {
+        let mut jc = [(T::cst(0.0), T::cst(0.0)); 6];
+        for b in self.bodies() {
+            let seg = b.seg;
             for v in jc.iter_mut() {
                 *v = (T::cst(0.0), T::cst(0.0));
             }
             jc[0] = (T::cst(1.0), T::cst(0.0));
             jc[1] = (T::cst(0.0), T::cst(1.0));
-            jc[2 + col] = local_da(angle_sc(col), seg.com, seg.com_offset);
-            if let Some(pc) = parent {
-                jc[2 + pc] = local_da(angle_sc(pc), th.length, 0.0);
+            jc[2 + b.col] = local_da(sc[b.angle], seg.com, seg.com_offset);
+            if let Some((pa, pc)) = b.parent {
+                jc[2 + pc] = local_da(sc[pa], th.length, 0.0);
             }
             for i in 0..ne {
                 for j in 0..ne {
@@ -614,12 +699,24 @@ impl PlanarWalker {
                         me[i * ne + j] + (jc[i].0 * jc[j].0 + jc[i].1 * jc[j].1) * seg.mass;
                 }
             }
-            let ii = 2 + col;
+            let ii = 2 + b.col;
             me[ii * ne + ii] = me[ii * ne + ii] + T::cst(seg.inertia());
         }
         me[0] = me[0] + T::cst(self.p.hip_mass);
         me[ne + 1] = me[ne + 1] + T::cst(self.p.hip_mass);
-        let _ = na;
+    }
+
+    /// Centre of mass of a body relative to the hip, and its velocity
+    /// relative to the hip for extended angle rates `rates`.
+    fn body_com(&self, b: &Body, sc: &[V2<f64>; 4], rates: &[f64]) -> (V2<f64>, V2<f64>) {
+        let (seg, th) = (b.seg, self.p.thigh);
+        let mut r = local(sc[b.angle], seg.com, seg.com_offset);
+        let mut vel = scalef(local_da(sc[b.angle], seg.com, seg.com_offset), rates[b.col]);
+        if let Some((pa, pc)) = b.parent {
+            r = add(r, local(sc[pa], th.length, 0.0));
+            vel = add(vel, scalef(local_da(sc[pa], th.length, 0.0), rates[pc]));
+        }
+        (r, vel)
     }
 
     /// d(foot centre - hip)/d(angle) columns for one leg: (thigh col, shank col).
@@ -829,51 +926,26 @@ impl PlanarWalker {
     /// [`points`]) and about the hip, of the whole walker and of the swing leg
     /// about the hip: (whole about `about`, swing leg about hip, stance leg about hip).
     pub fn angular_momenta(&self, x: &[f64], about: (f64, f64)) -> (f64, f64, f64) {
-        let ne = self.ext_dim();
         let a = self.angles(x);
         let v = self.ext_velocity(x);
         let (h, _, _) = self.points(x);
         let sc: [V2<f64>; 4] = a.map(|v| v.sin_cos());
-        let th = self.p.thigh;
-        let mut whole = 0.0;
+        let hv = (v[0], v[1]);
+        let mut whole = self.p.hip_mass * cross(sub(h, about), hv);
         let mut swing = 0.0;
         let mut stance = 0.0;
-        let hv = (v[0], v[1]);
-        // hip point mass
-        whole += self.p.hip_mass * cross(sub(h, about), hv);
-        let mut body = |seg: Segment,
-                        own: usize,
-                        own_rate: f64,
-                        parent: Option<(usize, f64)>,
-                        is_swing: bool| {
-            let mut r = local(sc[own], seg.com, seg.com_offset);
-            let mut vel = scalef(local_da(sc[own], seg.com, seg.com_offset), own_rate);
-            if let Some((pc, prate)) = parent {
-                r = add(r, local(sc[pc], th.length, 0.0));
-                vel = add(vel, scalef(local_da(sc[pc], th.length, 0.0), prate));
-            }
-            let pos = add(h, r);
+        for b in self.bodies() {
+            let (r, vel) = self.body_com(&b, &sc, &v[2..]);
             let vabs = add(hv, vel);
-            let l_point = seg.mass * cross(sub(pos, about), vabs) + seg.inertia() * own_rate;
-            let l_hip = seg.mass * cross(r, vabs) + seg.inertia() * own_rate;
-            whole += l_point;
-            if is_swing {
-                swing += l_hip;
+            let spin = b.seg.inertia() * v[2 + b.col];
+            whole += b.seg.mass * cross(sub(add(h, r), about), vabs) + spin;
+            let about_hip = b.seg.mass * cross(r, vabs) + spin;
+            if b.swing {
+                swing += about_hip;
             } else {
-                stance += l_hip;
+                stance += about_hip;
             }
-        };
-        if self.kneed {
-            let sh = self.p.shank.expect("shank");
-            body(th, 0, v[2], None, false);
-            body(sh, 1, v[3], Some((0, v[2])), false);
-            body(th, 2, v[4], None, true);
-            body(sh, 3, v[5], Some((2, v[4])), true);
-        } else {
-            body(th, 0, v[2], None, false);
-            body(th, 2, v[3], None, true);
         }
-        let _ = ne;
         (whole, swing, stance)
     }
 
@@ -1102,38 +1174,18 @@ impl HybridModel for PlanarWalker {
         jac[8 + 3] = 1.0;
     }
     fn energy(&self, _mode: usize, x: &[f64]) -> f64 {
-        let ke = self.kinetic_generic(x);
         // potential: -m g . r over the bodies and the hip, r absolute
-        let a = self.angles(x);
-        let sc: [V2<f64>; 4] = a.map(|v| v.sin_cos());
+        let sc: [V2<f64>; 4] = self.angles(x).map(|v| v.sin_cos());
         let (h, _, _) = self.points(x);
-        let th = self.p.thigh;
         let g = self.g_vec;
+        let rates = [0.0; 4];
         let mut pe = -self.p.hip_mass * (g.0 * h.0 + g.1 * h.1);
-        let mut add_body = |seg: Segment, own: usize, parent: Option<usize>| {
-            let mut r = add(h, local(sc[own], seg.com, seg.com_offset));
-            if let Some(pc) = parent {
-                r = add(r, local(sc[pc], th.length, 0.0));
-            }
-            pe -= seg.mass * (g.0 * r.0 + g.1 * r.1);
-        };
-        if let Some(sh) = self.p.shank {
-            add_body(th, 0, None);
-            add_body(sh, 1, Some(0));
-            add_body(th, 2, None);
-            add_body(sh, 3, Some(2));
-        } else {
-            add_body(th, 0, None);
-            add_body(th, 2, None);
+        for b in self.bodies() {
+            let r = add(h, self.body_com(&b, &sc, &rates).0);
+            pe -= b.seg.mass * (g.0 * r.0 + g.1 * r.1);
         }
-        let spring = if self.p.hip_stiffness != 0.0 {
-            let k = self.ndof();
-            let _ = k;
-            0.5 * self.p.hip_stiffness * (x[1] - x[0]).powi(2)
-        } else {
-            0.0
-        };
-        ke + pe + spring
+        let spring = 0.5 * self.p.hip_stiffness * (x[1] - x[0]).powi(2);
+        self.kinetic_generic(x) + pe + spring
     }
     fn kinetic_energy(&self, _mode: usize, x: &[f64]) -> f64 {
         self.kinetic_generic(x)

@@ -80,6 +80,17 @@ impl Engine {
             PyValueError::new_err(format!("model: {} is not a planar walker", self.name))
         })
     }
+
+    /// The planar walker and a checked internal state from `x`.
+    fn planar_state<'a>(
+        &'a self,
+        x: &'a PyReadonlyArray1<'_, f64>,
+    ) -> PyResult<(&'a PlanarWalker, &'a [f64])> {
+        let w = self.planar_model()?;
+        let x = vector(x, "x")?;
+        hybrid::check_sized(x, w.dim(), "x").map_err(to_py)?;
+        Ok((w, x))
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -195,9 +206,7 @@ impl Engine {
         py: Python<'py>,
         x: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        let w = self.planar_model()?;
-        let x = vector(&x, "x")?;
-        hybrid::check_sized(x, w.dim(), "x").map_err(to_py)?;
+        let (w, x) = self.planar_state(&x)?;
         let (h, c1, c2) = w.points(x);
         let s = w.stance_contact(x);
         let c = w.swing_contact(x);
@@ -215,9 +224,7 @@ impl Engine {
         x: PyReadonlyArray1<'_, f64>,
         mode: usize,
     ) -> PyResult<(f64, f64, f64, f64)> {
-        let w = self.planar_model()?;
-        let x = vector(&x, "x")?;
-        hybrid::check_sized(x, w.dim(), "x").map_err(to_py)?;
+        let (w, x) = self.planar_state(&x)?;
         let (_, c1, c2) = w.points(x);
         let height = w.guard(mode, crate::models::planar::HEELSTRIKE, x);
         let (ks, kw) = w.knee_torques(mode, x);
@@ -231,9 +238,7 @@ impl Engine {
         py: Python<'py>,
         x: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let w = self.planar_model()?;
-        let x = vector(&x, "x")?;
-        hybrid::check_sized(x, w.dim(), "x").map_err(to_py)?;
+        let (w, x) = self.planar_state(&x)?;
         let r = w.heelstrike_report(x);
         let d = PyDict::new(py);
         d.set_item("impulse", (r.impulse[0], r.impulse[1]))?;
@@ -252,9 +257,7 @@ impl Engine {
         x: PyReadonlyArray1<'_, f64>,
         about: (f64, f64),
     ) -> PyResult<(f64, f64, f64)> {
-        let w = self.planar_model()?;
-        let x = vector(&x, "x")?;
-        hybrid::check_sized(x, w.dim(), "x").map_err(to_py)?;
+        let (w, x) = self.planar_state(&x)?;
         Ok(w.angular_momenta(x, about))
     }
 
