@@ -1,6 +1,7 @@
 import json
 
 import numpy as np
+import pytest
 
 import passivewalk as pw
 from passivewalk import cli
@@ -33,3 +34,26 @@ def test_demo_writes_plots(tmp_path, capsys):
     for name in ("angles_long", "angles_short", "strobe_long", "strobe_short"):
         p = tmp_path / f"{name}.png"
         assert p.exists() and p.stat().st_size > 5000
+
+
+def test_animation_moves_the_walker_down_the_slope(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from PIL import Image
+
+    from passivewalk.plotting import _Placement, animate
+
+    m = pw.Simplest(0.009)
+    g = pw.find_gait(m, "long")
+    traj = m.simulate(g.state, steps=2, dt=0.05)
+    path = tmp_path / "walk.gif"
+    animate(traj, str(path), fps=10, frames=12)
+    with Image.open(path) as im:
+        assert im.n_frames == 12
+    # the hip advances downhill: along the slope by two step lengths
+    place = _Placement(traj)
+    hips = np.array([place.lines(i)[1][0] for i in range(len(traj.times))])
+    advance = np.hypot(*(hips[-1] - hips[0]))
+    assert advance == pytest.approx(2 * g.step_length, rel=1e-6)
+    assert hips[-1][0] > hips[0][0] and hips[-1][1] < hips[0][1]

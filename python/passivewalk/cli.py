@@ -87,7 +87,12 @@ def cmd_demo(args: argparse.Namespace) -> int:
         fig.tight_layout()
         fig.savefig(out / f"strobe_{name}.png", dpi=110)
         plt.close(fig)
-    print(f"plots written to {out.resolve()}/ (angles_*.png, strobe_*.png)")
+    from .plotting import animate
+
+    walk = model.simulate(rows[0][1].state, steps=3, dt=0.02)
+    animate(walk, str(out / "walk_long.gif"), fps=20, frames=40, title="long-period gait, 3 steps")
+    plt.close("all")
+    print(f"plots written to {out.resolve()}/ (angles_*.png, strobe_*.png, walk_long.gif)")
     return 0
 
 

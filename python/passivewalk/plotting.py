@@ -55,41 +55,65 @@ def _rotate(points: np.ndarray, slope: float) -> np.ndarray:
     return np.asarray(points @ r.T)
 
 
+class _Placement:
+    """Puts each sample of a trajectory in the world frame: steps laid end to
+    end along the slope, the slope rotated to its angle."""
+
+    def __init__(self, traj: Trajectory) -> None:
+        model = traj.model
+        if model is None:
+            raise ValueError("traj: needs the model that made it (Model.simulate sets it)")
+        self.traj = traj
+        self.model = model
+        self.contacts = [0.0]
+        for k in range(traj.steps):
+            before = _state_before_event(traj, k)
+            self.contacts.append(
+                self.contacts[-1] + model.step_length(before, traj.section_states[k])
+            )
+        self.events = list(traj.event_times)
+
+    def origin(self, i: int) -> np.ndarray:
+        t = self.traj.times
+        events = self.events
+        k = int(np.searchsorted(events, t[i], side="right")) if events else 0
+        # the sample just before an event belongs to the old step
+        if k > 0 and i + 1 < len(t) and t[i] == events[k - 1] and (i == 0 or t[i - 1] != t[i]):
+            k -= 1
+        kk = min(k, len(self.contacts) - 1, self.traj.section_states.shape[0] - 1)
+        shift = self.model.contact_origin(self.traj.section_states[kk])
+        return np.array([self.contacts[min(k, len(self.contacts) - 1)] - shift, 0.0])
+
+    def lines(self, i: int) -> tuple[list[np.ndarray], np.ndarray | None]:
+        """Polylines and point masses of sample ``i``, world frame."""
+        o = self.origin(i)
+        x = self.traj.states[i]
+        slope = self.model.slope
+        lines = [_rotate(line + o, slope) for line in self.model.skeleton(x)]
+        masses: Any = getattr(self.model, "skeleton_masses", None)
+        dots = _rotate(masses(x) + o, slope) if masses is not None else None
+        return lines, dots
+
+    def ground(self) -> np.ndarray:
+        return _rotate(np.array([[-1.0, 0.0], [self.contacts[-1] + 1.0, 0.0]]), self.model.slope)
+
+
 def plot_strobe(
     traj: Trajectory, ax: Axes | None = None, frames: int = 12, title: str | None = None
 ) -> Axes:
     """A stick-figure strobe of the walker going down the slope."""
     ax = _axes(ax)
-    model = traj.model
-    if model is None:
-        raise ValueError("traj: needs the model that made it (Model.simulate sets it)")
-    slope = model.slope
-    contacts = [0.0]
-    for k in range(traj.steps):
-        before = _state_before_event(traj, k)
-        contacts.append(contacts[-1] + model.step_length(before, traj.section_states[k]))
-    t = traj.times
-    picks = np.unique(np.linspace(0, len(t) - 1, max(frames, 2)).round().astype(int))
-    events = list(traj.event_times)
+    place = _Placement(traj)
+    picks = np.unique(np.linspace(0, len(traj.times) - 1, max(frames, 2)).round().astype(int))
     cmap = _cmap()
     for j, i in enumerate(picks):
-        k = int(np.searchsorted(events, t[i], side="right")) if events else 0
-        # the sample just before an event belongs to the old step
-        if k > 0 and i + 1 < len(t) and t[i] == events[k - 1] and (i == 0 or t[i - 1] != t[i]):
-            k -= 1
-        kk = min(k, len(contacts) - 1, traj.section_states.shape[0] - 1)
-        shift = model.contact_origin(traj.section_states[kk])
-        origin = np.array([contacts[min(k, len(contacts) - 1)] - shift, 0.0])
         color = cmap(j / max(len(picks) - 1, 1))
-        for line in model.skeleton(traj.states[i]):
-            w = _rotate(line + origin, slope)
+        lines, dots = place.lines(int(i))
+        for w in lines:
             ax.plot(w[:, 0], w[:, 1], color=color, lw=1.5, solid_capstyle="round")
-        masses: Any = getattr(model, "skeleton_masses", None)
-        if masses is not None:
-            w = _rotate(masses(traj.states[i]) + origin, slope)
-            ax.plot(w[:, 0], w[:, 1], "o", color=color, ms=5)
-    span = np.array([[-1.0, 0.0], [contacts[-1] + 1.0, 0.0]])
-    g = _rotate(span, slope)
+        if dots is not None:
+            ax.plot(dots[:, 0], dots[:, 1], "o", color=color, ms=5)
+    g = place.ground()
     ax.plot(g[:, 0], g[:, 1], color="k", lw=1)
     ax.set_aspect("equal")
     ax.set_xlabel("x")
@@ -97,6 +121,66 @@ def plot_strobe(
     if title:
         ax.set_title(title)
     return ax
+
+
+def animate(
+    traj: Trajectory,
+    path: str | None = None,
+    fps: int = 25,
+    frames: int | None = None,
+    title: str | None = None,
+) -> Any:
+    """An animation of the walker going down the slope, in real time at
+    ``fps`` frames per second of simulated time (or ``frames`` frames spread
+    over the trajectory). Saved to ``path`` when given (.gif with Pillow,
+    other suffixes with matplotlib's default movie writer). Returns the
+    matplotlib ``FuncAnimation``. Simulate with ``dt`` for smooth motion."""
+    import matplotlib.pyplot as plt
+    from matplotlib import animation
+
+    place = _Placement(traj)
+    t = traj.times
+    if t.size < 2:
+        raise ValueError("traj: needs at least two samples")
+    n = frames if frames is not None else max(2, int(round((t[-1] - t[0]) * fps)) + 1)
+    if n < 2:
+        raise ValueError(f"frames: must be at least 2, got {n}")
+    picks = [int(i) for i in np.searchsorted(t, np.linspace(t[0], t[-1], n)).clip(0, len(t) - 1)]
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    g = place.ground()
+    ax.plot(g[:, 0], g[:, 1], color="k", lw=1)
+    first_lines, first_dots = place.lines(picks[0])
+    artists = [
+        ax.plot(w[:, 0], w[:, 1], color="C0", lw=2, solid_capstyle="round")[0] for w in first_lines
+    ]
+    dot_artist = None
+    if first_dots is not None:
+        dot_artist = ax.plot(first_dots[:, 0], first_dots[:, 1], "o", color="C3", ms=7)[0]
+    all_pts = np.vstack(
+        [np.vstack(place.lines(i)[0]) for i in picks[:: max(1, len(picks) // 20)]] + [g]
+    )
+    pad = 0.2 * max(1.0, float(np.ptp(all_pts[:, 1])))
+    ax.set_xlim(all_pts[:, 0].min() - pad, all_pts[:, 0].max() + pad)
+    ax.set_ylim(all_pts[:, 1].min() - pad, all_pts[:, 1].max() + pad)
+    ax.set_aspect("equal")
+    if title:
+        ax.set_title(title)
+    clock = ax.text(0.01, 0.95, "", transform=ax.transAxes, va="top")
+
+    def update(j: int) -> list[Any]:
+        lines, dots = place.lines(picks[j])
+        for a, w in zip(artists, lines, strict=False):
+            a.set_data(w[:, 0], w[:, 1])
+        if dot_artist is not None and dots is not None:
+            dot_artist.set_data(dots[:, 0], dots[:, 1])
+        clock.set_text(f"t = {t[picks[j]]:.2f}")
+        return [*artists, clock]
+
+    anim = animation.FuncAnimation(fig, update, frames=len(picks), interval=1000 / fps, blit=False)
+    if path is not None:
+        writer = animation.PillowWriter(fps=fps) if str(path).lower().endswith(".gif") else None
+        anim.save(path, writer=writer)
+    return anim
 
 
 def _cmap() -> Any:

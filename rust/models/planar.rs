@@ -359,6 +359,25 @@ impl PlanarWalker {
         self.kneed
     }
 
+    /// For each internal state entry, the section state entry it copies (the
+    /// swing shank follows the locked swing thigh; kneed walkers add the stop).
+    fn enter_map(&self) -> &'static [usize] {
+        if self.kneed {
+            &[0, 1, 1, 2, 3, 3]
+        } else {
+            &[0, 1, 2, 3]
+        }
+    }
+
+    /// For each section state entry, the internal state entry it is.
+    fn leave_map(&self) -> &'static [usize] {
+        if self.kneed {
+            &[0, 1, 3, 4]
+        } else {
+            &[0, 1, 2, 3]
+        }
+    }
+
     /// Number of angles of the internal state.
     fn ndof(&self) -> usize {
         if self.kneed { 3 } else { 2 }
@@ -1005,55 +1024,29 @@ impl HybridModel for PlanarWalker {
         3
     }
     fn enter(&self, x: &[f64], out: &mut [f64]) {
+        for (o, &j) in out.iter_mut().zip(self.enter_map()) {
+            *o = x[j];
+        }
         if self.kneed {
-            out[0] = x[0];
-            out[1] = x[1];
-            out[2] = x[1] + self.p.knee_stop;
-            out[3] = x[2];
-            out[4] = x[3];
-            out[5] = x[3];
-        } else {
-            out[..4].copy_from_slice(&x[..4]);
+            out[2] += self.p.knee_stop;
         }
     }
     fn enter_jacobian(&self, _x: &[f64], jac: &mut [f64]) {
         jac.fill(0.0);
-        if self.kneed {
-            // 6 x 4
-            jac[0] = 1.0;
-            jac[4 + 1] = 1.0;
-            jac[8 + 1] = 1.0;
-            jac[12 + 2] = 1.0;
-            jac[16 + 3] = 1.0;
-            jac[20 + 3] = 1.0;
-        } else {
-            for i in 0..4 {
-                jac[i * 4 + i] = 1.0;
-            }
+        for (i, &j) in self.enter_map().iter().enumerate() {
+            jac[i * 4 + j] = 1.0;
         }
     }
     fn leave(&self, x: &[f64], out: &mut [f64]) {
-        if self.kneed {
-            out[0] = x[0];
-            out[1] = x[1];
-            out[2] = x[3];
-            out[3] = x[4];
-        } else {
-            out[..4].copy_from_slice(&x[..4]);
+        for (o, &j) in out.iter_mut().zip(self.leave_map()) {
+            *o = x[j];
         }
     }
     fn leave_jacobian(&self, _x: &[f64], jac: &mut [f64]) {
         jac.fill(0.0);
-        if self.kneed {
-            // 4 x 6
-            jac[0] = 1.0;
-            jac[6 + 1] = 1.0;
-            jac[12 + 3] = 1.0;
-            jac[18 + 4] = 1.0;
-        } else {
-            for i in 0..4 {
-                jac[i * 4 + i] = 1.0;
-            }
+        let n = self.dim();
+        for (i, &j) in self.leave_map().iter().enumerate() {
+            jac[i * n + j] = 1.0;
         }
     }
     fn initial_mode(&self, x: &[f64]) -> usize {

@@ -50,6 +50,13 @@ fn shielded<T>(f: impl FnOnce() -> Result<T, CoreError>) -> PyResult<T> {
     }
 }
 
+/// A finite 1-D state of exactly `n` entries.
+fn state<'a>(a: &'a PyReadonlyArray1<'_, f64>, n: usize, name: &str) -> PyResult<&'a [f64]> {
+    let x = vector(a, name)?;
+    hybrid::check_sized(x, n, name).map_err(to_py)?;
+    Ok(x)
+}
+
 fn vector<'a>(a: &'a PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<&'a [f64]> {
     a.as_slice().map_err(|_| {
         PyValueError::new_err(format!("{name}: must be a contiguous 1-D float64 array"))
@@ -87,9 +94,7 @@ impl Engine {
         x: &'a PyReadonlyArray1<'_, f64>,
     ) -> PyResult<(&'a PlanarWalker, &'a [f64])> {
         let w = self.planar_model()?;
-        let x = vector(x, "x")?;
-        hybrid::check_sized(x, w.dim(), "x").map_err(to_py)?;
-        Ok((w, x))
+        Ok((w, state(x, w.dim(), "x")?))
     }
 }
 
@@ -192,8 +197,7 @@ impl Engine {
         py: Python<'py>,
         x: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
-        let x = vector(&x, "x")?;
-        hybrid::check_state(&*self.model, x, "x").map_err(to_py)?;
+        let x = state(&x, self.model.state_dim(), "x")?;
         let mut out = vec![0.0; self.model.dim()];
         self.model.enter(x, &mut out);
         Ok(out.into_pyarray(py))
@@ -490,8 +494,7 @@ impl Engine {
         py: Python<'py>,
         x: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
-        let x = vector(&x, "x")?;
-        hybrid::check_state(&*self.model, x, "x").map_err(to_py)?;
+        let x = state(&x, self.model.state_dim(), "x")?;
         let mut z = vec![0.0; self.model.section_dim()];
         self.model.project(x, &mut z);
         Ok(z.into_pyarray(py))
@@ -524,8 +527,7 @@ impl Engine {
         py: Python<'py>,
         x: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        let x = vector(&x, "x")?;
-        hybrid::check_state(&*self.model, x, "x").map_err(to_py)?;
+        let x = state(&x, self.model.state_dim(), "x")?;
         let (n, k) = (self.model.state_dim(), self.model.section_dim());
         let mut j = vec![0.0; n * k];
         self.model.project_jacobian(x, &mut j);
@@ -542,8 +544,7 @@ impl Engine {
         x: PyReadonlyArray1<'py, f64>,
         mode: usize,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
-        let x = vector(&x, "x")?;
-        hybrid::check_sized(x, self.model.dim(), "x").map_err(to_py)?;
+        let x = state(&x, self.model.dim(), "x")?;
         let mut dx = vec![0.0; self.model.dim()];
         self.model.rhs(mode, x, &mut dx);
         Ok(dx.into_pyarray(py))
@@ -552,16 +553,14 @@ impl Engine {
     /// Total mechanical energy at `x`.
     #[pyo3(signature = (x, mode=0))]
     fn energy(&self, x: PyReadonlyArray1<'_, f64>, mode: usize) -> PyResult<f64> {
-        let x = vector(&x, "x")?;
-        hybrid::check_sized(x, self.model.dim(), "x").map_err(to_py)?;
+        let x = state(&x, self.model.dim(), "x")?;
         Ok(self.model.energy(mode, x))
     }
 
     /// Kinetic energy at `x`.
     #[pyo3(signature = (x, mode=0))]
     fn kinetic_energy(&self, x: PyReadonlyArray1<'_, f64>, mode: usize) -> PyResult<f64> {
-        let x = vector(&x, "x")?;
-        hybrid::check_sized(x, self.model.dim(), "x").map_err(to_py)?;
+        let x = state(&x, self.model.dim(), "x")?;
         Ok(self.model.kinetic_energy(mode, x))
     }
 }
