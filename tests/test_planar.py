@@ -321,3 +321,23 @@ def test_equivalent_legs_match_mass_centre_and_inertia():
         equivalent_legs(a, b, inertia=1e-6)
     with pytest.raises(ValueError, match="mass"):
         equivalent_legs(a, b, mass=1.0)
+
+
+def test_garcia_walker_with_the_shank_mass_behind_scuffs_below_about_0_04():
+    # docs/planar-walkers.md: the variant whose scuffing limit matches the thesis
+    x = np.array([0.1257, -0.3197, -0.9495, -0.6018])
+    clearances = []
+    for s in (0.036, 0.044):
+        w = pw.Walker2D.garcia_physical(slope=s, shank_com_offset=-0.025)
+        g = pw.find_gait(w, w.lift(w.project(x)))
+        x = g.state
+        clearances.append(g.min_foot_clearance)
+        assert g.min_knee_torque > 0  # the stance knee locks
+    assert clearances[0] < 0 < clearances[1]
+    assert any(
+        "scuffing" in f
+        for f in pw.find_gait(
+            pw.Walker2D.garcia_physical(slope=0.036, shank_com_offset=-0.025),
+            [0.1257, -0.3197, -0.9495, -0.6018],
+        ).flags
+    )

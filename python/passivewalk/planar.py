@@ -325,19 +325,24 @@ class Walker2D(Model):
         )
 
     @classmethod
-    def garcia_physical(cls, slope: float = 0.036, epsilon_t: float = 0.097) -> Walker2D:
+    def garcia_physical(
+        cls, slope: float = 0.036, epsilon_t: float = 0.097, shank_com_offset: float = 0.025
+    ) -> Walker2D:
         """Garcia's physical kneed walker (thesis fig. 4.3, SI): thigh
         l = 0.35, m = 2.345, r = 0.099, c = 0.091; shank l = 0.46, w = 0.025,
         m = 1.013, r = 0.197, c = 0.17; foot radius 0.2; g = 9.81. ``epsilon_t``
         is the angle between the stance thigh and the line from the hip to the
         foot centre; it fixes the fore-aft foot-centre offset:
-        foot_offset = (l_t + l_s - R) tan(epsilon_t), forward."""
+        foot_offset = (l_t + l_s - R) tan(epsilon_t), forward.
+        ``shank_com_offset`` is the shank's w, forward positive as everywhere
+        here; docs/planar-walkers.md shows what -0.025 (backward) gives."""
         lt, ls, r = 0.35, 0.46, 0.2
         offset = (lt + ls - r) * math.tan(v.finite(epsilon_t, "epsilon_t"))
+        w_s = v.finite(shank_com_offset, "shank_com_offset")
         return cls(
             slope,
             Segment(2.345, 0.099, lt, 0.091, 0.0),
-            Segment(1.013, 0.197, ls, 0.17, 0.025),
+            Segment(1.013, 0.197, ls, 0.17, w_s),
             foot_radius=r,
             foot_offset=offset,
             gravity=9.81,
