@@ -99,9 +99,9 @@ fn combine_fixed<const N: usize>(
     k: &[f64],
 ) {
     let mut acc = [0.0; N];
-    for (j, &a) in coeffs.iter().enumerate() {
+    let (rows, _) = k.as_chunks::<N>();
+    for (&a, row) in coeffs.iter().zip(rows) {
         if a != 0.0 {
-            let row: &[f64; N] = k[j * N..(j + 1) * N].try_into().expect("stage row");
             for i in 0..N {
                 acc[i] += a * row[i];
             }

@@ -57,3 +57,14 @@ def test_animation_moves_the_walker_down_the_slope(tmp_path):
     advance = np.hypot(*(hips[-1] - hips[0]))
     assert advance == pytest.approx(2 * g.step_length, rel=1e-6)
     assert hips[-1][0] > hips[0][0] and hips[-1][1] < hips[0][1]
+
+
+def test_gait_command_on_planar_presets(capsys):
+    assert cli.main(["gait", "--model", "compass", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    g = out["gaits"]["reference"]
+    # Goswami's compass gait at 3 degrees: eigenvalues -0.19973 +- 0.54448i, 0.13157
+    assert abs(g["max_abs_eigenvalue"] - abs(complex(-0.19973, 0.54448))) < 1e-4
+    assert cli.main(["gait", "--model", "mcgeer-kneed"]) == 0
+    text = capsys.readouterr().out
+    assert "Walker2D" in text and "yes" in text

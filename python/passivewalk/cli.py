@@ -12,11 +12,23 @@ from pathlib import Path
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model, RimlessWheel, Simplest
 
+PLANAR_PRESETS = {
+    "compass": "compass_goswami",
+    "mcgeer-kneed": "mcgeer_kneed",
+    "hsu-chen": "hsu_chen_kneed",
+}
+
 
 def _model(args: argparse.Namespace) -> Model:
+    if args.model in PLANAR_PRESETS:
+        from .planar import Walker2D
+
+        preset = getattr(Walker2D, PLANAR_PRESETS[args.model])
+        return preset() if args.slope is None else preset(slope=args.slope)
+    slope = 0.009 if args.slope is None else args.slope
     if args.model == "simplest":
-        return Simplest(slope=args.slope)
-    return RimlessWheel(slope=args.slope, half_angle=args.half_angle)
+        return Simplest(slope=slope)
+    return RimlessWheel(slope=slope, half_angle=args.half_angle)
 
 
 def _eig(e: complex) -> str:
@@ -39,11 +51,8 @@ def gait_table(rows: list[tuple[str, Gait]]) -> str:
 
 def cmd_gait(args: argparse.Namespace) -> int:
     model = _model(args)
-    names = (
-        [args.gait]
-        if args.gait
-        else (["long", "short"] if args.model == "simplest" else ["rolling"])
-    )
+    defaults = {"simplest": ["long", "short"], "rimless": ["rolling"]}
+    names = [args.gait] if args.gait else defaults.get(args.model, ["reference"])
     rows = []
     for name in names:
         try:
@@ -103,9 +112,14 @@ def main(argv: list[str] | None = None) -> int:
     d.add_argument("--out", default="passivewalk-demo", help="folder for the PNG plots")
     d.set_defaults(func=cmd_demo)
     g = sub.add_parser("gait", help="find gait cycles and print their stability")
-    g.add_argument("--model", choices=["simplest", "rimless"], default="simplest")
-    g.add_argument("--slope", type=float, default=0.009, help="slope angle in radians")
-    g.add_argument("--gait", choices=["long", "short", "rolling"], default=None)
+    g.add_argument("--model", choices=["simplest", "rimless", *PLANAR_PRESETS], default="simplest")
+    g.add_argument(
+        "--slope",
+        type=float,
+        default=None,
+        help="slope angle in radians (default: 0.009, or the planar preset's own)",
+    )
+    g.add_argument("--gait", choices=["long", "short", "rolling", "reference"], default=None)
     g.add_argument(
         "--half-angle", type=float, default=math.pi / 8, help="rimless wheel spoke half-angle"
     )

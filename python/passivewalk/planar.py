@@ -276,7 +276,9 @@ class Walker2D(Model):
         m = 0.1, r = 0.135, l = 0.46, c = 0.20; shank m = 0.062, r = 0.186,
         l = 0.54, c = 0.24, w = 0.01; foot radius 0.2; 68% of the mass at the
         hip (0.6885); slope 0.0456; l = g = 1. The foot-centre offset is not
-        printed in the paper: ``foot_offset`` (default 0, on the shank axis)."""
+        printed in the paper: ``foot_offset`` (default 0.04, see
+        docs/planar-walkers.md). At the default slope and offset the
+        reference guess is our converged period-one gait."""
         return cls(
             slope,
             Segment(0.1, 0.135, 0.46, 0.20),
@@ -285,6 +287,7 @@ class Walker2D(Model):
             foot_radius=0.2,
             foot_offset=foot_offset,
             gravity=1.0,
+            reference_gait=(0.311762341, -0.411679133, -0.367128844, -0.174536353),
             source="McGeer 1990, passive walking with knees",
         )
 
