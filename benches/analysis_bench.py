@@ -20,24 +20,13 @@ import os
 import time
 
 import numpy as np
-from scipy.integrate import solve_ivp
+from scipy_reference import simplest_stride
 
 import passivewalk as pw
 
 
 def scipy_stride(x0: np.ndarray, slope: float, tol: float) -> bool:
-    def rhs(t: float, y: np.ndarray) -> list[float]:
-        th, thd, ph, _ = y
-        s = math.sin(th - slope)
-        return [thd, s, y[3], s + math.sin(ph) * (thd * thd - math.cos(th - slope))]
-
-    def heelstrike(t: float, y: np.ndarray) -> float:
-        return y[2] - 2.0 * y[0] if y[0] < 0.0 else -1.0
-
-    heelstrike.terminal = True  # type: ignore[attr-defined]
-    heelstrike.direction = 1  # type: ignore[attr-defined]
-    sol = solve_ivp(rhs, (0.0, 20.0), x0, method="DOP853", rtol=tol, atol=tol, events=heelstrike)
-    return bool(sol.t_events[0].size)
+    return simplest_stride(x0, slope, tol) is not None
 
 
 def scipy_time_per_stride(states: np.ndarray, slopes: np.ndarray, tol: float) -> float:

@@ -11,51 +11,20 @@ with their ratio; then the batch throughput of ``strides`` on 1 and 2 cores.
 from __future__ import annotations
 
 import argparse
-import math
 import os
-import time
 
 import numpy as np
-from scipy.integrate import solve_ivp
+from scipy_reference import best_of, simplest_stride
 
 import passivewalk as pw
 
 SLOPE = 0.009
 
 
-def simplest_rhs(t: float, y: np.ndarray) -> list[float]:
-    th, thd, ph, _ = y
-    s = math.sin(th - SLOPE)
-    return [thd, s, y[3], s + math.sin(ph) * (thd * thd - math.cos(th - SLOPE))]
-
-
-def heelstrike(t: float, y: np.ndarray) -> float:
-    # only past mid-stance: the crossing near mid-stance is scuffing, and the
-    # state starts on the surface (a naive event would report t = 0)
-    return y[2] - 2.0 * y[0] if y[0] < 0.0 else -1.0
-
-
-heelstrike.terminal = True  # type: ignore[attr-defined]
-heelstrike.direction = 1  # type: ignore[attr-defined]
-
-
 def scipy_stride(x0: np.ndarray, tol: float) -> tuple[np.ndarray, float]:
-    sol = solve_ivp(
-        simplest_rhs, (0.0, 20.0), x0, method="DOP853", rtol=tol, atol=tol, events=heelstrike
-    )
-    t = float(sol.t_events[0][0])
-    th, thd, _, _ = sol.y_events[0][0]
-    c = math.cos(2 * th)
-    return np.array([-th, c * thd, -2 * th, c * (1 - c) * thd]), t
-
-
-def best_of(fn, repeats: int) -> float:
-    best = math.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+    r = simplest_stride(x0, SLOPE, tol)
+    assert r is not None, "SciPy found no heelstrike"
+    return r
 
 
 def main() -> None:

@@ -19,10 +19,10 @@ from __future__ import annotations
 
 import argparse
 import math
-import time
 
 import numpy as np
 from scipy.integrate import solve_ivp
+from scipy_reference import best_of
 
 import passivewalk as pw
 
@@ -411,15 +411,6 @@ def scipy_stride(
             mode, y = LOCKED, w.kneestrike(xm)
         else:
             raise RuntimeError(f"the walker fell: {KINDS[gid]}")
-
-
-def best_of(fn, repeats: int) -> float:
-    best = math.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 def gait_state(model: pw.Walker2D) -> np.ndarray:
