@@ -378,10 +378,9 @@ class Walker2D(Model):
         slope_of_line = foot_offset / along  # fore-aft per unit distance down the leg
         if shank is None:
             leg = dataclasses.replace(thigh, com_offset=thigh.com * slope_of_line)
-            return cls(
+            return cls.straight(
                 slope,
                 leg,
-                None,
                 hip_mass=hip_mass,
                 foot_radius=foot_radius,
                 foot_offset=foot_offset,

@@ -33,17 +33,20 @@ pub const KNEE_UNLOCK: usize = 2;
 pub const KNEESTRIKE: usize = 3;
 pub const EARLY_HEELSTRIKE: usize = 4;
 
+const HEELSTRIKE_GUARD: Guard = Guard {
+    id: HEELSTRIKE,
+    direction: Direction::Falling,
+    kind: "heelstrike",
+};
+const FALL_GUARD: Guard = Guard {
+    id: FALL,
+    direction: Direction::Falling,
+    kind: "fall",
+};
+
 static GUARDS_PRE: [Guard; 3] = [
-    Guard {
-        id: HEELSTRIKE,
-        direction: Direction::Falling,
-        kind: "heelstrike",
-    },
-    Guard {
-        id: FALL,
-        direction: Direction::Falling,
-        kind: "fall",
-    },
+    HEELSTRIKE_GUARD,
+    FALL_GUARD,
     Guard {
         id: KNEE_UNLOCK,
         direction: Direction::Falling,
@@ -61,24 +64,9 @@ static GUARDS_FREE: [Guard; 3] = [
         direction: Direction::Falling,
         kind: "heelstrike before kneestrike",
     },
-    Guard {
-        id: FALL,
-        direction: Direction::Falling,
-        kind: "fall",
-    },
+    FALL_GUARD,
 ];
-static GUARDS_LOCKED: [Guard; 2] = [
-    Guard {
-        id: HEELSTRIKE,
-        direction: Direction::Falling,
-        kind: "heelstrike",
-    },
-    Guard {
-        id: FALL,
-        direction: Direction::Falling,
-        kind: "fall",
-    },
-];
+static GUARDS_LOCKED: [Guard; 2] = [HEELSTRIKE_GUARD, FALL_GUARD];
 
 /// One rigid segment of a leg.
 #[derive(Clone, Copy, Debug, PartialEq)]
