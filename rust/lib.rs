@@ -9,6 +9,7 @@ pub mod error;
 pub mod hybrid;
 pub mod integrator;
 pub mod models;
+pub mod multibody;
 pub mod sweep;
 pub mod tableau;
 

@@ -2,12 +2,15 @@
 //! (one segment, or thigh and shank joined by a knee with a hyperextension
 //! stop), a hip point mass, round feet, an optional hip spring and damper.
 //!
-//! Equations of motion come from one recursive Newton-Euler pass over the
-//! chain stance shank -> stance thigh -> (hip) -> swing thigh -> swing shank,
-//! with the rolling contact of the stance foot as the base joint and gravity
-//! as an upward acceleration of the base. Impacts (kneestrike, heelstrike) are
-//! solved in the general impulse form with Lagrange multipliers. Everything
-//! is generic over the scalar, so exact Jacobians come from dual numbers.
+//! The walker is a [`Tree`] of the multibody core, filled once in
+//! [`PlanarWalker::new`]: the stance shank (or straight stance leg) is the
+//! root on a rolling arc, then stance thigh, swing thigh and swing shank hang
+//! from it by planar joints; the hip mass is lumped into the stance thigh.
+//! Equations of motion, knee torques, energies, momenta and both impacts
+//! (kneestrike in the rolling coordinates, heelstrike in extended
+//! coordinates) come from the core's recursive algorithms on that tree.
+//! Everything is generic over the scalar, so exact Jacobians come from dual
+//! numbers.
 //!
 //! Coordinates are absolute angles from the slope normal (MODELS.md section 1).
 //! Internal state: kneed `(q_st, q_th, q_sh, rates)` (the stance knee is locked;
@@ -17,9 +20,13 @@
 // `!(x > 0.0)` is meant: it rejects NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::dual::{Dual, Real, solve, solve2, solve3};
+use crate::dual::{Dual, Real, solve2, solve3};
 use crate::error::{CoreError, non_negative, positive, slope as check_slope};
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
+use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion, spring_energy};
+use crate::multibody::impact::{contact_rows, extended_mass, free_tree, quadratic, solve_impact};
+use crate::multibody::tree::{BaseKind, Body, CoordinateMap, Joint, Tree};
+use crate::multibody::{C3, Plane};
 
 /// Modes of a step.
 pub const LOCKED_PRE: usize = 0;
@@ -163,87 +170,114 @@ pub struct ImpactReport {
 
 type V2<T> = (T, T);
 
-#[inline(always)]
-fn dvec<T: Real>(s: T, c: T) -> V2<T> {
-    (s, -c)
-}
-#[inline(always)]
-fn fvec<T: Real>(s: T, c: T) -> V2<T> {
-    (c, s)
-}
-#[inline(always)]
-fn add<T: Real>(a: V2<T>, b: V2<T>) -> V2<T> {
-    (a.0 + b.0, a.1 + b.1)
-}
-#[inline(always)]
-fn sub<T: Real>(a: V2<T>, b: V2<T>) -> V2<T> {
-    (a.0 - b.0, a.1 - b.1)
-}
-#[inline(always)]
-fn scalef<T: Real>(a: V2<T>, k: f64) -> V2<T> {
-    (a.0 * k, a.1 * k)
-}
-#[inline(always)]
-fn cross<T: Real>(a: V2<T>, b: V2<T>) -> T {
-    a.0 * b.1 - a.1 * b.0
-}
-/// Point on a segment at (w, c) in its frame: c d + w f.
-#[inline(always)]
-fn local<T: Real>(sc: V2<T>, c: f64, w: f64) -> V2<T> {
-    let d = dvec(sc.0, sc.1);
-    let f = fvec(sc.0, sc.1);
-    add(scalef(d, c), scalef(f, w))
-}
-/// d/da of `local`: c f - w d.
-#[inline(always)]
-fn local_da<T: Real>(sc: V2<T>, c: f64, w: f64) -> V2<T> {
-    let d = dvec(sc.0, sc.1);
-    let f = fvec(sc.0, sc.1);
-    sub(scalef(f, c), scalef(d, w))
-}
-/// Acceleration of a point at r from a reference point with acceleration acc
-/// on a body with angular velocity w and acceleration al.
-#[inline(always)]
-fn point_acc<T: Real>(acc: V2<T>, al: T, w: T, r: V2<T>) -> V2<T> {
-    (
-        acc.0 - al * r.1 - w * w * r.0,
-        acc.1 + al * r.0 - w * w * r.1,
-    )
+/// Coordinate maps of the modes: joint variables (stance-foot angle,
+/// stance knee, hip, swing knee) from the absolute angles.
+#[derive(Clone, Debug)]
+struct Maps {
+    /// Every angle free (positions always use this map).
+    free: CoordinateMap,
+    /// Swing knee held at its stop (kneed walkers); `free` otherwise.
+    locked: CoordinateMap,
 }
 
-/// A segment of the walker as the impact and momentum code sees it.
-#[derive(Clone, Copy)]
-struct Body {
-    seg: Segment,
-    /// Index of its angle among (stance thigh, stance shank, swing thigh, swing shank).
-    angle: usize,
-    /// Its angle's column among the extended coordinates' angles.
-    col: usize,
-    /// (angle, column) of the thigh it hangs from (shanks), or None (thighs hang from the hip).
-    parent: Option<(usize, usize)>,
-    swing: bool,
-}
-
-/// Results of one Newton-Euler pass.
-struct Rnea<T> {
-    /// Generalised forces on the absolute angles.
-    q: [T; 3],
-    /// Moment the stance shank must transmit to the stance thigh at the knee.
-    stance_knee: T,
-    /// Moment the swing thigh must transmit to the swing shank at the knee.
-    swing_knee: T,
+/// Fill the multibody description of the walker: bodies, joints, named
+/// points, coordinate maps. Local coordinates are (forward, 0, up along the
+/// segment): a point c down a segment and w ahead of it is (w, 0, -c).
+fn describe(p: &PlanarParams, lf: f64) -> (Tree, Maps) {
+    let r = p.foot_radius;
+    let wf = p.foot_offset;
+    let th = p.thigh;
+    let base = BaseKind::RollingArc { radius: r };
+    let seg = |name, s: &Segment, com: C3| Body::segment(name, s.mass, s.gyration, com);
+    let hip_joint = |at: C3| Joint::planar(at).with_spring(p.hip_stiffness, p.hip_damping);
+    let foot: C3 = [wf, 0.0, -lf];
+    match p.shank {
+        Some(sh) => {
+            // root: stance shank, origin at its foot centre
+            let knee_on_shank: C3 = [-wf, 0.0, lf];
+            let mut tree = Tree::new(
+                base,
+                seg("stance shank", &sh, [sh.com_offset - wf, 0.0, lf - sh.com]),
+            );
+            let mut st_thigh = seg(
+                "stance thigh",
+                &th,
+                [th.com_offset, 0.0, th.length - th.com],
+            );
+            st_thigh.add_point_mass(p.hip_mass, [0.0, 0.0, th.length]);
+            let b1 = tree.add(0, Joint::planar(knee_on_shank), st_thigh);
+            let b2 = tree.add(
+                b1,
+                hip_joint([0.0, 0.0, th.length]),
+                seg("swing thigh", &th, [th.com_offset, 0.0, -th.com]),
+            );
+            let b3 = tree.add(
+                b2,
+                Joint::planar([0.0, 0.0, -th.length]),
+                seg("swing shank", &sh, [sh.com_offset, 0.0, -sh.com]),
+            );
+            tree.name_point("stance foot centre", 0, [0.0; 3]);
+            tree.name_point("stance knee", b1, [0.0; 3]);
+            tree.name_point("hip", b1, [0.0, 0.0, th.length]);
+            tree.name_point("swing knee", b3, [0.0; 3]);
+            tree.name_point("swing foot centre", b3, foot);
+            let stop = p.knee_stop;
+            // q = (stance thigh, swing thigh, swing shank) absolute angles
+            let mut free = CoordinateMap::new(4, 3);
+            free.set(0, &[(0, 1.0)], stop)
+                .set(1, &[], -stop)
+                .set(2, &[(1, 1.0), (0, -1.0)], 0.0)
+                .set(3, &[(2, 1.0), (1, -1.0)], 0.0);
+            let mut locked = CoordinateMap::new(4, 2);
+            locked
+                .set(0, &[(0, 1.0)], stop)
+                .set(1, &[], -stop)
+                .set(2, &[(1, 1.0), (0, -1.0)], 0.0)
+                .set(3, &[], stop);
+            (tree, Maps { free, locked })
+        }
+        None => {
+            let hip_on_leg: C3 = [-wf, 0.0, lf];
+            let mut stance = seg("stance leg", &th, [th.com_offset - wf, 0.0, lf - th.com]);
+            stance.add_point_mass(p.hip_mass, hip_on_leg);
+            let mut tree = Tree::new(base, stance);
+            let b1 = tree.add(
+                0,
+                hip_joint(hip_on_leg),
+                seg("swing leg", &th, [th.com_offset, 0.0, -th.com]),
+            );
+            tree.name_point("stance foot centre", 0, [0.0; 3]);
+            tree.name_point("hip", 0, hip_on_leg);
+            tree.name_point("swing foot centre", b1, foot);
+            let mut free = CoordinateMap::new(2, 2);
+            free.set(0, &[(0, 1.0)], 0.0)
+                .set(1, &[(1, 1.0), (0, -1.0)], 0.0);
+            (
+                tree,
+                Maps {
+                    locked: free.clone(),
+                    free,
+                },
+            )
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
 pub struct PlanarWalker {
     pub p: PlanarParams,
     kneed: bool,
-    /// Distance from the last segment's proximal joint to the foot centre.
-    lf: f64,
     /// Angle of the hip-to-foot-centre line from the thigh axis.
     beta: f64,
     g_vec: V2<f64>,
     leg_length: f64,
+    /// The walker on its rolling stance foot, and on a free base (impacts).
+    tree: Tree,
+    free: Tree,
+    maps: Maps,
+    /// Indices of the named points the guards use.
+    hip: usize,
+    swing_foot: usize,
 }
 
 impl PlanarWalker {
@@ -333,18 +367,36 @@ impl PlanarWalker {
         }
         let (gs, gc) = p.slope.sin_cos();
         let leg_length = p.thigh.length + p.shank.map(|s| s.length).unwrap_or(0.0);
+        let (tree, maps) = describe(&p, lf);
         Ok(PlanarWalker {
             kneed,
-            lf,
             beta: leg_f.atan2(leg_d),
             g_vec: (p.gravity * gs, -p.gravity * gc),
             leg_length,
+            free: free_tree::<Plane, f64>(&tree),
+            hip: tree
+                .points
+                .iter()
+                .position(|p| p.name == "hip")
+                .expect("hip"),
+            swing_foot: tree
+                .points
+                .iter()
+                .position(|p| p.name == "swing foot centre")
+                .expect("swing foot"),
+            tree,
+            maps,
             p,
         })
     }
 
     pub fn kneed(&self) -> bool {
         self.kneed
+    }
+
+    /// The multibody description the walker runs on.
+    pub fn tree(&self) -> &Tree {
+        &self.tree
     }
 
     /// For each internal state entry, the section state entry it copies (the
@@ -384,179 +436,79 @@ impl PlanarWalker {
         self.beta
     }
 
-    /// Angles (stance thigh, stance shank, swing thigh, swing shank) from the
-    /// internal state; for straight legs the "shank" angles equal the thigh's.
-    fn angles<T: Real>(&self, x: &[T]) -> [T; 4] {
-        if self.kneed {
-            [x[0], x[0] + self.p.knee_stop, x[1], x[2]]
-        } else {
-            [x[0], x[0], x[1], x[1]]
-        }
-    }
+    // ----- the multibody core on this walker -------------------------------
 
-    /// Foot centre relative to the hip for a leg at thigh angle / shank angle.
-    fn foot_rel<T: Real>(&self, th: V2<T>, sh: V2<T>) -> V2<T> {
-        if self.kneed {
-            add(
-                local(th, self.p.thigh.length, 0.0),
-                local(sh, self.lf, self.p.foot_offset),
-            )
-        } else {
-            local(th, self.lf, self.p.foot_offset)
-        }
-    }
-
-    // ----- the Newton-Euler pass -----------------------------------------
-
-    fn rnea<T: Real>(&self, q: &[T], qd: &[T], qdd: &[T], gravity: bool) -> Rnea<T> {
-        let a = self.angles(q);
-        self.rnea_sc(&a.map(|v| v.sin_cos()), qd, qdd, gravity)
-    }
-
-    /// The pass with the sines and cosines of the four segment angles given.
-    fn rnea_sc<T: Real>(&self, sc: &[V2<T>; 4], qd: &[T], qdd: &[T], gravity: bool) -> Rnea<T> {
-        let p = &self.p;
-        let r = p.foot_radius;
-        let zero = T::cst(0.0);
-        let base = if gravity {
-            (T::cst(-self.g_vec.0), T::cst(-self.g_vec.1))
-        } else {
-            (zero, zero)
-        };
-        let th = p.thigh;
-        if self.kneed {
-            let sh = p.shank.expect("kneed walker has a shank");
-            let (w1, al1) = (qd[0], qdd[0]);
-            let (w2, al2) = (qd[1], qdd[1]);
-            let (w3, al3) = (qd[2], qdd[2]);
-            // B0 stance shank, reference: foot centre C
-            let acc_c = (base.0 - al1 * r, base.1);
-            let r_k0 = scalef(local(sc[1], self.lf, p.foot_offset), -1.0);
-            let r_c0 = add(r_k0, local(sc[1], sh.com, sh.com_offset));
-            let acc_k = point_acc(acc_c, al1, w1, r_k0);
-            let acc_c0 = point_acc(acc_c, al1, w1, r_c0);
-            // B1 stance thigh, reference: stance knee K
-            let r_h1 = scalef(local(sc[0], th.length, 0.0), -1.0);
-            let r_c1 = add(r_h1, local(sc[0], th.com, th.com_offset));
-            let acc_h = point_acc(acc_k, al1, w1, r_h1);
-            let acc_c1 = point_acc(acc_k, al1, w1, r_c1);
-            // B2 swing thigh, reference: hip H
-            let r_k2 = local(sc[2], th.length, 0.0);
-            let r_c2 = local(sc[2], th.com, th.com_offset);
-            let acc_k2 = point_acc(acc_h, al2, w2, r_k2);
-            let acc_c2 = point_acc(acc_h, al2, w2, r_c2);
-            // B3 swing shank, reference: swing knee
-            let r_c3 = local(sc[3], sh.com, sh.com_offset);
-            let acc_c3 = point_acc(acc_k2, al3, w3, r_c3);
-            // backward pass
-            let f3 = scalef(acc_c3, sh.mass);
-            let n3 = al3 * sh.inertia() + cross(r_c3, f3);
-            let fi2 = scalef(acc_c2, th.mass);
-            let f2 = add(fi2, f3);
-            let n2 = al2 * th.inertia() + cross(r_c2, fi2) + n3 + cross(r_k2, f3);
-            let fi1 = scalef(acc_c1, th.mass);
-            let fh = scalef(acc_h, p.hip_mass);
-            let f1 = add(add(fi1, fh), f2);
-            let n1 = al1 * th.inertia() + cross(r_c1, fi1) + cross(r_h1, add(fh, f2)) + n2;
-            let fi0 = scalef(acc_c0, sh.mass);
-            let f0 = add(fi0, f1);
-            let n0 = al1 * sh.inertia() + cross(r_c0, fi0) + cross(r_k0, f1) + n1;
-            let roll = n0 - f0.0 * r;
-            Rnea {
-                q: [roll - n2, n2 - n3, n3],
-                stance_knee: n1,
-                swing_knee: n3,
-            }
-        } else {
-            let (s1, c1) = sc[0];
-            let (s2, c2) = sc[2];
-            let (w1, al1) = (qd[0], qdd[0]);
-            let (w2, al2) = (qd[1], qdd[1]);
-            let acc_c = (base.0 - al1 * r, base.1);
-            let r_h0 = scalef(local((s1, c1), self.lf, p.foot_offset), -1.0);
-            let r_c0 = add(r_h0, local((s1, c1), th.com, th.com_offset));
-            let acc_h = point_acc(acc_c, al1, w1, r_h0);
-            let acc_c0 = point_acc(acc_c, al1, w1, r_c0);
-            let r_c1 = local((s2, c2), th.com, th.com_offset);
-            let acc_c1 = point_acc(acc_h, al2, w2, r_c1);
-            let f1 = scalef(acc_c1, th.mass);
-            let n1 = al2 * th.inertia() + cross(r_c1, f1);
-            let fi0 = scalef(acc_c0, th.mass);
-            let fh = scalef(acc_h, p.hip_mass);
-            let f0 = add(add(fi0, fh), f1);
-            let n0 = al1 * th.inertia() + cross(r_c0, fi0) + cross(r_h0, add(fh, f1)) + n1;
-            let roll = n0 - f0.0 * r;
-            Rnea {
-                q: [roll - n1, n1, zero],
-                stance_knee: zero,
-                swing_knee: zero,
-            }
-        }
-    }
-
-    /// Mass matrix (k x k, k = ndof) and bias h (gravity, velocity products,
-    /// minus the hip spring and damper), so that M q'' + h = 0.
-    fn mass_and_bias<T: Real>(&self, q: &[T], qd: &[T], m: &mut [T; 9], h: &mut [T; 3]) {
+    /// The pose at internal state `x` and its joint rates. The stance foot
+    /// centre is at (-R a, R), a the stance foot's angle (rolling from the
+    /// origin at a = 0).
+    #[inline(always)]
+    fn pose_only<T: Real + Send + Sync + 'static>(&self, x: &[T]) -> Pose<'_, Plane, T> {
         let k = self.ndof();
-        let zero = T::cst(0.0);
-        let zeros = [zero; 3];
-        let sc = self.angles(q).map(|v| v.sin_cos());
-        let b = self.rnea_sc(&sc, qd, &zeros[..k], true);
-        h[..k].copy_from_slice(&b.q[..k]);
-        // hip spring and damper: internal torque on the hip's relative angle
-        if self.p.hip_stiffness != 0.0 || self.p.hip_damping != 0.0 {
-            let tau =
-                -((q[1] - q[0]) * self.p.hip_stiffness) - (qd[1] - qd[0]) * self.p.hip_damping;
-            h[0] = h[0] + tau;
-            h[1] = h[1] - tau;
-        }
-        for j in 0..k {
-            let mut e = [zero; 3];
-            e[j] = T::cst(1.0);
-            let c = self.rnea_sc(&sc, &zeros[..k], &e[..k], false);
-            for i in 0..k {
-                m[i * k + j] = c.q[i];
-            }
-        }
+        let s = self.maps.free.apply(&x[..k], true);
+        let r = self.p.foot_radius;
+        Pose::<Plane, T>::new(&self.tree, &s, (s[0] * (-r), T::cst(r)))
+    }
+
+    /// The pose and the joint rates at internal state `x`.
+    #[inline(always)]
+    fn pose<T: Real + Send + Sync + 'static>(&self, x: &[T]) -> (Pose<'_, Plane, T>, [T; 10]) {
+        let k = self.ndof();
+        (self.pose_only(x), self.maps.free.apply(&x[k..2 * k], false))
     }
 
     /// Accelerations in `mode`; returns false if the mass matrix is singular.
-    fn accelerations<T: Real>(&self, mode: usize, x: &[T], qdd: &mut [T; 3]) -> bool {
-        let k = self.ndof();
-        let (q, qd) = x.split_at(k);
-        let mut m = [T::cst(0.0); 9];
-        let mut h = [T::cst(0.0); 3];
-        self.mass_and_bias(q, qd, &mut m, &mut h);
-        if k == 3 && mode != FREE {
-            // knee locked: q3 = q2 + stop, reduce with T = [[1,0],[0,1],[0,1]]
-            let mr = [m[0], m[1] + m[2], m[3] + m[6], m[4] + m[5] + m[7] + m[8]];
-            let mut br = [-h[0], -(h[1] + h[2])];
-            if !solve2(&mr, &mut br) {
-                return false;
-            }
-            qdd[0] = br[0];
-            qdd[1] = br[1];
-            qdd[2] = br[1];
-            true
-        } else {
-            let mut b = [-h[0], -h[1], -h[2]];
-            let ok = if k == 3 {
-                solve3(&m, &mut b)
-            } else {
-                let mut b2 = [b[0], b[1]];
-                let r = solve2(&[m[0], m[1], m[2], m[3]], &mut b2);
-                b[..2].copy_from_slice(&b2);
-                r
-            };
-            if !ok {
-                return false;
-            }
-            qdd[..k].copy_from_slice(&b[..k]);
-            true
-        }
+    fn accelerations<T: Real + Send + Sync + 'static>(
+        &self,
+        mode: usize,
+        x: &[T],
+        qdd: &mut [T; 3],
+    ) -> bool {
+        let pose = self.pose_only(x);
+        self.accelerations_at(&pose, mode, x, qdd)
     }
 
-    fn rhs_generic<T: Real>(&self, mode: usize, x: &[T], dx: &mut [T]) {
+    /// Accelerations in `mode` at the pose of `x`.
+    fn accelerations_at<T: Real + Send + Sync + 'static>(
+        &self,
+        pose: &Pose<'_, Plane, T>,
+        mode: usize,
+        x: &[T],
+        qdd: &mut [T; 3],
+    ) -> bool {
+        let k = self.ndof();
+        let zero = T::cst(0.0);
+        let g = (T::cst(self.g_vec.0), T::cst(self.g_vec.1));
+        let mut m = [zero; 9];
+        let mut h = [zero; 3];
+        if k == 3 && mode != FREE {
+            // swing knee held at its stop: two coordinates
+            equations_of_motion(pose, &self.maps.locked, &x[k..k + 2], g, &mut m, &mut h);
+            let mut b = [-h[0], -h[1]];
+            if !solve2(&[m[0], m[1], m[2], m[3]], &mut b) {
+                return false;
+            }
+            qdd[0] = b[0];
+            qdd[1] = b[1];
+            qdd[2] = b[1];
+            return true;
+        }
+        equations_of_motion(pose, &self.maps.free, &x[k..2 * k], g, &mut m, &mut h);
+        let mut b = [-h[0], -h[1], -h[2]];
+        let ok = if k == 3 {
+            solve3(&m, &mut b)
+        } else {
+            let mut b2 = [b[0], b[1]];
+            let r = solve2(&[m[0], m[1], m[2], m[3]], &mut b2);
+            b[..2].copy_from_slice(&b2);
+            r
+        };
+        if ok {
+            qdd[..k].copy_from_slice(&b[..k]);
+        }
+        ok
+    }
+
+    fn rhs_generic<T: Real + Send + Sync + 'static>(&self, mode: usize, x: &[T], dx: &mut [T]) {
         let k = self.ndof();
         let mut qdd = [T::cst(f64::NAN); 3];
         if !self.accelerations(mode, x, &mut qdd) {
@@ -568,48 +520,62 @@ impl PlanarWalker {
 
     /// (stance knee locking torque, swing knee stop torque) in `mode`:
     /// positive means the stop pushes (holds); negative, it would have to pull.
-    pub fn knee_torques<T: Real>(&self, mode: usize, x: &[T]) -> (T, T) {
+    pub fn knee_torques<T: Real + Send + Sync + 'static>(&self, mode: usize, x: &[T]) -> (T, T) {
         if !self.kneed {
             return (T::cst(0.0), T::cst(0.0));
         }
-        let k = 3;
         let mut qdd = [T::cst(0.0); 3];
-        self.accelerations(mode, x, &mut qdd);
-        let r = self.rnea(&x[..k], &x[k..], &qdd, true);
-        // the hip spring acts across the hip only; knee moments are unaffected
-        (r.stance_knee, -r.swing_knee)
+        let (pose, sd) = self.pose(x);
+        self.accelerations_at(&pose, mode, x, &mut qdd);
+        let sdd = self.maps.free.apply(&qdd, false);
+        let g = (T::cst(self.g_vec.0), T::cst(self.g_vec.1));
+        // the transmitted moments at the knees (the hip spring acts across
+        // the hip only and does not enter them)
+        let loads = pose.inverse_dynamics(Some(&sd[..4]), &sdd[..4], Some(g));
+        (loads.tau[1], -loads.tau[3])
     }
 
     // ----- geometry ------------------------------------------------------
 
+    fn named<T: Real + Send + Sync + 'static>(
+        &self,
+        pose: &Pose<'_, Plane, T>,
+        name: &str,
+    ) -> V2<T> {
+        let (b, l) = self.tree.point(name);
+        pose.point(b, &l)
+    }
+
     /// Hip, stance foot centre, swing foot centre (slope frame, stance foot centre
     /// taken at x = -R * (stance shank angle), y = R).
-    pub fn points<T: Real>(&self, x: &[T]) -> (V2<T>, V2<T>, V2<T>) {
-        let a = self.angles(x);
-        let sc: [V2<T>; 4] = a.map(|v| v.sin_cos());
+    pub fn points<T: Real + Send + Sync + 'static>(&self, x: &[T]) -> (V2<T>, V2<T>, V2<T>) {
+        let (pose, _) = self.pose(x);
+        (
+            self.named(&pose, "hip"),
+            pose.origin[0],
+            self.named(&pose, "swing foot centre"),
+        )
+    }
+
+    /// A named point at internal state `x`, walking only its chain.
+    fn point_at<T: Real + Send + Sync + 'static>(&self, x: &[T], point: usize) -> V2<T> {
+        let k = self.ndof();
+        let s = self.maps.free.apply(&x[..k], true);
         let r = self.p.foot_radius;
-        let c1 = (a[1] * (-r), T::cst(r));
-        let h = sub(c1, self.foot_rel(sc[0], sc[1]));
-        let c2 = add(h, self.foot_rel(sc[2], sc[3]));
-        (h, c1, c2)
+        let p = &self.tree.points[point];
+        chain_point::<Plane, T>(&self.tree, &s, (s[0] * (-r), T::cst(r)), p.body, &p.local)
     }
 
     /// Height of the swing foot's lowest point above the slope.
-    fn swing_height<T: Real>(&self, x: &[T]) -> T {
-        let a = self.angles(x);
-        let sc: [V2<T>; 4] = a.map(|v| v.sin_cos());
-        let st = self.foot_rel(sc[0], sc[1]);
-        let sw = self.foot_rel(sc[2], sc[3]);
-        sw.1 - st.1
+    fn swing_height<T: Real + Send + Sync + 'static>(&self, x: &[T]) -> T {
+        self.point_at(x, self.swing_foot).1 - self.p.foot_radius
     }
 
-    fn hip_height<T: Real>(&self, x: &[T]) -> T {
-        let a = self.angles(x);
-        let sc: [V2<T>; 4] = a.map(|v| v.sin_cos());
-        T::cst(self.p.foot_radius) - self.foot_rel(sc[0], sc[1]).1
+    fn hip_height<T: Real + Send + Sync + 'static>(&self, x: &[T]) -> T {
+        self.point_at(x, self.hip).1
     }
 
-    fn guard_generic<T: Real>(&self, mode: usize, id: usize, x: &[T]) -> T {
+    fn guard_generic<T: Real + Send + Sync + 'static>(&self, mode: usize, id: usize, x: &[T]) -> T {
         match id {
             HEELSTRIKE | EARLY_HEELSTRIKE => self.swing_height(x),
             FALL => self.hip_height(x),
@@ -620,302 +586,102 @@ impl PlanarWalker {
 
     // ----- impacts -------------------------------------------------------
 
-    /// Segment centres of mass, inertias and angle columns for the extended
-    /// coordinates (x_H, y_H, angles...). Returns per body: (mass, inertia,
-    /// angle column, com relative to H, d com / d angle for each angle).
-    fn ext_dim(&self) -> usize {
-        2 + if self.kneed { 4 } else { 2 }
-    }
-
-    /// The segments: four for kneed legs, two for straight ones.
-    fn bodies(&self) -> Vec<Body> {
-        let th = self.p.thigh;
-        match self.p.shank {
-            Some(sh) => vec![
-                Body {
-                    seg: th,
-                    angle: 0,
-                    col: 0,
-                    parent: None,
-                    swing: false,
-                },
-                Body {
-                    seg: sh,
-                    angle: 1,
-                    col: 1,
-                    parent: Some((0, 0)),
-                    swing: false,
-                },
-                Body {
-                    seg: th,
-                    angle: 2,
-                    col: 2,
-                    parent: None,
-                    swing: true,
-                },
-                Body {
-                    seg: sh,
-                    angle: 3,
-                    col: 3,
-                    parent: Some((2, 2)),
-                    swing: true,
-                },
-            ],
-            None => vec![
-                Body {
-                    seg: th,
-                    angle: 0,
-                    col: 0,
-                    parent: None,
-                    swing: false,
-                },
-                Body {
-                    seg: th,
-                    angle: 2,
-                    col: 1,
-                    parent: None,
-                    swing: true,
-                },
-            ],
-        }
-    }
-
-    /// Extended mass matrix (ne x ne) at angles a, row-major.
-    fn ext_mass<T: Real>(&self, a: &[T; 4], me: &mut [T]) {
-        let ne = self.ext_dim();
-        for v in me.iter_mut() {
-            *v = T::cst(0.0);
-        }
-        let sc: [V2<T>; 4] = a.map(|v| v.sin_cos());
-        let th = self.p.thigh;
-        let mut jc = [(T::cst(0.0), T::cst(0.0)); 6];
-        for b in self.bodies() {
-            let seg = b.seg;
-            for v in jc.iter_mut() {
-                *v = (T::cst(0.0), T::cst(0.0));
-            }
-            jc[0] = (T::cst(1.0), T::cst(0.0));
-            jc[1] = (T::cst(0.0), T::cst(1.0));
-            jc[2 + b.col] = local_da(sc[b.angle], seg.com, seg.com_offset);
-            if let Some((pa, pc)) = b.parent {
-                jc[2 + pc] = local_da(sc[pa], th.length, 0.0);
-            }
-            for i in 0..ne {
-                for j in 0..ne {
-                    me[i * ne + j] =
-                        me[i * ne + j] + (jc[i].0 * jc[j].0 + jc[i].1 * jc[j].1) * seg.mass;
-                }
-            }
-            let ii = 2 + b.col;
-            me[ii * ne + ii] = me[ii * ne + ii] + T::cst(seg.inertia());
-        }
-        me[0] = me[0] + T::cst(self.p.hip_mass);
-        me[ne + 1] = me[ne + 1] + T::cst(self.p.hip_mass);
-    }
-
-    /// Centre of mass of a body relative to the hip, and its velocity
-    /// relative to the hip for extended angle rates `rates`.
-    fn body_com(&self, b: &Body, sc: &[V2<f64>; 4], rates: &[f64]) -> (V2<f64>, V2<f64>) {
-        let (seg, th) = (b.seg, self.p.thigh);
-        let mut r = local(sc[b.angle], seg.com, seg.com_offset);
-        let mut vel = scalef(local_da(sc[b.angle], seg.com, seg.com_offset), rates[b.col]);
-        if let Some((pa, pc)) = b.parent {
-            r = add(r, local(sc[pa], th.length, 0.0));
-            vel = add(vel, scalef(local_da(sc[pa], th.length, 0.0), rates[pc]));
-        }
-        (r, vel)
-    }
-
-    /// d(foot centre - hip)/d(angle) columns for one leg: (thigh col, shank col).
-    fn foot_rel_da<T: Real>(&self, th: V2<T>, sh: V2<T>) -> (V2<T>, V2<T>) {
-        if self.kneed {
-            (
-                local_da(th, self.p.thigh.length, 0.0),
-                local_da(sh, self.lf, self.p.foot_offset),
-            )
-        } else {
-            (
-                local_da(th, self.lf, self.p.foot_offset),
-                (T::cst(0.0), T::cst(0.0)),
-            )
-        }
-    }
-
-    /// Extended velocities (x_H', y_H', angle rates) from the internal state,
-    /// with the stance foot rolling.
-    fn ext_velocity<T: Real>(&self, x: &[T]) -> Vec<T> {
-        let k = self.ndof();
-        let a = self.angles(x);
-        let sc: [V2<T>; 4] = a.map(|v| v.sin_cos());
-        let rates: [T; 4] = if self.kneed {
-            [x[k], x[k], x[k + 1], x[k + 2]]
-        } else {
-            [x[k], x[k], x[k + 1], x[k + 1]]
-        };
-        let (dt, ds) = self.foot_rel_da(sc[0], sc[1]);
-        let r = self.p.foot_radius;
-        // H = C1 - rel, C1' = (-R a_sh', 0)
-        let hx = rates[1] * (-r) - dt.0 * rates[0] - ds.0 * rates[1];
-        let hy = -(dt.1 * rates[0]) - ds.1 * rates[1];
-        if self.kneed {
-            vec![hx, hy, rates[0], rates[1], rates[2], rates[3]]
-        } else {
-            vec![hx, hy, rates[0], rates[2]]
-        }
-    }
-
-    fn kinetic_generic<T: Real>(&self, x: &[T]) -> T {
-        let ne = self.ext_dim();
-        let a = self.angles(x);
-        let mut me = vec![T::cst(0.0); ne * ne];
-        self.ext_mass(&a, &mut me);
-        let v = self.ext_velocity(x);
-        let mut ke = T::cst(0.0);
-        for i in 0..ne {
-            for j in 0..ne {
-                ke = ke + v[i] * me[i * ne + j] * v[j];
-            }
-        }
-        ke * 0.5
-    }
-
-    /// Velocity Jacobian (2 x ne) of the material point of a foot at its contact
-    /// (lowest point), for the leg whose angle columns are (ct, cs).
-    fn contact_jacobian<T: Real>(&self, a: &[T; 4], swing: bool, jac: &mut [T]) {
-        let ne = self.ext_dim();
-        let sc: [V2<T>; 4] = a.map(|v| v.sin_cos());
-        let (it, is) = if swing { (2, 3) } else { (0, 1) };
-        let (dt, ds) = self.foot_rel_da(sc[it], sc[is]);
-        for v in jac.iter_mut() {
-            *v = T::cst(0.0);
-        }
-        jac[0] = T::cst(1.0);
-        jac[ne + 1] = T::cst(1.0);
-        let r = self.p.foot_radius;
-        if self.kneed {
-            let (ct, cs) = (2 + it, 2 + is);
-            jac[ct] = dt.0;
-            jac[ne + ct] = dt.1;
-            jac[cs] = ds.0 + r;
-            jac[ne + cs] = ds.1;
-        } else {
-            let ct = 2 + if swing { 1 } else { 0 };
-            jac[ct] = dt.0 + r;
-            jac[ne + ct] = dt.1;
-        }
-    }
-
     /// Heelstrike: plastic impact at the swing foot, no slip, the trailing
     /// foot leaves, both knees held locked through the impact; legs swap.
-    fn heelstrike_generic<T: Real>(&self, x: &[T], out: &mut [T]) -> ImpactReport {
-        let ne = self.ext_dim();
-        let a = self.angles(x);
-        let mut me = vec![T::cst(0.0); ne * ne];
-        self.ext_mass(&a, &mut me);
-        let v = self.ext_velocity(x);
+    fn heelstrike_generic<T: Real + Send + Sync + 'static>(
+        &self,
+        x: &[T],
+        out: &mut [T],
+    ) -> ImpactReport {
+        let (pose, sd) = self.pose(x);
+        let ext = pose.extended(&self.free);
+        let ne = self.free.nvars();
+        let nb = self.tree.bodies.len();
+        let zero = T::cst(0.0);
+        let mut me = [zero; 36];
+        extended_mass(&ext, &mut me[..ne * ne]);
+        let mut u = [zero; 6];
+        pose.extended_velocity(&sd, &mut u[..ne]);
+        let r = self.p.foot_radius;
+        // constraints: the swing foot's contact point stops; both knees stay
+        // locked (old stance knee as shank - thigh, old swing knee)
         let nc = if self.kneed { 4 } else { 2 };
-        let mut g = vec![T::cst(0.0); nc * ne];
-        self.contact_jacobian(&a, true, &mut g[..2 * ne]);
+        let mut g = [zero; 24];
+        let c2 = self.named(&pose, "swing foot centre");
+        contact_rows(&ext, nb - 1, (c2.0, c2.1 - r), &mut g[..2 * ne]);
         if self.kneed {
-            // old stance knee (shank - thigh) and old swing knee locked
-            g[2 * ne + 2] = T::cst(-1.0);
-            g[2 * ne + 3] = T::cst(1.0);
-            g[3 * ne + 4] = T::cst(-1.0);
+            g[2 * ne + 3] = T::cst(-1.0);
             g[3 * ne + 5] = T::cst(1.0);
         }
-        let n = ne + nc;
-        let mut kkt = vec![T::cst(0.0); n * n];
-        let mut rhs = vec![T::cst(0.0); n];
-        for i in 0..ne {
-            for j in 0..ne {
-                kkt[i * n + j] = me[i * ne + j];
-                rhs[i] = rhs[i] + me[i * ne + j] * v[j];
-            }
-        }
-        for c in 0..nc {
-            for j in 0..ne {
-                kkt[j * n + ne + c] = -g[c * ne + j];
-                kkt[(ne + c) * n + j] = g[c * ne + j];
-            }
-        }
-        let ok = solve(&mut kkt, &mut rhs, n, 1);
-        if !ok {
+        let mut up = [zero; 6];
+        let mut mu = [zero; 4];
+        if !solve_impact(
+            &me[..ne * ne],
+            &g[..nc * ne],
+            nc,
+            &u[..ne],
+            &mut up[..ne],
+            &mut mu[..nc],
+        ) {
             for o in out.iter_mut() {
                 *o = T::cst(f64::NAN);
             }
             return ImpactReport::default();
         }
-        let vp = &rhs[..ne];
-        // old stance contact point velocity after the impact
-        let mut j1 = vec![T::cst(0.0); 2 * ne];
-        self.contact_jacobian(&a, false, &mut j1);
-        let mut takeoff = T::cst(0.0);
-        for j in 0..ne {
-            takeoff = takeoff + j1[ne + j] * vp[j];
-        }
+        // absolute angles and rates of the bodies after the impact
         let k = self.ndof();
+        let m_after = ext.motion(&up[..ne]);
+        let c1 = pose.origin[0];
+        let takeoff = ext.point_velocity(&m_after, 0, (c1.0, c1.1 - r)).1;
+        let s = &pose.s;
         if self.kneed {
+            // (stance thigh, stance shank, swing thigh, swing shank)
+            let a = [
+                s[0] + s[1],
+                s[0],
+                s[0] + s[1] + s[2],
+                s[0] + s[1] + s[2] + s[3],
+            ];
             out[0] = a[2];
             out[1] = a[0];
             out[2] = a[1];
-            out[k] = vp[4];
-            out[k + 1] = vp[2];
-            out[k + 2] = vp[3];
+            out[k] = m_after.w[2];
+            out[k + 1] = m_after.w[1];
+            out[k + 2] = m_after.w[0];
         } else {
-            out[0] = a[2];
-            out[1] = a[0];
-            out[k] = vp[3];
-            out[k + 1] = vp[2];
+            out[0] = s[0] + s[1];
+            out[1] = s[0];
+            out[k] = m_after.w[1];
+            out[k + 1] = m_after.w[0];
         }
-        let mut ke_after = T::cst(0.0);
-        for i in 0..ne {
-            for j in 0..ne {
-                ke_after = ke_after + vp[i] * me[i * ne + j] * vp[j];
-            }
-        }
-        let mu = &rhs[ne..];
         ImpactReport {
             impulse: [mu[0].value(), mu[1].value()],
             stance_knee_impulse: if self.kneed { -mu[3].value() } else { 0.0 },
             swing_knee_impulse: if self.kneed { -mu[2].value() } else { 0.0 },
             takeoff_speed: takeoff.value(),
-            kinetic_before: self.kinetic_generic(x).value(),
-            kinetic_after: (ke_after * 0.5).value(),
+            kinetic_before: quadratic(&me[..ne * ne], &u[..ne]).value(),
+            kinetic_after: quadratic(&me[..ne * ne], &up[..ne]).value(),
         }
     }
 
     /// Kneestrike: plastic lock of the swing knee at its stop (ideal rolling
     /// contact, so the knee impulse is the only one in the generalised coordinates).
-    fn kneestrike_generic<T: Real>(&self, x: &[T], out: &mut [T]) {
+    fn kneestrike_generic<T: Real + Send + Sync + 'static>(&self, x: &[T], out: &mut [T]) {
         let k = 3;
-        let (q, qd) = x.split_at(k);
+        let pose = self.pose_only(x);
         let zero = T::cst(0.0);
         let mut m = [zero; 9];
-        let zeros = [zero; 3];
-        for j in 0..k {
-            let mut e = [zero; 3];
-            e[j] = T::cst(1.0);
-            let c = self.rnea(q, &zeros, &e, false);
-            for i in 0..k {
-                m[i * k + j] = c.q[i];
-            }
-        }
-        // [M -A^T; A 0] [qd+; lambda] = [M qd-; 0], A = (0, -1, 1)
-        let a = [0.0, -1.0, 1.0];
-        let mut kkt = [zero; 16];
-        let mut rhs = [zero; 4];
-        for i in 0..k {
-            for j in 0..k {
-                kkt[i * 4 + j] = m[i * k + j];
-                rhs[i] = rhs[i] + m[i * k + j] * qd[j];
-            }
-            kkt[i * 4 + 3] = T::cst(-a[i]);
-            kkt[12 + i] = T::cst(a[i]);
-        }
-        out[..k].copy_from_slice(q);
-        if solve(&mut kkt, &mut rhs, 4, 1) {
-            out[k..2 * k].copy_from_slice(&rhs[..3]);
-            out[2 * k - 1] = rhs[1]; // exactly locked
+        let mut h = [zero; 3];
+        let g = (zero, zero);
+        equations_of_motion(&pose, &self.maps.free, &[zero; 3], g, &mut m, &mut h);
+        // the swing knee's rate (shank - thigh) stops
+        let row = [zero, T::cst(-1.0), T::cst(1.0)];
+        let mut up = [zero; 3];
+        let mut mu = [zero; 1];
+        out[..k].copy_from_slice(&x[..k]);
+        if solve_impact(&m, &row, 1, &x[k..2 * k], &mut up, &mut mu) {
+            out[k..2 * k].copy_from_slice(&up);
+            out[2 * k - 1] = up[1]; // exactly locked
         } else {
             for o in out[k..].iter_mut() {
                 *o = T::cst(f64::NAN);
@@ -930,30 +696,22 @@ impl PlanarWalker {
     }
 
     /// Angular momentum about point `about` (slope frame, same origin as
-    /// [`points`]) and about the hip, of the whole walker and of the swing leg
-    /// about the hip: (whole about `about`, swing leg about hip, stance leg about hip).
+    /// [`Self::points`]) of the whole walker, and about the hip of the swing
+    /// leg and of the stance leg: (whole, swing leg, stance leg).
     pub fn angular_momenta(&self, x: &[f64], about: (f64, f64)) -> (f64, f64, f64) {
-        let a = self.angles(x);
-        let v = self.ext_velocity(x);
-        let (h, _, _) = self.points(x);
-        let sc: [V2<f64>; 4] = a.map(|v| v.sin_cos());
-        let hv = (v[0], v[1]);
-        let mut whole = self.p.hip_mass * cross(sub(h, about), hv);
-        let mut swing = 0.0;
-        let mut stance = 0.0;
-        for b in self.bodies() {
-            let (r, vel) = self.body_com(&b, &sc, &v[2..]);
-            let vabs = add(hv, vel);
-            let spin = b.seg.inertia() * v[2 + b.col];
-            whole += b.seg.mass * cross(sub(add(h, r), about), vabs) + spin;
-            let about_hip = b.seg.mass * cross(r, vabs) + spin;
-            if b.swing {
-                swing += about_hip;
-            } else {
-                stance += about_hip;
-            }
-        }
-        (whole, swing, stance)
+        let (pose, sd) = self.pose(x);
+        let hip = self.named(&pose, "hip");
+        let all: &[usize] = if self.kneed { &[0, 1, 2, 3] } else { &[0, 1] };
+        let (stance, swing): (&[usize], &[usize]) = if self.kneed {
+            (&[0, 1], &[2, 3])
+        } else {
+            (&[0], &[1])
+        };
+        (
+            pose.angular_momentum(&sd, about, all),
+            pose.angular_momentum(&sd, hip, swing),
+            pose.angular_momentum(&sd, hip, stance),
+        )
     }
 
     /// The swing foot's contact point (lowest point of its arc).
@@ -966,6 +724,11 @@ impl PlanarWalker {
     pub fn stance_contact(&self, x: &[f64]) -> (f64, f64) {
         let (_, c1, _) = self.points(x);
         (c1.0, 0.0)
+    }
+
+    fn kinetic_generic(&self, x: &[f64]) -> f64 {
+        let (pose, sd) = self.pose(x);
+        pose.kinetic_energy(&sd)
     }
 
     /// Jacobian of `f` at `x` (n = N entries) by one pass on dual numbers;
@@ -1155,18 +918,9 @@ impl HybridModel for PlanarWalker {
         jac[8 + 3] = 1.0;
     }
     fn energy(&self, _mode: usize, x: &[f64]) -> f64 {
-        // potential: -m g . r over the bodies and the hip, r absolute
-        let sc: [V2<f64>; 4] = self.angles(x).map(|v| v.sin_cos());
-        let (h, _, _) = self.points(x);
+        let (pose, sd) = self.pose(x);
         let g = self.g_vec;
-        let rates = [0.0; 4];
-        let mut pe = -self.p.hip_mass * (g.0 * h.0 + g.1 * h.1);
-        for b in self.bodies() {
-            let r = add(h, self.body_com(&b, &sc, &rates).0);
-            pe -= b.seg.mass * (g.0 * r.0 + g.1 * r.1);
-        }
-        let spring = 0.5 * self.p.hip_stiffness * (x[1] - x[0]).powi(2);
-        self.kinetic_generic(x) + pe + spring
+        pose.kinetic_energy(&sd) + pose.potential_energy(g) + spring_energy(&pose)
     }
     fn kinetic_energy(&self, _mode: usize, x: &[f64]) -> f64 {
         self.kinetic_generic(x)
