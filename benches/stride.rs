@@ -56,19 +56,6 @@ fn mcgeer_kneed(c: &mut Criterion) {
     g.bench_function("stride rtol=atol=1e-10", |b| {
         b.iter(|| stride(&w, black_box(&gait), &opts).unwrap())
     });
-    let old = _core::models::planar_legacy::PlanarWalker::new(
-        _core::models::planar_legacy::PlanarParams::mcgeer_kneed(0.04),
-    )
-    .unwrap();
-    g.bench_function("legacy rhs", |b| {
-        b.iter(|| old.rhs(FREE, black_box(&x6), &mut dx))
-    });
-    g.bench_function("legacy rhs jacobian", |b| {
-        b.iter(|| old.rhs_jacobian(FREE, black_box(&x6), &mut jac))
-    });
-    g.bench_function("legacy stride", |b| {
-        b.iter(|| stride(&old, black_box(&gait), &opts).unwrap())
-    });
     g.finish();
 }
 
