@@ -3,3 +3,4 @@
 pub mod planar;
 pub mod rimless;
 pub mod simplest;
+pub mod walker3d;

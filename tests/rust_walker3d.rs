@@ -1,0 +1,256 @@
+//! Engine-level checks of the 3-D walker: the planar limit, energy during a
+//! swing, momentum through heelstrike, exact Jacobians against differences.
+use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
+use _core::models::planar::{PlanarParams, PlanarWalker, Segment};
+use _core::models::walker3d::{HEELSTRIKE, Leg3D, SWING, Walker3D, Walker3DParams};
+
+fn leg(com_outward: f64, tilt: f64) -> Leg3D {
+    let (m, rx, ry, rz) = (1.0, 0.33, 0.326, 0.06);
+    let mut inertia = [
+        [m * rx * rx, 0.0, 0.0],
+        [0.0, m * ry * ry, 0.0],
+        [0.0, 0.0, m * rz * rz],
+    ];
+    inertia[0][2] = tilt;
+    inertia[2][0] = tilt;
+    Leg3D {
+        mass: m,
+        length: 1.0,
+        com: 0.37,
+        com_forward: 0.01,
+        com_outward,
+        inertia,
+    }
+}
+
+fn walker(h: f64, com_outward: f64, k: f64, c: f64, cs: f64) -> Walker3D {
+    Walker3D::new(Walker3DParams {
+        slope: 0.032,
+        gravity: 1.0,
+        leg: leg(com_outward, 0.002),
+        hip_mass: 0.5,
+        hip_spacing: h,
+        foot_radius: 0.3,
+        hip_stiffness: k,
+        hip_damping: c,
+        steering_damping: cs,
+    })
+    .unwrap()
+}
+
+fn planar() -> PlanarWalker {
+    let l = leg(0.0, 0.0);
+    PlanarWalker::new(PlanarParams {
+        slope: 0.032,
+        gravity: 1.0,
+        hip_mass: 0.5,
+        thigh: Segment {
+            mass: 1.0,
+            gyration: (l.inertia[1][1] / l.mass).sqrt(),
+            length: 1.0,
+            com: 0.37,
+            com_offset: 0.01,
+        },
+        shank: None,
+        foot_radius: 0.3,
+        foot_offset: 0.0,
+        knee_stop: 0.0,
+        hip_stiffness: 0.1,
+        hip_damping: 0.0,
+        lock_knees: false,
+    })
+    .unwrap()
+}
+
+#[test]
+fn planar_motion_equals_the_planar_walker() {
+    let w = Walker3D::new(Walker3DParams {
+        leg: leg(0.0, 0.0),
+        hip_stiffness: 0.1,
+        ..walker(0.0, 0.0, 0.0, 0.0, 0.0).p
+    })
+    .unwrap();
+    let p = planar();
+    let x2 = [0.21, -0.3, -1.1, 0.4];
+    // the planar stance foot centre sits at x = -R * angle
+    let x3 = [0.0, 0.0, 0.21, -0.3, 0.0, 0.0, -1.1, 0.4, -0.3 * 0.21, 0.0];
+    let (mut d2, mut d3) = ([0.0; 4], [0.0; 10]);
+    p.rhs(0, &x2, &mut d2);
+    w.rhs(SWING, &x3, &mut d3);
+    assert!(
+        d3[4].abs() < 1e-14 && d3[5].abs() < 1e-14,
+        "no lateral motion"
+    );
+    for (a, b) in [(d3[6], d2[2]), (d3[7], d2[3])] {
+        assert!((a - b).abs() < 1e-13, "pitch accelerations {a} vs {b}");
+    }
+    // the energies are the same function of the planar state
+    assert!((w.energy(SWING, &x3) - p.energy(0, &x2)).abs() < 1e-13);
+    // whole strides
+    let opts = StrideOptions::default();
+    let g2 = [0.2, -0.2, -0.3, 0.2];
+    let g3 = [0.0, 0.0, 0.2, -0.2, 0.0, 0.0, -0.3, 0.2];
+    let a = stride(&p, &g2, &opts).unwrap();
+    let b = stride(&w, &g3, &opts).unwrap();
+    assert_eq!(a.status, Status::Ok);
+    assert_eq!(b.status, Status::Ok);
+    assert!(
+        (a.period - b.period).abs() < 1e-9,
+        "{} vs {}",
+        a.period,
+        b.period
+    );
+    for (i, j) in [(0, 2), (1, 3), (2, 6), (3, 7)] {
+        assert!(
+            (a.state[i] - b.state[j]).abs() < 1e-9,
+            "{i}: {} vs {}",
+            a.state[i],
+            b.state[j]
+        );
+    }
+    for j in [0, 1, 4, 5] {
+        assert!(b.state[j].abs() < 1e-12);
+    }
+}
+
+#[test]
+fn energy_is_conserved_over_a_swing_without_dampers() {
+    let w = walker(0.15, 0.02, 0.2, 0.0, 0.0);
+    let x0 = [0.02, 0.03, 0.2, -0.2, 0.02, -0.05, -0.3, 0.2];
+    let opts = StrideOptions {
+        rtol: 1e-12,
+        atol: 1e-12,
+        record: true,
+        ..StrideOptions::default()
+    };
+    let out = stride(&w, &x0, &opts).unwrap();
+    let n = w.dim();
+    let mut x = vec![0.0; n];
+    w.enter(&x0, &mut x);
+    let e0 = w.energy(SWING, &x);
+    // every recorded state of the swing (the last row is after heelstrike)
+    let rows: Vec<&[f64]> = out.states.chunks(n).collect();
+    assert!(rows.len() > 5);
+    let mut worst: f64 = 0.0;
+    for r in &rows[..rows.len() - 1] {
+        worst = worst.max((w.energy(SWING, r) - e0).abs());
+    }
+    assert!(worst < 1e-10, "energy drift {worst}");
+    let last = rows[rows.len() - 2];
+    assert!(last[8].abs() > 1e-3, "the disk rolled");
+    // with the dampers it drops
+    let wd = walker(0.15, 0.02, 0.2, 0.3, 0.3);
+    let out = stride(&wd, &x0, &opts).unwrap();
+    let rows: Vec<&[f64]> = out.states.chunks(n).collect();
+    assert!(wd.energy(SWING, rows[rows.len() - 2]) < wd.energy(SWING, &x) - 1e-4);
+}
+
+#[test]
+fn heelstrike_conserves_momentum_about_the_new_contact() {
+    let w = walker(0.15, 0.02, 0.0, 0.0, 0.0);
+    // a pre-impact state near heelstrike (the map applies anywhere)
+    let x = [0.05, 0.04, -0.2, 0.22, 0.1, -0.2, -0.9, -0.5, 0.1, -0.02];
+    let p = w.points(&x);
+    let contact = p[4];
+    let (before, _) = w.angular_momenta(&x, contact);
+    let mut after_state = [0.0; 10];
+    w.reset(SWING, HEELSTRIKE, &x, &mut after_state);
+    let r = w.heelstrike_report(&x);
+    assert!(
+        r.kinetic_after < r.kinetic_before,
+        "a plastic impact loses energy"
+    );
+    // undo the mirror and the swap to read the new state in the old frame:
+    // recompute the momentum about the same contact from the new state's own
+    // frame: its stance contact is the old swing contact, mirrored
+    let pn = w.points(&after_state);
+    let (after, _) = w.angular_momenta(&after_state, pn[3]);
+    // mirror y -> -y of an angular momentum: (x, y, z) -> (-x, y, -z)
+    let mirrored = [-after[0], after[1], -after[2]];
+    for k in 0..3 {
+        assert!(
+            (before[k] - mirrored[k]).abs() < 1e-12,
+            "component {k}: {} vs {}",
+            before[k],
+            mirrored[k]
+        );
+    }
+}
+
+fn fd_check(f: impl Fn(&[f64], &mut [f64]), jac: &[f64], x: &[f64], nin: usize, tol: f64) {
+    let n = x.len();
+    let h = 1e-6;
+    for j in 0..nin {
+        let mut xp = x.to_vec();
+        let mut xm = x.to_vec();
+        xp[j] += h;
+        xm[j] -= h;
+        let mut fp = vec![0.0; n];
+        let mut fm = vec![0.0; n];
+        f(&xp, &mut fp);
+        f(&xm, &mut fm);
+        for i in 0..n {
+            let d = (fp[i] - fm[i]) / (2.0 * h);
+            assert!(
+                (d - jac[i * n + j]).abs() < tol,
+                "J[{i},{j}] = {} vs fd {d}",
+                jac[i * n + j]
+            );
+        }
+    }
+}
+
+#[test]
+fn dual_number_jacobians_match_finite_differences() {
+    let w = walker(0.15, 0.02, 0.2, 0.1, 0.1);
+    let x = [0.05, 0.04, -0.2, 0.22, 0.1, -0.2, -0.9, -0.5, 0.1, -0.02];
+    let mut j = vec![0.0; 100];
+    w.rhs_jacobian(SWING, &x, &mut j);
+    fd_check(|a, o| w.rhs(SWING, a, o), &j, &x, 10, 1e-7);
+    w.reset_jacobian(SWING, HEELSTRIKE, &x, &mut j);
+    fd_check(|a, o| w.reset(SWING, HEELSTRIKE, a, o), &j, &x, 10, 1e-7);
+    let mut g = vec![0.0; 10];
+    w.guard_gradient(SWING, HEELSTRIKE, &x, &mut g);
+    let mut gm = vec![0.0; 10];
+    for k in 0..10 {
+        let mut xp = x;
+        let mut xm = x;
+        xp[k] += 1e-6;
+        xm[k] -= 1e-6;
+        gm[k] = (w.guard(SWING, HEELSTRIKE, &xp) - w.guard(SWING, HEELSTRIKE, &xm)) / 2e-6;
+        assert!((gm[k] - g[k]).abs() < 1e-8);
+    }
+}
+
+#[test]
+fn the_section_constraint_holds_after_heelstrike() {
+    let w = walker(0.15, 0.02, 0.0, 0.0, 0.0);
+    let x = [0.05, 0.04, -0.2, 0.22, 0.1, -0.2, -0.9, -0.5, 0.0, 0.0];
+    // put the state on the heelstrike surface first: solve for the swing pitch
+    let mut xs = x;
+    for _ in 0..50 {
+        let g = w.guard(SWING, HEELSTRIKE, &xs);
+        let mut grad = [0.0; 10];
+        w.guard_gradient(SWING, HEELSTRIKE, &xs, &mut grad);
+        xs[3] -= g / grad[3];
+    }
+    assert!(w.guard(SWING, HEELSTRIKE, &xs).abs() < 1e-14);
+    let mut after = [0.0; 10];
+    w.reset(SWING, HEELSTRIKE, &xs, &mut after);
+    assert!(
+        w.guard(SWING, HEELSTRIKE, &after).abs() < 1e-13,
+        "both feet on the ground"
+    );
+    // lift(project(x)) = x on the section
+    let (mut z, mut back) = ([0.0; 7], [0.0; 8]);
+    w.project(&after[..8], &mut z);
+    w.lift(&z, &mut back);
+    for k in 0..8 {
+        assert!(
+            (back[k] - after[k]).abs() < 1e-12,
+            "{k}: {} vs {}",
+            back[k],
+            after[k]
+        );
+    }
+}
