@@ -177,8 +177,14 @@ def test_hsu_chen_kneed_walker_is_pinned():
     assert g.collision_loss == pytest.approx(work, rel=1e-9)
 
 
+# the "offset" reading of Garcia's walker (straight knee stop, foot centre forward
+# of the shank's end, shank mass forward): the preset before the survey of
+# docs/kneed-walkers.md chose another
+OFFSET_READING = dict(foot="offset", shank_com_offset=0.025)
+
+
 def test_garcia_physical_walker_is_pinned():
-    w = pw.Walker2D.garcia_physical(slope=0.07)
+    w = pw.Walker2D.garcia_physical(slope=0.07, **OFFSET_READING)
     g = pw.find_gait(w, [0.265, -0.459, -1.501, -0.694])
     np.testing.assert_allclose(g.state, GARCIA_070, atol=1e-7)
     np.testing.assert_allclose(
@@ -191,7 +197,7 @@ def test_garcia_physical_walker_is_pinned():
     assert g.collision_loss == pytest.approx(work, rel=1e-9)
 
 
-# our converged stable gait of Garcia's physical walker at slope 0.07 (see docs/planar-walkers.md)
+# our converged stable gait of the offset reading at slope 0.07 (see docs/kneed-walkers.md)
 GARCIA_070 = [0.26509684235119196, -0.459096842351192, -1.5008785475830615, -0.6940926952763149]
 
 
@@ -277,7 +283,7 @@ def test_bad_segments(field, value):
 
 
 def test_scuffing_and_buckling_are_reported_not_hidden():
-    w = pw.Walker2D.garcia_physical(slope=0.07)
+    w = pw.Walker2D.garcia_physical(slope=0.07, **OFFSET_READING)
     g = pw.find_gait(w, [0.265, -0.459, -1.501, -0.694])
     assert g.min_knee_torque < 0
     assert any("buckle" in f for f in g.flags)
@@ -328,7 +334,7 @@ def test_garcia_walker_with_the_shank_mass_behind_scuffs_below_about_0_04():
     x = np.array([0.1257, -0.3197, -0.9495, -0.6018])
     clearances = []
     for s in (0.036, 0.044):
-        w = pw.Walker2D.garcia_physical(slope=s, shank_com_offset=-0.025)
+        w = pw.Walker2D.garcia_physical(slope=s, foot="offset", shank_com_offset=-0.025)
         g = pw.find_gait(w, w.lift(w.project(x)))
         x = g.state
         clearances.append(g.min_foot_clearance)
@@ -337,7 +343,7 @@ def test_garcia_walker_with_the_shank_mass_behind_scuffs_below_about_0_04():
     assert any(
         "scuffing" in f
         for f in pw.find_gait(
-            pw.Walker2D.garcia_physical(slope=0.036, shank_com_offset=-0.025),
+            pw.Walker2D.garcia_physical(slope=0.036, foot="offset", shank_com_offset=-0.025),
             [0.1257, -0.3197, -0.9495, -0.6018],
         ).flags
     )

@@ -3,6 +3,7 @@ fixed-point checks of a given gait, and running chunks on an executor."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -17,13 +18,36 @@ from .models import Model
 GAIT_RESIDUAL = 1e-7
 
 
+def _dotted(model: Model, param: str) -> Any:
+    """The sub-parameter object named by the part of ``param`` before the dot
+    (a dataclass such as a Walker2D's ``thigh`` Segment), or None."""
+    head, _, tail = param.partition(".")
+    obj = model.params.get(head) if tail else None
+    if obj is None or not dataclasses.is_dataclass(obj) or "." in tail:
+        return None
+    if tail not in {f.name for f in dataclasses.fields(obj)}:
+        return None
+    return obj
+
+
 def check_param(model: Model, param: Any) -> str:
-    """The name of a model parameter, or ValueError naming ``param``."""
-    if not isinstance(param, str) or param not in model.params:
-        raise ValueError(
-            f"param: unknown parameter {param!r} for {type(model).__name__}; known: {sorted(model.params)}"
-        )
-    return param
+    """The name of a model parameter, or ValueError naming ``param``.
+
+    Besides the model's own parameters, a field of a sub-parameter is named
+    with a dot: ``"thigh.mass"``, ``"shank.com_offset"`` for a Walker2D."""
+    if isinstance(param, str) and (param in model.params or _dotted(model, param) is not None):
+        return param
+    raise ValueError(
+        f"param: unknown parameter {param!r} for {type(model).__name__}; known: "
+        f"{sorted(model.params)} (segment fields as 'thigh.mass', 'shank.com', ...)"
+    )
+
+
+def param_value(model: Model, param: str) -> Any:
+    """The value of parameter ``param`` (checked by :func:`check_param`)."""
+    if param in model.params:
+        return model.params[param]
+    return getattr(_dotted(model, param), param.partition(".")[2])
 
 
 def model_at(model: Model, param: str, value: float) -> Model:

@@ -5,16 +5,22 @@ two legs (say an outer pair and an inner pair) rarely come out of the shop
 with the same mass distribution. The model needs identical legs, so we add
 point masses to each so that both end with the same mass, centre of mass and
 moment of inertia about it.
+
+:func:`characteristics` and :func:`redesign` (thesis section 2.13): every gait
+characteristic of a candidate walker, and a gait followed through a sequence
+of changes of mass distribution, as in the design story of Table 2.1.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from . import _validate as v
+from ._validate import FloatArray
 
 
 @dataclass(frozen=True)
@@ -116,3 +122,122 @@ def equivalent_legs(
         float(j_target),
         (additions[0], additions[1]),
     )
+
+
+# ----- gait characteristics of a candidate design (thesis section 2.13) -----
+
+#: The characteristics Table 2.1 of the thesis lists for each design stage.
+TABLE_2_1 = ("max_eig", "min_foot_clearance", "min_knee_torque", "heelstrike_knee_impulse")
+
+
+def characteristics(model: Any, gait: Any) -> dict[str, Any]:
+    """Every characteristic of a candidate walker's gait, in one flat dict.
+
+    ``max_eig`` (largest section eigenvalue modulus), ``stable``,
+    ``eigenvalues``, ``period``, ``step_length``, ``speed``,
+    ``min_foot_clearance`` (lowest swing-foot height between passing the
+    stance foot and the top of the swing), ``min_knee_torque`` (lowest torque
+    the stop exerts to hold the stance knee locked; < 0 would buckle it),
+    ``heelstrike_knee_impulse`` (impulsive torque on the new stance knee at
+    heelstrike, "hstr imp" of Table 2.1; < 0 would unlock it),
+    ``swing_knee_impulse`` (the same on the new swing knee),
+    ``heelstrike_impulse`` (along and normal to the slope), ``takeoff_speed``,
+    the collision losses, ``cost_of_transport``, ``flags`` and ``works``
+    (stable, clears the ground, the stance knee locked with a positive torque
+    and kept locked at heelstrike: the "final" test of Table 2.1).
+    """
+    from .gait import Gait
+    from .planar import Walker2D
+
+    if not isinstance(model, Walker2D):
+        raise ValueError(f"model: must be a Walker2D, got {type(model).__name__}")
+    if not isinstance(gait, Gait):
+        raise ValueError(f"gait: must be a Gait from find_gait, got {type(gait).__name__}")
+    per_step = [model.characteristics(x) for x in _cycle(gait)]
+    first = per_step[0]
+    flags = tuple(sorted({f for c in per_step for f in c["flags"]}))
+    out: dict[str, Any] = {
+        "max_eig": gait.max_abs_eigenvalue,
+        "stable": gait.stable,
+        "eigenvalues": np.asarray(gait.section_eigenvalues),
+        "period": gait.period,
+        "step_length": gait.step_length,
+        "speed": gait.speed,
+        "min_foot_clearance": min(c["min_foot_clearance"] for c in per_step),
+        "min_knee_torque": min(c["min_knee_torque"] for c in per_step),
+        "heelstrike_knee_impulse": min(c["stance_knee_impulse"] for c in per_step),
+        "swing_knee_impulse": min(c["knee_impulse"] for c in per_step),
+        "heelstrike_impulse": first["heelstrike_impulse"],
+        "takeoff_speed": min(c["takeoff_speed"] for c in per_step),
+        "heelstrike_loss": gait.heelstrike_loss,
+        "kneestrike_loss": gait.kneestrike_loss,
+        "collision_loss": gait.collision_loss,
+        "cost_of_transport": gait.cost_of_transport,
+        "flags": flags,
+    }
+    # Table 2.1's test: the stance knee locked all step and at heelstrike. The
+    # new swing knee is not part of it: the thesis releases it at heelstrike
+    # (its fig. 2.12), while our engine holds it and only flags the sign.
+    knees = not model.kneed or (out["min_knee_torque"] > 0 and out["heelstrike_knee_impulse"] >= 0)
+    out["works"] = bool(gait.stable and out["min_foot_clearance"] > 0 and knees)
+    return out
+
+
+def _cycle(gait: Any) -> list[FloatArray]:
+    if gait.cycle_states is not None:
+        return [np.asarray(x) for x in gait.cycle_states]
+    return [np.asarray(gait.state)]
+
+
+@dataclass(frozen=True)
+class Stage:
+    """One design stage: its label, the walker, its gait and characteristics."""
+
+    label: str
+    model: Any
+    gait: Any
+    characteristics: dict[str, Any]
+
+
+def redesign(
+    model: Any,
+    gait: Any,
+    stages: list[tuple[str, dict[str, float]]],
+    substeps: int = 8,
+) -> list[Stage]:
+    """Walk a gait through a sequence of design changes.
+
+    ``stages`` is a list of ``(label, changes)``, ``changes`` a dict of
+    Walker2D parameters (segment fields as ``"thigh.mass"``) to set at that
+    stage. Between stages every changed parameter moves linearly in
+    ``substeps`` steps and the gait is followed by Newton's method from the
+    previous one (a continuation in the design). Returns the starting stage
+    ("start") and every stage with its characteristics. GaitNotFound is
+    raised, naming the stage, if the gait is lost on the way.
+    """
+    from ._common import check_param, param_value
+    from .gait import GaitNotFound, find_gait
+
+    substeps = v.positive_int(substeps, "substeps")
+    out = [Stage("start", model, gait, characteristics(model, gait))]
+    m, g = model, gait
+    for label, changes in stages:
+        if not isinstance(changes, dict) or not changes:
+            raise ValueError(f"stages: stage {label!r} must change at least one parameter")
+        start = {k: float(param_value(m, check_param(m, k))) for k in changes}
+        for k in range(1, substeps + 1):
+            f = k / substeps
+            step = {p: (1 - f) * start[p] + f * float(val) for p, val in changes.items()}
+            mk = m.replace(**step)
+            try:
+                g = find_gait(mk, g.state, period=g.strides)
+            except GaitNotFound as exc:
+                raise GaitNotFound(
+                    exc.reason,
+                    f"gait lost in stage {label!r} at {f:.0%} of the way ({exc})",
+                    exc.residual,
+                    exc.state,
+                ) from None
+        m = mk
+        out.append(Stage(label, m, g, characteristics(m, g)))
+    return out

@@ -327,27 +327,95 @@ class Walker2D(Model):
             source="Hsu Chen 2007",
         )
 
+    #: Where the foot centre of Garcia's physical walker sits (thesis fig. 4.1
+    #: leaves it open; docs/kneed-walkers.md compares them).
+    GARCIA_FEET = ("lowest-point", "knee-angle", "offset", "line")
+
     @classmethod
     def garcia_physical(
-        cls, slope: float = 0.036, epsilon_t: float = 0.097, shank_com_offset: float = 0.025
+        cls,
+        slope: float = 0.036,
+        epsilon_t: float = 0.097,
+        shank_com_offset: float = -0.025,
+        foot: str = "lowest-point",
+        com_from: str = "proximal",
+        hip_mass: float = 0.0,
     ) -> Walker2D:
-        """Garcia's physical kneed walker (thesis fig. 4.3, SI): thigh
-        l = 0.35, m = 2.345, r = 0.099, c = 0.091; shank l = 0.46, w = 0.025,
-        m = 1.013, r = 0.197, c = 0.17; foot radius 0.2; g = 9.81. ``epsilon_t``
-        is the angle between the stance thigh and the line from the hip to the
-        foot centre; it fixes the fore-aft foot-centre offset:
-        foot_offset = (l_t + l_s - R) tan(epsilon_t), forward.
-        ``shank_com_offset`` is the shank's w, forward positive as everywhere
-        here; docs/planar-walkers.md shows what -0.025 (backward) gives."""
+        """Garcia's physical kneed walker (thesis fig. 4.3, SI), in the reading
+        of its caption chosen by computation (docs/kneed-walkers.md).
+
+        Printed: thigh l_t = 0.35, m_t = 2.345, r_t = 0.099, c_t = 0.091,
+        w_t = 0; shank l_s = 0.46, m_s = 1.013, r_s = 0.197, c_s = 0.17,
+        w_s = 0.025; foot radius R = 0.2; epsilon_T = 0.097, the angle between
+        the stance thigh and the line from the hip to the foot centre;
+        g = 9.81; slope 0.036 (the gait of fig. 4.3).
+
+        What the caption leaves open, and what we assume by default (the one
+        reading of the 4 x 2 x 2 x 2 x 5 surveyed that gives, with no hip
+        mass, a stable band of slopes containing 0.036 whose gaits clear the
+        ground, lock the stance knee with a positive torque and keep it locked
+        at heelstrike, and whose branch ends in scuffing at low slope):
+
+        - ``com_from="proximal"``: c_t from the hip, c_s from the knee
+          (``"distal"``: from the knee and from the shank's end);
+        - ``shank_com_offset=-0.025``: the shank's centre of mass 0.025
+          *behind* the shank axis (w_s measured backward; forward is
+          positive everywhere in this package);
+        - ``epsilon_t=+0.097``: the foot centre forward of the thigh line
+          (negative: behind; no reading with it walks);
+        - ``foot="lowest-point"``: the knee stop holds the locked shank turned
+          forward from the thigh by the angle k that puts the shank's end on the
+          line at epsilon_T from the thigh (k = 0.1708 rad); the foot centre is
+          on that line R above the shank's end, so standing on a level floor
+          the foot's lowest point is the shank's end. Other readings:
+          ``"knee-angle"`` (the same kind of stop, foot centre on the shank axis
+          l_s - R from the knee), ``"offset"`` (straight knee stop, foot centre
+          (l_t + l_s - R) tan(epsilon_T) forward of the shank's end, the
+          preset before this reading was chosen), ``"line"`` (straight stop,
+          foot centre on the epsilon_T line l_t + l_s - R from the hip);
+        - ``hip_mass=0``: the caption lists no hip mass; the hip pieces of the
+          double leg set are counted in the thigh, as the equivalent-legs
+          procedure of section 2.14.2 does with everything bolted to a leg;
+        - r_t, r_s are radii of gyration about each segment's centre of mass.
+
+        The thesis's own angles are measured from lines offset by epsilon_T from
+        the segments; ours are the thigh's absolute angle from the slope normal
+        (the leg line is at ``beta`` from it). The offset only shifts the angles
+        and does not change the motion. The segment "length" of the shank is set
+        so that the engine's foot centre (length - R along the shank,
+        ``foot_offset`` forward) is where the reading puts it; the shank's mass
+        distribution is measured from the knee and does not depend on it.
+        """
         lt, ls, r = 0.35, 0.46, 0.2
-        offset = (lt + ls - r) * math.tan(v.finite(epsilon_t, "epsilon_t"))
+        eps = v.finite(epsilon_t, "epsilon_t")
         w_s = v.finite(shank_com_offset, "shank_com_offset")
+        if foot not in cls.GARCIA_FEET:
+            raise ValueError(f"foot: must be one of {cls.GARCIA_FEET}, got {foot!r}")
+        if com_from not in ("proximal", "distal"):
+            raise ValueError(f"com_from: must be 'proximal' or 'distal', got {com_from!r}")
+        ct = 0.091 if com_from == "proximal" else lt - 0.091
+        cs = 0.17 if com_from == "proximal" else ls - 0.17
+        length = lt + ls - r
+        ls_model, offset, stop = ls, 0.0, 0.0
+        if foot == "offset":
+            offset = length * math.tan(eps)
+        elif foot == "line":
+            offset = length * math.sin(eps)
+            ls_model = length * math.cos(eps) - lt + r
+        elif foot == "knee-angle":
+            stop = _knee_angle_for(lt, ls - r, eps)
+        else:  # lowest-point
+            stop = _knee_angle_for(lt, ls, eps)
+            offset = r * math.sin(stop - eps)
+            ls_model = ls - r * math.cos(stop - eps) + r
         return cls(
             slope,
-            Segment(2.345, 0.099, lt, 0.091, 0.0),
-            Segment(1.013, 0.197, ls, 0.17, w_s),
+            Segment(2.345, 0.099, lt, ct, 0.0),
+            Segment(1.013, 0.197, ls_model, cs, w_s),
+            hip_mass=hip_mass,
             foot_radius=r,
             foot_offset=offset,
+            knee_stop=stop,
             gravity=9.81,
             source="Garcia 1999 thesis, fig. 4.3",
         )
@@ -574,6 +642,19 @@ class Walker2D(Model):
 
     def _time_unit(self) -> float:
         return math.sqrt(self.leg_length / self.gravity())
+
+
+def _knee_angle_for(thigh: float, arm: float, eps: float) -> float:
+    """The knee angle k at which a point ``arm`` along the shank from the knee
+    lies on the line at ``eps`` from the thigh through the hip:
+    atan2(arm sin k, thigh + arm cos k) = eps (closed form)."""
+    if not abs(eps) < math.pi / 2:
+        raise ValueError(f"epsilon_t: must lie in (-pi/2, pi/2), got {eps}")
+    # arm sin(k - eps) = thigh sin(eps)
+    x = thigh * math.sin(eps) / arm
+    if abs(x) >= 1:
+        raise ValueError(f"epsilon_t: {eps} cannot be reached with this shank")
+    return eps + math.asin(x)
 
 
 def _foot_axis_end(knee: FloatArray, angle: float, length: float) -> FloatArray:
