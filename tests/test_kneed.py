@@ -1,0 +1,131 @@
+"""The thesis's kneed walkers: the chosen reading of Garcia's physical walker
+(docs/kneed-walkers.md), continuation in segment fields, and the design story
+of thesis section 2.13 / Table 2.1."""
+
+import numpy as np
+import pytest
+
+import passivewalk as pw
+
+# Garcia's physical walker in the chosen reading (garcia_physical() defaults) at
+# slope 0.036, the slope of thesis fig. 4.3. Measured 2026-12-14 with
+# find_gait at rtol = atol = 1e-12 (docs/kneed-walkers.md, "The chosen reading").
+GARCIA_036 = [0.153383231, -0.347383231, -1.0725167686, -0.7058003661]
+GARCIA_036_EIG = [-0.9581649409, 0.4414004578, -0.02860034]
+GARCIA_036_PERIOD = 0.8139203562
+GARCIA_036_CHARS = dict(
+    min_foot_clearance=0.0100504505,
+    min_knee_torque=0.3749134519,
+    heelstrike_knee_impulse=0.0515219426,
+)
+# located by continuation in slope from that gait (rtol = atol = 1e-10)
+GARCIA_PD_LOW, GARCIA_PD_HIGH, GARCIA_FOLD = 0.0265650037, 0.0533827409, 0.0212482172
+# continuation in thigh.mass from the same gait
+GARCIA_PD_THIGH_MASS = 2.2512925859
+
+
+@pytest.fixture(scope="module")
+def garcia():
+    w = pw.Walker2D.garcia_physical()
+    return w, pw.find_gait(w, GARCIA_036)
+
+
+def test_garcia_reading_gait_at_0_036_is_pinned(garcia):
+    w, g = garcia
+    assert w.slope == 0.036 and w.beta == pytest.approx(0.097, abs=1e-12)
+    np.testing.assert_allclose(g.state, GARCIA_036, atol=1e-8)
+    np.testing.assert_allclose(g.section_eigenvalues, GARCIA_036_EIG, atol=1e-6)
+    assert g.period == pytest.approx(GARCIA_036_PERIOD, abs=1e-8)
+    c = pw.design.characteristics(w, g)
+    for k, val in GARCIA_036_CHARS.items():
+        assert c[k] == pytest.approx(val, abs=1e-6), k
+    # the thesis's facts at this slope: a stable gait that clears the ground,
+    # its stance knee locked all step and kept locked at heelstrike
+    assert c["stable"] and c["works"]
+    assert c["min_foot_clearance"] > 0 and c["min_knee_torque"] > 0
+    assert c["heelstrike_knee_impulse"] > 0
+    # energy balance at a cycle: collision losses = weight x advance x sin(slope)
+    work = w.total_mass() * w.gravity() * g.step_length * np.sin(w.slope)
+    assert g.collision_loss == pytest.approx(work, rel=1e-9)
+
+
+def test_garcia_reading_stable_band_and_scuffing_at_the_branch_end(garcia):
+    w, g = garcia
+    opts = dict(step=2e-3, max_step=4e-3, rtol=1e-10, atol=1e-10, tol=1e-9)
+    down = pw.continuation(w, g, "slope", stop=0.02, **opts)
+    up = pw.continuation(w, g, "slope", stop=0.06, **opts)
+    pd_low = down.period_doublings[0].value
+    pd_high = up.period_doublings[0].value
+    assert pd_low == pytest.approx(GARCIA_PD_LOW, abs=1e-6)
+    assert pd_high == pytest.approx(GARCIA_PD_HIGH, abs=1e-6)
+    assert [f.value for f in down.folds] == pytest.approx([GARCIA_FOLD], abs=1e-6)
+    # stable between the two period doublings, unstable outside
+    for b in (down, up):
+        inside = (b.values > pd_low + 1e-4) & (b.values < pd_high - 1e-4)
+        outside = (b.values < pd_low - 1e-4) | (b.values > pd_high + 1e-4)
+        assert np.all(b.stable[inside]) and not np.any(b.stable[outside])
+    # every gait of the stable band clears the ground and keeps the stance knee locked
+    for b in (down, up):
+        for i in np.nonzero(b.stable)[0][::6]:
+            c = w.replace(slope=float(b.values[i])).characteristics(b.states[i])
+            assert c["min_foot_clearance"] > 0 and c["min_knee_torque"] > 0
+            assert c["stance_knee_impulse"] > 0
+    # no period-one gait below the fold; near it the swing foot scuffs
+    assert down.values.min() >= GARCIA_FOLD - 1e-9
+    end = w.replace(slope=float(down.values[-1])).characteristics(down.states[-1])
+    assert end["min_foot_clearance"] < 0
+
+
+def test_continuation_in_a_segment_field(garcia):
+    w, g = garcia
+    b = pw.continuation(
+        w, g, "thigh.mass", stop=2.0, step=0.05, max_step=0.1, rtol=1e-10, atol=1e-10, tol=1e-9
+    )
+    assert b.param == "thigh.mass" and b.values[0] == pytest.approx(2.345)
+    pd = b.period_doublings[0]
+    assert pd.value == pytest.approx(GARCIA_PD_THIGH_MASS, abs=1e-6)
+    assert np.min(np.abs(pd.eigenvalues + 1)) < 1e-6
+    # a branch point is the gait of the walker built with that thigh directly
+    i = len(b) - 1
+    thigh = pw.Segment(float(b.values[i]), 0.099, 0.35, 0.091, 0.0)
+    direct = pw.find_gait(w.replace(thigh=thigh), b.states[i])
+    np.testing.assert_allclose(direct.state, b.states[i], atol=1e-8)
+    with pytest.raises(ValueError, match="param"):
+        pw.continuation(w, g, "thigh.colour", stop=1.0)
+    with pytest.raises(ValueError, match="param"):
+        pw.continuation(w, g, "foot.mass", stop=1.0)
+
+
+# Table 2.1's story, rebuilt on the chosen reading at slope 0.036
+# (docs/kneed-walkers.md, "The design story"): (label, changes, max eig,
+# min clearance, min knee torque, heelstrike impulse, works), measured 2026-12-14.
+ORIGINAL = {"thigh.mass": 1.6, "thigh.com": 0.175, "thigh.gyration": 0.101}
+STAGES = [
+    ("original", None, 1.024, -0.0008, 0.454, 0.0379, False),
+    ("thigh mass up to the hip", {"thigh.com": 0.091}, 1.346, 0.0064, 0.313, 0.0485, False),
+    ("thigh inertia", {"thigh.gyration": 0.099}, 1.332, 0.0065, 0.311, 0.0479, False),
+    ("heavier thigh (final)", {"thigh.mass": 2.345}, 0.958, 0.0101, 0.375, 0.0515, True),
+]
+
+
+def test_design_story_stages(garcia):
+    w, g = garcia
+    # the original walker's gait, followed back from the final one
+    orig = pw.design.redesign(w, g, [("original", ORIGINAL)], substeps=12)[-1]
+    stages = pw.design.redesign(
+        orig.model, orig.gait, [(s[0], s[1]) for s in STAGES[1:]], substeps=10
+    )
+    assert len(stages) == len(STAGES)
+    for st, (_, _, eig, cl, trq, imp, works) in zip(stages, STAGES, strict=True):
+        c = st.characteristics
+        assert c["max_eig"] == pytest.approx(eig, abs=1e-3)
+        assert c["min_foot_clearance"] == pytest.approx(cl, abs=1e-4)
+        assert c["min_knee_torque"] == pytest.approx(trq, abs=1e-3)
+        assert c["heelstrike_knee_impulse"] == pytest.approx(imp, abs=1e-4)
+        assert c["works"] is works
+    # the last stage is the preset itself
+    np.testing.assert_allclose(stages[-1].gait.state, GARCIA_036, atol=1e-8)
+    with pytest.raises(ValueError, match="stages"):
+        pw.design.redesign(w, g, [("nothing", {})])
+    with pytest.raises(ValueError, match="model"):
+        pw.design.characteristics(pw.Simplest(0.01), g)
