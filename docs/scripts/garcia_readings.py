@@ -249,6 +249,60 @@ def summary(res: dict[str, Any]) -> dict[str, Any]:
     )
 
 
+def intervals(slopes: list[float], gap: float = 0.0025) -> str:
+    """Sorted slopes as intervals ("0.027-0.053 0.069-0.100"), "-" if none."""
+    out: list[list[float]] = []
+    for x in sorted(slopes):
+        if out and x - out[-1][1] <= gap:
+            out[-1][1] = x
+        else:
+            out.append([x, x])
+    return " ".join(f"{a:.3f}-{b:.3f}" for a, b in out) or "-"
+
+
+def works(x: dict[str, Any]) -> bool:
+    """Table 2.1's test: stable, clears the ground, stance knee locked all
+    step and kept locked at heelstrike."""
+    return bool(
+        x["stable"]
+        and x["clearance"] > 0
+        and x["knee_torque"] > 0
+        and x["stance_knee_impulse"] >= 0
+    )
+
+
+def table(results: list[dict[str, Any]]) -> str:
+    """The markdown table of docs/kneed-walkers.md."""
+    lines = [
+        "| c from | w_s | eps_T | foot | M_h | gaits | folds | period doublings | stable "
+        "| scuffing | works |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in results:
+        rows = r["rows"]
+        parts = r["reading"].split(", ")
+        head = [
+            parts[0].removeprefix("c from "),
+            parts[1].removeprefix("w_s "),
+            parts[2].removeprefix("eps "),
+            parts[3],
+            parts[4].removeprefix("M_h "),
+        ]
+        if not rows:
+            lines.append("| " + " | ".join(head + ["none", "", "", "", "", ""]) + " |")
+            continue
+        cells = [
+            intervals([x["slope"] for x in rows]),
+            " ".join(f"{f:.4f}" for f in r["folds"]) or "-",
+            " ".join(f"{f:.4f}" for f in r["period_doublings"]) or "-",
+            intervals([x["slope"] for x in rows if x["stable"]]),
+            intervals([x["slope"] for x in rows if x["clearance"] <= 0]),
+            intervals([x["slope"] for x in rows if works(x)]),
+        ]
+        lines.append("| " + " | ".join(head + cells) + " |")
+    return "\n".join(lines)
+
+
 def readings(hip_masses: tuple[float, ...]) -> list[Reading]:
     return [
         Reading(c, ws, e, geo, mh)
@@ -265,7 +319,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="garcia_readings.json")
     ap.add_argument("--hip-mass", type=float, nargs="*", default=[0.0])
     ap.add_argument("--only", type=int, nargs="*", help="indices of readings to run")
+    ap.add_argument("--table", help="print the markdown table of a results file and stop")
     a = ap.parse_args(argv)
+    if a.table:
+        with open(a.table) as f:
+            print(table(json.load(f)))
+        return 0
     todo = readings(tuple(a.hip_mass))
     results = []
     for i, r in enumerate(todo):

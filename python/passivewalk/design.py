@@ -241,3 +241,30 @@ def redesign(
         m = mk
         out.append(Stage(label, m, g, characteristics(m, g)))
     return out
+
+
+def tune_kneed(model: Any) -> Any:
+    """The kneed walker ``model`` with its segments' fore-aft centre-of-mass
+    offsets set so that it is tuned (thesis ch. 4, fig. 4.7 (b)): standing on
+    level ground with the hip above the contact, the legs parallel, the stance
+    knee locked and the swing knee free, it is in equilibrium.
+
+    With the leg line (hip to foot centre, at ``beta`` from the thigh axis)
+    vertical, the contact is below the foot centre and so below the hip; the
+    swing shank hangs still at its stop when its centre of mass is below the
+    knee, w_s = c_s tan(beta - knee_stop); the whole leg hangs still from the
+    hip when the leg's centre of mass is on the leg line, which sets w_t =
+    (c_t + l_t m_s / m_t) tan(beta). Masses, inertias, lengths and the foot are
+    unchanged.
+    """
+    from .planar import Walker2D
+
+    if not isinstance(model, Walker2D) or not model.kneed:
+        raise ValueError("model: must be a kneed Walker2D")
+    th, sh = model.params["thigh"], model.params["shank"]
+    if not th.mass > 0:
+        raise ValueError("thigh.mass: tuning moves the thigh's centre of mass; it needs mass")
+    beta, stop = model.beta, float(model.params["knee_stop"])
+    w_s = sh.com * math.tan(beta - stop)
+    w_t = (th.com + th.length * sh.mass / th.mass) * math.tan(beta)
+    return model.replace(**{"thigh.com_offset": w_t, "shank.com_offset": w_s})

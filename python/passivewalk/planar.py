@@ -476,10 +476,18 @@ class Walker2D(Model):
         )
 
     def is_tuned(self, tol: float = 1e-12) -> bool:
-        """Whether the leg's centre of mass (knee locked) lies on the hip-to-foot-centre line."""
+        """Whether the leg's centre of mass (knee locked, at its stop) lies on
+        the hip-to-foot-centre line."""
         th, sh = self._params["thigh"], self._params["shank"]
-        leg = th if sh is None else combine_segments(th, sh)
-        return abs(leg.com_offset - leg.com * math.tan(self.beta)) <= tol * max(1.0, leg.length)
+        # (forward, down) in the thigh frame
+        x, y, m = th.mass * th.com_offset, th.mass * th.com, th.mass
+        if sh is not None:
+            k = float(self._params["knee_stop"])
+            x += sh.mass * (sh.com * math.sin(k) + sh.com_offset * math.cos(k))
+            y += sh.mass * (th.length + sh.com * math.cos(k) - sh.com_offset * math.sin(k))
+            m += sh.mass
+        off = (x * math.cos(self.beta) - y * math.sin(self.beta)) / m
+        return abs(off) <= tol * max(1.0, self.leg_length)
 
     # ----- gaits -------------------------------------------------------
     def guess(self, gait: str = "long") -> FloatArray:
