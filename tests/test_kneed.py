@@ -129,3 +129,47 @@ def test_design_story_stages(garcia):
         pw.design.redesign(w, g, [("nothing", {})])
     with pytest.raises(ValueError, match="model"):
         pw.design.characteristics(pw.Simplest(0.01), g)
+
+
+# McGeer's walker with the foot centre in the "lowest-point" reading at
+# epsilon_T = 0.10 (docs/kneed-walkers.md section 4), measured 2026-12-14 with
+# find_gait at rtol = atol = 1e-12
+MCGEER_LP_010 = [0.25621612, -0.45621612, -0.36847968, -0.18105849]
+MCGEER_LP_010_EIG = [0.03059986 + 0.42467576j, 0.03059986 - 0.42467576j, 0.04424497]
+
+
+def test_mcgeer_version_whose_only_flag_is_the_new_swing_knee():
+    w = pw.Walker2D.mcgeer_kneed(foot="lowest-point", epsilon_t=0.10)
+    g = pw.find_gait(w, MCGEER_LP_010)
+    np.testing.assert_allclose(g.state, MCGEER_LP_010, atol=1e-7)
+    np.testing.assert_allclose(g.section_eigenvalues, MCGEER_LP_010_EIG, atol=1e-6)
+    c = pw.design.characteristics(w, g)
+    assert c["works"] and c["min_knee_torque"] > 0.01 and c["heelstrike_knee_impulse"] > 0
+    assert c["min_foot_clearance"] > 0.015
+    # the one flag left: the engine holds the new swing knee through heelstrike
+    assert c["swing_knee_impulse"] < 0
+    assert g.flags == (
+        "the impulsive torque holding the new swing knee at heelstrike would unlock it",
+    )
+    # the default keeps its three flags
+    d = pw.Walker2D.mcgeer_kneed()
+    assert len(pw.find_gait(d, "reference").flags) == 3
+    with pytest.raises(ValueError, match="epsilon_t"):
+        pw.Walker2D.mcgeer_kneed(foot="offset")
+
+
+def test_tuned_kneed_walker_stands_still_on_level_ground():
+    for lab in (pw.Walker2D.garcia_physical(0.0), pw.Walker2D.mcgeer_kneed(0.0)):
+        assert not lab.is_tuned()
+        t = pw.design.tune_kneed(lab)
+        assert t.is_tuned()
+        # leg lines vertical (thigh at -beta), legs parallel, swing knee at its
+        # stop but free: every acceleration vanishes, knee free or locked
+        b, k = t.beta, t.params["knee_stop"]
+        x = np.array([-b, -b, -b + k, 0.0, 0.0, 0.0])
+        for mode in (1, 2):
+            np.testing.assert_allclose(t.rhs(x, mode)[3:], 0.0, atol=1e-12)
+        # the untuned walker does not stand there
+        assert np.max(np.abs(lab.rhs(x, 1)[3:])) > 1e-3
+    with pytest.raises(ValueError, match="model"):
+        pw.design.tune_kneed(pw.Walker2D.compass_goswami())

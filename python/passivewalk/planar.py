@@ -271,23 +271,58 @@ class Walker2D(Model):
         )
 
     @classmethod
-    def mcgeer_kneed(cls, slope: float = 0.0456, foot_offset: float = 0.04) -> Walker2D:
+    def mcgeer_kneed(
+        cls,
+        slope: float = 0.0456,
+        foot_offset: float = 0.04,
+        foot: str | None = None,
+        epsilon_t: float | None = None,
+    ) -> Walker2D:
         """McGeer (1990) "Passive walking with knees", nominal walker: thigh
         m = 0.1, r = 0.135, l = 0.46, c = 0.20; shank m = 0.062, r = 0.186,
         l = 0.54, c = 0.24, w = 0.01; foot radius 0.2; 68% of the mass at the
         hip (0.6885); slope 0.0456; l = g = 1. The foot-centre offset is not
         printed in the paper: ``foot_offset`` (default 0.04, see
-        docs/planar-walkers.md). At the default slope and offset the
-        reference guess is our converged period-one gait."""
+        docs/planar-walkers.md), with a straight knee stop and the foot centre
+        that far forward of the shank's end. At the default slope and offset
+        the reference guess is our converged period-one gait.
+
+        ``foot`` and ``epsilon_t`` place the foot centre instead as in
+        :meth:`garcia_physical` (one of ``GARCIA_FEET``, the hip-to-foot-centre
+        line at ``epsilon_t`` from the thigh; ``foot_offset`` is then unused).
+
+        Flags. The default gait flags a slightly buckling stance knee (-0.007)
+        and heelstrike impulses of the unlocking sign on both knees. A search
+        over the unprinted offset and the conventions (docs/kneed-walkers.md,
+        section 4: 3 foot readings x epsilon_T 0-0.12 x the sign of w x where c
+        is measured from; 122 gaits) found no version without flags: every gait
+        has an impulse of the unlocking sign on the new *swing* knee at
+        heelstrike, which our engine holds locked through the impact and McGeer
+        and Garcia release. Versions with only that flag exist, e.g.
+        ``mcgeer_kneed(foot="lowest-point", epsilon_t=0.10)``: stable (largest
+        eigenvalue modulus 0.426, a complex pair as McGeer's 0.447), stance
+        knee torque 0.010, new stance knee impulse 0.0026, clearance 0.0155.
+        """
+        shank_length, offset, stop = 0.54, foot_offset, 0.0
+        if foot is not None:
+            if epsilon_t is None:
+                raise ValueError("epsilon_t: required with foot")
+            eps = v.finite(epsilon_t, "epsilon_t")
+            shank_length, offset, stop = kneed_foot(0.46, 0.54, 0.2, eps, foot)
+        elif epsilon_t is not None:
+            raise ValueError("epsilon_t: needs foot (the reading it places the foot centre in)")
         return cls(
             slope,
             Segment(0.1, 0.135, 0.46, 0.20),
-            Segment(0.062, 0.186, 0.54, 0.24, 0.01),
+            Segment(0.062, 0.186, shank_length, 0.24, 0.01),
             hip_mass=0.6885,
             foot_radius=0.2,
-            foot_offset=foot_offset,
+            foot_offset=offset,
+            knee_stop=stop,
             gravity=1.0,
-            reference_gait=(0.311762341, -0.411679133, -0.367128844, -0.174536353),
+            reference_gait=(0.311762341, -0.411679133, -0.367128844, -0.174536353)
+            if foot is None
+            else None,
             source="McGeer 1990, passive walking with knees",
         )
 
@@ -395,19 +430,7 @@ class Walker2D(Model):
             raise ValueError(f"com_from: must be 'proximal' or 'distal', got {com_from!r}")
         ct = 0.091 if com_from == "proximal" else lt - 0.091
         cs = 0.17 if com_from == "proximal" else ls - 0.17
-        length = lt + ls - r
-        ls_model, offset, stop = ls, 0.0, 0.0
-        if foot == "offset":
-            offset = length * math.tan(eps)
-        elif foot == "line":
-            offset = length * math.sin(eps)
-            ls_model = length * math.cos(eps) - lt + r
-        elif foot == "knee-angle":
-            stop = _knee_angle_for(lt, ls - r, eps)
-        else:  # lowest-point
-            stop = _knee_angle_for(lt, ls, eps)
-            offset = r * math.sin(stop - eps)
-            ls_model = ls - r * math.cos(stop - eps) + r
+        ls_model, offset, stop = kneed_foot(lt, ls, r, eps, foot)
         return cls(
             slope,
             Segment(2.345, 0.099, lt, ct, 0.0),
@@ -650,6 +673,33 @@ class Walker2D(Model):
 
     def _time_unit(self) -> float:
         return math.sqrt(self.leg_length / self.gravity())
+
+
+def kneed_foot(
+    thigh: float, shank: float, radius: float, epsilon_t: float, foot: str
+) -> tuple[float, float, float]:
+    """Where a kneed leg's foot centre and knee stop sit when the line from the
+    hip to the foot centre is at ``epsilon_t`` from the thigh (forward
+    positive), in one of the readings of ``Walker2D.GARCIA_FEET`` (see
+    :meth:`Walker2D.garcia_physical`). Returns ``(shank_length, foot_offset,
+    knee_stop)`` for :class:`Walker2D`: the engine puts the foot centre
+    ``shank_length - radius`` along the shank and ``foot_offset`` forward of it,
+    so the returned shank length can differ from the physical ``shank``."""
+    length = thigh + shank - radius
+    if foot == "offset":
+        return shank, length * math.tan(epsilon_t), 0.0
+    if foot == "line":
+        return length * math.cos(epsilon_t) - thigh + radius, length * math.sin(epsilon_t), 0.0
+    if foot == "knee-angle":
+        return shank, 0.0, _knee_angle_for(thigh, shank - radius, epsilon_t)
+    if foot == "lowest-point":
+        k = _knee_angle_for(thigh, shank, epsilon_t)
+        return (
+            shank - radius * math.cos(k - epsilon_t) + radius,
+            radius * math.sin(k - epsilon_t),
+            k,
+        )
+    raise ValueError(f"foot: must be one of {Walker2D.GARCIA_FEET}, got {foot!r}")
 
 
 def _knee_angle_for(thigh: float, arm: float, eps: float) -> float:
