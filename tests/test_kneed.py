@@ -173,3 +173,68 @@ def test_tuned_kneed_walker_stands_still_on_level_ground():
         assert np.max(np.abs(lab.rhs(x, 1)[3:])) > 1e-3
     with pytest.raises(ValueError, match="model"):
         pw.design.tune_kneed(pw.Walker2D.compass_goswami())
+
+
+# period doublings 1 -> 2 -> 4 -> 8 of garcia_physical(), located by continuation
+# and branch switching (docs/scripts/garcia_chaos.py), measured 2026-12-14
+GARCIA_DOUBLINGS = [0.0533827409, 0.0816064393, 0.0857236368]
+
+
+def test_garcia_period_doubling_route_to_chaos(garcia):
+    w, g = garcia
+    opts = dict(rtol=1e-10, atol=1e-10, tol=1e-9)
+    b = pw.continuation(w, g, "slope", stop=0.06, step=2e-3, max_step=4e-3, **opts)
+    found = []
+    for strides in (1, 2, 4):
+        assert b.strides == strides
+        pd = b.period_doublings[0]
+        found.append(pd.value)
+        assert np.min(np.abs(pd.eigenvalues + 1)) < 1e-6
+        if strides == 4:
+            break
+        b = b.switch(pd, stop=0.09)
+        # the doubled orbit is born stable and stays so up to the next doubling
+        assert np.all(b.stable[b.values < b.period_doublings[0].value])
+    np.testing.assert_allclose(found, GARCIA_DOUBLINGS, atol=1e-6)
+    # past the cascade the walk is chaotic (many distinct states), then it falls
+    d = pw.bifurcation_diagram(
+        w, "slope", [0.07, 0.084, 0.09, 0.1], transient=600, keep=64, x0=g.state, chunk_len=4
+    )
+    assert [d.distinct(i, tol=1e-5) for i in range(3)] == [2, 4, 64]
+    assert d.fell[3]
+
+
+def _detuned(f):
+    lab = pw.Walker2D.garcia_physical()
+    tuned = pw.design.tune_kneed(lab)
+    ch = {}
+    for seg in ("thigh", "shank"):
+        a, b = tuned.params[seg].com_offset, lab.params[seg].com_offset
+        ch[f"{seg}.com_offset"] = a + f * (b - a)
+    return lab.replace(**ch)
+
+
+# (de-tuning fraction, slope, a stable gait there), from docs/scripts/detuning.py;
+# the lowest slope of each family (a fold) measured 2026-12-14
+DETUNED = [
+    (1.0, 0.036, GARCIA_036, 0.0212482172),
+    (0.6, 0.03, [0.14657627, -0.34057627, -1.08342219, -0.79334989], 0.0126182967),
+    (0.2, 0.006, [-0.0169622, -0.1770378, -0.39043512, -0.37970071], 0.0041525650),
+]
+
+
+def test_detuning_moves_the_lowest_walkable_slope_to_zero():
+    opts = dict(rtol=1e-10, atol=1e-10, tol=1e-9)
+    folds = []
+    for f, s, x, pinned in DETUNED:
+        w = _detuned(f).replace(slope=s)
+        assert w.is_tuned() == (f == 0)
+        g = pw.find_gait(w, x)
+        b = pw.continuation(w, g, "slope", stop=1e-4, step=1e-3, max_step=2e-3, **opts)
+        fold = min(p.value for p in b.folds)
+        assert fold == pytest.approx(pinned, abs=1e-6)
+        assert b.values.min() >= fold - 1e-9  # no period-one gait of this family below it
+        folds.append(fold)
+    # the lowest slope falls linearly with the de-tuning and vanishes when tuned
+    slope, intercept = np.polyfit([d[0] for d in DETUNED], folds, 1)
+    assert abs(intercept) < 3e-4 < slope * 0.1

@@ -621,7 +621,7 @@ class Walker2D(Model):
         out: dict[str, Any] = {}
         hs = [i for i, k in enumerate(traj.event_kinds) if k == "heelstrike"]
         t_hs = traj.event_times[hs[0]] if hs else traj.times[-1]
-        rows = [i for i in range(len(traj.times)) if traj.times[i] < t_hs]
+        rows = [i for i in range(len(traj.times)) if traj.times[i] < t_hs] or [0]
         mon = np.array([self._engine.monitors(traj.states[i], int(traj.modes[i])) for i in rows])
         height, ahead, knee_st, _ = mon.T
         passed = np.nonzero(ahead > 0)[0]
