@@ -238,3 +238,20 @@ def test_detuning_moves_the_lowest_walkable_slope_to_zero():
     # the lowest slope falls linearly with the de-tuning and vanishes when tuned
     slope, intercept = np.polyfit([d[0] for d in DETUNED], folds, 1)
     assert abs(intercept) < 3e-4 < slope * 0.1
+
+
+def test_a_step_of_zero_duration_is_not_a_gait():
+    # this tuned walker's Newton search from these guesses once converged to a
+    # "cycle" whose heelstrike comes at once (period 0) and divided by zero
+    import itertools
+
+    tw = pw.design.tune_kneed(pw.Walker2D.garcia_physical(0.01, foot="offset"))
+    for q, rs, ratio in itertools.product(
+        np.geomspace(0.02, 0.35, 7), -np.geomspace(0.05, 1.5, 7), np.linspace(-0.4, 1.2, 5)
+    ):
+        z = np.array([q - tw.beta, rs * np.sqrt(tw.gravity()), rs * ratio])
+        try:
+            g = pw.find_gait(tw, z, max_iter=20, tol=1e-9, rtol=1e-9, atol=1e-9)
+        except pw.GaitNotFound:
+            continue
+        assert g.period > 0 and np.isfinite(g.speed)

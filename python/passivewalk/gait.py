@@ -329,6 +329,13 @@ def _gait_at(
     assert jz is not None
     step_periods = tuple(float(s.period) for s in steps)
     total = float(sum(step_periods))
+    if not total > 0:
+        raise GaitNotFound(
+            "no convergence",
+            "converged to a step of zero duration (heelstrike at once), not a gait",
+            residual,
+            x0,
+        )
     starts = [x0] + [s.state for s in steps[:-1]]
     lengths = [
         model.step_length(s.before_impact, start) for s, start in zip(steps, starts, strict=True)
