@@ -271,23 +271,58 @@ class Walker2D(Model):
         )
 
     @classmethod
-    def mcgeer_kneed(cls, slope: float = 0.0456, foot_offset: float = 0.04) -> Walker2D:
+    def mcgeer_kneed(
+        cls,
+        slope: float = 0.0456,
+        foot_offset: float = 0.04,
+        foot: str | None = None,
+        epsilon_t: float | None = None,
+    ) -> Walker2D:
         """McGeer (1990) "Passive walking with knees", nominal walker: thigh
         m = 0.1, r = 0.135, l = 0.46, c = 0.20; shank m = 0.062, r = 0.186,
         l = 0.54, c = 0.24, w = 0.01; foot radius 0.2; 68% of the mass at the
         hip (0.6885); slope 0.0456; l = g = 1. The foot-centre offset is not
         printed in the paper: ``foot_offset`` (default 0.04, see
-        docs/planar-walkers.md). At the default slope and offset the
-        reference guess is our converged period-one gait."""
+        docs/planar-walkers.md), with a straight knee stop and the foot centre
+        that far forward of the shank's end. At the default slope and offset
+        the reference guess is our converged period-one gait.
+
+        ``foot`` and ``epsilon_t`` place the foot centre instead as in
+        :meth:`garcia_physical` (one of ``GARCIA_FEET``, the hip-to-foot-centre
+        line at ``epsilon_t`` from the thigh; ``foot_offset`` is then unused).
+
+        Flags. The default gait flags a slightly buckling stance knee (-0.007)
+        and heelstrike impulses of the unlocking sign on both knees. A search
+        over the unprinted offset and the conventions (docs/kneed-walkers.md,
+        section 4: 3 foot readings x epsilon_T 0-0.12 x the sign of w x where c
+        is measured from; 122 gaits) found no version without flags: every gait
+        has an impulse of the unlocking sign on the new *swing* knee at
+        heelstrike, which our engine holds locked through the impact and McGeer
+        and Garcia release. Versions with only that flag exist, e.g.
+        ``mcgeer_kneed(foot="lowest-point", epsilon_t=0.10)``: stable (largest
+        eigenvalue modulus 0.426, a complex pair as McGeer's 0.447), stance
+        knee torque 0.010, new stance knee impulse 0.0026, clearance 0.0155.
+        """
+        shank_length, offset, stop = 0.54, foot_offset, 0.0
+        if foot is not None:
+            if epsilon_t is None:
+                raise ValueError("epsilon_t: required with foot")
+            eps = v.finite(epsilon_t, "epsilon_t")
+            shank_length, offset, stop = kneed_foot(0.46, 0.54, 0.2, eps, foot)
+        elif epsilon_t is not None:
+            raise ValueError("epsilon_t: needs foot (the reading it places the foot centre in)")
         return cls(
             slope,
             Segment(0.1, 0.135, 0.46, 0.20),
-            Segment(0.062, 0.186, 0.54, 0.24, 0.01),
+            Segment(0.062, 0.186, shank_length, 0.24, 0.01),
             hip_mass=0.6885,
             foot_radius=0.2,
-            foot_offset=foot_offset,
+            foot_offset=offset,
+            knee_stop=stop,
             gravity=1.0,
-            reference_gait=(0.311762341, -0.411679133, -0.367128844, -0.174536353),
+            reference_gait=(0.311762341, -0.411679133, -0.367128844, -0.174536353)
+            if foot is None
+            else None,
             source="McGeer 1990, passive walking with knees",
         )
 
@@ -327,27 +362,83 @@ class Walker2D(Model):
             source="Hsu Chen 2007",
         )
 
+    #: Where the foot centre of Garcia's physical walker sits (thesis fig. 4.1
+    #: leaves it open; docs/kneed-walkers.md compares them).
+    GARCIA_FEET = ("lowest-point", "knee-angle", "offset", "line")
+
     @classmethod
     def garcia_physical(
-        cls, slope: float = 0.036, epsilon_t: float = 0.097, shank_com_offset: float = 0.025
+        cls,
+        slope: float = 0.036,
+        epsilon_t: float = 0.097,
+        shank_com_offset: float = -0.025,
+        foot: str = "lowest-point",
+        com_from: str = "proximal",
+        hip_mass: float = 0.0,
     ) -> Walker2D:
-        """Garcia's physical kneed walker (thesis fig. 4.3, SI): thigh
-        l = 0.35, m = 2.345, r = 0.099, c = 0.091; shank l = 0.46, w = 0.025,
-        m = 1.013, r = 0.197, c = 0.17; foot radius 0.2; g = 9.81. ``epsilon_t``
-        is the angle between the stance thigh and the line from the hip to the
-        foot centre; it fixes the fore-aft foot-centre offset:
-        foot_offset = (l_t + l_s - R) tan(epsilon_t), forward.
-        ``shank_com_offset`` is the shank's w, forward positive as everywhere
-        here; docs/planar-walkers.md shows what -0.025 (backward) gives."""
+        """Garcia's physical kneed walker (thesis fig. 4.3, SI), in the reading
+        of its caption chosen by computation (docs/kneed-walkers.md).
+
+        Printed: thigh l_t = 0.35, m_t = 2.345, r_t = 0.099, c_t = 0.091,
+        w_t = 0; shank l_s = 0.46, m_s = 1.013, r_s = 0.197, c_s = 0.17,
+        w_s = 0.025; foot radius R = 0.2; epsilon_T = 0.097, the angle between
+        the stance thigh and the line from the hip to the foot centre;
+        g = 9.81; slope 0.036 (the gait of fig. 4.3).
+
+        What the caption leaves open, and what we assume by default (the one
+        reading of the 4 x 2 x 2 x 2 x 5 surveyed that gives, with no hip
+        mass, a stable band of slopes containing 0.036 whose gaits clear the
+        ground, lock the stance knee with a positive torque and keep it locked
+        at heelstrike, and whose branch ends in scuffing at low slope):
+
+        - ``com_from="proximal"``: c_t from the hip, c_s from the knee
+          (``"distal"``: from the knee and from the shank's end);
+        - ``shank_com_offset=-0.025``: the shank's centre of mass 0.025
+          *behind* the shank axis (w_s measured backward; forward is
+          positive everywhere in this package);
+        - ``epsilon_t=+0.097``: the foot centre forward of the thigh line
+          (negative: behind; no reading with it walks);
+        - ``foot="lowest-point"``: the knee stop holds the locked shank turned
+          forward from the thigh by the angle k that puts the shank's end on the
+          line at epsilon_T from the thigh (k = 0.1708 rad); the foot centre is
+          on that line R above the shank's end, so standing on a level floor
+          the foot's lowest point is the shank's end. Other readings:
+          ``"knee-angle"`` (the same kind of stop, foot centre on the shank axis
+          l_s - R from the knee), ``"offset"`` (straight knee stop, foot centre
+          (l_t + l_s - R) tan(epsilon_T) forward of the shank's end, the
+          preset before this reading was chosen), ``"line"`` (straight stop,
+          foot centre on the epsilon_T line l_t + l_s - R from the hip);
+        - ``hip_mass=0``: the caption lists no hip mass; the hip pieces of the
+          double leg set are counted in the thigh, as the equivalent-legs
+          procedure of section 2.14.2 does with everything bolted to a leg;
+        - r_t, r_s are radii of gyration about each segment's centre of mass.
+
+        The thesis's own angles are measured from lines offset by epsilon_T from
+        the segments; ours are the thigh's absolute angle from the slope normal
+        (the leg line is at ``beta`` from it). The offset only shifts the angles
+        and does not change the motion. The segment "length" of the shank is set
+        so that the engine's foot centre (length - R along the shank,
+        ``foot_offset`` forward) is where the reading puts it; the shank's mass
+        distribution is measured from the knee and does not depend on it.
+        """
         lt, ls, r = 0.35, 0.46, 0.2
-        offset = (lt + ls - r) * math.tan(v.finite(epsilon_t, "epsilon_t"))
+        eps = v.finite(epsilon_t, "epsilon_t")
         w_s = v.finite(shank_com_offset, "shank_com_offset")
+        if foot not in cls.GARCIA_FEET:
+            raise ValueError(f"foot: must be one of {cls.GARCIA_FEET}, got {foot!r}")
+        if com_from not in ("proximal", "distal"):
+            raise ValueError(f"com_from: must be 'proximal' or 'distal', got {com_from!r}")
+        ct = 0.091 if com_from == "proximal" else lt - 0.091
+        cs = 0.17 if com_from == "proximal" else ls - 0.17
+        ls_model, offset, stop = kneed_foot(lt, ls, r, eps, foot)
         return cls(
             slope,
-            Segment(2.345, 0.099, lt, 0.091, 0.0),
-            Segment(1.013, 0.197, ls, 0.17, w_s),
+            Segment(2.345, 0.099, lt, ct, 0.0),
+            Segment(1.013, 0.197, ls_model, cs, w_s),
+            hip_mass=hip_mass,
             foot_radius=r,
             foot_offset=offset,
+            knee_stop=stop,
             gravity=9.81,
             source="Garcia 1999 thesis, fig. 4.3",
         )
@@ -408,10 +499,18 @@ class Walker2D(Model):
         )
 
     def is_tuned(self, tol: float = 1e-12) -> bool:
-        """Whether the leg's centre of mass (knee locked) lies on the hip-to-foot-centre line."""
+        """Whether the leg's centre of mass (knee locked, at its stop) lies on
+        the hip-to-foot-centre line."""
         th, sh = self._params["thigh"], self._params["shank"]
-        leg = th if sh is None else combine_segments(th, sh)
-        return abs(leg.com_offset - leg.com * math.tan(self.beta)) <= tol * max(1.0, leg.length)
+        # (forward, down) in the thigh frame
+        x, y, m = th.mass * th.com_offset, th.mass * th.com, th.mass
+        if sh is not None:
+            k = float(self._params["knee_stop"])
+            x += sh.mass * (sh.com * math.sin(k) + sh.com_offset * math.cos(k))
+            y += sh.mass * (th.length + sh.com * math.cos(k) - sh.com_offset * math.sin(k))
+            m += sh.mass
+        off = (x * math.cos(self.beta) - y * math.sin(self.beta)) / m
+        return abs(off) <= tol * max(1.0, self.leg_length)
 
     # ----- gaits -------------------------------------------------------
     def guess(self, gait: str = "long") -> FloatArray:
@@ -522,7 +621,7 @@ class Walker2D(Model):
         out: dict[str, Any] = {}
         hs = [i for i, k in enumerate(traj.event_kinds) if k == "heelstrike"]
         t_hs = traj.event_times[hs[0]] if hs else traj.times[-1]
-        rows = [i for i in range(len(traj.times)) if traj.times[i] < t_hs]
+        rows = [i for i in range(len(traj.times)) if traj.times[i] < t_hs] or [0]
         mon = np.array([self._engine.monitors(traj.states[i], int(traj.modes[i])) for i in rows])
         height, ahead, knee_st, _ = mon.T
         passed = np.nonzero(ahead > 0)[0]
@@ -574,6 +673,46 @@ class Walker2D(Model):
 
     def _time_unit(self) -> float:
         return math.sqrt(self.leg_length / self.gravity())
+
+
+def kneed_foot(
+    thigh: float, shank: float, radius: float, epsilon_t: float, foot: str
+) -> tuple[float, float, float]:
+    """Where a kneed leg's foot centre and knee stop sit when the line from the
+    hip to the foot centre is at ``epsilon_t`` from the thigh (forward
+    positive), in one of the readings of ``Walker2D.GARCIA_FEET`` (see
+    :meth:`Walker2D.garcia_physical`). Returns ``(shank_length, foot_offset,
+    knee_stop)`` for :class:`Walker2D`: the engine puts the foot centre
+    ``shank_length - radius`` along the shank and ``foot_offset`` forward of it,
+    so the returned shank length can differ from the physical ``shank``."""
+    length = thigh + shank - radius
+    if foot == "offset":
+        return shank, length * math.tan(epsilon_t), 0.0
+    if foot == "line":
+        return length * math.cos(epsilon_t) - thigh + radius, length * math.sin(epsilon_t), 0.0
+    if foot == "knee-angle":
+        return shank, 0.0, _knee_angle_for(thigh, shank - radius, epsilon_t)
+    if foot == "lowest-point":
+        k = _knee_angle_for(thigh, shank, epsilon_t)
+        return (
+            shank - radius * math.cos(k - epsilon_t) + radius,
+            radius * math.sin(k - epsilon_t),
+            k,
+        )
+    raise ValueError(f"foot: must be one of {Walker2D.GARCIA_FEET}, got {foot!r}")
+
+
+def _knee_angle_for(thigh: float, arm: float, eps: float) -> float:
+    """The knee angle k at which a point ``arm`` along the shank from the knee
+    lies on the line at ``eps`` from the thigh through the hip:
+    atan2(arm sin k, thigh + arm cos k) = eps (closed form)."""
+    if not abs(eps) < math.pi / 2:
+        raise ValueError(f"epsilon_t: must lie in (-pi/2, pi/2), got {eps}")
+    # arm sin(k - eps) = thigh sin(eps)
+    x = thigh * math.sin(eps) / arm
+    if abs(x) >= 1:
+        raise ValueError(f"epsilon_t: {eps} cannot be reached with this shank")
+    return eps + math.asin(x)
 
 
 def _foot_axis_end(knee: FloatArray, angle: float, length: float) -> FloatArray:
