@@ -26,7 +26,7 @@
 //! leg: psi, phi and their rates change sign. One step plus the mirror is the
 //! stride map, and a symmetric gait is its fixed point.
 
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 use crate::dual::{Dual, Real, solve, solve3};
 use crate::error::{CoreError, finite, non_negative, positive, slope as check_slope};
