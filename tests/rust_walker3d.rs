@@ -211,7 +211,7 @@ fn dual_number_jacobians_match_finite_differences() {
     fd_check(|a, o| w.reset(SWING, HEELSTRIKE, a, o), &j, &x, 10, 1e-7);
     let mut g = vec![0.0; 10];
     w.guard_gradient(SWING, HEELSTRIKE, &x, &mut g);
-    let mut gm = vec![0.0; 10];
+    let mut gm = [0.0; 10];
     for k in 0..10 {
         let mut xp = x;
         let mut xm = x;
