@@ -33,8 +33,11 @@ from .scaling import (
     gait_scaling,
     power_law_fit,
 )
+from .walker3d import Leg3D, Walker3D
 
 __all__ = [
+    "Leg3D",
+    "Walker3D",
     "GaitScaling",
     "PowerLaw",
     "gait_scaling",

@@ -69,6 +69,8 @@ class SectionMap:
         """(next z, d next z / dz or None, total period, full end state), None if it fell."""
         m = self.model
         x = m.lift(z)
+        if not np.all(np.isfinite(x)):
+            return None  # no state of the section has these coordinates
         jac = np.eye(m.dim) if jacobian else None
         period = 0.0
         for _ in range(self.strides):

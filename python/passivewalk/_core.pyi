@@ -30,6 +30,25 @@ class Engine:
         hip_damping: float = 0.0,
         lock_knees: bool = False,
     ) -> Engine: ...
+    @staticmethod
+    def walker3d(
+        slope: float,
+        leg: tuple[float, float, float, float, float],
+        inertia: list[float],
+        hip_mass: float = 0.0,
+        hip_spacing: float = 0.0,
+        foot_radius: float = 0.0,
+        hip_stiffness: float = 0.0,
+        hip_damping: float = 0.0,
+        steering_damping: float = 0.0,
+        gravity: float = 1.0,
+    ) -> Engine: ...
+    def points3d(self, x: NDArray[np.float64]) -> NDArray[np.float64]: ...
+    def heelstrike_report3d(self, x: NDArray[np.float64]) -> dict[str, Any]: ...
+    def angular_momenta3d(
+        self, x: NDArray[np.float64], about: list[float]
+    ) -> tuple[tuple[float, float, float], float]: ...
+    def total_mass3d(self) -> float: ...
     @property
     def name(self) -> str: ...
     @property

@@ -171,6 +171,8 @@ class _Map:
     def section(self, z: FloatArray, jacobian: bool) -> tuple[FloatArray, FloatArray | None]:
         """z -> next z, and d(next z)/dz when asked (by the chosen method)."""
         x0 = self.model.lift(z)
+        if not np.all(np.isfinite(x0)):
+            raise _Fell("no state of the section has these coordinates (both feet cannot touch)")
         use_var = jacobian and self.method == "variational"
         x1, _, jx = self.run(x0, use_var)
         z1 = self.model.project(x1)

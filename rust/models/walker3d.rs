@@ -143,7 +143,9 @@ impl Walker3D {
             }
         }
         non_negative("hip_mass", p.hip_mass)?;
-        non_negative("hip_spacing", p.hip_spacing)?;
+        // negative spacing is the mirror image (legs crossed): allowed, so
+        // continuation can pass through the planar walker at 0
+        finite("hip_spacing", p.hip_spacing)?;
         non_negative("foot_radius", p.foot_radius)?;
         non_negative("hip_stiffness", p.hip_stiffness)?;
         non_negative("hip_damping", p.hip_damping)?;

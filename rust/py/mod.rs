@@ -16,6 +16,7 @@ use crate::integrator::Method;
 use crate::models::planar::{PlanarParams, PlanarWalker, Segment};
 use crate::models::rimless::RimlessWheel;
 use crate::models::simplest::Simplest;
+use crate::models::walker3d::{Leg3D, Walker3D, Walker3DParams};
 
 mod sweep;
 
@@ -63,12 +64,19 @@ fn vector<'a>(a: &'a PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<&'a [f64
     })
 }
 
+/// The model families the engine holds, each with its own extras.
+enum Family {
+    Simplest(Simplest),
+    Rimless(RimlessWheel),
+    Planar(Box<PlanarWalker>),
+    Walker3D(Box<Walker3D>),
+}
+
 /// A walker model held by the engine.
 #[pyclass(module = "passivewalk._core", frozen)]
 pub struct Engine {
-    model: Box<dyn HybridModel>,
+    family: Family,
     name: &'static str,
-    planar: Option<PlanarWalker>,
 }
 
 fn segment(t: (f64, f64, f64, f64, f64)) -> Segment {
@@ -82,10 +90,37 @@ fn segment(t: (f64, f64, f64, f64, f64)) -> Segment {
 }
 
 impl Engine {
+    /// The model as a hybrid system.
+    pub(crate) fn model(&self) -> &dyn HybridModel {
+        match &self.family {
+            Family::Simplest(m) => m,
+            Family::Rimless(m) => m,
+            Family::Planar(m) => &**m,
+            Family::Walker3D(m) => &**m,
+        }
+    }
+
     fn planar_model(&self) -> PyResult<&PlanarWalker> {
-        self.planar.as_ref().ok_or_else(|| {
-            PyValueError::new_err(format!("model: {} is not a planar walker", self.name))
-        })
+        match &self.family {
+            Family::Planar(w) => Ok(w),
+            _ => Err(PyValueError::new_err(format!(
+                "model: {} is not a planar walker",
+                self.name
+            ))),
+        }
+    }
+
+    fn walker3d_state<'a>(
+        &'a self,
+        x: &'a PyReadonlyArray1<'_, f64>,
+    ) -> PyResult<(&'a Walker3D, &'a [f64])> {
+        match &self.family {
+            Family::Walker3D(w) => Ok((w, state(x, w.dim(), "x")?)),
+            _ => Err(PyValueError::new_err(format!(
+                "model: {} is not a 3-D walker",
+                self.name
+            ))),
+        }
     }
 
     /// The planar walker and a checked internal state from `x`.
@@ -129,11 +164,10 @@ impl Engine {
     #[pyo3(signature = (slope, swings=1, impulse=0.0, hip_stiffness=0.0))]
     fn simplest(slope: f64, swings: usize, impulse: f64, hip_stiffness: f64) -> PyResult<Self> {
         Ok(Engine {
-            model: Box::new(
+            family: Family::Simplest(
                 Simplest::with_options(slope, swings, impulse, hip_stiffness).map_err(to_py)?,
             ),
             name: "simplest",
-            planar: None,
         })
     }
 
@@ -141,9 +175,8 @@ impl Engine {
     #[staticmethod]
     fn rimless(slope: f64, half_angle: f64) -> PyResult<Self> {
         Ok(Engine {
-            model: Box::new(RimlessWheel::new(slope, half_angle).map_err(to_py)?),
+            family: Family::Rimless(RimlessWheel::new(slope, half_angle).map_err(to_py)?),
             name: "rimless",
-            planar: None,
         })
     }
 
@@ -180,15 +213,113 @@ impl Engine {
         })
         .map_err(to_py)?;
         Ok(Engine {
-            model: Box::new(w.clone()),
+            family: Family::Planar(Box::new(w)),
             name: "planar",
-            planar: Some(w),
         })
+    }
+
+    /// The 3-D straight-legged walker with disk feet. `leg` is (mass, length,
+    /// com, com_forward, com_outward) and `inertia` the leg's 3x3 inertia about
+    /// its centre of mass in the right leg's frame (9 numbers, row-major).
+    #[staticmethod]
+    #[pyo3(signature = (slope, leg, inertia, hip_mass=0.0, hip_spacing=0.0, foot_radius=0.0, hip_stiffness=0.0, hip_damping=0.0, steering_damping=0.0, gravity=1.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn walker3d(
+        slope: f64,
+        leg: (f64, f64, f64, f64, f64),
+        inertia: [f64; 9],
+        hip_mass: f64,
+        hip_spacing: f64,
+        foot_radius: f64,
+        hip_stiffness: f64,
+        hip_damping: f64,
+        steering_damping: f64,
+        gravity: f64,
+    ) -> PyResult<Self> {
+        let w = Walker3D::new(Walker3DParams {
+            slope,
+            gravity,
+            leg: Leg3D {
+                mass: leg.0,
+                length: leg.1,
+                com: leg.2,
+                com_forward: leg.3,
+                com_outward: leg.4,
+                inertia: [
+                    [inertia[0], inertia[1], inertia[2]],
+                    [inertia[3], inertia[4], inertia[5]],
+                    [inertia[6], inertia[7], inertia[8]],
+                ],
+            },
+            hip_mass,
+            hip_spacing,
+            foot_radius,
+            hip_stiffness,
+            hip_damping,
+            steering_damping,
+        })
+        .map_err(to_py)?;
+        Ok(Engine {
+            family: Family::Walker3D(Box::new(w)),
+            name: "walker3d",
+        })
+    }
+
+    /// 3-D walker: (hip centre, stance disk centre, swing disk centre, stance
+    /// contact, swing foot's lowest point) at internal state `x`, as a (5, 3) array.
+    fn points3d<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        let (w, x) = self.walker3d_state(&x)?;
+        let p = w.points(x);
+        let v: Vec<f64> = p.iter().flatten().copied().collect();
+        Ok(Array2::from_shape_vec((5, 3), v)
+            .map_err(|e| EngineError::new_err(e.to_string()))?
+            .into_pyarray(py))
+    }
+
+    /// 3-D walker: heelstrike from internal pre-impact state `x`: dict with the
+    /// impulse (3), takeoff speed, kinetic energy before and after.
+    fn heelstrike_report3d<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let (w, x) = self.walker3d_state(&x)?;
+        let r = w.heelstrike_report(x);
+        let d = PyDict::new(py);
+        d.set_item("impulse", (r.impulse[0], r.impulse[1], r.impulse[2]))?;
+        d.set_item("takeoff_speed", r.takeoff_speed)?;
+        d.set_item("kinetic_before", r.kinetic_before)?;
+        d.set_item("kinetic_after", r.kinetic_after)?;
+        Ok(d)
+    }
+
+    /// 3-D walker: angular momentum of the whole walker about `about` (3) and
+    /// of the swing leg about the hip axle.
+    fn angular_momenta3d(
+        &self,
+        x: PyReadonlyArray1<'_, f64>,
+        about: [f64; 3],
+    ) -> PyResult<((f64, f64, f64), f64)> {
+        let (w, x) = self.walker3d_state(&x)?;
+        let (h, s) = w.angular_momenta(x, about);
+        Ok(((h[0], h[1], h[2]), s))
+    }
+
+    /// 3-D walker: total mass.
+    fn total_mass3d(&self) -> PyResult<f64> {
+        match &self.family {
+            Family::Walker3D(w) => Ok(w.total_mass()),
+            _ => Err(PyValueError::new_err("model: not a 3-D walker")),
+        }
     }
 
     #[getter]
     fn state_dim(&self) -> usize {
-        self.model.state_dim()
+        self.model().state_dim()
     }
 
     /// Section state -> internal state.
@@ -197,9 +328,9 @@ impl Engine {
         py: Python<'py>,
         x: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
-        let x = state(&x, self.model.state_dim(), "x")?;
-        let mut out = vec![0.0; self.model.dim()];
-        self.model.enter(x, &mut out);
+        let x = state(&x, self.model().state_dim(), "x")?;
+        let mut out = vec![0.0; self.model().dim()];
+        self.model().enter(x, &mut out);
         Ok(out.into_pyarray(py))
     }
 
@@ -279,12 +410,12 @@ impl Engine {
 
     #[getter]
     fn dim(&self) -> usize {
-        self.model.dim()
+        self.model().dim()
     }
 
     #[getter]
     fn section_dim(&self) -> usize {
-        self.model.section_dim()
+        self.model().section_dim()
     }
 
     /// One stride; returns a dict (state, before_impact, period, status, reason,
@@ -303,7 +434,7 @@ impl Engine {
     ) -> PyResult<Bound<'py, PyDict>> {
         let opts = options(rtol, atol, t_max, method, jacobian, 0.0)?;
         let x0 = vector(&x, "x")?.to_vec();
-        let model = &*self.model;
+        let model = self.model();
         let r = py.detach(|| shielded(|| hybrid::stride(model, &x0, &opts)))?;
         let n = model.state_dim();
         let d = PyDict::new(py);
@@ -353,7 +484,7 @@ impl Engine {
         Vec<String>,
     )> {
         let opts = options(rtol, atol, t_max, method, false, 0.0)?;
-        let n = self.model.state_dim();
+        let n = self.model().state_dim();
         let shape = xs.as_array().shape().to_vec();
         if shape.len() != 2 || shape[1] != n {
             return Err(PyValueError::new_err(format!(
@@ -370,7 +501,7 @@ impl Engine {
         {
             return Err(PyValueError::new_err("threads: must be at least 1"));
         }
-        let model = &*self.model;
+        let model = self.model();
         let results = py.detach(|| {
             shielded(|| {
                 let run = || hybrid::strides(model, &flat, &opts);
@@ -436,7 +567,7 @@ impl Engine {
     ) -> PyResult<Bound<'py, PyDict>> {
         let opts = options(rtol, atol, t_max, method, false, dt)?;
         let x0 = vector(&x, "x")?.to_vec();
-        let model = &*self.model;
+        let model = self.model();
         let w = py.detach(|| shielded(|| hybrid::simulate(model, &x0, steps, &opts)))?;
         let n = model.dim();
         let m = w.times.len();
@@ -476,15 +607,15 @@ impl Engine {
         z: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
         let z = vector(&z, "z")?;
-        let k = self.model.section_dim();
+        let k = self.model().section_dim();
         if z.len() != k {
             return Err(PyValueError::new_err(format!(
                 "z: must have {k} entries, got {}",
                 z.len()
             )));
         }
-        let mut x = vec![0.0; self.model.state_dim()];
-        self.model.lift(z, &mut x);
+        let mut x = vec![0.0; self.model().state_dim()];
+        self.model().lift(z, &mut x);
         Ok(x.into_pyarray(py))
     }
 
@@ -494,9 +625,9 @@ impl Engine {
         py: Python<'py>,
         x: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
-        let x = state(&x, self.model.state_dim(), "x")?;
-        let mut z = vec![0.0; self.model.section_dim()];
-        self.model.project(x, &mut z);
+        let x = state(&x, self.model().state_dim(), "x")?;
+        let mut z = vec![0.0; self.model().section_dim()];
+        self.model().project(x, &mut z);
         Ok(z.into_pyarray(py))
     }
 
@@ -507,7 +638,7 @@ impl Engine {
         z: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
         let z = vector(&z, "z")?;
-        let (n, k) = (self.model.state_dim(), self.model.section_dim());
+        let (n, k) = (self.model().state_dim(), self.model().section_dim());
         if z.len() != k {
             return Err(PyValueError::new_err(format!(
                 "z: must have {k} entries, got {}",
@@ -515,7 +646,7 @@ impl Engine {
             )));
         }
         let mut j = vec![0.0; n * k];
-        self.model.lift_jacobian(z, &mut j);
+        self.model().lift_jacobian(z, &mut j);
         let a =
             Array2::from_shape_vec((n, k), j).map_err(|e| EngineError::new_err(e.to_string()))?;
         Ok(a.into_pyarray(py))
@@ -527,10 +658,10 @@ impl Engine {
         py: Python<'py>,
         x: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        let x = state(&x, self.model.state_dim(), "x")?;
-        let (n, k) = (self.model.state_dim(), self.model.section_dim());
+        let x = state(&x, self.model().state_dim(), "x")?;
+        let (n, k) = (self.model().state_dim(), self.model().section_dim());
         let mut j = vec![0.0; n * k];
-        self.model.project_jacobian(x, &mut j);
+        self.model().project_jacobian(x, &mut j);
         let a =
             Array2::from_shape_vec((k, n), j).map_err(|e| EngineError::new_err(e.to_string()))?;
         Ok(a.into_pyarray(py))
@@ -544,24 +675,24 @@ impl Engine {
         x: PyReadonlyArray1<'py, f64>,
         mode: usize,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
-        let x = state(&x, self.model.dim(), "x")?;
-        let mut dx = vec![0.0; self.model.dim()];
-        self.model.rhs(mode, x, &mut dx);
+        let x = state(&x, self.model().dim(), "x")?;
+        let mut dx = vec![0.0; self.model().dim()];
+        self.model().rhs(mode, x, &mut dx);
         Ok(dx.into_pyarray(py))
     }
 
     /// Total mechanical energy at `x`.
     #[pyo3(signature = (x, mode=0))]
     fn energy(&self, x: PyReadonlyArray1<'_, f64>, mode: usize) -> PyResult<f64> {
-        let x = state(&x, self.model.dim(), "x")?;
-        Ok(self.model.energy(mode, x))
+        let x = state(&x, self.model().dim(), "x")?;
+        Ok(self.model().energy(mode, x))
     }
 
     /// Kinetic energy at `x`.
     #[pyo3(signature = (x, mode=0))]
     fn kinetic_energy(&self, x: PyReadonlyArray1<'_, f64>, mode: usize) -> PyResult<f64> {
-        let x = state(&x, self.model.dim(), "x")?;
-        Ok(self.model.kinetic_energy(mode, x))
+        let x = state(&x, self.model().dim(), "x")?;
+        Ok(self.model().kinetic_energy(mode, x))
     }
 }
 

@@ -43,7 +43,7 @@ pub fn bifurcation_sweep<'py>(
         .as_slice()
         .map_err(|_| PyValueError::new_err("x0: must be a C-contiguous 2-D float64 array"))?
         .to_vec();
-    let models: Vec<&dyn HybridModel> = engines.iter().map(|e| &*e.model).collect();
+    let models: Vec<&dyn HybridModel> = engines.iter().map(|e| e.model()).collect();
     let n = models[0].state_dim();
     let rows = models.len();
     let orbits = py.detach(|| {

@@ -1,0 +1,459 @@
+"""McGeer's three-dimensional straight-legged walker with disk feet (Garcia
+thesis chapter 5).
+
+Two identical rigid straight legs hang from a rigid hip axle; their hips are
+``hip_spacing`` apart. A point mass ``hip_mass`` sits at the hip centre. Each
+foot is a disk of radius ``foot_radius`` in its leg's sagittal plane, centred
+on the leg axis. The stance disk rolls without slipping, which is a
+nonholonomic constraint. A torsional hip spring and damper between the legs'
+pitches, and a steering damper on the heading, are optional.
+
+Frames and signs (ground frame: x downhill along the slope, y to the
+walker's left, z the slope normal, up):
+
+- heading ``psi``: rotation about z, positive turning left;
+- bank ``phi``: rotation about the turned x axis, positive leaning the walker
+  to its right (the axle's left end rises);
+- pitch ``theta``: rotation of a leg about the axle, planar convention: from
+  the slope normal, positive with the foot ahead of (downhill of) the hip.
+
+On the Poincare section (just after heelstrike) the stance leg is always
+the RIGHT leg. One step ends with a left-right mirror (psi, phi and their
+rates change sign), so a symmetric gait is a fixed point of the one-step map.
+The heading's mode then shows an eigenvalue near -1.
+
+Section state, 8 numbers: ``(heading, bank, pitch_stance, pitch_swing,
+heading_rate, bank_rate, pitch_rate_stance, pitch_rate_swing)``. With zero
+hip spacing, the planar gait ``(q, -q, w1, w2)`` of the same straight-legged
+walker is the 3-D state ``(0, 0, q, -q, 0, 0, w1, w2)``. The independent
+section coordinates are the state without ``pitch_swing``, which the two
+feet on the ground fix: ``(l - R) cos(phi) (cos pitch_stance - cos pitch_swing)
++ h sin(phi) = 0``.
+
+Units: nondimensional by default (leg length 1, g = 1); any consistent units
+work, and time is in whatever sqrt(length / gravity) makes it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from . import _validate as v
+from ._validate import FloatArray
+from .models import Model
+from .planar import Walker2D
+
+STATE_NAMES = (
+    "heading",
+    "bank",
+    "pitch_stance",
+    "pitch_swing",
+    "heading_rate",
+    "bank_rate",
+    "pitch_rate_stance",
+    "pitch_rate_swing",
+)
+
+
+def _rotation(axis: int, a: float) -> FloatArray:
+    c, s = math.cos(a), math.sin(a)
+    r = np.eye(3)
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]
+    r[i, i], r[i, j], r[j, i], r[j, j] = c, -s, s, c
+    return r
+
+
+@dataclass(frozen=True)
+class Leg3D:
+    """One straight leg of the 3-D walker.
+
+    ``com`` is the distance of the centre of mass down the leg from its hip
+    end, ``com_forward`` its offset ahead of the leg axis, ``com_outward``
+    its offset away from the walker's midline. ``radii`` are the principal
+    radii of gyration about the centre of mass: about the leg's fore-aft axis,
+    about the hip axis (the pitch axis), and about the leg's long axis
+    (twist). The defaults are those of the thesis's fig. 5.10 leg
+    (``sqrt((d1^2 + d3^2)/3)`` and ``sqrt((d2^2 + d3^2)/3)``).
+
+    ``inertia``: the full 3x3 inertia about the centre of mass, in the
+    RIGHT leg's frame (x forward, y along the axle to the left, z up the
+    leg). When it is given, ``radii`` are ignored. The left leg is built as
+    its mirror image.
+    """
+
+    mass: float = 1.0
+    length: float = 1.0
+    com: float = 0.37
+    com_forward: float = 0.0
+    com_outward: float = 0.0
+    radii: tuple[float, float, float] = (0.327, 0.327, 0.059)
+    inertia: tuple[tuple[float, float, float], ...] | None = None  # 3 rows
+
+    def __post_init__(self) -> None:
+        for name in ("mass", "length", "com", "com_forward", "com_outward"):
+            v.finite(getattr(self, name), name)
+        v.non_negative(self.mass, "mass")
+        v.positive(self.length, "length")
+        r = tuple(float(x) for x in self.radii)
+        if len(r) != 3:
+            raise ValueError(f"radii: must have 3 entries, got {len(r)}")
+        for x in r:
+            v.non_negative(x, "radii")
+        object.__setattr__(self, "radii", r)
+        if self.inertia is not None:
+            i = np.asarray(self.inertia, dtype=float)
+            if i.shape != (3, 3) or not np.all(np.isfinite(i)):
+                raise ValueError("inertia: must be a finite 3x3 matrix")
+            if not np.allclose(i, i.T, rtol=0, atol=1e-12 * max(1.0, np.abs(i).max())):
+                raise ValueError("inertia: must be symmetric")
+            if np.linalg.eigvalsh(i).min() < -1e-12 * max(1.0, np.abs(i).max()):
+                raise ValueError("inertia: must be positive semi-definite")
+            object.__setattr__(self, "inertia", tuple(tuple(float(x) for x in row) for row in i))
+
+    def inertia_matrix(self) -> FloatArray:
+        """Inertia about the centre of mass in the right leg's frame."""
+        if self.inertia is not None:
+            return np.array(self.inertia, dtype=float)
+        return self.mass * np.diag(np.square(self.radii))
+
+    @classmethod
+    def from_inertia_parameters(
+        cls,
+        mass: float,
+        length: float,
+        com: float,
+        com_forward: float,
+        com_outward: float,
+        d: tuple[float, float, float],
+        alpha: tuple[float, float, float],
+    ) -> Leg3D:
+        """A leg from the thesis's inertia parameterisation: six point masses
+        ``mass/6`` at ``+-d_i`` along the axes ``e_i`` of a frame turned from
+        the leg frame by ``alpha = (ax, ay, az)``, so that
+        ``I = (m/3) sum_i d_i^2 (E - e_i e_i^T)``: any positive ``d_i`` give a
+        realisable inertia.
+
+        Assumptions (the seed does not print them): the thesis's leg frame
+        has its first axis down the leg (our -z), its second forward (our x)
+        and its third our -y, which makes it right-handed. The turned frame is
+        ``Rx(ax) Ry(ay) Rz(az)`` in those axes. With zero angles, d1 along the
+        leg gives the transverse radii ``sqrt((d1^2 + d_j^2)/3)`` and the
+        twist radius ``sqrt((d2^2 + d3^2)/3)``."""
+        dd = [v.positive(float(x), "d") for x in d]
+        if len(dd) != 3:
+            raise ValueError("d: must have 3 entries")
+        a = [v.finite(float(x), "alpha") for x in alpha]
+        if len(a) != 3:
+            raise ValueError("alpha: must have 3 entries")
+        turned = _rotation(0, a[0]) @ _rotation(1, a[1]) @ _rotation(2, a[2])
+        it = np.zeros((3, 3))
+        for i in range(3):
+            e = turned[:, i]
+            it += dd[i] ** 2 * (np.eye(3) - np.outer(e, e))
+        it *= v.non_negative(mass, "mass") / 3.0
+        # thesis axes (down the leg, forward, -y) as columns in our leg frame
+        p = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, -1.0], [-1.0, 0.0, 0.0]])
+        ours = p @ it @ p.T
+        return cls(
+            mass=mass,
+            length=length,
+            com=com,
+            com_forward=com_forward,
+            com_outward=com_outward,
+            inertia=tuple((float(r[0]), float(r[1]), float(r[2])) for r in ours),
+        )
+
+
+class Walker3D(Model):
+    """McGeer's 3-D straight-legged walker with disk feet (see the module
+    docstring for frames, signs and the section state).
+
+    Parameters: ``slope`` (radians), ``leg`` (:class:`Leg3D`), ``hip_mass``,
+    ``hip_spacing`` (distance between the legs' hips along the axle; a
+    negative value is the mirror image, legs crossed, allowed so that
+    continuation can pass through the planar walker at 0),
+    ``foot_radius``, ``hip_stiffness`` and ``hip_damping`` (torsional, between
+    the legs' pitches), ``steering_damping`` (a torque ``-c psi'`` on the
+    heading), ``gravity``. Continuation and sweeps take any of them, and the
+    leg's fields as ``"leg.com"``, ``"leg.com_forward"``, ``"leg.mass"``, ...
+    """
+
+    state_names = STATE_NAMES
+    section_names = tuple(n for n in STATE_NAMES if n != "pitch_swing")
+
+    def __init__(
+        self,
+        slope: float,
+        leg: Leg3D | None = None,
+        hip_mass: float = 0.0,
+        hip_spacing: float = 0.0,
+        foot_radius: float = 0.0,
+        hip_stiffness: float = 0.0,
+        hip_damping: float = 0.0,
+        steering_damping: float = 0.0,
+        gravity: float = 1.0,
+        reference_gait: tuple[float, ...] | None = None,
+        source: str = "",
+    ) -> None:
+        leg = Leg3D() if leg is None else leg
+        if not isinstance(leg, Leg3D):
+            raise ValueError(f"leg: must be a passivewalk.Leg3D, got {type(leg).__name__}")
+        s = v.slope(slope)
+        self._params = {
+            "slope": s,
+            "leg": leg,
+            "hip_mass": v.non_negative(hip_mass, "hip_mass"),
+            "hip_spacing": v.finite(hip_spacing, "hip_spacing"),
+            "foot_radius": v.non_negative(foot_radius, "foot_radius"),
+            "hip_stiffness": v.non_negative(hip_stiffness, "hip_stiffness"),
+            "hip_damping": v.non_negative(hip_damping, "hip_damping"),
+            "steering_damping": v.non_negative(steering_damping, "steering_damping"),
+            "gravity": v.positive(gravity, "gravity"),
+        }
+        self.reference_gait = (
+            None if reference_gait is None else tuple(float(x) for x in reference_gait)
+        )
+        self.source = source
+        inertia = leg.inertia_matrix().reshape(-1)
+        self._engine = _core.Engine.walker3d(
+            s,
+            (
+                float(leg.mass),
+                float(leg.length),
+                float(leg.com),
+                float(leg.com_forward),
+                float(leg.com_outward),
+            ),
+            [float(x) for x in inertia],
+            self._params["hip_mass"],
+            self._params["hip_spacing"],
+            self._params["foot_radius"],
+            self._params["hip_stiffness"],
+            self._params["hip_damping"],
+            self._params["steering_damping"],
+            self._params["gravity"],
+        )
+
+    # ----- construction ------------------------------------------------
+    def replace(self, **changes: Any) -> Walker3D:
+        """A copy with parameters changed; the leg's fields as ``"leg.com"`` etc."""
+        p = dict(self._params)
+        for key, val in changes.items():
+            if "." in key:
+                part, field = key.split(".", 1)
+                if part != "leg" or field not in {f.name for f in dataclasses.fields(Leg3D)}:
+                    raise ValueError(f"param: unknown parameter {key!r} for Walker3D")
+                p["leg"] = dataclasses.replace(p["leg"], **{field: val})
+            elif key in p:
+                p[key] = val
+            else:
+                raise ValueError(
+                    f"param: unknown parameter {key!r} for Walker3D; known: {sorted(p)}"
+                )
+        return Walker3D(**p, reference_gait=self.reference_gait, source=self.source)
+
+    @classmethod
+    def from_planar(
+        cls,
+        walker: Walker2D,
+        hip_spacing: float = 0.0,
+        radii: tuple[float, float] | None = None,
+        **kw: Any,
+    ) -> Walker3D:
+        """The straight-legged planar walker ``walker`` in 3-D: the same leg
+        (mass, length, centre of mass, radius of gyration about the hip axis),
+        hip mass, foot radius, springs and slope, with ``hip_spacing``.
+        ``radii = (fore_aft, twist)`` give the two radii of gyration the planar
+        model does not have (default: the pitch radius, and a tenth of it).
+        The planar foot must be centred on the leg axis (foot_offset 0)."""
+        if not isinstance(walker, Walker2D) or walker.kneed:
+            raise ValueError("walker: must be a straight-legged passivewalk.Walker2D")
+        p = walker.params
+        if p["foot_offset"] != 0.0:
+            raise ValueError(
+                "walker: the 3-D walker's disk is centred on the leg axis; foot_offset must be 0"
+            )
+        seg = p["thigh"]
+        fore_aft, twist = radii if radii is not None else (seg.gyration, 0.1 * seg.gyration)
+        leg = Leg3D(
+            mass=seg.mass,
+            length=seg.length,
+            com=seg.com,
+            com_forward=seg.com_offset,
+            radii=(fore_aft, seg.gyration, twist),
+        )
+        ref = None
+        if walker.reference_gait is not None:
+            q, qs, w1, w2 = walker.reference_gait
+            ref = (0.0, 0.0, q, qs, 0.0, 0.0, w1, w2)
+        args: dict[str, Any] = {
+            "hip_mass": p["hip_mass"],
+            "hip_spacing": hip_spacing,
+            "foot_radius": p["foot_radius"],
+            "hip_stiffness": p["hip_stiffness"],
+            "hip_damping": p["hip_damping"],
+            "gravity": p["gravity"],
+            "reference_gait": ref,
+            "source": f"3-D version of {walker.source or 'a planar walker'}",
+        }
+        args.update(kw)
+        return cls(p["slope"], leg, **args)
+
+    @classmethod
+    def mcgeer(
+        cls,
+        slope: float = 0.032,
+        hip_spacing: float = 0.15,
+        foot_radius: float = 0.3,
+        hip_mass: float = 0.0,
+        hip_stiffness: float = 0.0,
+        **kw: Any,
+    ) -> Walker3D:
+        """McGeer's 3-D walker as in the thesis's fig. 5.10: legs 15% of the
+        leg length apart (h = 0.15), slope 0.032, feet of radius 0.3.
+
+        The leg is the one the thesis's six-parameter gradient search reached
+        (fig. 5.10): its centre of mass in the leg frame is (0.38, -0.004, 0.015),
+        and its inertia parameters are d = (0.562244, 0.072705, 0.070994) and
+        alpha = (-1.521920, -0.044393, 0.159859). McGeer's own leg parameters
+        are not printed in the seed.
+
+        Assumptions, none printed in the thesis material we have:
+        - leg mass 1 and leg length 1 (nondimensional), g = 1;
+        - the first centre-of-mass component is the distance down the leg,
+          the second is forward of the leg axis and the third is outward;
+        - the inertia frame convention of :meth:`Leg3D.from_inertia_parameters`;
+        - no hip mass (the caption gives none);
+        - no hip spring unless ``hip_stiffness`` is given (its value is cut
+          off in the seed)."""
+        leg = Leg3D.from_inertia_parameters(
+            1.0,
+            1.0,
+            0.38,
+            -0.004,
+            0.015,
+            d=(0.562244, 0.072705, 0.070994),
+            alpha=(-1.521920, -0.044393, 0.159859),
+        )
+        return cls(
+            slope,
+            leg,
+            hip_mass=hip_mass,
+            hip_spacing=hip_spacing,
+            foot_radius=foot_radius,
+            hip_stiffness=hip_stiffness,
+            source="McGeer's 3-D walker, thesis fig. 5.10 leg",
+            **kw,
+        )
+
+    # ----- properties --------------------------------------------------
+    @property
+    def leg(self) -> Leg3D:
+        return self._params["leg"]
+
+    @property
+    def leg_length(self) -> float:
+        return float(self.leg.length)
+
+    def total_mass(self) -> float:
+        return float(self._engine.total_mass3d())
+
+    def gravity(self) -> float:
+        return float(self._params["gravity"])
+
+    def __repr__(self) -> str:
+        p = self._params
+        parts = [f"slope={p['slope']!r}", f"leg={p['leg']!r}"]
+        for k in (
+            "hip_mass",
+            "hip_spacing",
+            "foot_radius",
+            "hip_stiffness",
+            "hip_damping",
+            "steering_damping",
+        ):
+            if p[k]:
+                parts.append(f"{k}={p[k]!r}")
+        if p["gravity"] != 1.0:
+            parts.append(f"gravity={p['gravity']!r}")
+        return f"Walker3D({', '.join(parts)})"
+
+    def planar_equivalent(self) -> Walker2D:
+        """The straight-legged planar walker with the same leg in its sagittal
+        plane (what the 3-D walker reduces to with zero hip spacing and no
+        lateral offsets)."""
+        from .planar import Segment
+
+        leg = self.leg
+        pitch_inertia = float(leg.inertia_matrix()[1, 1])
+        gyr = math.sqrt(pitch_inertia / leg.mass) if leg.mass > 0 else 0.0
+        p = self._params
+        return Walker2D.straight(
+            p["slope"],
+            Segment(leg.mass, gyr, leg.length, leg.com, leg.com_forward),
+            hip_mass=p["hip_mass"],
+            foot_radius=p["foot_radius"],
+            gravity=p["gravity"],
+            hip_stiffness=p["hip_stiffness"],
+            hip_damping=p["hip_damping"],
+        )
+
+    # ----- gaits -------------------------------------------------------
+    def guess(self, gait: str = "long") -> FloatArray:
+        """A state to start a gait search from: the preset's reference gait
+        ("reference"), or the planar gait of :meth:`planar_equivalent` found
+        by a Newton search and placed in the sagittal plane ("long", "short")."""
+        if gait == "reference":
+            if self.reference_gait is None:
+                raise ValueError("gait: this walker has no reference gait")
+            return np.array(self.reference_gait, dtype=float)
+        from .gait import find_gait
+
+        g = find_gait(self.planar_equivalent(), gait)
+        q, qs, w1, w2 = g.state
+        x = np.array([0.0, 0.0, q, qs, 0.0, 0.0, w1, w2])
+        return self.lift(self.project(x))
+
+    # ----- geometry ----------------------------------------------------
+    def points(self, x: Any) -> FloatArray:
+        """(hip centre, stance disk centre, swing disk centre, stance contact,
+        swing foot's lowest point) as a (5, 3) array, ground frame, for a
+        section or internal state (a section state puts the stance disk
+        centre at x = y = 0)."""
+        return np.asarray(self._engine.points3d(self.internal_state(x)))
+
+    def heelstrike_report(self, before_impact: Any) -> dict[str, Any]:
+        """Impulse on the new stance foot (ground frame), the old stance foot's
+        takeoff speed and the kinetic energy before and after, from a
+        pre-impact internal state."""
+        return dict(self._engine.heelstrike_report3d(self.internal_state(before_impact)))
+
+    def angular_momenta(self, x: Any, about: Any) -> tuple[FloatArray, float]:
+        """(whole walker's angular momentum about point ``about`` (3-vector),
+        swing leg's about the hip axle)."""
+        a = v.as_vector(about, "about", 3)
+        whole, swing = self._engine.angular_momenta3d(self.internal_state(x), list(a))
+        return np.asarray(whole, dtype=float), float(swing)
+
+    def step_length(self, before_impact: FloatArray, start: FloatArray | None = None) -> float:
+        """Advance downhill of the contact point over a step. It runs from the
+        stance contact at the start of the step (``start``) to the new contact
+        just after heelstrike, rolling included. Without ``start`` it is the
+        downhill distance between the two contacts at heelstrike."""
+        if start is None:
+            p = self.points(before_impact)
+            return float(p[4, 0] - p[3, 0])
+        x0 = v.as_vector(start, "start", self.dim)
+        traj = self.simulate(x0, steps=1)
+        if traj.status != "ok" or "heelstrike" not in traj.event_kinds:
+            raise ValueError("start: the step from this state does not end in a heelstrike")
+        # the last row is just after the impact: the new stance disk centre
+        # (mirrored left-right, which leaves its downhill position alone)
+        after = np.asarray(traj.states[-1])
+        return float(self.points(after)[3, 0] - self.points(x0)[3, 0])
