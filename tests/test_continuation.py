@@ -6,7 +6,7 @@ import pytest
 
 import passivewalk as pw
 
-# converged value of the long-period gait's first period doubling (MODELS.md: ~0.0151)
+# converged value of the long-period gait's first period doubling (Garcia 1998 / thesis ch. 3: ~0.0151)
 PD1 = 0.0150884379
 
 

@@ -8,7 +8,7 @@ import pytest
 import passivewalk as pw
 from passivewalk import asymptotics
 
-# MODELS.md section 2 (Garcia et al. 1998), slope 0.009
+# Garcia et al. 1998 (docs/models/simplest.md), slope 0.009
 PUBLISHED = {
     "long": dict(
         theta=0.200310900544,

@@ -2,7 +2,7 @@
 
 One description covers McGeer's straight-legged and kneed walkers, the
 point-foot compass gait and Garcia's physical kneed walker. The equations of
-motion come from the engine's recursive Newton-Euler pass (MODELS.md section 4).
+motion come from the engine's recursive Newton-Euler pass (docs/models/planar.md).
 
 Section state (just after heelstrike, both knees locked):
 ``(q_stance, q_swing, rate_stance, rate_swing)``, absolute angles from the
