@@ -21,6 +21,7 @@ from .chaos import (
 from .continuation import BifurcationPoint, Branch, continuation
 from .control import ControlledWalk, Controller, stabilize
 from .gait import Gait, GaitNotFound, find_gait
+from .io import load
 from .models import Model, RimlessWheel, Simplest
 from .planar import Segment, Walker2D, combine_segments
 from .results import Step, Strides, Trajectory
@@ -71,4 +72,5 @@ __all__ = [
     "Walker2D",
     "combine_segments",
     "find_gait",
+    "load",
 ]

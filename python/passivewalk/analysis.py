@@ -17,6 +17,7 @@ from ._common import check_gait, check_param, finite_range, model_at, run_chunks
 from ._validate import FloatArray
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model
+from .results import Result
 
 Progress = Callable[[int, int], None]
 
@@ -29,7 +30,7 @@ START_OFFSET = 1e-3
 
 
 @dataclass(frozen=True)
-class Diagram:
+class Diagram(Result):
     """A brute-force bifurcation diagram.
 
     ``points[i]`` are the ``keep`` section states kept after the transient at
@@ -45,6 +46,7 @@ class Diagram:
     transient: int
     chunk_len: int
     model: Model = field(repr=False, compare=False)
+    tolerances: dict[str, float] = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def fell(self) -> np.ndarray:
@@ -230,6 +232,7 @@ def bifurcation_diagram(
         transient=transient,
         chunk_len=chunk_len,
         model=model,
+        tolerances={"rtol": rtol, "atol": atol},
     )
 
 
@@ -239,7 +242,7 @@ UNDECIDED, CONVERGED, FELL = 0, 1, 2
 
 
 @dataclass(frozen=True)
-class Basin:
+class Basin(Result):
     """The basin of attraction of a gait on a grid of section states.
 
     ``codes[iy, ix]`` classifies the start ``(x[ix], y[iy])`` in section
@@ -256,6 +259,7 @@ class Basin:
     max_strides: int
     gait: Gait = field(repr=False, compare=False)
     model: Model = field(repr=False, compare=False)
+    tolerances: dict[str, float] = field(default_factory=dict, repr=False, compare=False)
 
     def fraction(self, what: str = "converged") -> float:
         code = {"converged": CONVERGED, "fell": FELL, "undecided": UNDECIDED}.get(what)
@@ -416,4 +420,5 @@ def basin(
         max_strides=max_strides,
         gait=gait,
         model=model,
+        tolerances={"tol": tol, "rtol": rtol, "atol": atol},
     )

@@ -13,10 +13,11 @@ from . import _core
 from . import _validate as v
 from ._validate import FloatArray
 from .models import Model
+from .results import Result
 
 
 @dataclass(frozen=True)
-class PoincareSection:
+class PoincareSection(Result):
     """Consecutive section states of one orbit of the stride map.
 
     ``states`` are full states just after heelstrike (NaN after a fall),
@@ -30,13 +31,16 @@ class PoincareSection:
     reason: str
     transient: int
     model: Model = field(repr=False, compare=False)
+    tolerances: dict[str, float] = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def fell(self) -> bool:
         return self.fell_at >= 0
 
     def __repr__(self) -> str:
-        return f"PoincareSection(points={self.points.shape[0]}, transient={self.transient}, fell_at={self.fell_at})"
+        finite = int(np.all(np.isfinite(self.points), axis=1).sum())
+        fell = f", fell_at={self.fell_at} ({self.reason})" if self.fell else ""
+        return f"PoincareSection(points={finite}, transient={self.transient}{fell})"
 
 
 def poincare_section(
@@ -75,11 +79,12 @@ def poincare_section(
         reason=str(reasons[0]),
         transient=int(transient),
         model=model,
+        tolerances={"rtol": rtol, "atol": atol},
     )
 
 
 @dataclass(frozen=True)
-class BoxCounting:
+class BoxCounting(Result):
     """Box counts ``counts[i]`` of boxes of side ``sizes[i]`` (relative to the
     set's extent) and the fitted slope of log N against log(1/size) over the
     scaling range ``fit_range`` (smallest, largest box size used)."""
@@ -114,7 +119,11 @@ def box_counting_dimension(
     against log(1/s) over ``fit_range`` (a pair of box sizes); by default the
     scaling range is where the grid is neither too coarse (N >= ``min_boxes``)
     nor undersampled (on average at least ``points_per_box`` points per
-    occupied box)."""
+    occupied box).
+
+    ``points`` is an array, or a :class:`PoincareSection` (its ``points``)."""
+    if isinstance(points, PoincareSection):
+        points = points.points
     p = np.asarray(points, dtype=np.float64)
     if p.ndim == 1:
         p = p[:, None]
@@ -161,7 +170,7 @@ def box_counting_dimension(
 
 
 @dataclass(frozen=True)
-class Lyapunov:
+class Lyapunov(Result):
     """Lyapunov exponents of the stride map (per stride, in the section's
     independent coordinates), largest first; ``history[i]`` the running
     estimate of the exponents after ``i + 1`` strides."""

@@ -14,10 +14,11 @@ from ._common import SectionMap, check_gait, check_param, model_at
 from ._validate import FloatArray
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model
+from .results import Result
 
 
 @dataclass(frozen=True)
-class BifurcationPoint:
+class BifurcationPoint(Result):
     """A fold ("fold": an eigenvalue through +1, the branch turns back) or a
     period doubling ("period doubling": an eigenvalue through -1) on a branch.
 
@@ -39,7 +40,7 @@ class BifurcationPoint:
 
 
 @dataclass(frozen=True)
-class Branch:
+class Branch(Result):
     """A branch of gait cycles (fixed points of the ``strides``-fold map).
 
     Per point ``i``: ``values[i]`` the parameter, ``states[i]`` the full
@@ -407,7 +408,14 @@ def continuation(
         strides=gait.strides,
         end_reason=end,
         model=base,
-        options={"step": step, "stop": stop, "max_points": max_points},
+        options={
+            "step": step,
+            "stop": stop,
+            "max_points": max_points,
+            "tol": tol,
+            "rtol": rtol,
+            "atol": atol,
+        },
     )
 
 

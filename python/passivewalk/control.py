@@ -14,12 +14,13 @@ from ._common import SectionMap, check_gait, model_at
 from ._validate import FloatArray
 from .gait import Gait
 from .models import Model
+from .results import Result
 
 CONTROLS = ("impulse", "hip_stiffness")
 
 
 @dataclass(frozen=True)
-class ControlledWalk:
+class ControlledWalk(Result):
     """Section states ``points[i]`` (independent coordinates) just after each
     heelstrike of a controlled walk, the inputs ``inputs[i]`` used on step
     ``i``, and how it ended."""
@@ -36,7 +37,7 @@ class ControlledWalk:
 
 
 @dataclass(frozen=True)
-class Controller:
+class Controller(Result):
     """Step-to-step feedback u_k = nominal - gain @ (z_k - z*), where z are the
     section's independent coordinates just after heelstrike and u the model
     parameter ``control`` used during step k. ``A``, ``B`` linearise the

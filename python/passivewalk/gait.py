@@ -12,6 +12,7 @@ import numpy as np
 from . import _validate as v
 from ._validate import FloatArray
 from .models import Model
+from .results import Result
 
 METHODS = ("variational", "fd")
 
@@ -39,7 +40,7 @@ def _sort_by_modulus(ev: np.ndarray) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class Gait:
+class Gait(Result):
     """A gait cycle: a fixed point of the stride map (of its ``strides``-th iterate).
 
     ``state`` is the full state just after heelstrike; ``period`` the time of
@@ -74,6 +75,8 @@ class Gait:
     flags: tuple[str, ...] = ()
     cycle_states: FloatArray | None = field(default=None, repr=False)
     model: Model | None = field(default=None, repr=False, compare=False)
+    #: the search's integration and residual tolerances (saved with the gait)
+    tolerances: dict[str, float] = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def max_abs_eigenvalue(self) -> float:
@@ -315,7 +318,9 @@ def find_gait(
             raise GaitNotFound("fell", str(exc), rn, model.lift(z)) from None
         r = fz - z
         rn = float(np.max(np.abs(r)))
-    return _gait_at(model, fmap, z, rn, it, jz)
+    found = _gait_at(model, fmap, z, rn, it, jz)
+    object.__setattr__(found, "tolerances", {"rtol": rtol, "atol": atol, "tol": tol})
+    return found
 
 
 def _gait_at(

@@ -13,12 +13,37 @@ if TYPE_CHECKING:
     from .models import Model
 
 
+class Result:
+    """Saving and tabulating, shared by every result type (the work is in
+    :mod:`passivewalk.io`)."""
+
+    def save(self, path: Any) -> Any:
+        """Write this result to ``path``: ``.json`` (standard JSON, NaN as
+        null, complex numbers as labelled real and imaginary parts) or
+        ``.npz`` (arrays as NumPy arrays, the description as JSON). Read it
+        back with :func:`passivewalk.load`. Returns the path."""
+        from .io import save
+
+        return save(self, path)
+
+    def to_dataframe(self) -> Any:
+        """The result as a pandas DataFrame (needs pandas), one row per point."""
+        from .io import to_dataframe
+
+        return to_dataframe(self)
+
+    def _repr_html_(self) -> str:
+        from .io import html_summary
+
+        return html_summary(self)
+
+
 def _fmt(a: FloatArray) -> str:
     return np.array2string(np.asarray(a), precision=6, separator=", ", suppress_small=False)
 
 
 @dataclass(frozen=True)
-class Step:
+class Step(Result):
     """One application of the stride map.
 
     ``state`` is the state just after the next heelstrike (or where the walker
@@ -50,7 +75,7 @@ class Step:
 
 
 @dataclass(frozen=True)
-class Strides:
+class Strides(Result):
     """A batch of strides, one per input row. ``codes``: 0 ok, 1 fell, 2 numerical failure."""
 
     states: FloatArray
@@ -77,7 +102,7 @@ class Strides:
 
 
 @dataclass(frozen=True)
-class Trajectory:
+class Trajectory(Result):
     """Consecutive strides with the motion recorded, for plotting.
 
     ``states[i]`` is the state at ``times[i]``; at each event two rows share

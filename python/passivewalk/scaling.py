@@ -14,10 +14,11 @@ from ._common import check_param, model_at
 from ._validate import FloatArray
 from .gait import Gait, find_gait
 from .models import Model
+from .results import Result
 
 
 @dataclass(frozen=True)
-class PowerLaw:
+class PowerLaw(Result):
     """y ~ prefactor * x^exponent, fitted by least squares on log-log axes."""
 
     exponent: float
@@ -51,7 +52,7 @@ def power_law_fit(x: Any, y: Any) -> PowerLaw:
 
 
 @dataclass(frozen=True)
-class GaitScaling:
+class GaitScaling(Result):
     """Gaits along a range of slopes and the power laws of their characteristics.
 
     ``power`` is the mean mechanical power dissipated (= collision loss per
@@ -133,7 +134,7 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class Crossover:
+class Crossover(Result):
     """Where a point-foot walker with foot mass ratio ``beta`` changes scaling.
 
     With feet of mass beta > 0 the short-step gait has step length ~ slope at

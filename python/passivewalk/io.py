@@ -1,0 +1,560 @@
+"""Results that describe themselves: saving, loading and tabulating.
+
+Every result type (``Gait``, ``Branch``, ``Diagram``, ``Basin``,
+``PoincareSection``, ``Trajectory``, ``Step``, ``Strides``, ``BoxCounting``,
+``Lyapunov``, ``GaitScaling``, ``Crossover``, ``Controller``, ...) has
+``.save(path)``; :func:`load` reads any of them back.
+
+Two formats, chosen by the file's suffix:
+
+- ``.json``: standard JSON (no NaN or Infinity: NaN is ``null``, an infinity
+  the string ``"inf"`` or ``"-inf"``). An array is ``{"dtype", "shape",
+  "data"}``; a complex array (eigenvalues) ``{"dtype": "complex128", "shape",
+  "real", "imag"}``; a model ``{"kind", "params"}``.
+- ``.npz``: the same description as JSON in the entry ``__meta__``, the
+  arrays as NumPy arrays in their own entries (complex ones as ``KEY.real``
+  and ``KEY.imag``), for large results (diagrams, basins, sections,
+  trajectories).
+
+The description carries the package version, the result type, the model
+(kind, parameters, units, state names) from which the model is rebuilt on
+loading, the tolerances the result was computed with, the units of every
+field, and for coded arrays (basins, batches of strides) what each code
+means.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import html
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ._core import __version__
+from .models import Model, RimlessWheel, Simplest
+from .planar import Segment, Walker2D
+
+FORMAT = "passivewalk-result"
+FORMAT_VERSION = 1
+
+#: arrays with more entries than this go to their own NPZ entry
+NPZ_INLINE = 16
+
+MODEL_KINDS: dict[str, type[Model]] = {
+    "Simplest": Simplest,
+    "RimlessWheel": RimlessWheel,
+    "Walker2D": Walker2D,
+}
+
+#: meanings of the integer codes of coded arrays, per result type and field
+CODES: dict[str, dict[str, dict[str, str]]] = {
+    "Basin": {"codes": {"0": "undecided", "1": "converged", "2": "fell"}},
+    "Strides": {"codes": {"0": "ok", "1": "fell", "2": "numerical failure"}},
+}
+
+
+# ----- models ----------------------------------------------------------------
+
+
+def model_to_dict(model: Model) -> dict[str, Any]:
+    """``{"kind", "params"}`` (plus ``reference_gait`` and ``source`` for a
+    planar preset) from which :func:`model_from_dict` rebuilds the model."""
+    kind = type(model).__name__
+    if kind not in MODEL_KINDS:
+        raise ValueError(f"model: cannot describe a {kind} (known: {sorted(MODEL_KINDS)})")
+    params: dict[str, Any] = {}
+    for k, val in model.params.items():
+        if isinstance(val, Segment):
+            params[k] = {f.name: float(getattr(val, f.name)) for f in dataclasses.fields(Segment)}
+        elif val is None:
+            continue  # a straight walker's shank
+        elif isinstance(val, (bool, np.bool_)):
+            params[k] = bool(val)
+        elif isinstance(val, (int, np.integer)):
+            params[k] = int(val)
+        else:
+            params[k] = float(val)
+    d: dict[str, Any] = {"kind": kind, "params": params}
+    if isinstance(model, Walker2D):
+        if model.reference_gait is not None:
+            d["reference_gait"] = [float(x) for x in model.reference_gait]
+        if model.source:
+            d["source"] = model.source
+    return d
+
+
+def model_from_dict(d: Any) -> Model:
+    """The model described by ``d`` (from :func:`model_to_dict` or a model file)."""
+    if not isinstance(d, dict) or "kind" not in d:
+        raise ValueError("model: a model description needs a 'kind'")
+    kind = d["kind"]
+    cls = MODEL_KINDS.get(kind)
+    if cls is None:
+        raise ValueError(f"model: unknown kind {kind!r}; known: {sorted(MODEL_KINDS)}")
+    params = dict(d.get("params", {}))
+    if cls is Walker2D:
+        for seg in ("thigh", "shank"):
+            if isinstance(params.get(seg), dict):
+                try:
+                    params[seg] = Segment(**params[seg])
+                except TypeError as exc:
+                    raise ValueError(f"{seg}: {exc}") from None
+        params.setdefault("shank", None)
+        if "reference_gait" in d:
+            params["reference_gait"] = tuple(float(x) for x in d["reference_gait"])
+        if "source" in d:
+            params["source"] = str(d["source"])
+    try:
+        return cls(**params)
+    except TypeError as exc:
+        raise ValueError(f"model: bad parameters for {kind}: {exc}") from None
+
+
+def model_units(model: Model | None) -> dict[str, str]:
+    """The unit system of ``model``: time, length, energy, angle."""
+    si = isinstance(model, Walker2D) and model.gravity() != 1.0
+    if si:
+        return {"system": "SI", "time": "s", "length": "m", "energy": "J", "angle": "rad"}
+    # l: leg length (spoke length for the rimless wheel), M: hip (total) mass
+    return {
+        "system": "nondimensional",
+        "time": "sqrt(l/g)",
+        "length": "l",
+        "energy": "M g l",
+        "angle": "rad",
+    }
+
+
+def _describe_model(model: Model) -> dict[str, Any]:
+    d = model_to_dict(model)
+    d["units"] = model_units(model)
+    d["state_names"] = list(model.state_names)
+    d["section_names"] = list(model.section_names)
+    return d
+
+
+# ----- field units -----------------------------------------------------------
+
+_STATE = "section state ({names}): rad and rad/{time}"
+_POINTS = "independent section coordinates ({section}): rad and rad/{time}"
+FIELD_UNITS: dict[str, dict[str, str]] = {
+    "Gait": {
+        "state": _STATE,
+        "period": "{time}",
+        "step_periods": "{time}",
+        "eigenvalues": "1 (complex, full stride-map Jacobian)",
+        "section_eigenvalues": "1 (complex, in the independent coordinates)",
+        "step_length": "{length}",
+        "speed": "{length}/{time}",
+        "collision_loss": "{energy} per step",
+        "heelstrike_loss": "{energy} per step",
+        "kneestrike_loss": "{energy} per step",
+        "cost_of_transport": "1",
+        "min_foot_clearance": "{length}",
+        "min_knee_torque": "{energy} (torque)",
+        "cycle_states": _STATE,
+    },
+    "Branch": {
+        "values": "the parameter's unit",
+        "states": _STATE,
+        "periods": "{time}",
+        "eigenvalues": "1 (complex, section eigenvalues per point)",
+    },
+    "BifurcationPoint": {"value": "the parameter's unit", "state": _STATE},
+    "Diagram": {"values": "the parameter's unit", "points": _STATE, "fell_at": "stride (-1: none)"},
+    "Basin": {"x": "the first axis' unit", "y": "the second axis' unit", "strides": "stride"},
+    "PoincareSection": {"states": _STATE, "points": _POINTS, "fell_at": "stride (-1: none)"},
+    "Lyapunov": {"exponents": "1/stride"},
+    "Trajectory": {
+        "times": "{time}",
+        "states": "internal state ({angles}, then their rates): rad and rad/{time}",
+        "event_times": "{time}",
+        "section_states": _STATE,
+        "periods": "{time}",
+    },
+    "Step": {"state": _STATE, "before_impact": _STATE, "period": "{time}"},
+    "Strides": {"states": _STATE, "periods": "{time}"},
+    "GaitScaling": {
+        "slopes": "rad",
+        "step_length": "{length}",
+        "speed": "{length}/{time}",
+        "stance_angle": "rad",
+        "power": "{energy}/{time}",
+        "cost_of_transport": "1",
+    },
+    "Crossover": {"slopes": "rad", "step_length": "{length}", "estimate": "rad", "computed": "rad"},
+}
+
+
+def _units_for(kind: str, model: Model | None) -> dict[str, str]:
+    u = model_units(model)
+    sub = {
+        "time": u["time"],
+        "length": u["length"],
+        "energy": u["energy"],
+        "names": ", ".join(model.state_names) if model is not None else "",
+        "section": ", ".join(model.section_names) if model is not None else "",
+        "angles": ", ".join(model.angle_names()) if model is not None else "",
+    }
+    return {k: val.format(**sub) for k, val in FIELD_UNITS.get(kind, {}).items()}
+
+
+# ----- encoding ----------------------------------------------------------------
+
+
+def _float(x: float) -> Any:
+    if math.isnan(x):
+        return None
+    if math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    return x
+
+
+def _unfloat(x: Any) -> float:
+    if x is None:
+        return math.nan
+    if isinstance(x, str):
+        return float(x)
+    return float(x)
+
+
+def _list(a: np.ndarray) -> Any:
+    if a.ndim == 0:
+        return _float(float(a))
+    return [_list(r) for r in a] if a.ndim > 1 else [_float(float(x)) for x in a]
+
+
+def _encode(obj: Any, arrays: dict[str, np.ndarray] | None, key: str) -> Any:
+    if isinstance(obj, Model):
+        return {"__model__": model_to_dict(obj)}
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        out: dict[str, Any] = {"__type__": type(obj).__name__}
+        for f in dataclasses.fields(obj):
+            out[f.name] = _encode(
+                getattr(obj, f.name), arrays, f"{key}.{f.name}" if key else f.name
+            )
+        return out
+    if isinstance(obj, np.ndarray):
+        a = obj
+        if a.dtype == object:
+            raise ValueError(f"{key}: cannot save an object array")
+        if arrays is not None and a.size > NPZ_INLINE:
+            if np.iscomplexobj(a):
+                arrays[key + ".real"] = np.ascontiguousarray(a.real)
+                arrays[key + ".imag"] = np.ascontiguousarray(a.imag)
+            else:
+                arrays[key] = a
+            return {"dtype": str(a.dtype), "shape": list(a.shape), "npz": key}
+        if np.iscomplexobj(a):
+            return {
+                "dtype": str(a.dtype),
+                "shape": list(a.shape),
+                "real": _list(a.real),
+                "imag": _list(a.imag),
+            }
+        if a.dtype.kind == "b":
+            return {"dtype": "bool", "shape": list(a.shape), "data": a.tolist()}
+        if a.dtype.kind in "iu":
+            return {"dtype": str(a.dtype), "shape": list(a.shape), "data": a.tolist()}
+        return {"dtype": str(a.dtype), "shape": list(a.shape), "data": _list(a.astype(float))}
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return _float(float(obj))
+    if isinstance(obj, (complex, np.complexfloating)):
+        return {"real": _float(float(obj.real)), "imag": _float(float(obj.imag))}
+    if isinstance(obj, str) or obj is None:
+        return obj
+    if isinstance(obj, dict):
+        return {str(k): _encode(val, arrays, f"{key}.{k}") for k, val in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_encode(x, arrays, f"{key}.{i}") for i, x in enumerate(obj)]
+    raise ValueError(f"{key}: cannot save a {type(obj).__name__}")
+
+
+def _result_types() -> dict[str, type]:
+    import importlib
+
+    from . import results
+
+    types: dict[str, type] = {}
+    # (by module name: ``passivewalk.continuation`` is also a function's name)
+    for name in ("analysis", "chaos", "continuation", "control", "gait", "results", "scaling"):
+        mod = importlib.import_module(f"passivewalk.{name}")
+        for name in dir(mod):
+            t = getattr(mod, name)
+            if isinstance(t, type) and issubclass(t, results.Result) and t is not results.Result:
+                types[t.__name__] = t
+    return types
+
+
+def _tuplify(x: Any) -> Any:
+    return tuple(_tuplify(i) for i in x) if isinstance(x, list) else x
+
+
+def _decode(obj: Any, arrays: Any, types: dict[str, type]) -> Any:
+    if isinstance(obj, list):
+        # inside lists (tuples of numbers) null stands for NaN
+        return [math.nan if x is None else _decode(x, arrays, types) for x in obj]
+    if not isinstance(obj, dict):
+        return obj
+    if "__model__" in obj:
+        return model_from_dict(obj["__model__"])
+    if "__type__" in obj:
+        cls = types.get(obj["__type__"])
+        if cls is None:
+            raise ValueError(f"path: unknown result type {obj['__type__']!r}")
+        kw = {}
+        for f in dataclasses.fields(cls):
+            if f.name not in obj:
+                continue
+            val = _decode(obj[f.name], arrays, types)
+            ann = str(f.type)
+            if ann.startswith("tuple") and isinstance(val, list):
+                val = _tuplify(val)
+            elif ann.startswith("float") and (val is None or isinstance(val, str)):
+                val = _unfloat(val)  # NaN was saved as null, infinities as strings
+            kw[f.name] = val
+        return cls(**kw)
+    if "dtype" in obj and "shape" in obj:
+        dtype = np.dtype(obj["dtype"])
+        shape = tuple(obj["shape"])
+        if "npz" in obj:
+            if arrays is None:
+                raise ValueError(f"path: the array {obj['npz']!r} is missing (not an NPZ file)")
+            k = obj["npz"]
+            if dtype.kind == "c":
+                return (arrays[k + ".real"] + 1j * arrays[k + ".imag"]).astype(dtype)
+            return np.asarray(arrays[k], dtype=dtype)
+        if dtype.kind == "c":
+            re = np.array(_nan(obj["real"]), dtype=float)
+            im = np.array(_nan(obj["imag"]), dtype=float)
+            return (re + 1j * im).astype(dtype).reshape(shape)
+        if dtype.kind == "f":
+            return np.array(_nan(obj["data"]), dtype=dtype).reshape(shape)
+        return np.array(obj["data"], dtype=dtype).reshape(shape)
+    if set(obj) == {"real", "imag"}:
+        return complex(_unfloat(obj["real"]), _unfloat(obj["imag"]))
+    return {k: _decode(val, arrays, types) for k, val in obj.items()}
+
+
+def _nan(x: Any) -> Any:
+    if isinstance(x, list):
+        return [_nan(i) for i in x]
+    return _unfloat(x)
+
+
+def _find_model(obj: Any) -> Model | None:
+    m = getattr(obj, "model", None)
+    if isinstance(m, Model):
+        return m
+    g = getattr(obj, "gait", None)
+    if g is not None and isinstance(getattr(g, "model", None), Model):
+        return g.model
+    gaits = getattr(obj, "gaits", None)
+    if gaits:
+        return _find_model(gaits[0])
+    return None
+
+
+def _tolerances(obj: Any) -> dict[str, Any]:
+    tol = getattr(obj, "tolerances", None)
+    if isinstance(tol, dict) and tol:
+        return dict(tol)
+    opts = getattr(obj, "options", None)
+    if isinstance(opts, dict):
+        return {k: opts[k] for k in ("rtol", "atol", "tol") if k in opts}
+    out = {k: getattr(obj, k) for k in ("rtol", "atol") if isinstance(getattr(obj, k, None), float)}
+    return out
+
+
+def describe(obj: Any, arrays: dict[str, np.ndarray] | None = None) -> dict[str, Any]:
+    """The self-describing document of a result (what :func:`save` writes)."""
+    kind = type(obj).__name__
+    model = _find_model(obj)
+    doc: dict[str, Any] = {
+        "format": FORMAT,
+        "format_version": FORMAT_VERSION,
+        "passivewalk_version": __version__,
+        "type": kind,
+        "doc": (type(obj).__doc__ or "").strip().split("\n\n")[0],
+        "model": _describe_model(model) if model is not None else None,
+        "tolerances": _encode(_tolerances(obj), None, "tolerances"),
+        "units": _units_for(kind, model),
+        "codes": CODES.get(kind, {}),
+        "fields": [f.name for f in dataclasses.fields(obj)],
+        "data": _encode(obj, arrays, ""),
+    }
+    return doc
+
+
+def save(obj: Any, path: Any) -> Path:
+    """Write result ``obj`` to ``path`` (``.json`` or ``.npz``); returns the path."""
+    p = Path(path)
+    suffix = p.suffix.lower()
+    if suffix not in (".json", ".npz"):
+        raise ValueError(f"path: must end in .json or .npz, got {str(path)!r}")
+    if suffix == ".json":
+        doc = describe(obj)
+        text = json.dumps(doc, indent=1, allow_nan=False)
+        try:
+            p.write_text(text + "\n", encoding="utf-8")
+        except OSError as exc:
+            raise ValueError(f"path: cannot write {str(path)!r} ({exc.strerror})") from None
+        return p
+    arrays: dict[str, np.ndarray] = {}
+    doc = describe(obj, arrays)
+    meta = json.dumps(doc, allow_nan=False)
+    try:
+        with p.open("wb") as fh:
+            np.savez_compressed(fh, __meta__=np.array(meta), **arrays)  # type: ignore[arg-type]
+    except OSError as exc:
+        raise ValueError(f"path: cannot write {str(path)!r} ({exc.strerror})") from None
+    return p
+
+
+def read_description(path: Any) -> dict[str, Any]:
+    """The JSON description in a saved result (for NPZ, without the arrays)."""
+    p = Path(path)
+    if p.suffix.lower() == ".npz":
+        with np.load(p, allow_pickle=False) as f:
+            return dict(json.loads(str(f["__meta__"])))
+    return dict(json.loads(p.read_text(encoding="utf-8")))
+
+
+def load(path: Any) -> Any:
+    """Read a result written by ``.save(path)``: the same type, with its
+    model rebuilt from the saved parameters."""
+    p = Path(path)
+    if not p.is_file():
+        raise ValueError(f"path: no such file {str(path)!r}")
+    types = _result_types()
+    try:
+        if p.suffix.lower() == ".npz":
+            with np.load(p, allow_pickle=False) as f:
+                doc = json.loads(str(f["__meta__"]))
+                arrays = {k: f[k] for k in f.files if k != "__meta__"}
+        else:
+            doc = json.loads(p.read_text(encoding="utf-8"))
+            arrays = None
+    except (OSError, ValueError, KeyError) as exc:
+        raise ValueError(f"path: {str(path)!r} is not a saved passivewalk result ({exc})") from None
+    if not isinstance(doc, dict) or doc.get("format") != FORMAT:
+        raise ValueError(f"path: {str(path)!r} is not a saved passivewalk result")
+    return _decode(doc["data"], arrays, types)
+
+
+# ----- tables and summaries ------------------------------------------------------
+
+
+def _pandas() -> Any:
+    try:
+        import pandas as pd
+    except ImportError:
+        raise ImportError(
+            "to_dataframe needs pandas: pip install pandas (or passivewalk[pandas])"
+        ) from None
+    return pd
+
+
+def _cols(prefix: str, names: tuple[str, ...], a: np.ndarray) -> dict[str, Any]:
+    names = (
+        names if len(names) == a.shape[-1] else tuple(f"{prefix}{i}" for i in range(a.shape[-1]))
+    )
+    return {n: a[..., i] for i, n in enumerate(names)}
+
+
+def _eig_cols(ev: np.ndarray) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for i in range(ev.shape[1]):
+        out[f"eig{i}_real"] = ev[:, i].real
+        out[f"eig{i}_imag"] = ev[:, i].imag
+    return out
+
+
+def to_dataframe(obj: Any) -> Any:
+    """A pandas DataFrame of a result, one row per point (per branch point,
+    parameter value and kept stride, grid cell, sample, ...)."""
+    pd = _pandas()
+    kind = type(obj).__name__
+    model = _find_model(obj)
+    names = model.state_names if model is not None else ()
+    if kind == "Gait":
+        row: dict[str, Any] = {n: [x] for n, x in zip(names, obj.state, strict=False)}
+        row.update({"period": [obj.period], "strides": [obj.strides], "stable": [obj.stable]})
+        row.update(_eig_cols(obj.section_eigenvalues[None, :]))
+        for k in ("step_length", "speed", "collision_loss", "cost_of_transport"):
+            row[k] = [getattr(obj, k)]
+        return pd.DataFrame(row)
+    if kind == "Branch":
+        d = {obj.param: obj.values, **_cols("x", names, obj.states), "period": obj.periods}
+        d.update({"stable": obj.stable, "max_abs_eigenvalue": obj.max_abs_eigenvalue})
+        d.update(_eig_cols(obj.eigenvalues))
+        return pd.DataFrame(d)
+    if kind == "Diagram":
+        nv, nk, _ = obj.points.shape
+        d = {obj.param: np.repeat(obj.values, nk), "stride": np.tile(np.arange(nk), nv)}
+        d.update(_cols("x", names, obj.points.reshape(nv * nk, -1)))
+        return pd.DataFrame(d)
+    if kind == "Basin":
+        xx, yy = np.meshgrid(obj.x, obj.y)
+        labels = np.array(["undecided", "converged", "fell"])
+        return pd.DataFrame(
+            {
+                obj.axes[0]: xx.ravel(),
+                obj.axes[1]: yy.ravel(),
+                "code": obj.codes.ravel(),
+                "outcome": labels[obj.codes.ravel()],
+                "strides": obj.strides.ravel(),
+            }
+        )
+    if kind == "PoincareSection":
+        sec = model.section_names if model is not None else ()
+        d = {"stride": np.arange(obj.points.shape[0]), **_cols("z", sec, obj.points)}
+        return pd.DataFrame(d)
+    if kind == "Trajectory":
+        ang = model.angle_names() if model is not None else ()
+        cols = tuple(ang) + tuple(f"{a} rate" for a in ang)
+        return pd.DataFrame({"time": obj.times, "mode": obj.modes, **_cols("x", cols, obj.states)})
+    if kind == "Strides":
+        d = {**_cols("x", names, obj.states), "period": obj.periods, "code": obj.codes}
+        d["status"] = obj.status
+        return pd.DataFrame(d)
+    if kind == "GaitScaling":
+        return pd.DataFrame(
+            {
+                "slope": obj.slopes,
+                "step_length": obj.step_length,
+                "speed": obj.speed,
+                "stance_angle": obj.stance_angle,
+                "power": obj.power,
+                "cost_of_transport": obj.cost_of_transport,
+            }
+        )
+    if kind == "BoxCounting":
+        return pd.DataFrame({"size": obj.sizes, "count": obj.counts})
+    raise ValueError(f"to_dataframe: not available for a {kind}")
+
+
+def html_summary(obj: Any) -> str:
+    """A small HTML table for Jupyter: the repr's summary, the model, units."""
+    model = _find_model(obj)
+    rows = [("result", repr(obj))]
+    if model is not None:
+        rows.append(("model", repr(model)))
+        rows.append(("units", model_units(model)["system"]))
+    tol = _tolerances(obj)
+    if tol:
+        rows.append(("tolerances", ", ".join(f"{k}={val:g}" for k, val in tol.items())))
+    body = "".join(
+        f"<tr><th style='text-align:left'>{html.escape(k)}</th><td style='text-align:left'>"
+        f"{html.escape(val)}</td></tr>"
+        for k, val in rows
+    )
+    return f"<table>{body}</table>"
