@@ -22,6 +22,7 @@ from .continuation import BifurcationPoint, Branch, continuation
 from .control import ControlledWalk, Controller, stabilize
 from .gait import Gait, GaitNotFound, find_gait
 from .io import load
+from .modelfile import load_model
 from .models import Model, RimlessWheel, Simplest
 from .planar import Segment, Walker2D, combine_segments
 from .results import Step, Strides, Trajectory
@@ -73,4 +74,5 @@ __all__ = [
     "combine_segments",
     "find_gait",
     "load",
+    "load_model",
 ]

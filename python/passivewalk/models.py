@@ -33,6 +33,12 @@ class Model:
         # the engine does not pickle; rebuild the model from its parameters
         return (_rebuild, (type(self), self.params))
 
+    def to_toml(self) -> str:
+        """This walker as a TOML model file; :func:`passivewalk.load_model` reads it back."""
+        from .modelfile import to_toml
+
+        return to_toml(self)
+
     def replace(self, **changes: Any) -> Model:
         """A copy with some parameters changed (ValueError for an unknown name)."""
         unknown = set(changes) - set(self._params)

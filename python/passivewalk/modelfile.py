@@ -1,0 +1,169 @@
+"""Walkers from files: TOML model files.
+
+A model file names the model's kind and lists its parameters, with their
+units in comments, and optionally a gait guess::
+
+    # passivewalk model file
+    kind = "Simplest"
+    units = "nondimensional"
+
+    [params]
+    slope = 0.009       # rad
+    swings = 1          # heelstrike at the n-th crossing
+    impulse = 0.0       # push-off impulse, sqrt(g l) per unit hip mass
+    hip_stiffness = 0.0 # M g l / rad
+
+A planar walker's segments are sub-tables ``[params.thigh]`` and
+``[params.shank]`` (``mass``, ``gyration``, ``length``, ``com``,
+``com_offset``); ``[gait] guess = [...]`` is a section state that
+``find_gait(model, "reference")`` starts from. ``load_model(path)`` reads a
+file, ``model.to_toml()`` writes one; the two round-trip every model and
+preset. Reading uses :mod:`tomllib` (``tomli`` on Python 3.10); writing is
+done here (the files are flat enough not to need a TOML library).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+from .io import model_from_dict, model_to_dict, model_units
+from .models import Model
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
+
+#: the comment (unit, meaning) written beside each parameter
+_PARAM_NOTES: dict[str, dict[str, str]] = {
+    "Simplest": {
+        "slope": "rad",
+        "swings": "heelstrike at the n-th crossing of the heelstrike surface",
+        "impulse": "push-off impulse, sqrt(g l) per unit hip mass",
+        "hip_stiffness": "hip spring, M g l per rad",
+    },
+    "RimlessWheel": {"slope": "rad", "half_angle": "rad, half the angle between spokes"},
+    "Walker2D": {
+        "slope": "rad",
+        "hip_mass": "{mass}",
+        "foot_radius": "{length}",
+        "foot_offset": "{length}, foot centre forward of the last segment's axis",
+        "knee_stop": "rad, shank minus thigh angle at the knee stop",
+        "gravity": "{gravity}",
+        "hip_stiffness": "{torque} per rad",
+        "hip_damping": "{torque} {time} per rad",
+        "lock_knees": "hold both knees at the stop all step",
+    },
+}
+_SEGMENT_NOTES = {
+    "mass": "{mass}",
+    "gyration": "{length}, radius of gyration about the centre of mass",
+    "length": "{length}",
+    "com": "{length}, centre of mass from the upper joint, along the segment",
+    "com_offset": "{length}, centre of mass forward of the segment's axis",
+}
+_TOP_KEYS = {"kind", "units", "source", "params", "gait"}
+
+
+def _value(x: Any) -> str:
+    if isinstance(x, bool):
+        return "true" if x else "false"
+    if isinstance(x, int):
+        return str(x)
+    if isinstance(x, float):
+        if math.isnan(x):
+            return "nan"
+        if math.isinf(x):
+            return "inf" if x > 0 else "-inf"
+        r = repr(x)
+        return r if any(c in r for c in ".en") else r + ".0"
+    if isinstance(x, str):
+        return json.dumps(x)  # a TOML basic string
+    if isinstance(x, (list, tuple)):
+        return "[" + ", ".join(_value(i) for i in x) + "]"
+    raise ValueError(f"model: cannot write a {type(x).__name__} to TOML")
+
+
+def _line(key: str, val: Any, note: str) -> str:
+    text = f"{key} = {_value(val)}"
+    return f"{text:<28} # {note}" if note else text
+
+
+def to_toml(model: Model) -> str:
+    """The TOML model file of ``model`` (see the module docstring)."""
+    d = model_to_dict(model)
+    kind = d["kind"]
+    u = model_units(model)
+    si = u["system"] == "SI"
+    sub = {
+        "mass": "kg" if si else "M",
+        "length": "m" if si else "l",
+        "time": "s" if si else "sqrt(l/g)",
+        "gravity": "m/s^2" if si else "g (1: nondimensional)",
+        "torque": "N m" if si else "M g l",
+    }
+    notes = _PARAM_NOTES.get(kind, {})
+    lines = ["# passivewalk model file (load with passivewalk.load_model)", f'kind = "{kind}"']
+    lines.append(f'units = "{u["system"]}"')
+    if "source" in d:
+        lines.append(f"source = {_value(d['source'])}")
+    lines += ["", "[params]"]
+    tables = []
+    for k, val in d["params"].items():
+        if isinstance(val, dict):
+            tables.append((k, val))
+        else:
+            lines.append(_line(k, val, notes.get(k, "").format(**sub)))
+    for name, seg in tables:
+        lines += ["", f"[params.{name}]"]
+        for k, val in seg.items():
+            lines.append(_line(k, val, _SEGMENT_NOTES.get(k, "").format(**sub)))
+    if "reference_gait" in d:
+        names = ", ".join(model.state_names)
+        lines += ["", "[gait]", _line("guess", d["reference_gait"], f"({names})")]
+    return "\n".join(lines) + "\n"
+
+
+def model_from_toml(text: str, where: str = "model file") -> Model:
+    """The model a TOML text describes (ValueError naming what is wrong)."""
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{where}: not valid TOML ({exc})") from None
+    unknown = set(doc) - _TOP_KEYS
+    if unknown:
+        raise ValueError(f"{where}: unknown keys {sorted(unknown)}; known: {sorted(_TOP_KEYS)}")
+    if "kind" not in doc:
+        raise ValueError(f"{where}: needs kind = \"Simplest\", \"RimlessWheel\" or \"Walker2D\"")
+    d: dict[str, Any] = {"kind": doc["kind"], "params": dict(doc.get("params", {}))}
+    if "source" in doc:
+        d["source"] = doc["source"]
+    gait = doc.get("gait", {})
+    if not isinstance(gait, dict) or set(gait) - {"guess"}:
+        raise ValueError(f"{where}: [gait] takes only guess = [...]")
+    if "guess" in gait:
+        if doc["kind"] != "Walker2D":
+            raise ValueError(f"{where}: a gait guess is supported for Walker2D files only")
+        d["reference_gait"] = gait["guess"]
+    model = model_from_dict(d)
+    declared = doc.get("units")
+    if declared is not None and declared != model_units(model)["system"]:
+        raise ValueError(
+            f"{where}: units = {declared!r}, but these parameters are "
+            f"{model_units(model)['system']} (gravity = 1 means nondimensional)"
+        )
+    return model
+
+
+def load_model(path: Any) -> Model:
+    """Read a walker from a TOML model file (written by ``model.to_toml()``)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ValueError(f"path: cannot read {str(path)!r} ({exc.strerror})") from None
+    return model_from_toml(text, str(path))
