@@ -5,7 +5,7 @@ any ``concurrent.futures.Executor`` or a ``dask.distributed.Client``."""
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -13,13 +13,20 @@ import numpy as np
 
 from . import _core
 from . import _validate as v
-from ._common import check_gait, check_param, finite_range, model_at, run_chunks
+from ._common import (
+    check_gait,
+    check_param,
+    finite_range,
+    model_at,
+    run_chunks,
+    warn_outside_gaits,
+)
 from ._validate import FloatArray
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model
+from .progress import Progress
+from .progress import resolve as resolve_progress
 from .results import Result
-
-Progress = Callable[[int, int], None]
 
 #: Values per chunk of a bifurcation diagram when not given: a fixed split
 #: (not machine dependent), so every executor computes the same numbers.
@@ -162,7 +169,7 @@ def bifurcation_diagram(
     chunk_len: int | None = None,
     rtol: float = 1e-10,
     atol: float = 1e-10,
-    progress: Progress | None = None,
+    progress: Progress | bool | None = None,
 ) -> Diagram:
     """Iterate the stride map at every parameter value: ``transient`` strides
     dropped, ``keep`` kept.
@@ -175,9 +182,15 @@ def bifurcation_diagram(
     chunk's first value, 0.1% off it so that an unstable cycle is left). Chunks run in parallel in the Rust core with the
     GIL released, or on ``executor`` (a concurrent.futures.Executor or a dask
     Client), with identical results. A fall is marked (``fell_at``), not raised.
+
+    ``progress``: True for a progress bar (tqdm on a terminal, plain lines
+    otherwise) or a callable ``progress(done, total)`` in parameter values;
+    see :mod:`passivewalk.progress`.
     """
+    progress = resolve_progress(progress, "bifurcation diagram")
     param = check_param(model, param)
     vals = _values(values)
+    warn_outside_gaits(model, param, [float(vals.min()), float(vals.max())], "values")
     transient = _non_negative_int(transient, "transient")
     keep = v.positive_int(keep, "keep")
     rtol = v.tolerance(rtol, "rtol")
@@ -217,9 +230,8 @@ def bifurcation_diagram(
             _diagram_chunk,
             args,
             lambda i: f"{param} values {vals[bounds[i][0]]:.10g} .. {vals[bounds[i][1] - 1]:.10g}",
+            None if progress is None else (lambda i: progress(bounds[i][1], vals.size)),
         )
-        if progress is not None:
-            progress(vals.size, vals.size)
     points = np.concatenate([p[0] for p in parts], axis=0)
     fell = np.concatenate([p[1] for p in parts])
     reasons = tuple(r for p in parts for r in p[2])
@@ -344,7 +356,7 @@ def basin(
     rtol: float = 1e-10,
     atol: float = 1e-10,
     chunks: int = 16,
-    progress: Progress | None = None,
+    progress: Progress | bool | None = None,
 ) -> Basin:
     """Classify a grid of section states (coordinates ``axes``, each over its
     ``ranges`` pair, ``resolution`` points per axis or a pair (nx, ny); the
@@ -353,7 +365,9 @@ def basin(
     converged (within ``tol`` of a state of the gait cycle), fell, or
     undecided. All cells advance together one stride at a time, in parallel
     in the Rust core; with ``executor`` the grid rows run in ``chunks``
-    pieces on its workers, with identical results."""
+    pieces on its workers, with identical results. ``progress``: as for
+    :func:`bifurcation_diagram`, in grid cells."""
+    progress = resolve_progress(progress, "basin")
     check_gait(model, gait)
     if len(axes) != 2:
         raise ValueError(f"axes: must name two section coordinates, got {axes!r}")
@@ -407,6 +421,7 @@ def basin(
                 _basin_chunk,
                 args,
                 lambda i: f"grid cells {bounds[i][0]} .. {bounds[i][1] - 1}",
+                None if progress is None else (lambda i: progress(bounds[i][1], rows)),
             )
         codes = np.concatenate([p[0] for p in parts])
         when = np.concatenate([p[1] for p in parts])

@@ -1,5 +1,10 @@
 """Command line: ``passivewalk demo``, ``gait``, and the analyses ``continue``,
-``bifurcate``, ``basin``."""
+``bifurcate``, ``basin``.
+
+Every subcommand takes ``--model NAME`` (a preset, see ``MODELS``) or
+``--model FILE.toml`` (a model file, see :mod:`passivewalk.modelfile`), and
+``--version``. Errors are one line naming the option, with exit status 2.
+"""
 
 from __future__ import annotations
 
@@ -7,11 +12,36 @@ import argparse
 import json
 import math
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any, NoReturn
 
+from ._core import __version__
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model, RimlessWheel, Simplest
 
+
+def _planar(name: str) -> Callable[..., Model]:
+    def make(**kw: Any) -> Model:
+        from .planar import Walker2D
+
+        return getattr(Walker2D, name)(**kw)  # type: ignore[no-any-return]
+
+    return make
+
+
+#: preset names the CLI knows (``--model NAME``); each takes ``slope=``
+MODELS: dict[str, Callable[..., Model]] = {
+    "simplest": Simplest,
+    "rimless": RimlessWheel,
+    "compass": _planar("compass_goswami"),
+    "point-foot": _planar("point_foot"),
+    "mcgeer-kneed": _planar("mcgeer_kneed"),
+    "mcgeer-straight": _planar("mcgeer_straight"),
+    "hsu-chen": _planar("hsu_chen_kneed"),
+    "garcia-physical": _planar("garcia_physical"),
+}
+#: kept for scripts that imported it
 PLANAR_PRESETS = {
     "compass": "compass_goswami",
     "mcgeer-kneed": "mcgeer_kneed",
@@ -19,16 +49,152 @@ PLANAR_PRESETS = {
 }
 
 
-def _model(args: argparse.Namespace) -> Model:
-    if args.model in PLANAR_PRESETS:
-        from .planar import Walker2D
+class CliError(ValueError):
+    """A bad command-line value: printed as one line naming the option."""
 
-        preset = getattr(Walker2D, PLANAR_PRESETS[args.model])
-        return preset() if args.slope is None else preset(slope=args.slope)
-    slope = 0.009 if args.slope is None else args.slope
-    if args.model == "simplest":
-        return Simplest(slope=slope)
-    return RimlessWheel(slope=slope, half_angle=args.half_angle)
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (no usage dump) and defaults in the help."""
+
+    def __init__(self, *a: Any, **kw: Any) -> None:
+        kw.setdefault("formatter_class", argparse.ArgumentDefaultsHelpFormatter)
+        super().__init__(*a, **kw)
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+    return n
+
+
+def non_negative_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}") from None
+    if n < 0:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}")
+    return n
+
+
+def finite_float(text: str) -> float:
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not math.isfinite(x):
+        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
+    return x
+
+
+# ----- models and their guesses ---------------------------------------------------
+
+
+def model_from_args(args: argparse.Namespace) -> Model:
+    """The walker ``--model`` names (a preset or a .toml file), at ``--slope``."""
+    name = str(args.model)
+    slope = getattr(args, "slope", None)
+    try:
+        if name.lower().endswith(".toml") or (name not in MODELS and Path(name).is_file()):
+            from .modelfile import load_model
+
+            model = load_model(name)
+            if slope is not None:
+                model = model.replace(slope=slope)
+            return model
+        make = MODELS.get(name)
+        if make is None:
+            raise CliError(
+                f"--model: unknown model {name!r}; one of {', '.join(MODELS)} or a FILE.toml"
+            )
+        kw: dict[str, Any] = {}
+        if slope is not None:
+            kw["slope"] = slope
+        elif name == "simplest":
+            kw["slope"] = 0.009
+        if name == "rimless":
+            kw["half_angle"] = getattr(args, "half_angle", math.pi / 8)
+        return make(**kw)
+    except CliError:
+        raise
+    except ValueError as exc:
+        raise CliError(f"--model: {exc}") from None
+
+
+def guesses(model: Model) -> list[str]:
+    """The named gait guesses ``model.guess`` (and ``find_gait``) understand."""
+    if isinstance(model, RimlessWheel):
+        return ["rolling"]
+    names = ["long", "short"]
+    if getattr(model, "reference_gait", None) is not None:
+        names.insert(0, "reference")
+    return names
+
+
+def default_gaits(model: Model) -> list[str]:
+    """What ``passivewalk gait`` finds when no ``--gait`` is given."""
+    g = guesses(model)
+    if isinstance(model, Simplest):
+        return ["long", "short"]
+    return g[:1]
+
+
+def check_guess(model: Model, name: str | None) -> str:
+    if name is None:
+        return default_gaits(model)[0]
+    g = guesses(model)
+    if name not in g:
+        raise CliError(f"--gait: {model!r} has the guesses {', '.join(g)}; got {name!r}")
+    return name
+
+
+def out_dir(path: str, option: str = "--out") -> Path:
+    """An output folder that exists and is writable, or a one-line error."""
+    p = Path(path)
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+        probe = p / ".passivewalk-write-test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise CliError(f"{option}: cannot write to {path!r} ({exc.strerror or exc})") from None
+    return p
+
+
+def add_model_options(p: argparse.ArgumentParser, slope_help: str | None = None) -> None:
+    p.add_argument(
+        "--model",
+        default="simplest",
+        metavar="NAME|FILE.toml",
+        help=f"the walker: one of {', '.join(MODELS)}, or a model file",
+    )
+    p.add_argument(
+        "--slope",
+        type=finite_float,
+        default=None,
+        help=slope_help
+        or "slope angle in radians (default: 0.009 for simplest, the preset's own otherwise)",
+    )
+    p.add_argument(
+        "--half-angle",
+        type=finite_float,
+        default=math.pi / 8,
+        help="rimless wheel: spoke half-angle in radians",
+    )
+
+
+def add_version(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--version", action="version", version=f"passivewalk {__version__}")
+
+
+# ----- gait, demo -------------------------------------------------------------------
 
 
 def _eig(e: complex) -> str:
@@ -37,28 +203,30 @@ def _eig(e: complex) -> str:
 
 def gait_table(rows: list[tuple[str, Gait]]) -> str:
     lines = [
-        f"{'gait':<7}{'state just after heelstrike':<54}{'period':>12}  {'eigenvalues':<40}{'max|l|':>9}  stable",
+        f"{'gait':<10}{'state just after heelstrike':<54}{'period':>12}  {'eigenvalues':<40}{'max|l|':>9}  stable",
     ]
     for name, g in rows:
         state = " ".join(f"{x:+.9f}" for x in g.state)
         ev = ", ".join(_eig(e) for e in g.eigenvalues)
         lines.append(
-            f"{name:<7}{state:<54}{g.period:>12.8f}  {ev:<40}{g.max_abs_eigenvalue:>9.5f}  "
+            f"{name:<10}{state:<54}{g.period:>12.8f}  {ev:<40}{g.max_abs_eigenvalue:>9.5f}  "
             f"{'yes' if g.stable else 'no'}"
         )
     return "\n".join(lines)
 
 
 def cmd_gait(args: argparse.Namespace) -> int:
-    model = _model(args)
-    defaults = {"simplest": ["long", "short"], "rimless": ["rolling"]}
-    names = [args.gait] if args.gait else defaults.get(args.model, ["reference"])
+    model = model_from_args(args)
+    if args.list_guesses:
+        print(f"{model!r}: guesses {', '.join(guesses(model))}")
+        return 0
+    names = [check_guess(model, args.gait)] if args.gait else default_gaits(model)
     rows = []
     for name in names:
         try:
             rows.append((name, find_gait(model, name)))
         except GaitNotFound as exc:
-            print(f"{name}: {exc}", file=sys.stderr)
+            print(f"passivewalk: {name}: {exc}", file=sys.stderr)
             return 1
     if args.json:
         print(
@@ -66,7 +234,13 @@ def cmd_gait(args: argparse.Namespace) -> int:
         )
     else:
         print(repr(model))
+        print(f"state order: ({', '.join(model.state_names)})")
         print(gait_table(rows))
+    if args.save:
+        out = out_dir(args.save)
+        for name, g in rows:
+            g.save(out / f"gait_{name}.json")
+        print(f"saved {', '.join(f'gait_{n}.json' for n, _ in rows)} in {out}", file=sys.stderr)
     return 0
 
 
@@ -76,63 +250,99 @@ def cmd_demo(args: argparse.Namespace) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .plotting import plot_angles, plot_strobe
+    from .plotting import animate, describe_model, plot_angles, plot_strobe
 
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    model = Simplest(slope=0.009)
-    rows = [(name, find_gait(model, name)) for name in ("long", "short")]
-    print(f"The simplest walker at slope {model.slope} (Garcia et al. 1998): its two gait cycles")
+    out = out_dir(args.out)
+    model = model_from_args(args)
+    names = default_gaits(model)
+    rows = []
+    for name in names:
+        try:
+            rows.append((name, find_gait(model, name)))
+        except GaitNotFound as exc:
+            print(f"passivewalk: {name}: {exc}", file=sys.stderr)
+    if not rows:
+        raise CliError(f"--model: no gait found for {model!r} from {', '.join(names)}")
+    if isinstance(model, Simplest):
+        print(
+            f"The simplest walker at slope {model.slope} (Garcia et al. 1998): its two gait cycles"
+        )
+    else:
+        print(f"{model!r}: its gait cycles")
     print(gait_table(rows))
+    label = describe_model(model)
     for name, g in rows:
-        traj = model.simulate(g.state, steps=1, dt=0.01)
+        traj = model.simulate(g.state, steps=1, dt=0.01 * _time_unit(model))
         fig, ax = plt.subplots(figsize=(7, 4))
-        plot_angles(traj, ax=ax, title=f"simplest walker, {name}-period gait, slope {model.slope}")
+        plot_angles(traj, ax=ax, title=f"{label}: {name} gait")
         fig.tight_layout()
         fig.savefig(out / f"angles_{name}.png", dpi=110)
         plt.close(fig)
         fig, ax = plt.subplots(figsize=(8, 3.5))
-        plot_strobe(traj, ax=ax, frames=10, title=f"one step of the {name}-period gait")
+        plot_strobe(traj, ax=ax, frames=10, title=f"{label}: one step of the {name} gait")
         fig.tight_layout()
         fig.savefig(out / f"strobe_{name}.png", dpi=110)
         plt.close(fig)
-    from .plotting import animate
-
-    walk = model.simulate(rows[0][1].state, steps=3, dt=0.02)
-    animate(walk, str(out / "walk_long.gif"), fps=20, frames=40, title="long-period gait, 3 steps")
+    first, g0 = rows[0]
+    walk = model.simulate(g0.state, steps=3, dt=0.02 * _time_unit(model))
+    animate(walk, str(out / f"walk_{first}.gif"), fps=20, frames=40, title=f"{first} gait, 3 steps")
     plt.close("all")
-    print(f"plots written to {out.resolve()}/ (angles_*.png, strobe_*.png, walk_long.gif)")
+    print(f"plots written to {out.resolve()}/ (angles_*.png, strobe_*.png, walk_{first}.gif)")
     return 0
 
 
-def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="passivewalk", description="Passive-dynamic walking models.")
-    sub = p.add_subparsers(dest="command", required=True)
-    d = sub.add_parser("demo", help="both gait cycles of the simplest walker, with plots")
-    d.add_argument("--out", default="passivewalk-demo", help="folder for the PNG plots")
+def _time_unit(model: Model) -> float:
+    unit = getattr(model, "_time_unit", None)
+    return float(unit()) if callable(unit) else 1.0
+
+
+# ----- main ---------------------------------------------------------------------
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(
+        prog="passivewalk",
+        description="Passive-dynamic walking models: gait cycles, stability, analyses.",
+    )
+    add_version(p)
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    d = sub.add_parser("demo", help="the gait cycles of a walker, with plots and an animation")
+    add_model_options(d)
+    d.add_argument("--out", default="passivewalk-demo", help="folder for the plots")
+    add_version(d)
     d.set_defaults(func=cmd_demo)
     g = sub.add_parser("gait", help="find gait cycles and print their stability")
-    g.add_argument("--model", choices=["simplest", "rimless", *PLANAR_PRESETS], default="simplest")
+    add_model_options(g)
     g.add_argument(
-        "--slope",
-        type=float,
+        "--gait",
         default=None,
-        help="slope angle in radians (default: 0.009, or the planar preset's own)",
+        help="a guess name (see --list-guesses; default: long and short for simplest, "
+        "the preset's reference gait, rolling for rimless)",
     )
-    g.add_argument("--gait", choices=["long", "short", "rolling", "reference"], default=None)
-    g.add_argument(
-        "--half-angle", type=float, default=math.pi / 8, help="rimless wheel spoke half-angle"
-    )
+    g.add_argument("--list-guesses", action="store_true", help="print the model's gait guesses")
     g.add_argument("--json", action="store_true", help="machine-readable output")
+    g.add_argument("--save", default=None, metavar="DIR", help="also save each gait as JSON here")
+    add_version(g)
     g.set_defaults(func=cmd_gait)
     from . import cli_analysis
 
     cli_analysis.add_commands(sub)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = build_parser()
     args = p.parse_args(argv)
     try:
         return int(args.func(args))
-    except ValueError as exc:
+    except (ValueError, GaitNotFound, RuntimeError, OSError) as exc:
         print(f"passivewalk: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("passivewalk: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # never a traceback on the command line
+        print(f"passivewalk: error: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 2
 
 

@@ -7,19 +7,31 @@ import argparse
 import json
 import sys
 import time
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ._common import check_param
 from .analysis import basin, bifurcation_diagram
+from .cli import (
+    CliError,
+    add_model_options,
+    add_version,
+    check_guess,
+    finite_float,
+    model_from_args,
+    non_negative_int,
+    out_dir,
+    positive_int,
+)
 from .continuation import Branch, continuation
-from .gait import find_gait
+from .gait import GaitNotFound, find_gait
 from .models import Simplest
 
 
 class ProgressBar:
-    """A textual progress bar on stderr: ``[#####.....]  50%  12.3 s``."""
+    """A textual progress bar on stderr: ``[#####.....]  50%  12.3 s`` (kept
+    for scripts; the commands use :func:`passivewalk.progress.resolve`)."""
 
     def __init__(self, label: str, width: int = 30) -> None:
         self.label = label
@@ -37,11 +49,28 @@ class ProgressBar:
 
 
 def _executor(args: argparse.Namespace) -> Any:
+    """A dask Client for ``--dask ADDRESS``, or a one-line error when no
+    scheduler answers within ``--dask-timeout`` seconds."""
     if not args.dask:
         return None
-    from dask.distributed import Client
+    try:
+        from dask.distributed import Client
+    except ImportError:
+        raise CliError("--dask: needs dask.distributed (pip install 'dask[distributed]')") from None
+    try:
+        return Client(args.dask, timeout=args.dask_timeout)
+    except (OSError, TimeoutError) as exc:
+        raise CliError(
+            f"--dask: no dask scheduler reachable at {args.dask!r} within {args.dask_timeout:g} s "
+            f"({type(exc).__name__})"
+        ) from None
+    except ValueError as exc:
+        raise CliError(f"--dask: {exc}") from None
 
-    return Client(args.dask)
+
+def _close(ex: Any) -> None:
+    if ex is not None:
+        ex.close()
 
 
 def _figure() -> Any:
@@ -75,76 +104,101 @@ def branch_dict(b: Branch) -> dict[str, Any]:
     }
 
 
-def cmd_continue(args: argparse.Namespace) -> int:
-    from .plotting import plot_branch
+def _gait(model: Any, name: str | None) -> Any:
+    name = check_guess(model, name)
+    try:
+        return name, find_gait(model, name)
+    except GaitNotFound as exc:
+        raise CliError(f"--gait: no {name} gait of {model!r} ({exc})") from None
 
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    model = Simplest(slope=args.slope)
-    gait = find_gait(model, args.gait)
-    print(
-        f"continuing the {args.gait} gait from slope {args.slope} to {args.stop}", file=sys.stderr
-    )
-    branches = [continuation(model, gait, "slope", stop=args.stop, step=args.step)]
-    if args.switch:
-        for _ in range(args.switch):
-            b = branches[-1]
-            if not b.period_doublings:
-                break
-            print(
-                f"switching to period {2 * b.strides} at slope {b.period_doublings[0].value:.8f}",
-                file=sys.stderr,
-            )
-            branches.append(b.switch(b.period_doublings[0], stop=args.stop))
+
+def _param(model: Any, param: str) -> str:
+    try:
+        return check_param(model, param)
+    except ValueError as exc:
+        raise CliError(f"--{exc}") from None  # "param: ..." -> "--param: ..."
+
+
+def cmd_continue(args: argparse.Namespace) -> int:
+    from .plotting import describe_model, plot_branch
+
+    out = out_dir(args.out)
+    model = model_from_args(args)
+    _param(model, args.param)
+    name, gait = _gait(model, args.gait)
+    stop = args.stop
+    if stop is None:
+        if not (isinstance(model, Simplest) and args.param == "slope"):
+            raise CliError("--stop: give the parameter value to continue to")
+        stop = 0.0165
+    print(f"continuing the {name} gait in {args.param} to {stop}", file=sys.stderr)
+    branches = [continuation(model, gait, args.param, stop=stop, step=args.step)]
+    for _ in range(args.switch):
+        b = branches[-1]
+        if not b.period_doublings:
+            break
+        print(
+            f"switching to period {2 * b.strides} at {args.param} {b.period_doublings[0].value:.8f}",
+            file=sys.stderr,
+        )
+        branches.append(b.switch(b.period_doublings[0], stop=stop))
     for b in branches:
         for p in b.period_doublings:
-            print(f"period {b.strides}: period doubling at slope {p.value:.10f}")
+            print(f"period {b.strides}: period doubling at {args.param} {p.value:.10f}")
         for p in b.folds:
-            print(f"period {b.strides}: fold at slope {p.value:.10f}")
+            print(f"period {b.strides}: fold at {args.param} {p.value:.10f}")
     (out / "branch.json").write_text(
         json.dumps({"model": repr(model), "branches": [branch_dict(b) for b in branches]}, indent=1)
     )
+    for i, b in enumerate(branches):
+        b.save(out / f"branch_period{b.strides}.json")
+        del i
     plt = _figure()
     fig, ax = plt.subplots(figsize=(7, 4))
     for b in branches:
         plot_branch(b, ax=ax)
-    ax.set_title(f"simplest walker, {args.gait}-period gait family")
+    ax.set_title(f"{describe_model(model)}: {name} gait family")
     fig.tight_layout()
     fig.savefig(out / "branch.png", dpi=110)
     plt.close(fig)
-    print(f"wrote {out / 'branch.png'} and {out / 'branch.json'}")
+    print(f"wrote {out / 'branch.png'}, {out / 'branch.json'} and branch_period*.json")
     return 0
 
 
 def cmd_bifurcate(args: argparse.Namespace) -> int:
-    from .plotting import plot_bifurcation_diagram
+    from .plotting import describe_model, plot_bifurcation_diagram
 
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    model = Simplest(slope=args.lo)
+    out = out_dir(args.out)
+    model = model_from_args(args)
+    _param(model, args.param)
+    if args.hi <= args.lo:
+        raise CliError(f"--to: must exceed --from ({args.lo} >= {args.hi})")
     values = np.linspace(args.lo, args.hi, args.values)
     ex = _executor(args)
     t0 = time.perf_counter()
-    d = bifurcation_diagram(
-        model,
-        "slope",
-        values,
-        transient=args.transient,
-        keep=args.keep,
-        executor=ex,
-        progress=ProgressBar("bifurcation diagram"),
-    )
+    try:
+        d = bifurcation_diagram(
+            model,
+            args.param,
+            values,
+            transient=args.transient,
+            keep=args.keep,
+            executor=ex,
+            progress=True,
+        )
+    finally:
+        _close(ex)
     dt = time.perf_counter() - t0
     n = values.size * (args.transient + args.keep)
     print(
-        f"{n} strides in {dt:.2f} s; the walker fell at {int(d.fell.sum())} of {values.size} slopes"
+        f"{n} strides in {dt:.2f} s; the walker fell at {int(d.fell.sum())} of {values.size} values"
     )
-    np.savez_compressed(
-        out / "bifurcation.npz", values=d.values, points=d.points, fell_at=d.fell_at
-    )
+    d.save(out / "bifurcation.npz")
     plt = _figure()
     fig, ax = plt.subplots(figsize=(8, 4.5))
-    plot_bifurcation_diagram(d, ax=ax, title="simplest walker: stance angle after heelstrike")
+    plot_bifurcation_diagram(
+        d, ax=ax, title=f"{describe_model(model)}: {model.state_names[0]} after heelstrike"
+    )
     fig.tight_layout()
     fig.savefig(out / "bifurcation.png", dpi=130)
     plt.close(fig)
@@ -153,29 +207,43 @@ def cmd_bifurcate(args: argparse.Namespace) -> int:
 
 
 def cmd_basin(args: argparse.Namespace) -> int:
-    from .plotting import plot_basin
+    from .plotting import describe_model, plot_basin
 
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    model = Simplest(slope=args.slope)
-    gait = find_gait(model, args.gait)
+    out = out_dir(args.out)
+    model = model_from_args(args)
+    name, gait = _gait(model, args.gait)
+    z = model.project(gait.state)
+    if len(z) < 2:
+        raise CliError(f"--model: a basin needs two section coordinates; {model!r} has {len(z)}")
+    simplest = isinstance(model, Simplest)
+    xr = args.x_range or (
+        [0.17, 0.23] if simplest else [z[0] - 0.1 * abs(z[0]) - 0.01, z[0] + 0.1 * abs(z[0]) + 0.01]
+    )
+    yr = args.y_range or (
+        [-0.22, -0.18]
+        if simplest
+        else [z[1] - 0.1 * abs(z[1]) - 0.01, z[1] + 0.1 * abs(z[1]) + 0.01]
+    )
     ex = _executor(args)
     t0 = time.perf_counter()
-    b = basin(
-        model,
-        gait,
-        ("theta", "theta_dot"),
-        (tuple(args.theta), tuple(args.rate)),
-        args.resolution,
-        args.strides,
-        executor=ex,
-        progress=ProgressBar("basin"),
-    )
+    try:
+        b = basin(
+            model,
+            gait,
+            (0, 1),
+            (tuple(xr), tuple(yr)),
+            args.resolution,
+            args.strides,
+            executor=ex,
+            progress=True,
+        )
+    finally:
+        _close(ex)
     print(f"{b!r} in {time.perf_counter() - t0:.2f} s")
-    np.savez_compressed(out / "basin.npz", x=b.x, y=b.y, codes=b.codes, strides=b.strides)
+    b.save(out / "basin.npz")
     plt = _figure()
     fig, ax = plt.subplots(figsize=(6, 5))
-    plot_basin(b, ax=ax, title=f"basin of the {args.gait}-period gait, slope {args.slope}")
+    plot_basin(b, ax=ax, title=f"{describe_model(model)}: basin of the {name} gait")
     fig.tight_layout()
     fig.savefig(out / "basin.png", dpi=120)
     plt.close(fig)
@@ -183,33 +251,72 @@ def cmd_basin(args: argparse.Namespace) -> int:
     return 0
 
 
-def add_commands(sub: Any) -> None:
-    c = sub.add_parser("continue", help="continue a gait of the simplest walker in slope")
-    c.add_argument("--slope", type=float, default=0.009)
-    c.add_argument("--gait", choices=["long", "short"], default="long")
-    c.add_argument("--stop", type=float, default=0.0165, help="slope to continue to")
-    c.add_argument("--step", type=float, default=2e-3, help="initial arclength step")
-    c.add_argument(
-        "--switch", type=int, default=0, help="follow this many period doublings onto period 2^n"
+def _dask_options(p: Any) -> None:
+    p.add_argument("--dask", default=None, help="dask scheduler address, e.g. tcp://host:8786")
+    p.add_argument(
+        "--dask-timeout",
+        type=finite_float,
+        default=10.0,
+        help="seconds to wait for the dask scheduler",
     )
-    c.add_argument("--out", default="passivewalk-continue")
+
+
+def add_commands(sub: Any) -> None:
+    c = sub.add_parser("continue", help="continue a gait in a parameter (pseudo-arclength)")
+    add_model_options(c)
+    c.add_argument("--param", default="slope", help="a continuous model parameter")
+    c.add_argument(
+        "--gait", default=None, help="gait guess to start from (see gait --list-guesses)"
+    )
+    c.add_argument(
+        "--stop", type=finite_float, default=None, help="value to continue to (simplest: 0.0165)"
+    )
+    c.add_argument("--step", type=finite_float, default=2e-3, help="initial arclength step")
+    c.add_argument(
+        "--switch",
+        type=non_negative_int,
+        default=0,
+        help="follow this many period doublings onto period 2^n",
+    )
+    c.add_argument("--out", default="passivewalk-continue", help="output folder")
+    add_version(c)
     c.set_defaults(func=cmd_continue)
-    b = sub.add_parser("bifurcate", help="brute-force bifurcation diagram in slope")
-    b.add_argument("--from", dest="lo", type=float, default=0.014)
-    b.add_argument("--to", dest="hi", type=float, default=0.0192)
-    b.add_argument("--values", type=int, default=400)
-    b.add_argument("--transient", type=int, default=500)
-    b.add_argument("--keep", type=int, default=200)
-    b.add_argument("--dask", default=None, help="dask scheduler address, e.g. tcp://host:8786")
-    b.add_argument("--out", default="passivewalk-bifurcate")
+    b = sub.add_parser("bifurcate", help="brute-force bifurcation diagram")
+    add_model_options(b, "the model's slope before the sweep (when --param is not slope)")
+    b.add_argument("--param", default="slope", help="a continuous model parameter")
+    b.add_argument("--from", dest="lo", type=finite_float, default=0.014, help="first value")
+    b.add_argument("--to", dest="hi", type=finite_float, default=0.0192, help="last value")
+    b.add_argument("--values", type=positive_int, default=400, help="number of values")
+    b.add_argument("--transient", type=non_negative_int, default=500, help="strides dropped")
+    b.add_argument("--keep", type=positive_int, default=200, help="strides kept per value")
+    _dask_options(b)
+    b.add_argument("--out", default="passivewalk-bifurcate", help="output folder")
+    add_version(b)
     b.set_defaults(func=cmd_bifurcate)
-    a = sub.add_parser("basin", help="basin of attraction of a gait of the simplest walker")
-    a.add_argument("--slope", type=float, default=0.009)
-    a.add_argument("--gait", choices=["long", "short"], default="long")
-    a.add_argument("--theta", type=float, nargs=2, default=[0.17, 0.23])
-    a.add_argument("--rate", type=float, nargs=2, default=[-0.22, -0.18])
-    a.add_argument("--resolution", type=int, default=200)
-    a.add_argument("--strides", type=int, default=30)
-    a.add_argument("--dask", default=None, help="dask scheduler address, e.g. tcp://host:8786")
-    a.add_argument("--out", default="passivewalk-basin")
+    a = sub.add_parser("basin", help="basin of attraction of a gait")
+    add_model_options(a)
+    a.add_argument("--gait", default=None, help="gait guess (see gait --list-guesses)")
+    a.add_argument(
+        "--x-range",
+        "--theta",
+        dest="x_range",
+        type=finite_float,
+        nargs=2,
+        default=None,
+        help="range of the first section coordinate (simplest: theta 0.17 0.23)",
+    )
+    a.add_argument(
+        "--y-range",
+        "--rate",
+        dest="y_range",
+        type=finite_float,
+        nargs=2,
+        default=None,
+        help="range of the second section coordinate (simplest: theta_dot -0.22 -0.18)",
+    )
+    a.add_argument("--resolution", type=positive_int, default=200, help="grid points per axis")
+    a.add_argument("--strides", type=positive_int, default=30, help="strides per cell at most")
+    _dask_options(a)
+    a.add_argument("--out", default="passivewalk-basin", help="output folder")
+    add_version(a)
     a.set_defaults(func=cmd_basin)

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _validate as v
-from ._common import SectionMap, check_gait, check_param, model_at
+from ._common import SectionMap, check_gait, check_param, model_at, param_value, warn_outside_gaits
 from ._validate import FloatArray
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model
@@ -335,7 +335,8 @@ def continuation(
     min_step = v.positive(min_step, "min_step")
     max_points = v.positive_int(max_points, "max_points")
     tol = v.tolerance(tol, "tol")
-    p0 = float(model.params[param]) if _start_value is None else float(_start_value)
+    warn_outside_gaits(model, param, [stop], "stop")
+    p0 = param_value(model, param) if _start_value is None else float(_start_value)
     start_model = model_at(model, param, p0)
     check_gait(start_model, gait)
     # the branch may start from an unpacked Gait of another model instance

@@ -41,9 +41,6 @@ from .planar import Segment, Walker2D
 FORMAT = "passivewalk-result"
 FORMAT_VERSION = 1
 
-#: arrays with more entries than this go to their own NPZ entry
-NPZ_INLINE = 16
-
 MODEL_KINDS: dict[str, type[Model]] = {
     "Simplest": Simplest,
     "RimlessWheel": RimlessWheel,
@@ -242,7 +239,7 @@ def _encode(obj: Any, arrays: dict[str, np.ndarray] | None, key: str) -> Any:
         a = obj
         if a.dtype == object:
             raise ValueError(f"{key}: cannot save an object array")
-        if arrays is not None and a.size > NPZ_INLINE:
+        if arrays is not None:  # NPZ: every array in its own entry
             if np.iscomplexobj(a):
                 arrays[key + ".real"] = np.ascontiguousarray(a.real)
                 arrays[key + ".imag"] = np.ascontiguousarray(a.imag)

@@ -138,7 +138,7 @@ def model_from_toml(text: str, where: str = "model file") -> Model:
     if unknown:
         raise ValueError(f"{where}: unknown keys {sorted(unknown)}; known: {sorted(_TOP_KEYS)}")
     if "kind" not in doc:
-        raise ValueError(f"{where}: needs kind = \"Simplest\", \"RimlessWheel\" or \"Walker2D\"")
+        raise ValueError(f'{where}: needs kind = "Simplest", "RimlessWheel" or "Walker2D"')
     d: dict[str, Any] = {"kind": doc["kind"], "params": dict(doc.get("params", {}))}
     if "source" in doc:
         d["source"] = doc["source"]

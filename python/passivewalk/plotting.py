@@ -14,6 +14,34 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
 
+def describe_model(model: Any) -> str:
+    """A short title for figures: the model and its parameters that are set."""
+    if model is None:
+        return ""
+    kind = type(model).__name__
+    p = model.params
+    if kind == "Simplest":
+        parts = [f"simplest walker, slope {p['slope']:.6g}"]
+        if p.get("swings", 1) != 1:
+            parts.append(f"{p['swings']} swings")
+        if p.get("impulse"):
+            parts.append(f"push-off {p['impulse']:.4g}")
+        if p.get("hip_stiffness"):
+            parts.append(f"hip spring {p['hip_stiffness']:.4g}")
+        return ", ".join(parts)
+    if kind == "RimlessWheel":
+        return f"rimless wheel, slope {p['slope']:.6g}, half-angle {p['half_angle']:.4g}"
+    if kind == "Walker2D":
+        name = getattr(model, "source", "") or (
+            "kneed planar walker" if p.get("shank") is not None else "straight-legged planar walker"
+        )
+        extra = ""
+        if p.get("foot_radius"):
+            extra += f", foot radius {p['foot_radius']:.3g}"
+        return f"{name}, slope {p['slope']:.6g}{extra}"
+    return repr(model)
+
+
 def _axes(ax: Axes | None) -> Axes:
     if ax is not None:
         return ax
