@@ -1,7 +1,7 @@
 # passivewalk developer targets. `make test` is the one command that runs every test.
 PYTHON ?= python3
 
-.PHONY: test test-rust test-python build-dev bench lint fmt
+.PHONY: test test-rust test-python build-dev bench lint fmt docs
 
 test: test-rust test-python
 
@@ -32,3 +32,8 @@ lint:
 fmt:
 	cargo fmt
 	ruff check --fix python tests benches
+
+# The documentation site (gallery scripts run at build time); needs the package installed.
+docs:
+	$(PYTHON) -m pip install -q -r docs/requirements.txt
+	NO_MKDOCS_2_WARNING=1 $(PYTHON) -m mkdocs build --strict
