@@ -5,6 +5,8 @@ PYTHON ?= python3
 
 test: test-rust test-python
 
+# (cargo test builds the lib, its unit tests, tests/*.rs and the doc tests; the
+# criterion bench target is not built: it has test = false by default.)
 test-rust:
 	cargo test --locked
 
