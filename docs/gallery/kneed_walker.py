@@ -22,7 +22,6 @@ for b in (down, up):
     plot_branch(b, ax=left, quantity="max_eigenvalue", color="C0")
 handles, _ = left.get_legend_handles_labels()
 left.legend(handles[:2], ["stable", "unstable"], fontsize=8)
-left.set_title(f"{describe_model(walker)}: max |eigenvalue|")
-for b in (down, up):
-    plot_eigenvalue_locus(b, ax=right)
-right.set_title("eigenvalue locus, coloured by slope")
+left.set_title("McGeer's kneed walker: largest eigenvalue modulus")
+plot_eigenvalue_locus([down, up], ax=right, title="eigenvalue locus, coloured by slope")
+fig.suptitle(describe_model(walker), fontsize=10)

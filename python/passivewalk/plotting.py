@@ -42,6 +42,37 @@ def describe_model(model: Any) -> str:
     return repr(model)
 
 
+def _time_label(model: Any) -> str:
+    """The time axis label in the model's units."""
+    from .io import model_units
+
+    unit = model_units(model)["time"]
+    return "time [s]" if unit == "s" else r"time $[\sqrt{l/g}]$"
+
+
+def _coord_label(model: Any, name: str) -> str:
+    """A state coordinate's axis label with its unit."""
+    rate = name.endswith("_dot") or name.startswith("rate")
+    if not rate:
+        return f"{name} [rad]"
+    unit = "s" if _time_label(model) == "time [s]" else r"$\sqrt{l/g}$"
+    return f"{name} [rad / {unit}]"
+
+
+def _title(ax: Axes, title: str | None, model: Any, what: str = "") -> None:
+    """Every figure says what it shows and for which model and parameters:
+    ``title`` when given, else the model's description (and ``what``)."""
+    if title is None:
+        title = describe_model(model) + (f": {what}" if what else "")
+    if title:
+        ax.set_title(title, fontsize=10)
+
+
+def _legend(ax: Axes, **kw: Any) -> None:
+    kw.setdefault("loc", "best")
+    ax.legend(fontsize=8, framealpha=0.85, **kw)
+
+
 def _axes(ax: Axes | None) -> Axes:
     if ax is not None:
         return ax
@@ -68,11 +99,10 @@ def plot_angles(traj: Trajectory, ax: Axes | None = None, title: str | None = No
             ax.plot(t, x[:, i], label=labels[i] if i < len(labels) else f"q{i}")
     for te in traj.event_times:
         ax.axvline(te, color="0.7", lw=0.8, ls=":")
-    ax.set_xlabel(r"time $[\sqrt{l/g}]$")
-    ax.set_ylabel("angle [rad]")
-    ax.legend(loc="best", fontsize=8)
-    if title:
-        ax.set_title(title)
+    ax.set_xlabel(_time_label(model))
+    ax.set_ylabel("angle from the slope normal [rad]")
+    _legend(ax)
+    _title(ax, title, model, "leg angles")
     return ax
 
 
@@ -101,13 +131,28 @@ class _Placement:
             )
         self.events = list(traj.event_times)
 
-    def origin(self, i: int) -> np.ndarray:
+    def event_index(self, i: int) -> int:
+        """How many events precede sample ``i`` (the sample just before an
+        event belongs to the old phase)."""
         t = self.traj.times
         events = self.events
         k = int(np.searchsorted(events, t[i], side="right")) if events else 0
-        # the sample just before an event belongs to the old step
         if k > 0 and i + 1 < len(t) and t[i] == events[k - 1] and (i == 0 or t[i - 1] != t[i]):
             k -= 1
+        return k
+
+    def step_index(self, i: int) -> int:
+        """The step sample ``i`` belongs to (steps end at the cumulative step
+        periods; the sample just before a heelstrike belongs to the old step)."""
+        t = self.traj.times
+        ends = float(t[0]) + np.cumsum(self.traj.periods)
+        k = int(np.searchsorted(ends, t[i], side="right"))
+        if k > 0 and t[i] == ends[k - 1] and i + 1 < len(t) and t[i + 1] == t[i]:
+            k -= 1
+        return k
+
+    def origin(self, i: int) -> np.ndarray:
+        k = self.event_index(i)
         kk = min(k, len(self.contacts) - 1, self.traj.section_states.shape[0] - 1)
         shift = self.model.contact_origin(self.traj.section_states[kk])
         return np.array([self.contacts[min(k, len(self.contacts) - 1)] - shift, 0.0])
@@ -126,28 +171,61 @@ class _Placement:
         return _rotate(np.array([[-1.0, 0.0], [self.contacts[-1] + 1.0, 0.0]]), self.model.slope)
 
 
+def _leg_of_line(model: Any, j: int, nlines: int) -> int | None:
+    """Which role line ``j`` of ``model.skeleton`` draws: 0 the stance leg
+    (and its foot), 1 the swing leg; None for other parts (rimless spokes)."""
+    if type(model).__name__ == "RimlessWheel":
+        return 0 if j == 0 else None
+    return j % 2
+
+
 def plot_strobe(
     traj: Trajectory, ax: Axes | None = None, frames: int = 12, title: str | None = None
 ) -> Axes:
-    """A stick-figure strobe of the walker going down the slope."""
+    """A stick-figure strobe of the walker going down the slope. The two legs
+    have their own colours (blue: the leg that starts as the stance leg, orange:
+    the other; they keep them through heelstrikes), shaded from light (early)
+    to dark (late), with a time key."""
+    import matplotlib
+    from matplotlib.lines import Line2D
+
     ax = _axes(ax)
     place = _Placement(traj)
     picks = np.unique(np.linspace(0, len(traj.times) - 1, max(frames, 2)).round().astype(int))
-    cmap = _cmap()
-    for j, i in enumerate(picks):
-        color = cmap(j / max(len(picks) - 1, 1))
+    maps = (matplotlib.colormaps["Blues"], matplotlib.colormaps["Oranges"])
+    t0, t1 = float(traj.times[0]), float(traj.times[-1])
+    span = (t1 - t0) or 1.0
+    for i in picks:
+        shade = 0.35 + 0.65 * (float(traj.times[i]) - t0) / span
         lines, dots = place.lines(int(i))
-        for w in lines:
+        swapped = place.step_index(int(i)) % 2
+        for j, w in enumerate(lines):
+            role = _leg_of_line(place.model, j, len(lines))
+            if role is None:
+                color: Any = matplotlib.colormaps["Greys"](shade)
+            else:
+                color = maps[(role + swapped) % 2](shade)
             ax.plot(w[:, 0], w[:, 1], color=color, lw=1.5, solid_capstyle="round")
         if dots is not None:
-            ax.plot(dots[:, 0], dots[:, 1], "o", color=color, ms=5)
+            ax.plot(dots[:, 0], dots[:, 1], "o", color=matplotlib.colormaps["Greys"](shade), ms=5)
     g = place.ground()
     ax.plot(g[:, 0], g[:, 1], color="k", lw=1)
     ax.set_aspect("equal")
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
-    if title:
-        ax.set_title(title)
+    length = "m" if _time_label(place.model) == "time [s]" else "l"
+    ax.set_xlabel(f"x [{length}]")
+    ax.set_ylabel(f"y [{length}]")
+    key = [
+        Line2D([], [], color=maps[0](0.8), lw=2, label="leg 1 (stance first)"),
+        Line2D([], [], color=maps[1](0.8), lw=2, label="leg 2 (swing first)"),
+    ]
+    _legend(ax, handles=key, loc="upper right")
+    norm = matplotlib.colors.Normalize(t0, t1)
+    grey = matplotlib.colors.LinearSegmentedColormap.from_list(
+        "strobe_time", [matplotlib.colormaps["Greys"](0.35), matplotlib.colormaps["Greys"](1.0)]
+    )
+    sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=grey)
+    ax.figure.colorbar(sm, ax=ax, label=_time_label(place.model), fraction=0.03, pad=0.02)
+    _title(ax, title, place.model, "strobe")
     return ax
 
 
@@ -238,7 +316,16 @@ def plot_branch(
     (``quantity="state"``), the cycle period ("period") or the largest
     eigenvalue modulus ("max_eigenvalue"); stable parts solid, unstable
     dashed, folds and period doublings marked (dotted lines) and put on the
-    curve where they were located."""
+    curve where they were located. ``branch`` may be a list of branches
+    (a period-doubling cascade from ``Branch.switch``): every one is drawn,
+    coloured by its period."""
+    if isinstance(branch, (list, tuple)):
+        if not branch:
+            raise ValueError("branch: an empty list of branches")
+        for b in branch:
+            ax = plot_branch(b, ax=ax, coordinate=coordinate, quantity=quantity, title=title)
+        assert ax is not None
+        return ax
     ax = _axes(ax)
     x = np.asarray(branch.values, dtype=float)
     st = np.asarray(branch.stable, dtype=bool)
@@ -278,27 +365,31 @@ def plot_branch(
         ax.axvline(p.value, color="C2", lw=0.8, ls=":")
     ax.set_xlabel(branch.param)
     ax.set_ylabel(label)
-    ax.legend(loc="best", fontsize=8)
-    if title:
-        ax.set_title(title)
+    _legend(ax)
+    _title(ax, title, branch.model, f"gait branches in {branch.param}")
     return ax
 
 
 def plot_eigenvalue_locus(branch: Any, ax: Axes | None = None, title: str | None = None) -> Axes:
-    """The section eigenvalues along a branch in the complex plane, coloured by
-    the parameter, with the unit circle."""
+    """The section eigenvalues along a branch (or a list of branches, on one
+    colour scale) in the complex plane, coloured by the parameter, with the
+    unit circle."""
+    branches = list(branch) if isinstance(branch, (list, tuple)) else [branch]
+    if not branches:
+        raise ValueError("branch: an empty list of branches")
     ax = _axes(ax)
     t = np.linspace(0, 2 * math.pi, 400)
     ax.plot(np.cos(t), np.sin(t), color="0.6", lw=0.8)
-    ev = branch.eigenvalues
-    vals = np.repeat(branch.values[:, None], ev.shape[1], axis=1)
-    sc = ax.scatter(ev.real.ravel(), ev.imag.ravel(), c=vals.ravel(), s=8, cmap=_cmap())
-    ax.figure.colorbar(sc, ax=ax, label=branch.param)
+    ev = np.concatenate([b.eigenvalues.ravel() for b in branches])
+    vals = np.concatenate(
+        [np.repeat(b.values[:, None], b.eigenvalues.shape[1], axis=1).ravel() for b in branches]
+    )
+    sc = ax.scatter(ev.real, ev.imag, c=vals, s=8, cmap=_cmap())
+    ax.figure.colorbar(sc, ax=ax, label=branches[0].param)
     ax.set_aspect("equal")
     ax.set_xlabel(r"Re $\lambda$")
     ax.set_ylabel(r"Im $\lambda$")
-    if title:
-        ax.set_title(title)
+    _title(ax, title, branches[0].model, "eigenvalue locus")
     return ax
 
 
@@ -319,12 +410,11 @@ def plot_bifurcation_diagram(
             color="C3",
             label="falls",
         )
-        ax.legend(loc="best", fontsize=8)
+        _legend(ax)
     names = diagram.model.state_names
     ax.set_xlabel(diagram.param)
     ax.set_ylabel(names[coordinate] if coordinate < len(names) else f"x{coordinate}")
-    if title:
-        ax.set_title(title)
+    _title(ax, title, diagram.model, "bifurcation diagram")
     return ax
 
 
@@ -334,10 +424,10 @@ def plot_poincare_section(section: Any, ax: Axes | None = None, title: str | Non
     p = section.points
     ax.plot(p[:, 0], p[:, 1], ",", color="k")
     names = section.model.section_names
-    ax.set_xlabel(names[0] if names else "z0")
-    ax.set_ylabel(names[1] if len(names) > 1 else "z1")
-    if title:
-        ax.set_title(title)
+    ax.set_xlabel(_coord_label(section.model, names[0]) if names else "z0")
+    ax.set_ylabel(_coord_label(section.model, names[1]) if len(names) > 1 else "z1")
+    n = int(np.all(np.isfinite(p), axis=1).sum())
+    _title(ax, title, section.model, f"Poincare section, {n} points")
     return ax
 
 
@@ -358,19 +448,23 @@ def plot_box_counting(result: Any, ax: Axes | None = None, title: str | None = N
     )
     ax.set_xlabel("1 / box size")
     ax.set_ylabel("occupied boxes")
-    ax.legend(loc="best", fontsize=8)
-    if title:
-        ax.set_title(title)
+    _legend(ax)
+    _title(ax, title, None, f"box counting: dimension {result.dimension:.3f}")
     return ax
 
 
+#: basin colours by code: undecided, converged, fell
+BASIN_COLOURS = ("0.55", "C0", "#f3e6c8")
+
+
 def plot_basin(basin: Any, ax: Axes | None = None, title: str | None = None) -> Axes:
-    """The basin map: converged (blue), fell (light), undecided (grey); the
-    gait cycle marked."""
+    """The basin map with a legend: converged to the gait cycle (blue), fell
+    (light), undecided after ``max_strides`` (grey); the gait cycle marked."""
     ax = _axes(ax)
     from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
 
-    cmap = ListedColormap(["0.55", "C0", "#f3e6c8"])
+    cmap = ListedColormap(list(BASIN_COLOURS))
     ax.imshow(
         basin.codes,
         origin="lower",
@@ -385,10 +479,21 @@ def plot_basin(basin: Any, ax: Axes | None = None, title: str | None = None) -> 
     names = basin.model.section_names
     ia = names.index(basin.axes[0]) if basin.axes[0] in names else 0
     ib = names.index(basin.axes[1]) if basin.axes[1] in names else 1
-    ax.plot(z[ia], z[ib], "x", color="C3", ms=8, label="gait cycle")
-    ax.set_xlabel(basin.axes[0])
-    ax.set_ylabel(basin.axes[1])
-    ax.legend(loc="best", fontsize=8)
-    if title:
-        ax.set_title(title)
+    (mark,) = ax.plot(z[ia], z[ib], "x", color="C3", ms=8, mew=2, label="gait cycle")
+    ax.set_xlabel(_coord_label(basin.model, basin.axes[0]))
+    ax.set_ylabel(_coord_label(basin.model, basin.axes[1]))
+    frac = {k: basin.fraction(k) for k in ("converged", "fell", "undecided")}
+    handles = [
+        Patch(color=BASIN_COLOURS[1], label=f"converged ({100 * frac['converged']:.0f}%)"),
+        Patch(
+            facecolor=BASIN_COLOURS[2], edgecolor="0.5", label=f"fell ({100 * frac['fell']:.0f}%)"
+        ),
+        Patch(
+            color=BASIN_COLOURS[0],
+            label=f"undecided after {basin.max_strides} strides ({100 * frac['undecided']:.0f}%)",
+        ),
+        mark,
+    ]
+    _legend(ax, handles=handles)
+    _title(ax, title, basin.model, "basin of attraction")
     return ax
