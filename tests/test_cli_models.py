@@ -141,6 +141,16 @@ def test_progress_fallback_and_hook(capsys):
         pw.bifurcation_diagram(w, "slope", [0.01, 0.011], 5, 5, progress="fast")
 
 
+def test_continuation_reports_progress_to_the_stop():
+    w = pw.Simplest(0.009)
+    seen = []
+    b = pw.continuation(
+        w, pw.find_gait(w), "slope", stop=0.012, progress=lambda a, n: seen.append((a, n))
+    )
+    assert seen[-1] == (1000, 1000) and len(seen) == len(b)
+    assert [a for a, _ in seen] == sorted(a for a, _ in seen)
+
+
 def test_continuation_and_sweeps_take_only_continuous_parameters():
     w = pw.Simplest(0.009)
     g = pw.find_gait(w, "long")

@@ -132,7 +132,7 @@ def cmd_continue(args: argparse.Namespace) -> int:
             raise CliError("--stop: give the parameter value to continue to")
         stop = 0.0165
     print(f"continuing the {name} gait in {args.param} to {stop}", file=sys.stderr)
-    branches = [continuation(model, gait, args.param, stop=stop, step=args.step)]
+    branches = [continuation(model, gait, args.param, stop=stop, step=args.step, progress=True)]
     for _ in range(args.switch):
         b = branches[-1]
         if not b.period_doublings:

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -14,6 +15,7 @@ from ._common import SectionMap, check_gait, check_param, model_at, param_value,
 from ._validate import FloatArray
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model
+from .progress import resolve as resolve_progress
 from .results import Result
 
 
@@ -314,6 +316,7 @@ def continuation(
     tol: float = 1e-11,
     rtol: float = 1e-12,
     atol: float = 1e-12,
+    progress: Any = None,
     _start_value: float | None = None,
 ) -> Branch:
     """Continue ``gait`` (a fixed point of ``model``'s stride map, from
@@ -325,7 +328,12 @@ def continuation(
     Returns a :class:`Branch`: every point a fixed point to ``tol``, its
     eigenvalues and stability; folds and period doublings located on the
     branch by regula falsi on det(J - I) and det(J + I).
+
+    ``progress``: True for a progress bar, or a callable ``progress(done,
+    total)`` called at each branch point with the distance covered toward
+    ``stop`` in thousandths (see :mod:`passivewalk.progress`).
     """
+    report = resolve_progress(progress, f"continuation in {param}")
     param = check_param(model, param)
     if stop is None:
         raise ValueError("stop: the parameter value to continue to is required")
@@ -390,10 +398,14 @@ def continuation(
                 if loc is not None:
                     store.append(_point(base, param, kind, loc, len(points) - 1))
         points.append(b)
+        if report is not None and stop != p0:
+            report(int(min(1.0, max(0.0, (u[-1] - p0) / (stop - p0))) * 1000), 1000)
         if its <= 3:
             h = min(h * 1.5, max_step)
         elif its >= 6:
             h = max(h / 2, min_step)
+    if report is not None:
+        report(1000, 1000)
     us = np.array([pt.u for pt in points])
     states = np.array([model_at(base, param, float(uu[-1])).lift(uu[:-1]) for uu in us])
     eig = np.array([_sort(np.linalg.eigvals(pt.jz)) for pt in points])

@@ -35,6 +35,10 @@ class ControlledWalk(Result):
     def steps(self) -> int:
         return int(self.inputs.shape[0])
 
+    def __repr__(self) -> str:
+        extra = f", reason={self.reason!r}" if self.reason else ""
+        return f"ControlledWalk(steps={self.steps}, status={self.status!r}{extra})"
+
 
 @dataclass(frozen=True)
 class Controller(Result):
@@ -56,6 +60,13 @@ class Controller(Result):
     model: Model = field(repr=False, compare=False)
     rtol: float = 1e-12
     atol: float = 1e-12
+
+    def __repr__(self) -> str:
+        ev = ", ".join(f"{abs(e):.4g}" for e in self.closed_loop_eigenvalues)
+        return (
+            f"Controller(control={self.control!r}, nominal={self.nominal:.6g}, "
+            f"closed-loop |eigenvalues|=[{ev}])"
+        )
 
     def input(self, z: Any) -> float:
         z = v.as_vector(z, "z", self.target.shape[0])
