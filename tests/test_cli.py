@@ -12,8 +12,14 @@ def test_gait_json(capsys):
         cli.main(["gait", "--model", "simplest", "--slope", "0.01", "--gait", "long", "--json"])
         == 0
     )
-    out = json.loads(capsys.readouterr().out)
+    text = capsys.readouterr().out
+
+    def refuse(name):
+        raise AssertionError(f"non-standard JSON {name}")
+
+    out = json.loads(text, parse_constant=refuse)  # standard JSON: NaN is null
     g = out["gaits"]["long"]
+    assert g["min_foot_clearance"] is None  # no foot clearance for the simplest walker
     ref = pw.find_gait(pw.Simplest(0.01), "long")
     np.testing.assert_allclose(g["state"], ref.state, atol=1e-12)
     assert g["stable"] is True

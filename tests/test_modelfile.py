@@ -17,7 +17,7 @@ else:
     import tomli as tomllib
 
 W = pw.Walker2D
-MODELS = {
+WALKERS = {
     "simplest": lambda: pw.Simplest(0.009),
     "simplest-options": lambda: pw.Simplest(0.004, swings=2, impulse=0.01, hip_stiffness=0.1),
     "rimless": lambda: pw.RimlessWheel(0.1, math.pi / 8),
@@ -44,9 +44,9 @@ MODELS = {
 }
 
 
-@pytest.mark.parametrize("name", sorted(MODELS))
+@pytest.mark.parametrize("name", sorted(WALKERS))
 def test_every_model_and_preset_round_trips(name, tmp_path):
-    m = MODELS[name]()
+    m = WALKERS[name]()
     text = m.to_toml()
     doc = tomllib.loads(text)  # standard TOML
     assert doc["kind"] == type(m).__name__

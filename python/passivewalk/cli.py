@@ -1,7 +1,7 @@
 """Command line: ``passivewalk demo``, ``gait``, and the analyses ``continue``,
 ``bifurcate``, ``basin``.
 
-Every subcommand takes ``--model NAME`` (a preset, see ``MODELS``) or
+Every subcommand takes ``--model NAME`` (a preset, see ``MODEL_NAMES``) or
 ``--model FILE.toml`` (a model file, see :mod:`passivewalk.modelfile`), and
 ``--version``. Errors are one line naming the option, with exit status 2.
 """
@@ -31,7 +31,7 @@ def _planar(name: str) -> Callable[..., Model]:
 
 
 #: preset names the CLI knows (``--model NAME``); each takes ``slope=``
-MODELS: dict[str, Callable[..., Model]] = {
+MODEL_NAMES: dict[str, Callable[..., Model]] = {
     "simplest": Simplest,
     "rimless": RimlessWheel,
     "compass": _planar("compass_goswami"),
@@ -102,17 +102,17 @@ def model_from_args(args: argparse.Namespace) -> Model:
     name = str(args.model)
     slope = getattr(args, "slope", None)
     try:
-        if name.lower().endswith(".toml") or (name not in MODELS and Path(name).is_file()):
+        if name.lower().endswith(".toml") or (name not in MODEL_NAMES and Path(name).is_file()):
             from .modelfile import load_model
 
             model = load_model(name)
             if slope is not None:
                 model = model.replace(slope=slope)
             return model
-        make = MODELS.get(name)
+        make = MODEL_NAMES.get(name)
         if make is None:
             raise CliError(
-                f"--model: unknown model {name!r}; one of {', '.join(MODELS)} or a FILE.toml"
+                f"--model: unknown model {name!r}; one of {', '.join(MODEL_NAMES)} or a FILE.toml"
             )
         kw: dict[str, Any] = {}
         if slope is not None:
@@ -173,7 +173,7 @@ def add_model_options(p: argparse.ArgumentParser, slope_help: str | None = None)
         "--model",
         default="simplest",
         metavar="NAME|FILE.toml",
-        help=f"the walker: one of {', '.join(MODELS)}, or a model file",
+        help=f"the walker: one of {', '.join(MODEL_NAMES)}, or a model file",
     )
     p.add_argument(
         "--slope",
@@ -229,9 +229,10 @@ def cmd_gait(args: argparse.Namespace) -> int:
             print(f"passivewalk: {name}: {exc}", file=sys.stderr)
             return 1
     if args.json:
-        print(
-            json.dumps({"model": repr(model), "gaits": {n: g.as_dict() for n, g in rows}}, indent=2)
-        )
+        from .io import json_safe
+
+        doc = {"model": repr(model), "gaits": {n: g.as_dict() for n, g in rows}}
+        print(json.dumps(json_safe(doc), indent=2, allow_nan=False))
     else:
         print(repr(model))
         print(f"state order: ({', '.join(model.state_names)})")

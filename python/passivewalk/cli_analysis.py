@@ -26,6 +26,7 @@ from .cli import (
 )
 from .continuation import Branch, continuation
 from .gait import GaitNotFound, find_gait
+from .io import json_safe
 from .models import Simplest
 
 
@@ -147,9 +148,8 @@ def cmd_continue(args: argparse.Namespace) -> int:
             print(f"period {b.strides}: period doubling at {args.param} {p.value:.10f}")
         for p in b.folds:
             print(f"period {b.strides}: fold at {args.param} {p.value:.10f}")
-    (out / "branch.json").write_text(
-        json.dumps({"model": repr(model), "branches": [branch_dict(b) for b in branches]}, indent=1)
-    )
+    doc = {"model": repr(model), "branches": [branch_dict(b) for b in branches]}
+    (out / "branch.json").write_text(json.dumps(json_safe(doc), indent=1, allow_nan=False))
     for i, b in enumerate(branches):
         b.save(out / f"branch_period{b.strides}.json")
         del i

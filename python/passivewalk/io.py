@@ -211,6 +211,18 @@ def _float(x: float) -> Any:
     return x
 
 
+def json_safe(obj: Any) -> Any:
+    """Plain data with NaN as None and infinities as "inf"/"-inf", so that
+    ``json.dumps(..., allow_nan=False)`` writes standard JSON."""
+    if isinstance(obj, dict):
+        return {k: json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [json_safe(v) for v in obj]
+    if isinstance(obj, (float, np.floating)):
+        return _float(float(obj))
+    return obj
+
+
 def _unfloat(x: Any) -> float:
     if x is None:
         return math.nan
