@@ -149,6 +149,9 @@ def test_continuation_reports_progress_to_the_stop():
     )
     assert seen[-1] == (1000, 1000) and len(seen) == len(b)
     assert [a for a, _ in seen] == sorted(a for a, _ in seen)
+    steps = []
+    pw.gait_scaling(w, "long", np.geomspace(1e-5, 1e-4, 3), progress=lambda a, n: steps.append(a))
+    assert steps == [1, 2, 3]
 
 
 def test_continuation_and_sweeps_take_only_continuous_parameters():

@@ -14,6 +14,7 @@ from ._common import check_param, model_at
 from ._validate import FloatArray
 from .gait import Gait, find_gait
 from .models import Model
+from .progress import resolve as resolve_progress
 from .results import Result
 
 
@@ -79,14 +80,21 @@ class GaitScaling(Result):
 
 
 def gait_scaling(
-    model: Model, gait: str = "long", slopes: Any = None, param: str = "slope"
+    model: Model,
+    gait: str = "long",
+    slopes: Any = None,
+    param: str = "slope",
+    *,
+    progress: Any = None,
 ) -> GaitScaling:
     """Find the gait ``gait`` (a guess name, or a state) at each slope and fit
     power laws: "step_length", "speed", "stance_angle" and
     "cost_of_transport" against slope, "power" against speed. Each gait
     starts from the previous one. Default slopes: 8 between 1e-5 and 1e-3,
     where the simplest walker's small-slope laws hold (step length ~
-    slope^(1/3), power ~ speed^4)."""
+    slope^(1/3), power ~ speed^4). ``progress``: True or a callable
+    ``progress(done, total)`` in slopes (see :mod:`passivewalk.progress`)."""
+    report = resolve_progress(progress, "gait scaling")
     param = check_param(model, param)
     s = np.geomspace(1e-5, 1e-3, 8) if slopes is None else np.asarray(slopes, dtype=float)
     if s.ndim != 1 or s.size < 2 or not np.all(np.isfinite(s)) or np.any(s <= 0):
@@ -98,6 +106,8 @@ def gait_scaling(
         g = find_gait(m, guess)
         gaits.append(g)
         guess = g.state
+        if report is not None:
+            report(len(gaits), s.size)
     length = np.array([g.step_length for g in gaits])
     speed = np.array([g.speed for g in gaits])
     stance = np.array([abs(float(g.state[0])) for g in gaits])
