@@ -27,13 +27,13 @@ lint:
 	cargo fmt --check
 	cargo clippy --all-targets -- -D warnings
 	cargo clippy --all-targets --features python -- -D warnings
-	ruff check python tests benches
-	ruff format --check python tests benches
+	ruff check python tests benches docs/gallery docs/hooks
+	ruff format --check python tests benches docs/gallery docs/hooks
 	mypy python/passivewalk
 
 fmt:
 	cargo fmt
-	ruff check --fix python tests benches
+	ruff check --fix python tests benches docs/gallery docs/hooks
 
 # The documentation site (gallery scripts run at build time); needs the package installed.
 docs:

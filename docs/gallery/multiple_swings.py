@@ -17,11 +17,15 @@ print("one swing :", one)
 print("two swings:", two)
 
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.6), sharey=True)
-for ax, g in zip(axes, (one, two)):
+for ax, g in zip(axes, (one, two), strict=True):
     traj = g.model.simulate(g.state, steps=1, dt=0.01)
     plot_angles(traj, ax=ax, title=f"{describe_model(g.model)}: period {g.period:.4f}")
 
 fig, ax = plt.subplots(figsize=(9, 3))
-plot_strobe(two.model.simulate(two.state, steps=1, dt=0.01), ax=ax, frames=14,
-            title=f"{describe_model(two.model)}: one step")
+plot_strobe(
+    two.model.simulate(two.state, steps=1, dt=0.01),
+    ax=ax,
+    frames=14,
+    title=f"{describe_model(two.model)}: one step",
+)
 ax.set_ylim(0.9, 1.05)

@@ -38,7 +38,9 @@ ax.set_title("simplest walker: period 1, 2, 4 and 8 branches (stable solid)")
 # fig. 3.7: the brute-force diagram
 d = pw.bifurcation_diagram(walker, "slope", np.linspace(0.014, 0.0192, 2000))
 fig, ax = plt.subplots(figsize=(8, 4.5))
-plot_bifurcation_diagram(d, ax=ax, title="simplest walker: stance angle after heelstrike, 200 strides per slope")
+plot_bifurcation_diagram(
+    d, ax=ax, title="simplest walker: stance angle after heelstrike, 200 strides per slope"
+)
 
 # figs. 3.12-3.14: the attractor at slope 0.0189 and its dimension
 chaotic = pw.Simplest(0.0189)

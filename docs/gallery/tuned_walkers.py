@@ -25,8 +25,13 @@ for k, (name, gaits) in enumerate(families.items()):
     for ax in (lin, log):
         ax.plot(slopes, length, "o-", ms=3, color=f"C{k}", label=f"{name} gait")
     log.plot(slopes[-8:], fit(slopes[-8:]), "k:", lw=1)
-    log.annotate(f"slope^{fit.exponent:.2f}", (slopes[-4], length[-4]), textcoords="offset points",
-                 xytext=(8, -12 if k else 6), fontsize=8)
+    log.annotate(
+        f"slope^{fit.exponent:.2f}",
+        (slopes[-4], length[-4]),
+        textcoords="offset points",
+        xytext=(8, -12 if k else 6),
+        fontsize=8,
+    )
 log.set_xscale("log")
 log.set_yscale("log")
 for ax in (lin, log):
