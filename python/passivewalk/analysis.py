@@ -190,7 +190,6 @@ def bifurcation_diagram(
     progress = resolve_progress(progress, "bifurcation diagram")
     param = check_param(model, param)
     vals = _values(values)
-    warn_outside_gaits(model, param, [float(vals.min()), float(vals.max())], "values")
     transient = _non_negative_int(transient, "transient")
     keep = v.positive_int(keep, "keep")
     rtol = v.tolerance(rtol, "rtol")
@@ -203,6 +202,7 @@ def bifurcation_diagram(
             model_at(model, param, float(p))
         except ValueError as exc:
             raise ValueError(f"values: {param} = {p!r} is not a valid value ({exc})") from None
+    warn_outside_gaits(model, param, [float(vals.min()), float(vals.max())], "values")
     starts = _starts(model, param, vals, chunk_len, x0)
     bounds = [(s, min(s + chunk_len, vals.size)) for s in range(0, vals.size, chunk_len)]
     if executor is None and progress is None:
