@@ -185,7 +185,7 @@ def bifurcation_diagram(
 
     ``progress``: True for a progress bar (tqdm on a terminal, plain lines
     otherwise) or a callable ``progress(done, total)`` in parameter values;
-    see :mod:`passivewalk.progress`.
+    see ``passivewalk.progress``.
     """
     progress = resolve_progress(progress, "bifurcation diagram")
     param = check_param(model, param)
@@ -366,7 +366,7 @@ def basin(
     undecided. All cells advance together one stride at a time, in parallel
     in the Rust core; with ``executor`` the grid rows run in ``chunks``
     pieces on its workers, with identical results. ``progress``: as for
-    :func:`bifurcation_diagram`, in grid cells."""
+    ``bifurcation_diagram``, in grid cells."""
     progress = resolve_progress(progress, "basin")
     check_gait(model, gait)
     if len(axes) != 2:

@@ -69,7 +69,7 @@ def tau0_equation(t: float) -> float:
 
 
 def long_tau0(lo: float = 3.5, hi: float = 4.0) -> float:
-    """The non-trivial root of :func:`tau0_equation` (the long-period gait), by bisection."""
+    """The non-trivial root of ``tau0_equation`` (the long-period gait), by bisection."""
     flo = tau0_equation(lo)
     for _ in range(200):
         mid = 0.5 * (lo + hi)

@@ -121,7 +121,7 @@ def box_counting_dimension(
     nor undersampled (on average at least ``points_per_box`` points per
     occupied box).
 
-    ``points`` is an array, or a :class:`PoincareSection` (its ``points``)."""
+    ``points`` is an array, or a ``PoincareSection`` (its ``points``)."""
     if isinstance(points, PoincareSection):
         points = points.points
     p = np.asarray(points, dtype=np.float64)

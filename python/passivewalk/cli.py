@@ -2,7 +2,7 @@
 ``bifurcate``, ``basin``.
 
 Every subcommand takes ``--model NAME`` (a preset, see ``MODEL_NAMES``) or
-``--model FILE.toml`` (a model file, see :mod:`passivewalk.modelfile`), and
+``--model FILE.toml`` (a model file, see ``passivewalk.modelfile``), and
 ``--version``. Errors are one line naming the option, with exit status 2.
 """
 

@@ -32,7 +32,7 @@ from .models import Simplest
 
 class ProgressBar:
     """A textual progress bar on stderr: ``[#####.....]  50%  12.3 s`` (kept
-    for scripts; the commands use :func:`passivewalk.progress.resolve`)."""
+    for scripts; the commands use ``passivewalk.progress.resolve``)."""
 
     def __init__(self, label: str, width: int = 30) -> None:
         self.label = label

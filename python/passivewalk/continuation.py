@@ -320,18 +320,18 @@ def continuation(
     _start_value: float | None = None,
 ) -> Branch:
     """Continue ``gait`` (a fixed point of ``model``'s stride map, from
-    :func:`find_gait`) in the model parameter ``param`` up to ``param = stop``
+    ``find_gait``) in the model parameter ``param`` up to ``param = stop``
     by pseudo-arclength continuation (arclength ``step`` in the space of
     section coordinates and parameter, adapted between ``min_step`` and
     ``max_step``).
 
-    Returns a :class:`Branch`: every point a fixed point to ``tol``, its
+    Returns a ``Branch``: every point a fixed point to ``tol``, its
     eigenvalues and stability; folds and period doublings located on the
     branch by regula falsi on det(J - I) and det(J + I).
 
     ``progress``: True for a progress bar, or a callable ``progress(done,
     total)`` called at each branch point with the distance covered toward
-    ``stop`` in thousandths (see :mod:`passivewalk.progress`).
+    ``stop`` in thousandths (see ``passivewalk.progress``).
     """
     report = resolve_progress(progress, f"continuation in {param}")
     param = check_param(model, param)

@@ -1,6 +1,6 @@
 """Design helpers for building physical walkers.
 
-:func:`equivalent_legs` (thesis section 2.14.2): a physical planar walker's
+``equivalent_legs`` (thesis section 2.14.2): a physical planar walker's
 two legs (say an outer pair and an inner pair) rarely come out of the shop
 with the same mass distribution. The model needs identical legs, so we add
 point masses to each so that both end with the same mass, centre of mass and

@@ -233,11 +233,11 @@ def find_gait(
     """Find a gait cycle: a fixed point of the ``period``-fold stride map.
 
     ``guess`` is a full section state, the section's independent coordinates,
-    or a name the model's :meth:`~Model.guess` understands ("long", "short").
+    or a name the model's ``Model.guess`` understands ("long", "short").
     Newton's method on g(z) = f(z) - z in the independent coordinates, with
     step halving while the residual grows; the Jacobian is the exact
     variational one (``method="variational"``) or central differences
-    (``method="fd"``). Raises :class:`GaitNotFound` saying why it failed.
+    (``method="fd"``). Raises ``GaitNotFound`` saying why it failed.
 
     ``swings = n`` searches a multiple-swing gait of a model with a ``swings``
     parameter (heelstrike at the n-th crossing of the heelstrike guard).

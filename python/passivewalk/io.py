@@ -3,7 +3,7 @@
 Every result type (``Gait``, ``Branch``, ``Diagram``, ``Basin``,
 ``PoincareSection``, ``Trajectory``, ``Step``, ``Strides``, ``BoxCounting``,
 ``Lyapunov``, ``GaitScaling``, ``Crossover``, ``Controller``, ...) has
-``.save(path)``; :func:`load` reads any of them back.
+``.save(path)``; ``load`` reads any of them back.
 
 Two formats, chosen by the file's suffix:
 
@@ -59,7 +59,7 @@ CODES: dict[str, dict[str, dict[str, str]]] = {
 
 def model_to_dict(model: Model) -> dict[str, Any]:
     """``{"kind", "params"}`` (plus ``reference_gait`` and ``source`` for a
-    planar preset) from which :func:`model_from_dict` rebuilds the model."""
+    planar preset) from which ``model_from_dict`` rebuilds the model."""
     kind = type(model).__name__
     if kind not in MODEL_KINDS:
         raise ValueError(f"model: cannot describe a {kind} (known: {sorted(MODEL_KINDS)})")
@@ -85,7 +85,7 @@ def model_to_dict(model: Model) -> dict[str, Any]:
 
 
 def model_from_dict(d: Any) -> Model:
-    """The model described by ``d`` (from :func:`model_to_dict` or a model file)."""
+    """The model described by ``d`` (from ``model_to_dict`` or a model file)."""
     if not isinstance(d, dict) or "kind" not in d:
         raise ValueError("model: a model description needs a 'kind'")
     kind = d["kind"]
@@ -384,7 +384,7 @@ def _tolerances(obj: Any) -> dict[str, Any]:
 
 
 def describe(obj: Any, arrays: dict[str, np.ndarray] | None = None) -> dict[str, Any]:
-    """The self-describing document of a result (what :func:`save` writes)."""
+    """The self-describing document of a result (what ``save`` writes)."""
     kind = type(obj).__name__
     model = _find_model(obj)
     doc: dict[str, Any] = {

@@ -18,7 +18,7 @@ A planar walker's segments are sub-tables ``[params.thigh]`` and
 ``com_offset``); ``[gait] guess = [...]`` is a section state that
 ``find_gait(model, "reference")`` starts from. ``load_model(path)`` reads a
 file, ``model.to_toml()`` writes one; the two round-trip every model and
-preset. Reading uses :mod:`tomllib` (``tomli`` on Python 3.10); writing is
+preset. Reading uses ``tomllib`` (``tomli`` on Python 3.10); writing is
 done here (the files are flat enough not to need a TOML library).
 """
 

@@ -34,7 +34,7 @@ class Model:
         return (_rebuild, (type(self), self.params))
 
     def to_toml(self) -> str:
-        """This walker as a TOML model file; :func:`passivewalk.load_model` reads it back."""
+        """This walker as a TOML model file; ``passivewalk.load_model`` reads it back."""
         from .modelfile import to_toml
 
         return to_toml(self)
@@ -114,7 +114,7 @@ class Model:
     ) -> Strides:
         """One stride from every row of ``X``, in parallel with the GIL released.
 
-        Identical, bit for bit, to calling :meth:`stride` row by row.
+        Identical, bit for bit, to calling ``stride`` row by row.
         """
         X = v.as_matrix(X, "X", self.dim)
         if threads is not None:
@@ -213,7 +213,7 @@ class Model:
         return self.state_names[: self.internal_dim // 2]
 
     def contact_origin(self, start: FloatArray) -> float:
-        """Where :meth:`skeleton` puts the stance contact at the start of a step."""
+        """Where ``skeleton`` puts the stance contact at the start of a step."""
         return 0.0
 
 

@@ -295,7 +295,7 @@ class Walker2D(Model):
     def mcgeer_straight(cls, slope: float = 0.0456, foot_offset: float = 0.04) -> Walker2D:
         """McGeer's nominal kneed walker with its knees locked, as one rigid
         straight leg (same mass, centre of mass and inertia; see
-        :func:`combine_segments`)."""
+        ``combine_segments``)."""
         k = cls.mcgeer_kneed(slope, foot_offset)
         leg = combine_segments(k._params["thigh"], k._params["shank"])
         return cls.straight(

@@ -15,13 +15,13 @@ if TYPE_CHECKING:
 
 class Result:
     """Saving and tabulating, shared by every result type (the work is in
-    :mod:`passivewalk.io`)."""
+    ``passivewalk.io``)."""
 
     def save(self, path: Any) -> Any:
         """Write this result to ``path``: ``.json`` (standard JSON, NaN as
         null, complex numbers as labelled real and imaginary parts) or
         ``.npz`` (arrays as NumPy arrays, the description as JSON). Read it
-        back with :func:`passivewalk.load`. Returns the path."""
+        back with ``passivewalk.load``. Returns the path."""
         from .io import save
 
         return save(self, path)

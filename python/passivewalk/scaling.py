@@ -93,7 +93,7 @@ def gait_scaling(
     starts from the previous one. Default slopes: 8 between 1e-5 and 1e-3,
     where the simplest walker's small-slope laws hold (step length ~
     slope^(1/3), power ~ speed^4). ``progress``: True or a callable
-    ``progress(done, total)`` in slopes (see :mod:`passivewalk.progress`)."""
+    ``progress(done, total)`` in slopes (see ``passivewalk.progress``)."""
     report = resolve_progress(progress, "gait scaling")
     param = check_param(model, param)
     s = np.geomspace(1e-5, 1e-3, 8) if slopes is None else np.asarray(slopes, dtype=float)
@@ -198,7 +198,7 @@ def gait_family(make: Any, family: Any, slopes: Any) -> list[Gait]:
 
 def foot_mass_crossover(beta: float, family: str = "short", slopes: Any = None) -> Crossover:
     """Critical slope of the point-foot walker with foot mass ratio ``beta``
-    (``Walker2D.point_foot``), estimated and computed; see :class:`Crossover`."""
+    (``Walker2D.point_foot``), estimated and computed; see ``Crossover``."""
     from . import asymptotics
     from .planar import Walker2D
 

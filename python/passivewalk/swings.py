@@ -19,7 +19,7 @@ def multi_swing_guess(model: Model, gait: str = "short", grid: int = 120) -> Flo
     """A start for the Newton search of a ``model.params["swings"]``-swing gait:
     the section state, on a grid around the small-slope scale gamma^(1/3),
     whose stride lands closest to itself. (``gait`` is accepted for the
-    signature of :meth:`Model.guess`; the search returns the best candidate.)"""
+    signature of ``Model.guess``; the search returns the best candidate.)"""
     s = float(model.params["slope"])
     if s <= 0:
         raise ValueError(f"slope: the search needs slope > 0, got {s}")
