@@ -1,10 +1,12 @@
 # passivewalk developer targets. `make test` is the one command that runs every test.
 PYTHON ?= python3
 
-.PHONY: test test-rust test-python build-dev bench lint fmt
+.PHONY: test test-rust test-python build-dev bench lint fmt docs
 
 test: test-rust test-python
 
+# (cargo test builds the lib, its unit tests, tests/*.rs and the doc tests; the
+# criterion bench target is not built: it has test = false by default.)
 test-rust:
 	cargo test --locked
 
@@ -25,10 +27,15 @@ lint:
 	cargo fmt --check
 	cargo clippy --all-targets -- -D warnings
 	cargo clippy --all-targets --features python -- -D warnings
-	ruff check python tests benches
-	ruff format --check python tests benches
+	ruff check python tests benches docs/gallery docs/hooks
+	ruff format --check python tests benches docs/gallery docs/hooks
 	mypy python/passivewalk
 
 fmt:
 	cargo fmt
-	ruff check --fix python tests benches
+	ruff check --fix python tests benches docs/gallery docs/hooks
+
+# The documentation site (gallery scripts run at build time); needs the package installed.
+docs:
+	$(PYTHON) -m pip install -q -r docs/requirements.txt
+	NO_MKDOCS_2_WARNING=1 $(PYTHON) -m mkdocs build --strict

@@ -6,18 +6,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from . import _validate as v
-from ._common import SectionMap, check_gait, check_param, model_at, param_value
+from ._common import SectionMap, check_gait, check_param, model_at, param_value, warn_outside_gaits
 from ._validate import FloatArray
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model
+from .progress import resolve as resolve_progress
+from .results import Result
 
 
 @dataclass(frozen=True)
-class BifurcationPoint:
+class BifurcationPoint(Result):
     """A fold ("fold": an eigenvalue through +1, the branch turns back) or a
     period doubling ("period doubling": an eigenvalue through -1) on a branch.
 
@@ -39,7 +42,7 @@ class BifurcationPoint:
 
 
 @dataclass(frozen=True)
-class Branch:
+class Branch(Result):
     """A branch of gait cycles (fixed points of the ``strides``-fold map).
 
     Per point ``i``: ``values[i]`` the parameter, ``states[i]`` the full
@@ -313,18 +316,24 @@ def continuation(
     tol: float = 1e-11,
     rtol: float = 1e-12,
     atol: float = 1e-12,
+    progress: Any = None,
     _start_value: float | None = None,
 ) -> Branch:
     """Continue ``gait`` (a fixed point of ``model``'s stride map, from
-    :func:`find_gait`) in the model parameter ``param`` up to ``param = stop``
+    ``find_gait``) in the model parameter ``param`` up to ``param = stop``
     by pseudo-arclength continuation (arclength ``step`` in the space of
     section coordinates and parameter, adapted between ``min_step`` and
     ``max_step``).
 
-    Returns a :class:`Branch`: every point a fixed point to ``tol``, its
+    Returns a ``Branch``: every point a fixed point to ``tol``, its
     eigenvalues and stability; folds and period doublings located on the
     branch by regula falsi on det(J - I) and det(J + I).
+
+    ``progress``: True for a progress bar, or a callable ``progress(done,
+    total)`` called at each branch point with the distance covered toward
+    ``stop`` in thousandths (see ``passivewalk.progress``).
     """
+    report = resolve_progress(progress, f"continuation in {param}")
     param = check_param(model, param)
     if stop is None:
         raise ValueError("stop: the parameter value to continue to is required")
@@ -334,6 +343,7 @@ def continuation(
     min_step = v.positive(min_step, "min_step")
     max_points = v.positive_int(max_points, "max_points")
     tol = v.tolerance(tol, "tol")
+    warn_outside_gaits(model, param, [stop], "stop")
     p0 = float(param_value(model, param)) if _start_value is None else float(_start_value)
     start_model = model_at(model, param, p0)
     check_gait(start_model, gait)
@@ -388,10 +398,14 @@ def continuation(
                 if loc is not None:
                     store.append(_point(base, param, kind, loc, len(points) - 1))
         points.append(b)
+        if report is not None and stop != p0:
+            report(int(min(1.0, max(0.0, (u[-1] - p0) / (stop - p0))) * 1000), 1000)
         if its <= 3:
             h = min(h * 1.5, max_step)
         elif its >= 6:
             h = max(h / 2, min_step)
+    if report is not None:
+        report(1000, 1000)
     us = np.array([pt.u for pt in points])
     states = np.array([model_at(base, param, float(uu[-1])).lift(uu[:-1]) for uu in us])
     eig = np.array([_sort(np.linalg.eigvals(pt.jz)) for pt in points])
@@ -407,7 +421,14 @@ def continuation(
         strides=gait.strides,
         end_reason=end,
         model=base,
-        options={"step": step, "stop": stop, "max_points": max_points},
+        options={
+            "step": step,
+            "stop": stop,
+            "max_points": max_points,
+            "tol": tol,
+            "rtol": rtol,
+            "atol": atol,
+        },
     )
 
 

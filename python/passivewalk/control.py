@@ -14,12 +14,13 @@ from ._common import SectionMap, check_gait, model_at
 from ._validate import FloatArray
 from .gait import Gait
 from .models import Model
+from .results import Result
 
 CONTROLS = ("impulse", "hip_stiffness")
 
 
 @dataclass(frozen=True)
-class ControlledWalk:
+class ControlledWalk(Result):
     """Section states ``points[i]`` (independent coordinates) just after each
     heelstrike of a controlled walk, the inputs ``inputs[i]`` used on step
     ``i``, and how it ended."""
@@ -34,9 +35,13 @@ class ControlledWalk:
     def steps(self) -> int:
         return int(self.inputs.shape[0])
 
+    def __repr__(self) -> str:
+        extra = f", reason={self.reason!r}" if self.reason else ""
+        return f"ControlledWalk(steps={self.steps}, status={self.status!r}{extra})"
+
 
 @dataclass(frozen=True)
-class Controller:
+class Controller(Result):
     """Step-to-step feedback u_k = nominal - gain @ (z_k - z*), where z are the
     section's independent coordinates just after heelstrike and u the model
     parameter ``control`` used during step k. ``A``, ``B`` linearise the
@@ -55,6 +60,13 @@ class Controller:
     model: Model = field(repr=False, compare=False)
     rtol: float = 1e-12
     atol: float = 1e-12
+
+    def __repr__(self) -> str:
+        ev = ", ".join(f"{abs(e):.4g}" for e in self.closed_loop_eigenvalues)
+        return (
+            f"Controller(control={self.control!r}, nominal={self.nominal:.6g}, "
+            f"closed-loop |eigenvalues|=[{ev}])"
+        )
 
     def input(self, z: Any) -> float:
         z = v.as_vector(z, "z", self.target.shape[0])

@@ -2,7 +2,7 @@
 
 One description covers McGeer's straight-legged and kneed walkers, the
 point-foot compass gait and Garcia's physical kneed walker. The equations of
-motion come from the engine's recursive Newton-Euler pass (MODELS.md section 4).
+motion come from the engine's recursive Newton-Euler pass (docs/models/planar.md).
 
 Section state (just after heelstrike, both knees locked):
 ``(q_stance, q_swing, rate_stance, rate_swing)``, absolute angles from the
@@ -330,7 +330,7 @@ class Walker2D(Model):
     def mcgeer_straight(cls, slope: float = 0.0456, foot_offset: float = 0.04) -> Walker2D:
         """McGeer's nominal kneed walker with its knees locked, as one rigid
         straight leg (same mass, centre of mass and inertia; see
-        :func:`combine_segments`)."""
+        ``combine_segments``)."""
         k = cls.mcgeer_kneed(slope, foot_offset)
         leg = combine_segments(k._params["thigh"], k._params["shank"])
         return cls.straight(

@@ -12,7 +12,7 @@
 //! Everything is generic over the scalar, so exact Jacobians come from dual
 //! numbers.
 //!
-//! Coordinates are absolute angles from the slope normal (MODELS.md section 1).
+//! Coordinates are absolute angles from the slope normal (docs/conventions.md).
 //! Internal state: kneed `(q_st, q_th, q_sh, rates)` (the stance knee is locked;
 //! the stance thigh is at q_st, the stance shank at q_st + knee_stop), straight
 //! `(q_st, q_sw, rates)`. Section state: `(q_st, q_sw, rate_st, rate_sw)`.
