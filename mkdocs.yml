@@ -47,6 +47,9 @@ nav:
       - Rimless wheel: models/rimless-wheel.md
       - Planar walkers: models/planar.md
       - "Planar walkers: validation": planar-walkers.md
+      - "Kneed walkers: the thesis's readings": kneed-walkers.md
+      - 3-D walker: models/walker3d.md
+  - Multibody core: multibody.md
   - Analyses: analyses.md
   - Results and files: results.md
   - Cluster guide: cluster.md

@@ -40,7 +40,16 @@ MODEL_NAMES: dict[str, Callable[..., Model]] = {
     "mcgeer-straight": _planar("mcgeer_straight"),
     "hsu-chen": _planar("hsu_chen_kneed"),
     "garcia-physical": _planar("garcia_physical"),
+    "mcgeer-3d": lambda **kw: _walker3d().mcgeer(**kw),
 }
+
+
+def _walker3d() -> Any:
+    from .walker3d import Walker3D
+
+    return Walker3D
+
+
 #: kept for scripts that imported it
 PLANAR_PRESETS = {
     "compass": "compass_goswami",
@@ -271,6 +280,10 @@ def cmd_demo(args: argparse.Namespace) -> int:
     else:
         print(f"{model!r}: its gait cycles")
     print(gait_table(rows))
+    from .walker3d import Walker3D
+
+    if isinstance(model, Walker3D):
+        return _demo_3d(model, rows, out)
     label = describe_model(model)
     for name, g in rows:
         traj = model.simulate(g.state, steps=1, dt=0.01 * _time_unit(model))
@@ -289,6 +302,34 @@ def cmd_demo(args: argparse.Namespace) -> int:
     animate(walk, str(out / f"walk_{first}.gif"), fps=20, frames=40, title=f"{first} gait, 3 steps")
     plt.close("all")
     print(f"plots written to {out.resolve()}/ (angles_*.png, strobe_*.png, walk_{first}.gif)")
+    return 0
+
+
+def _demo_3d(model: Any, rows: list[tuple[str, Gait]], out: Path) -> int:
+    """The 3-D walker's pictures: a strobe on the slope, its angles over a
+    few steps, and an animation."""
+    import matplotlib.pyplot as plt
+
+    from .plotting import animate, describe_model
+    from .plotting3d import plot_angles_3d, plot_strobe_3d
+
+    label = describe_model(model)
+    first, g0 = rows[0]
+    walk = model.simulate(g0.state, steps=3, dt=0.05)
+    ax = plot_strobe_3d(walk, frames=9, title=f"{label}: {first} gait, 3 steps")
+    ax.figure.savefig(out / f"strobe3d_{first}.png", dpi=110)
+    plt.close(ax.figure)
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    plot_angles_3d(walk, ax=ax, title=f"{label}: heading, bank and pitches")
+    fig.tight_layout()
+    fig.savefig(out / f"angles3d_{first}.png", dpi=110)
+    plt.close(fig)
+    animate(walk, str(out / f"walk3d_{first}.gif"), fps=10, frames=30)
+    plt.close("all")
+    print(
+        f"plots written to {out.resolve()}/ (strobe3d_{first}.png, angles3d_{first}.png, "
+        f"walk3d_{first}.gif)"
+    )
     return 0
 
 

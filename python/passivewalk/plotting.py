@@ -39,6 +39,11 @@ def describe_model(model: Any) -> str:
         if p.get("foot_radius"):
             extra += f", foot radius {p['foot_radius']:.3g}"
         return f"{name}, slope {p['slope']:.6g}{extra}"
+    if kind == "Walker3D":
+        return (
+            f"3-D walker, slope {p['slope']:.4g}, hip spacing {p['hip_spacing']:.3g}, "
+            f"foot radius {p['foot_radius']:.3g}"
+        )
     return repr(model)
 
 
@@ -241,6 +246,12 @@ def animate(
     over the trajectory). Saved to ``path`` when given (.gif with Pillow,
     other suffixes with matplotlib's default movie writer). Returns the
     matplotlib ``FuncAnimation``. Simulate with ``dt`` for smooth motion."""
+    from .walker3d import Walker3D
+
+    if isinstance(traj.model, Walker3D):
+        from .plotting3d import animate_3d
+
+        return animate_3d(traj, path, fps=fps, frames=frames, title=title)
     import matplotlib.pyplot as plt
     from matplotlib import animation
 
@@ -497,3 +508,8 @@ def plot_basin(basin: Any, ax: Axes | None = None, title: str | None = None) -> 
     _legend(ax, handles=handles)
     _title(ax, title, basin.model, "basin of attraction")
     return ax
+
+
+from .plotting3d import animate_3d, plot_angles_3d, plot_strobe_3d  # noqa: E402
+
+__all__ = [name for name in dir() if name.startswith(("plot_", "animate"))]

@@ -61,6 +61,21 @@ STATE_NAMES = (
 )
 
 
+#: The gait of ``Walker3D.mcgeer()`` at its default parameters (h = 0.15,
+#: slope 0.032, R = 0.3), found by continuation in hip spacing from h = 0;
+#: period 2.6248061626, largest eigenvalue modulus 4.3627 (unstable).
+MCGEER_GAIT = (
+    -0.413891662621,
+    0.022890464647,
+    0.287940212706,
+    -0.270127802557,
+    0.032367166639,
+    0.060149256811,
+    -0.359624542101,
+    -0.252062341412,
+)
+
+
 def _rotation(axis: int, a: float) -> FloatArray:
     c, s = math.cos(a), math.sin(a)
     r = np.eye(3)
@@ -115,6 +130,21 @@ class Leg3D:
             if np.linalg.eigvalsh(i).min() < -1e-12 * max(1.0, np.abs(i).max()):
                 raise ValueError("inertia: must be positive semi-definite")
             object.__setattr__(self, "inertia", tuple(tuple(float(x) for x in row) for row in i))
+
+    def __repr__(self) -> str:
+        parts = [
+            f"mass={self.mass!r}",
+            f"length={self.length!r}",
+            f"com={self.com!r}",
+            f"com_forward={self.com_forward!r}",
+            f"com_outward={self.com_outward!r}",
+        ]
+        if self.inertia is None:
+            parts.append(f"radii={self.radii!r}")
+        else:
+            rows = ", ".join("(" + ", ".join(f"{x:.6g}" for x in r) + ")" for r in self.inertia)
+            parts.append(f"inertia=({rows})")
+        return f"Leg3D({', '.join(parts)})"
 
     def inertia_matrix(self) -> FloatArray:
         """Inertia about the centre of mass in the right leg's frame."""
@@ -331,7 +361,12 @@ class Walker3D(Model):
         - the inertia frame convention of :meth:`Leg3D.from_inertia_parameters`;
         - no hip mass (the caption gives none);
         - no hip spring unless ``hip_stiffness`` is given (its value is cut
-          off in the seed)."""
+          off in the seed).
+
+        ``find_gait(Walker3D.mcgeer(), "reference")`` starts from the gait at
+        the default parameters, reached by continuation in ``hip_spacing``
+        from the walker's gait at h = 0 (``docs/models/walker3d.md``). That gait
+        is unstable: the largest eigenvalue modulus is 4.36."""
         leg = Leg3D.from_inertia_parameters(
             1.0,
             1.0,
@@ -341,6 +376,7 @@ class Walker3D(Model):
             d=(0.562244, 0.072705, 0.070994),
             alpha=(-1.521920, -0.044393, 0.159859),
         )
+        kw.setdefault("reference_gait", MCGEER_GAIT)
         return cls(
             slope,
             leg,

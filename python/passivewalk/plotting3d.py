@@ -1,0 +1,250 @@
+"""Pictures of the 3-D walker: a strobe of the walker on the slope (legs, disk
+feet, hip axle, footprints), its animation, and its angles over time.
+
+Everything is drawn in the slope frame: x downhill, y to the walker's left,
+z the slope normal. Each step of a trajectory is stored in its own frame: the
+stance disk centre starts at the origin, and odd steps are mirrored, because
+the stride map ends with a left-right mirror. The steps are put back end to
+end here, with the mirror undone.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from .results import Trajectory
+
+_MIRROR = np.array([1.0, -1.0, 1.0])
+
+
+def _leg_frame(psi: float, phi: float, theta: float) -> np.ndarray:
+    """Rotation Rz(psi) Rx(phi) R(-y, theta): columns are the leg's axes."""
+    cz, sz = math.cos(psi), math.sin(psi)
+    cx, sx = math.cos(phi), math.sin(phi)
+    cy, sy = math.cos(-theta), math.sin(-theta)
+    rz = np.array([[cz, -sz, 0.0], [sz, cz, 0.0], [0.0, 0.0, 1.0]])
+    rx = np.array([[1.0, 0.0, 0.0], [0.0, cx, -sx], [0.0, sx, cx]])
+    ry = np.array([[cy, 0.0, sy], [0.0, 1.0, 0.0], [-sy, 0.0, cy]])
+    return rz @ rx @ ry
+
+
+class _Placement3D:
+    """World positions of every sample's skeleton, steps laid end to end."""
+
+    def __init__(self, traj: Trajectory) -> None:
+        from .walker3d import Walker3D
+
+        model = traj.model
+        if not isinstance(model, Walker3D):
+            raise ValueError("traj: needs a trajectory of a passivewalk.Walker3D")
+        if traj.times.size < 2:
+            raise ValueError("traj: needs at least two samples")
+        self.traj = traj
+        self.model = model
+        t = traj.times
+        ends = float(t[0]) + np.cumsum(traj.periods) if len(traj.periods) else np.array([])
+        n = len(t)
+        self.step = np.zeros(n, dtype=int)
+        for i in range(n):
+            k = int(np.searchsorted(ends, t[i], side="right"))
+            if k > 0 and t[i] == ends[k - 1] and i + 1 < n and t[i + 1] == t[i]:
+                k -= 1
+            self.step[i] = k
+        steps = int(self.step.max()) + 1
+        # where each step's stance disk centre starts, in the world
+        self.offset = np.zeros((steps + 1, 3))
+        self.footprints: list[np.ndarray] = []
+        for k in range(steps):
+            rows = np.nonzero(self.step == k)[0]
+            first = traj.states[rows[0]].copy()
+            if k > 0:
+                first[8:] = 0.0  # the post-impact row: the new step's own frame
+            self.footprints.append(self.world(k, model.points(first)[3]))
+            if k < len(traj.periods):
+                last = traj.states[rows[-1]]
+                c2 = model.points(last)[2]
+                self.offset[k + 1] = self.offset[k] + self.sign(k) * np.array([c2[0], c2[1], 0.0])
+
+    def sign(self, k: int) -> np.ndarray:
+        return _MIRROR if k % 2 else np.ones(3)
+
+    def world(self, k: int, p: np.ndarray) -> np.ndarray:
+        return self.offset[k] + self.sign(k) * np.asarray(p)
+
+    def skeleton(self, i: int) -> dict[str, np.ndarray]:
+        """Legs (stance, swing: foot centre to hip end), axle, disks and the
+        hip centre of sample ``i``, in the world."""
+        k = int(self.step[i])
+        x = self.traj.states[i].copy()
+        if k > 0 and self.traj.states[i][8:].any() and i > 0 and self.step[i - 1] != k:
+            x[8:] = 0.0
+        m = self.model
+        p = m.points(x)
+        reach = m.leg.length - m.params["foot_radius"]
+        r = m.params["foot_radius"]
+        out: dict[str, np.ndarray] = {}
+        ang = np.linspace(0.0, 2 * math.pi, 41)
+        for name, centre, theta in (("stance", p[1], x[2]), ("swing", p[2], x[3])):
+            frame = _leg_frame(x[0], x[1], theta)
+            hip = centre + reach * frame[:, 2]
+            out[name] = self.world(k, np.array([centre, hip]))
+            if r > 0:
+                disk = centre + r * (
+                    np.outer(np.cos(ang), frame[:, 0]) + np.outer(np.sin(ang), frame[:, 2])
+                )
+                out[name + " disk"] = self.world(k, disk)
+        out["axle"] = np.array([out["stance"][1], out["swing"][1]])
+        out["hip"] = self.world(k, p[0])
+        # which physical leg: the first step's stance leg keeps its colour
+        out["swapped"] = np.array([k % 2])
+        return out
+
+
+def _axes3d(ax: Any) -> Any:
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        fig = plt.figure(figsize=(8, 5))
+        ax = fig.add_subplot(projection="3d")
+    return ax
+
+
+def _title(traj: Trajectory) -> str:
+    m = traj.model
+    assert m is not None
+    p = m.params
+    return (
+        f"3-D walker: slope {p['slope']:.4g}, hip spacing {p['hip_spacing']:.3g}, "
+        f"foot radius {p['foot_radius']:.3g}"
+    )
+
+
+def _ground(ax: Any, place: _Placement3D, pts: np.ndarray) -> None:
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    pad = 0.2
+    xs = np.linspace(lo[0] - pad, hi[0] + pad, 2)
+    ys = np.linspace(lo[1] - pad, hi[1] + pad, 2)
+    gx, gy = np.meshgrid(xs, ys)
+    ax.plot_surface(gx, gy, 0 * gx, color="0.85", alpha=0.4, linewidth=0)
+    f = np.array(place.footprints)
+    ax.scatter(f[:, 0], f[:, 1], f[:, 2], color="k", marker="s", s=18, label="footprints")
+
+
+def _equal(ax: Any, pts: np.ndarray) -> None:
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    mid = (lo + hi) / 2
+    half = max(float(np.max(hi - lo)) / 2, 0.3)
+    ax.set_xlim(mid[0] - half, mid[0] + half)
+    ax.set_ylim(mid[1] - half, mid[1] + half)
+    ax.set_zlim(0, 2 * half)
+    ax.set_xlabel("x, downhill")
+    ax.set_ylabel("y, left")
+    ax.set_zlabel("z, slope normal")
+
+
+def _draw(ax: Any, s: dict[str, np.ndarray], shade: float) -> list[Any]:
+    import matplotlib
+
+    maps = (matplotlib.colormaps["Blues"], matplotlib.colormaps["Oranges"])
+    swapped = int(s["swapped"][0])
+    arts = []
+    for role, name in enumerate(("stance", "swing")):
+        color = maps[(role + swapped) % 2](shade)
+        w = s[name]
+        arts += ax.plot(w[:, 0], w[:, 1], w[:, 2], color=color, lw=2)
+        if name + " disk" in s:
+            d = s[name + " disk"]
+            arts += ax.plot(d[:, 0], d[:, 1], d[:, 2], color=color, lw=1)
+    a = s["axle"]
+    arts += ax.plot(a[:, 0], a[:, 1], a[:, 2], color="0.3", lw=2)
+    h = s["hip"]
+    arts += ax.plot([h[0]], [h[1]], [h[2]], "o", color="C3", ms=5)
+    return arts
+
+
+def plot_strobe_3d(
+    traj: Trajectory, ax: Any = None, frames: int = 10, title: str | None = None
+) -> Any:
+    """A strobe of the 3-D walker on the slope. The two legs have their own
+    colours (blue: the first step's stance leg, orange: the other), shaded
+    from light (early) to dark (late). The plot also shows the disk feet, the
+    hip axle and the footprints. Returns the 3-D axes."""
+    ax = _axes3d(ax)
+    place = _Placement3D(traj)
+    n = len(traj.times)
+    picks = np.unique(np.linspace(0, n - 1, max(frames, 2)).round().astype(int))
+    pts = []
+    t0, t1 = float(traj.times[0]), float(traj.times[-1])
+    for i in picks:
+        s = place.skeleton(int(i))
+        shade = 0.35 + 0.65 * (float(traj.times[i]) - t0) / ((t1 - t0) or 1.0)
+        _draw(ax, s, shade)
+        pts += [s["stance"], s["swing"]]
+    allp = np.vstack(pts)
+    _ground(ax, place, allp)
+    _equal(ax, allp)
+    ax.set_title(title or _title(traj) + f", t = {t0:.2f} to {t1:.2f}")
+    return ax
+
+
+def plot_angles_3d(traj: Trajectory, ax: Any = None, title: str | None = None) -> Any:
+    """Heading, bank and the two pitch angles over time (radians, time in the
+    model's units), with the heelstrikes marked."""
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 3.5))
+    names = ("heading", "bank", "stance pitch", "swing pitch")
+    for j, name in enumerate(names):
+        ax.plot(traj.times, traj.states[:, j], label=name)
+    for t in np.cumsum(traj.periods):
+        ax.axvline(float(traj.times[0]) + t, color="0.7", lw=0.8, ls="--")
+    ax.set_xlabel("time (sqrt(leg length / g))")
+    ax.set_ylabel("angle (rad)")
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title(title or _title(traj))
+    return ax
+
+
+def animate_3d(
+    traj: Trajectory,
+    path: str | None = None,
+    fps: int = 20,
+    frames: int | None = None,
+    title: str | None = None,
+) -> Any:
+    """An animation of the 3-D walker (see :func:`plot_strobe_3d`), saved to
+    ``path`` when given (.gif with Pillow). Returns the ``FuncAnimation``."""
+    import matplotlib.pyplot as plt
+    from matplotlib import animation
+
+    place = _Placement3D(traj)
+    t = traj.times
+    n = frames if frames is not None else max(2, int(round((t[-1] - t[0]) * fps)) + 1)
+    if n < 2:
+        raise ValueError(f"frames: must be at least 2, got {n}")
+    picks = [int(i) for i in np.searchsorted(t, np.linspace(t[0], t[-1], n)).clip(0, len(t) - 1)]
+    fig = plt.figure(figsize=(7, 5))
+    ax = fig.add_subplot(projection="3d")
+    sk = [place.skeleton(i) for i in picks]
+    allp = np.vstack([np.vstack([s["stance"], s["swing"]]) for s in sk])
+    _ground(ax, place, allp)
+    _equal(ax, allp)
+    ax.set_title(title or _title(traj))
+    drawn: list[Any] = []
+
+    def update(j: int) -> list[Any]:
+        for a in drawn:
+            a.remove()
+        drawn.clear()
+        drawn.extend(_draw(ax, sk[j], 0.8))
+        return drawn
+
+    anim = animation.FuncAnimation(fig, update, frames=len(picks), interval=1000 / fps, blit=False)
+    if path is not None:
+        writer = animation.PillowWriter(fps=fps) if str(path).lower().endswith(".gif") else None
+        anim.save(path, writer=writer)
+    return anim
