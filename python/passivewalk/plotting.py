@@ -510,6 +510,5 @@ def plot_basin(basin: Any, ax: Axes | None = None, title: str | None = None) -> 
     return ax
 
 
-from .plotting3d import animate_3d, plot_angles_3d, plot_strobe_3d  # noqa: E402
 
 __all__ = [name for name in dir() if name.startswith(("plot_", "animate"))]
