@@ -207,3 +207,23 @@ def test_to_dataframe():
     assert (bdf["outcome"] == "converged").mean() == b.fraction("converged")
     br = pw.continuation(w, g, "slope", stop=0.01)
     assert isinstance(br.to_dataframe(), pd.DataFrame) and len(br.to_dataframe()) == len(br)
+
+
+def test_no_repr_dumps_an_array(long_gait):
+    w = long_gait.model
+    results = [
+        long_gait,
+        w.stride(long_gait.state, jacobian=True),
+        w.strides(np.tile(long_gait.state, (500, 1))),
+        w.simulate(long_gait.state, steps=3, dt=0.01),
+        pw.continuation(w, long_gait, "slope", stop=0.012),
+        pw.bifurcation_diagram(w, "slope", np.linspace(0.01, 0.012, 50), 20, 50),
+        pw.basin(w, long_gait, (0, 1), ((0.17, 0.23), (-0.22, -0.18)), 30, 10),
+        pw.stabilize(w, pw.find_gait(w, "short"), control="impulse"),
+        pw.gait_scaling(w, "long", np.geomspace(1e-5, 1e-4, 3)),
+    ]
+    results.append(results[-2].simulate(pw.find_gait(w, "short").state, 30))
+    for r in results:
+        text = repr(r)
+        assert len(text) < 400 and "array(" not in text and "..." not in text, text
+        assert "<table>" in r._repr_html_()
