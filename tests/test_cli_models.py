@@ -98,6 +98,7 @@ def test_unwritable_output(tmp_path, capsys):
 
 
 def test_unreachable_dask_scheduler_after_a_short_timeout(capsys, tmp_path):
+    pytest.importorskip("dask.distributed")  # in tests/requirements.txt
     with socket.socket() as s:  # a port nobody listens on
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
