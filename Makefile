@@ -5,8 +5,8 @@ PYTHON ?= python3
 
 test: test-rust test-python
 
-# (cargo test builds the lib, its unit tests, tests/*.rs and the doc tests; the
-# criterion bench target is not built: it has test = false by default.)
+# (cargo test builds the lib, its unit tests, tests/*.rs and the doc tests;
+# criterion and the bench target need the `bench` feature, so they are not built.)
 test-rust:
 	cargo test --locked
 
@@ -19,13 +19,17 @@ build-dev:
 	$(PYTHON) -m pip install -q -r requirements-dev.txt
 	maturin develop --release
 
+# every benchmark: criterion in Rust, then each SciPy comparison (needs scipy)
 bench:
-	cargo bench --bench stride
+	cargo bench --features bench --bench stride
 	$(PYTHON) benches/compare_scipy.py
+	$(PYTHON) benches/compare_scipy_planar.py
+	@if [ -f benches/compare_scipy_3d.py ]; then $(PYTHON) benches/compare_scipy_3d.py; fi
+	$(PYTHON) benches/analysis_bench.py
 
 lint:
 	cargo fmt --check
-	cargo clippy --all-targets -- -D warnings
+	cargo clippy --all-targets --features bench -- -D warnings
 	cargo clippy --all-targets --features python -- -D warnings
 	ruff check python tests benches docs/gallery docs/hooks
 	ruff format --check python tests benches docs/gallery docs/hooks

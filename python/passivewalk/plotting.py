@@ -510,5 +510,4 @@ def plot_basin(basin: Any, ax: Axes | None = None, title: str | None = None) -> 
     return ax
 
 
-
 __all__ = [name for name in dir() if name.startswith(("plot_", "animate"))]
