@@ -253,6 +253,49 @@ pub fn solve3<T: Real>(a: &[T], b: &mut [T]) -> bool {
     true
 }
 
+/// Solve A x = b in place for a symmetric positive definite N x N matrix A
+/// (row-major; a mass matrix) by an LDL^T factorisation without pivoting.
+/// Returns false when a pivot is not positive (A is not positive definite).
+pub fn solve_spd<T: Real, const N: usize>(a: &mut [T], b: &mut [T]) -> bool {
+    // factor in place: L below the diagonal (unit diagonal implied), D on it
+    for j in 0..N {
+        let mut d = a[j * N + j];
+        for k in 0..j {
+            d = d - a[j * N + k] * a[j * N + k] * a[k * N + k];
+        }
+        if !(d.value() > 0.0) || !d.value().is_finite() {
+            return false;
+        }
+        a[j * N + j] = d;
+        for i in j + 1..N {
+            let mut v = a[i * N + j];
+            for k in 0..j {
+                v = v - a[i * N + k] * a[j * N + k] * a[k * N + k];
+            }
+            a[i * N + j] = v / d;
+        }
+    }
+    // L y = b, D z = y, L^T x = z
+    for i in 0..N {
+        let mut v = b[i];
+        for k in 0..i {
+            v = v - a[i * N + k] * b[k];
+        }
+        b[i] = v;
+    }
+    for i in 0..N {
+        b[i] = b[i] / a[i * N + i];
+    }
+    for i in (0..N).rev() {
+        let mut v = b[i];
+        for k in i + 1..N {
+            v = v - a[k * N + i] * b[k];
+        }
+        b[i] = v;
+    }
+    true
+}
+
 /// Solve A X = B in place by Gaussian elimination with partial pivoting
 /// (A: n x n row-major, B: n x m row-major). Returns false when A is singular.
 pub fn solve<T: Real>(a: &mut [T], b: &mut [T], n: usize, m: usize) -> bool {
@@ -338,6 +381,23 @@ mod tests {
         assert!(
             (2.0 * b2[0] + b2[1] - 1.0).abs() < 1e-15 && (b2[0] + 3.0 * b2[1] - 2.0).abs() < 1e-15
         );
+    }
+
+    #[test]
+    fn symmetric_positive_definite_solve() {
+        let a = [4.0, 1.0, 0.5, 0.2, 1.0, 3.0, 0.2, 0.1, 0.5, 0.2, 2.0, 0.3, 0.2, 0.1, 0.3, 1.5];
+        let b = [1.0, 2.0, 3.0, 4.0];
+        let (mut a1, mut b1) = (a, b);
+        let (mut a2, mut b2) = (a, b);
+        assert!(solve_spd::<f64, 4>(&mut a1, &mut b1));
+        assert!(solve(&mut a2, &mut b2, 4, 1));
+        for (x, y) in b1.iter().zip(b2) {
+            assert!((x - y).abs() < 1e-14);
+        }
+        // not positive definite
+        let mut n = [1.0, 2.0, 2.0, 1.0];
+        let mut r = [1.0, 1.0];
+        assert!(!solve_spd::<f64, 2>(&mut n, &mut r));
     }
 
     #[test]

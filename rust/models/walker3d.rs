@@ -28,7 +28,7 @@
 
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
-use crate::dual::{Dual, Real, solve, solve3};
+use crate::dual::{Dual, Real, solve3, solve_spd};
 use crate::error::{CoreError, finite, non_negative, positive, slope as check_slope};
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
 use crate::multibody::dynamics::{Pose, equations_of_motion, spring_energy};
@@ -212,7 +212,7 @@ impl Walker3D {
         let mut h = [zero; 4];
         equations_of_motion(&pose, &self.map, &x[4..8], self.gravity_t(), &mut m, &mut h);
         let mut b = [-h[0], -h[1], -h[2], -h[3]];
-        if !solve(&mut m, &mut b, 4, 1) {
+        if !solve_spd::<T, 4>(&mut m, &mut b) {
             b = [T::cst(f64::NAN); 4];
         }
         dx[..4].copy_from_slice(&x[4..8]);

@@ -181,6 +181,21 @@ impl<T: Real + Send + Sync + 'static> Geometry<T> for Space {
     }
     fn turn(r: &[[T; 3]; 3], axis: &C3, angle: T) -> [[T; 3]; 3] {
         let (s, co) = angle.sin_cos();
+        // about a coordinate axis (every joint of the walkers): only two of
+        // the frame's columns turn
+        for k in 0..3 {
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            if axis[i] == 0.0 && axis[j] == 0.0 && axis[k].abs() == 1.0 {
+                let s = s * axis[k];
+                let mut m = *r;
+                for row in m.iter_mut() {
+                    let (ci, cj) = (row[i], row[j]);
+                    row[i] = ci * co + cj * s;
+                    row[j] = cj * co - ci * s;
+                }
+                return m;
+            }
+        }
         let k = c::<T>(1.0) - co;
         let [x, y, z] = *axis;
         // Rodrigues: Rot = cos I + sin [u]x + (1 - cos) u u^T
