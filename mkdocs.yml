@@ -49,6 +49,7 @@ nav:
       - "Planar walkers: validation": planar-walkers.md
       - "Kneed walkers: the thesis's readings": kneed-walkers.md
       - 3-D walker: models/walker3d.md
+      - "3-D walker: stability studies": stability-3d.md
   - Multibody core: multibody.md
   - Analyses: analyses.md
   - Results and files: results.md

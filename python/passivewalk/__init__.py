@@ -35,9 +35,12 @@ from .scaling import (
     gait_scaling,
     power_law_fit,
 )
+from .stability import ParameterStudy, parameter_study
 from .walker3d import Leg3D, Walker3D
 
 __all__ = [
+    "ParameterStudy",
+    "parameter_study",
     "Leg3D",
     "Walker3D",
     "GaitScaling",

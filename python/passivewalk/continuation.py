@@ -172,23 +172,44 @@ class _Problem:
         return SectionMap(model_at(self.model, self.param, p), self.strides, self.rtol, self.atol)
 
     def residual(self, u: FloatArray) -> FloatArray | None:
-        r = self.map(float(u[-1]))(u[:-1])
+        try:
+            r = self.map(float(u[-1]))(u[:-1])
+        except ValueError:  # the parameter left its valid range
+            return None
         return None if r is None else r[0] - u[:-1]
 
     def jacobian(self, u: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, float] | None:
         """(F, dF/du (k x k+1), J_z, period), None when the walker fell."""
         z, p = u[:-1], float(u[-1])
-        r = self.map(p)(z, True)
+        try:
+            r = self.map(p)(z, True)
+        except ValueError:  # the parameter left its valid range (a negative stiffness)
+            return None
         if r is None:
             return None
         z1, jz, period, _ = r
         assert jz is not None
         h = 1e-6 * max(abs(p), 1e-3)
-        rp = self.map(p + h)(z)
-        rm = self.map(p - h)(z)
-        if rp is None or rm is None:
+        try:
+            rp = self.map(p + h)(z)
+        except ValueError:
             return None
-        fp = (rp[0] - rm[0]) / (2 * h)
+        try:
+            rm = self.map(p - h)(z)
+        except ValueError:
+            # at the edge of the parameter's range (a stiffness at 0): one-sided,
+            # second order, (-3 f(p) + 4 f(p + h) - f(p + 2h)) / 2h
+            try:
+                rpp = self.map(p + 2 * h)(z)
+            except ValueError:
+                return None
+            if rp is None or rpp is None:
+                return None
+            fp = (-3 * z1 + 4 * rp[0] - rpp[0]) / (2 * h)
+        else:
+            if rp is None or rm is None:
+                return None
+            fp = (rp[0] - rm[0]) / (2 * h)
         k = z.shape[0]
         d = np.hstack([jz - np.eye(k), fp[:, None]])
         return z1 - z, d, jz, period

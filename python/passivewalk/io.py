@@ -37,6 +37,7 @@ import numpy as np
 from ._core import __version__
 from .models import Model, RimlessWheel, Simplest
 from .planar import Segment, Walker2D
+from .walker3d import Leg3D, Walker3D
 
 FORMAT = "passivewalk-result"
 FORMAT_VERSION = 1
@@ -45,6 +46,7 @@ MODEL_KINDS: dict[str, type[Model]] = {
     "Simplest": Simplest,
     "RimlessWheel": RimlessWheel,
     "Walker2D": Walker2D,
+    "Walker3D": Walker3D,
 }
 
 #: meanings of the integer codes of coded arrays, per result type and field
@@ -65,7 +67,19 @@ def model_to_dict(model: Model) -> dict[str, Any]:
         raise ValueError(f"model: cannot describe a {kind} (known: {sorted(MODEL_KINDS)})")
     params: dict[str, Any] = {}
     for k, val in model.params.items():
-        if isinstance(val, Segment):
+        if isinstance(val, Leg3D):
+            params[k] = {
+                "mass": float(val.mass),
+                "length": float(val.length),
+                "com": float(val.com),
+                "com_forward": float(val.com_forward),
+                "com_outward": float(val.com_outward),
+                "radii": [float(x) for x in val.radii],
+                "inertia": None
+                if val.inertia is None
+                else [[float(x) for x in row] for row in val.inertia],
+            }
+        elif isinstance(val, Segment):
             params[k] = {f.name: float(getattr(val, f.name)) for f in dataclasses.fields(Segment)}
         elif val is None:
             continue  # a straight walker's shank
@@ -76,7 +90,7 @@ def model_to_dict(model: Model) -> dict[str, Any]:
         else:
             params[k] = float(val)
     d: dict[str, Any] = {"kind": kind, "params": params}
-    if isinstance(model, Walker2D):
+    if isinstance(model, (Walker2D, Walker3D)):
         if model.reference_gait is not None:
             d["reference_gait"] = [float(x) for x in model.reference_gait]
         if model.source:
@@ -101,6 +115,21 @@ def model_from_dict(d: Any) -> Model:
                 except TypeError as exc:
                     raise ValueError(f"{seg}: {exc}") from None
         params.setdefault("shank", None)
+        if "reference_gait" in d:
+            params["reference_gait"] = tuple(float(x) for x in d["reference_gait"])
+        if "source" in d:
+            params["source"] = str(d["source"])
+    if cls is Walker3D:
+        leg = params.get("leg")
+        if isinstance(leg, dict):
+            leg = dict(leg)
+            leg["radii"] = tuple(float(x) for x in leg.get("radii", (0.327, 0.327, 0.059)))
+            if leg.get("inertia") is not None:
+                leg["inertia"] = tuple(tuple(float(x) for x in row) for row in leg["inertia"])
+            try:
+                params["leg"] = Leg3D(**leg)
+            except TypeError as exc:
+                raise ValueError(f"leg: {exc}") from None
         if "reference_gait" in d:
             params["reference_gait"] = tuple(float(x) for x in d["reference_gait"])
         if "source" in d:
@@ -294,7 +323,16 @@ def _result_types() -> dict[str, type]:
 
     types: dict[str, type] = {}
     # (by module name: ``passivewalk.continuation`` is also a function's name)
-    for name in ("analysis", "chaos", "continuation", "control", "gait", "results", "scaling"):
+    for name in (
+        "analysis",
+        "chaos",
+        "continuation",
+        "control",
+        "gait",
+        "results",
+        "scaling",
+        "stability",
+    ):
         mod = importlib.import_module(f"passivewalk.{name}")
         for name in dir(mod):
             t = getattr(mod, name)

@@ -511,3 +511,55 @@ def plot_basin(basin: Any, ax: Axes | None = None, title: str | None = None) -> 
 
 
 __all__ = [name for name in dir() if name.startswith(("plot_", "animate"))]
+
+
+# ----- stability studies (3-D walker, thesis ch. 5) ------------------------------
+
+
+def plot_parameter_study(
+    study: Any,
+    axes: Any = None,
+    title: str | None = None,
+    all_moduli: bool = True,
+    legend: bool = True,
+) -> Any:
+    """The thesis's layout for a one-parameter stability study (figs.
+    5.5-5.8): the eigenvalue moduli above (z1 and z2, the largest and
+    second-largest, and every other modulus as faint dots when
+    ``all_moduli``), with the unit line |lambda| = 1; the stability ratio
+    z1 / z2 below. Folds are dotted vertical lines. ``axes``: two axes
+    (top, bottom), for instance to draw two studies (both sides of a
+    value) on the same axes, the second with ``legend=False``; returns them."""
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        _, axes = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
+    top, bottom = axes
+    x = np.asarray(study.values, dtype=float)
+    if all_moduli:
+        mods = np.abs(np.asarray(study.eigenvalues))
+        top.plot(
+            np.repeat(x[:, None], mods.shape[1], axis=1).ravel(),
+            mods.ravel(),
+            ".",
+            color="0.75",
+            ms=3,
+            label=r"every $|\lambda|$",
+        )
+    top.plot(x, study.z1, "-", color="C0", lw=1.8, label=r"$z_1$ (largest $|\lambda|$)")
+    top.plot(x, study.z2, "--", color="C1", lw=1.2, label=r"$z_2$ (second largest)")
+    top.axhline(1.0, color="k", lw=0.8, ls="-", label=r"$|\lambda| = 1$")
+    top.set_ylabel(r"eigenvalue modulus $|\lambda|$")
+    bottom.plot(x, study.stability_ratio, "-", color="C2", lw=1.5)
+    bottom.axhline(1.0, color="k", lw=0.8)
+    bottom.set_ylabel(r"stability ratio $z_1 / z_2$")
+    bottom.set_xlabel(study.param)
+    for f in study.folds:
+        for a in (top, bottom):
+            a.axvline(f.value, color="C3", lw=0.8, ls=":")
+    if study.folds:
+        top.plot([], [], ":", color="C3", label="fold")
+    if legend:
+        _legend(top)
+    _title(top, title, study.model, f"eigenvalues in {study.param}")
+    return top, bottom
