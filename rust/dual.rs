@@ -263,7 +263,7 @@ pub fn solve_spd<T: Real, const N: usize>(a: &mut [T], b: &mut [T]) -> bool {
         for k in 0..j {
             d = d - a[j * N + k] * a[j * N + k] * a[k * N + k];
         }
-        if !(d.value() > 0.0) || !d.value().is_finite() {
+        if d.value().is_nan() || d.value() <= 0.0 || !d.value().is_finite() {
             return false;
         }
         a[j * N + j] = d;

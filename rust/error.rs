@@ -11,6 +11,9 @@ pub enum CoreError {
     /// The numerics failed (step size underflow, non-finite values, grazing event).
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// A stop was requested ([`crate::cancel`]), e.g. by Ctrl-C.
+    #[error("cancelled")]
+    Cancelled,
 }
 
 impl CoreError {

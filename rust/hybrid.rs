@@ -444,6 +444,9 @@ pub fn stride_with(
             next_sample = t_seg0 + opts.sample_dt;
         }
         let event = loop {
+            if crate::cancel::requested() {
+                return Err(CoreError::Cancelled);
+            }
             stepper.step(&mut f)?;
             candidates.clear();
             g_new.clear();
@@ -704,11 +707,15 @@ pub fn strides(
     if !xs.len().is_multiple_of(n) {
         return Err(CoreError::invalid("X", format!("must have {n} columns")));
     }
-    Ok(xs
+    let out: Vec<_> = xs
         .par_chunks(n)
         .map_init(
             || Workspace::new(model, opts),
             |ws, x| stride_with(ws, model, x, opts),
         )
-        .collect())
+        .collect();
+    if crate::cancel::requested() {
+        return Err(CoreError::Cancelled);
+    }
+    Ok(out)
 }

@@ -141,6 +141,9 @@ pub fn bifurcation_sweep(
         .zip(starts.par_chunks(chunk_len * n))
         .map(|(c, s)| chunk(c, s, transient, keep, opts))
         .collect();
+    if crate::cancel::requested() {
+        return Err(CoreError::Cancelled);
+    }
     Ok(chunks.into_iter().flatten().collect())
 }
 

@@ -42,7 +42,8 @@ def test_version_and_help_with_defaults(command, capsys):
     code, out, _ = run([*args, "--help"], capsys)
     assert code == 0
     if command is not None:
-        assert "--model NAME|FILE.toml" in out and "(default: simplest)" in out
+        flat = " ".join(out.split())  # argparse wraps the help to the terminal width
+        assert "--model NAME|FILE.toml" in flat and "(default: simplest)" in flat
 
 
 def test_gait_from_a_model_file_and_the_presets_guesses(tmp_path, capsys):

@@ -510,4 +510,9 @@ def plot_basin(basin: Any, ax: Axes | None = None, title: str | None = None) -> 
     return ax
 
 
+# the 3-D walker's pictures, re-exported (plotting3d imports nothing from here)
+from .plotting3d import animate_3d as animate_3d  # noqa: E402
+from .plotting3d import plot_angles_3d as plot_angles_3d  # noqa: E402
+from .plotting3d import plot_strobe_3d as plot_strobe_3d  # noqa: E402
+
 __all__ = [name for name in dir() if name.startswith(("plot_", "animate"))]

@@ -6,7 +6,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::create_exception;
-use pyo3::exceptions::{PyException, PyValueError};
+use pyo3::exceptions::{PyException, PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -31,7 +31,51 @@ fn to_py(e: CoreError) -> PyErr {
     match e {
         CoreError::InvalidArgument { .. } => PyValueError::new_err(e.to_string()),
         CoreError::Numerical(_) => EngineError::new_err(e.to_string()),
+        CoreError::Cancelled => PyKeyboardInterrupt::new_err("cancelled"),
     }
+}
+
+/// Run `work` with the GIL released on a worker thread while this thread
+/// runs Python's signal handlers every 50 ms. When one raises (Ctrl-C:
+/// KeyboardInterrupt), the engine is asked to stop ([`crate::cancel`]),
+/// the worker is waited for (it stops within one integrator step) and the
+/// handler's exception is raised. Panics become EngineError.
+/// `quick` work (a few strides) runs on this thread with the GIL released,
+/// saving the thread start.
+pub(crate) fn cancellable<T: Send>(
+    py: Python<'_>,
+    quick: bool,
+    work: impl FnOnce() -> Result<T, CoreError> + Send,
+) -> PyResult<T> {
+    use std::time::{Duration, Instant};
+    if quick {
+        return py.detach(|| shielded(work));
+    }
+    std::thread::scope(|scope| {
+        let handle = scope.spawn(|| shielded(work));
+        loop {
+            let finished = py.detach(|| {
+                let t0 = Instant::now();
+                while !handle.is_finished() && t0.elapsed() < Duration::from_millis(50) {
+                    std::thread::sleep(Duration::from_millis(1));
+                }
+                handle.is_finished()
+            });
+            if finished {
+                break;
+            }
+            if let Err(e) = py.check_signals() {
+                crate::cancel::request();
+                let _ = py.detach(|| handle.join());
+                crate::cancel::clear();
+                return Err(e);
+            }
+        }
+        match handle.join() {
+            Ok(r) => r,
+            Err(_) => Err(EngineError::new_err("internal error in the engine: worker panicked")),
+        }
+    })
 }
 
 /// Run `f`, turning a Rust panic into an EngineError instead of letting it cross.
@@ -502,20 +546,18 @@ impl Engine {
             return Err(PyValueError::new_err("threads: must be at least 1"));
         }
         let model = self.model();
-        let results = py.detach(|| {
-            shielded(|| {
-                let run = || hybrid::strides(model, &flat, &opts);
-                match threads {
-                    Some(t) => {
-                        let pool = rayon::ThreadPoolBuilder::new()
-                            .num_threads(t)
-                            .build()
-                            .map_err(|e| CoreError::Numerical(e.to_string()))?;
-                        pool.install(run)
-                    }
-                    None => run(),
+        let results = cancellable(py, rows < 64, || {
+            let run = || hybrid::strides(model, &flat, &opts);
+            match threads {
+                Some(t) => {
+                    let pool = rayon::ThreadPoolBuilder::new()
+                        .num_threads(t)
+                        .build()
+                        .map_err(|e| CoreError::Numerical(e.to_string()))?;
+                    pool.install(run)
                 }
-            })
+                None => run(),
+            }
         })?;
         let mut states = vec![f64::NAN; rows * n];
         let mut periods = vec![f64::NAN; rows];
@@ -568,7 +610,7 @@ impl Engine {
         let opts = options(rtol, atol, t_max, method, false, dt)?;
         let x0 = vector(&x, "x")?.to_vec();
         let model = self.model();
-        let w = py.detach(|| shielded(|| hybrid::simulate(model, &x0, steps, &opts)))?;
+        let w = cancellable(py, steps < 20, || hybrid::simulate(model, &x0, steps, &opts))?;
         let n = model.dim();
         let m = w.times.len();
         let ns = model.state_dim();

@@ -5,7 +5,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray3, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use super::{Engine, EngineError, options, shielded};
+use super::{Engine, EngineError, cancellable, options};
 use crate::hybrid::HybridModel;
 use crate::sweep;
 
@@ -46,8 +46,8 @@ pub fn bifurcation_sweep<'py>(
     let models: Vec<&dyn HybridModel> = engines.iter().map(|e| e.model()).collect();
     let n = models[0].state_dim();
     let rows = models.len();
-    let orbits = py.detach(|| {
-        shielded(|| sweep::bifurcation_sweep(&models, &x0, transient, keep, chunk_len, &opts))
+    let orbits = cancellable(py, false, || {
+        sweep::bifurcation_sweep(&models, &x0, transient, keep, chunk_len, &opts)
     })?;
     let mut points = Vec::with_capacity(rows * keep * n);
     let mut fell = Vec::with_capacity(rows);
