@@ -28,7 +28,7 @@
 
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
-use crate::dual::{Dual, Real, solve3, solve_spd};
+use crate::dual::{Dual, Real, solve_spd, solve3};
 use crate::error::{CoreError, finite, non_negative, positive, slope as check_slope};
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
 use crate::multibody::dynamics::{Pose, equations_of_motion, spring_energy};

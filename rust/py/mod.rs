@@ -73,7 +73,9 @@ pub(crate) fn cancellable<T: Send>(
         }
         match handle.join() {
             Ok(r) => r,
-            Err(_) => Err(EngineError::new_err("internal error in the engine: worker panicked")),
+            Err(_) => Err(EngineError::new_err(
+                "internal error in the engine: worker panicked",
+            )),
         }
     })
 }
@@ -610,7 +612,9 @@ impl Engine {
         let opts = options(rtol, atol, t_max, method, false, dt)?;
         let x0 = vector(&x, "x")?.to_vec();
         let model = self.model();
-        let w = cancellable(py, steps < 20, || hybrid::simulate(model, &x0, steps, &opts))?;
+        let w = cancellable(py, steps < 20, || {
+            hybrid::simulate(model, &x0, steps, &opts)
+        })?;
         let n = model.dim();
         let m = w.times.len();
         let ns = model.state_dim();
