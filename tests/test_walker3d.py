@@ -159,3 +159,45 @@ def test_bad_input_names_the_argument():
     # a state no walker can fall from without a status
     s = pw.Walker3D.mcgeer().stride([0.0, 1.2, 0.3, -0.3, 0.0, 0.0, -0.4, -0.3])
     assert s.status == "fell" and s.reason
+
+
+def test_the_analyses_run_on_the_3d_walker():
+    import pickle
+    from concurrent.futures import ThreadPoolExecutor
+
+    w = pw.Walker3D.mcgeer()
+    g = pw.find_gait(w, "reference")
+    one = w.stride(g.state).state
+    # a diagram over the hip spring: the first kept point after no transient
+    # is one stride; executors give the same numbers
+    d = pw.bifurcation_diagram(
+        w, "hip_stiffness", [0.0, 0.05, 0.1], transient=0, keep=2, x0=g.state
+    )
+    np.testing.assert_allclose(d.points[0, 0], one, atol=1e-12)
+    with ThreadPoolExecutor(2) as ex:
+        d2 = pw.bifurcation_diagram(
+            w,
+            "hip_stiffness",
+            [0.0, 0.05, 0.1],
+            transient=0,
+            keep=2,
+            x0=g.state,
+            executor=ex,
+            chunk_len=1,
+        )
+    # (the first value starts from x0 in both splits)
+    np.testing.assert_array_equal(d.points[0], d2.points[0])
+    # a Poincare section starts with the same stride
+    sec = pw.poincare_section(w, g.state, 3)
+    np.testing.assert_allclose(sec.states[0], one, atol=1e-12)
+    # a basin in heading and bank: the gait is unstable, so nearby starts fall
+    # or stay undecided within three strides, none converges
+    b = pw.basin(w, g, ("heading", "bank"), ((-0.45, -0.38), (0.0, 0.05)), 3, 3)
+    assert b.codes.shape == (3, 3)
+    assert not np.any(b.codes == 1)
+    # continuation in a leg field
+    br = pw.continuation(w, g, "leg.com", stop=0.385, max_points=8)
+    assert br.values[-1] > 0.38
+    # models pickle (rebuilt from their parameters on a worker)
+    w2 = pickle.loads(pickle.dumps(w))
+    np.testing.assert_array_equal(w2.stride(g.state).state, one)
