@@ -263,7 +263,7 @@ pub fn solve_spd<T: Real, const N: usize>(a: &mut [T], b: &mut [T]) -> bool {
         for k in 0..j {
             d = d - a[j * N + k] * a[j * N + k] * a[k * N + k];
         }
-        if !(d.value() > 0.0) || !d.value().is_finite() {
+        if d.value().is_nan() || d.value() <= 0.0 || !d.value().is_finite() {
             return false;
         }
         a[j * N + j] = d;
@@ -385,7 +385,9 @@ mod tests {
 
     #[test]
     fn symmetric_positive_definite_solve() {
-        let a = [4.0, 1.0, 0.5, 0.2, 1.0, 3.0, 0.2, 0.1, 0.5, 0.2, 2.0, 0.3, 0.2, 0.1, 0.3, 1.5];
+        let a = [
+            4.0, 1.0, 0.5, 0.2, 1.0, 3.0, 0.2, 0.1, 0.5, 0.2, 2.0, 0.3, 0.2, 0.1, 0.3, 1.5,
+        ];
         let b = [1.0, 2.0, 3.0, 4.0];
         let (mut a1, mut b1) = (a, b);
         let (mut a2, mut b2) = (a, b);
