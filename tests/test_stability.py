@@ -104,3 +104,145 @@ def test_study_bad_input(mcgeer, mcgeer_gait):
         pw.parameter_study(mcgeer, mcgeer_gait, "slope", 0.032)
     with pytest.raises(ValueError, match="gait"):
         pw.parameter_study(mcgeer.replace(slope=0.05), mcgeer_gait, "slope", 0.06)
+
+
+# ----- gradient search ---------------------------------------------------------
+
+SIX = ["leg.com", "leg.com_forward", "leg.com_outward", "hip_stiffness", "hip_mass", "leg.mass"]
+
+
+def _objective(model, z, **change):
+    from passivewalk.stability import _fixed_point
+
+    r = _fixed_point(model.replace(**change), z)
+    assert r is not None
+    return float(np.max(np.abs(np.linalg.eigvals(r[1]))))
+
+
+def test_gradient_equals_differences_of_the_objective():
+    # McGeer's walker with a hip spring (fig. 5.10's start); the objective's
+    # differences re-converge the gait at p +- h, as the gradient's do
+    m = pw.Walker3D.mcgeer(hip_stiffness=0.1)
+    g = pw.find_gait(m, "reference")
+    f, grad = pw.stability_gradient(m, g, SIX)
+    assert f == pytest.approx(g.max_abs_eigenvalue, rel=1e-10)
+    z = m.project(g.state)
+    for i, name in enumerate(SIX):
+        p = m.params[name] if "." not in name else getattr(m.leg, name.split(".")[1])
+        h = 1e-4 * max(abs(p), 0.1)
+        if name == "hip_mass":  # at 0, its lower limit: one-sided, second order
+            f1, f2 = (_objective(m, z, **{name: p + k * h}) for k in (1, 2))
+            cd = (-3 * f + 4 * f1 - f2) / (2 * h)
+        else:
+            cd = (_objective(m, z, **{name: p + h}) - _objective(m, z, **{name: p - h})) / (2 * h)
+        assert grad[i] == pytest.approx(cd, rel=1e-5), name
+
+
+def test_search_on_the_simplest_walker_lowers_the_modulus_and_stops_at_the_bound():
+    # the long gait's complex pair shrinks with slope up to ~0.0128 (then splits,
+    # and one real eigenvalue runs to -1 at the period doubling 0.0151): on
+    # [0.004, 0.011] the minimum is the upper bound
+    m = pw.Simplest(0.009)
+    g = pw.find_gait(m, "long")
+    r = pw.optimize_stability(m, g, ["slope"], bounds={"slope": (0.004, 0.011)})
+    assert r.reason == "bound"
+    assert r.params["slope"] == 0.011
+    ref = pw.find_gait(pw.Simplest(0.011), "long")
+    assert r.max_abs_eigenvalue == pytest.approx(ref.max_abs_eigenvalue, rel=1e-10)
+    assert r.max_abs_eigenvalue < g.max_abs_eigenvalue
+    assert r.gradient[0] < 0  # still falling: the bound holds it
+    assert np.all(np.diff(r.history["objective"]) < 0)
+    np.testing.assert_allclose(r.gait.state, ref.state, atol=1e-9)
+    # two parameters: a hip spring only hurts (the gradient is positive), the corner
+    r2 = pw.optimize_stability(
+        m, g, ["slope", "hip_stiffness"], bounds=[(0.004, 0.011), (0.0, 1.0)]
+    )
+    assert r2.reason == "bound"
+    assert r2.params == {"slope": 0.011, "hip_stiffness": 0.0}
+    assert r2.gradient[1] > 0
+
+
+def test_search_stops_at_a_vanishing_gradient_inside_the_bounds():
+    # the straight-legged planar walker of tests/test_walker3d.py (stable in
+    # the plane): its complex pair's modulus has a smooth minimum in hip mass
+    planar = pw.Walker2D.straight(0.032, pw.Segment(1.0, 0.326, 1.0, 0.37, 0.0), foot_radius=0.3)
+    g0 = pw.find_gait(planar, [0.3, -0.3, -0.4, -0.3])
+    s = pw.parameter_study(planar, g0, "hip_mass", np.linspace(0.1, 0.6, 6))
+    m = planar.replace(hip_mass=0.6)
+    g = pw.find_gait(m, s.states[-1])
+    r = pw.optimize_stability(m, g, ["hip_mass"], bounds={"hip_mass": (0.3, 2.0)})
+    assert r.reason == "local minimum" and r.history["gradient_norm"][-1] < 1e-6
+    assert r.max_abs_eigenvalue < g.max_abs_eigenvalue and r.gait.stable
+    q = r.params["hip_mass"]
+    assert 0.3 < q < 2.0
+    # a minimum: the re-converged gaits on both sides are less stable
+    for dq in (-0.02, 0.02):
+        side = pw.find_gait(planar.replace(hip_mass=q + dq), r.gait.state)
+        assert side.max_abs_eigenvalue > r.max_abs_eigenvalue
+    # the dominant eigenvalues there are the complex pair (a smooth minimum)
+    ev = r.gait.section_eigenvalues
+    assert abs(ev[0].imag) > 0.1 and abs(ev[0]) == pytest.approx(abs(ev[1]), rel=1e-12)
+
+
+def test_fig_5_10_search_and_the_conditioning_wall():
+    m = pw.Walker3D.mcgeer(hip_stiffness=0.1)
+    g = pw.find_gait(m, "reference")
+    bounds = {
+        "leg.com": (0.2, 0.6),
+        "leg.com_forward": (-0.05, 0.05),
+        "leg.com_outward": (-0.05, 0.05),
+        "hip_stiffness": (0.0, 1.0),
+        "hip_mass": (0.0, 2.0),
+        "leg.mass": (0.5, 2.0),
+    }
+    r = pw.optimize_stability(m, g, SIX, bounds=bounds, max_iter=3)
+    assert r.reason == "max_iter" and r.iterations == 3
+    h = r.history["objective"]
+    assert np.all(np.diff(h) < 0) and h[0] == pytest.approx(g.max_abs_eigenvalue, rel=1e-10)
+    # every iterate a gait: the result's gait is a fixed point of its model
+    assert r.gait.residual < 1e-10 and r.max_abs_eigenvalue == pytest.approx(h[-1], rel=1e-9)
+    assert r.max_abs_eigenvalue > 1.0  # as in the thesis: no stable gait this way
+    assert "max|lambda|" in repr(r)
+    # a low conditioning limit stops the search at the wall
+    w = pw.optimize_stability(m, g, SIX, bounds=bounds, max_condition=50.0, max_iter=10)
+    assert w.reason == "conditioning wall"
+    assert np.all(w.history["condition"][1:] <= 50.0)
+
+
+def test_optimum_saves_loads_tabulates_and_plots(tmp_path):
+    m = pw.Simplest(0.009)
+    g = pw.find_gait(m, "long")
+    r = pw.optimize_stability(m, g, ["slope"], bounds={"slope": (0.004, 0.011)})
+    r.save(tmp_path / "r.json")
+    back = pw.load(tmp_path / "r.json")
+    assert back.reason == r.reason and back.params == r.params
+    np.testing.assert_array_equal(back.history["objective"], r.history["objective"])
+    assert back.bounds == {"slope": (0.004, 0.011)}
+    df = r.to_dataframe()
+    assert list(df.columns) == [
+        "iteration",
+        "slope",
+        "objective",
+        "condition",
+        "step",
+        "gradient_norm",
+    ]
+    from passivewalk.plotting import plot_optimization
+
+    top, bottom = plot_optimization(r)
+    assert "bound" in top.get_title()
+
+
+def test_search_bad_input():
+    m = pw.Simplest(0.009)
+    g = pw.find_gait(m, "long")
+    with pytest.raises(ValueError, match="param"):
+        pw.optimize_stability(m, g, ["knee"])
+    with pytest.raises(ValueError, match="params"):
+        pw.optimize_stability(m, g, [])
+    with pytest.raises(ValueError, match="bounds"):
+        pw.optimize_stability(m, g, ["slope"], bounds={"slope": (0.01, 0.02)})
+    with pytest.raises(ValueError, match="bounds"):
+        pw.optimize_stability(m, g, ["slope"], bounds={"hip_stiffness": (0, 1)})
+    with pytest.raises(ValueError, match="max_condition"):
+        pw.optimize_stability(m, g, ["slope"], max_condition=-1)

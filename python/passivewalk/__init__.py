@@ -35,10 +35,19 @@ from .scaling import (
     gait_scaling,
     power_law_fit,
 )
-from .stability import ParameterStudy, parameter_study
+from .stability import (
+    ParameterStudy,
+    StabilityOptimum,
+    optimize_stability,
+    parameter_study,
+    stability_gradient,
+)
 from .walker3d import Leg3D, Walker3D
 
 __all__ = [
+    "StabilityOptimum",
+    "optimize_stability",
+    "stability_gradient",
     "ParameterStudy",
     "parameter_study",
     "Leg3D",

@@ -515,9 +515,6 @@ from .plotting3d import animate_3d as animate_3d  # noqa: E402
 from .plotting3d import plot_angles_3d as plot_angles_3d  # noqa: E402
 from .plotting3d import plot_strobe_3d as plot_strobe_3d  # noqa: E402
 
-__all__ = [name for name in dir() if name.startswith(("plot_", "animate"))]
-
-
 # ----- stability studies (3-D walker, thesis ch. 5) ------------------------------
 
 
@@ -568,3 +565,29 @@ def plot_parameter_study(
         _legend(top)
     _title(top, title, study.model, f"eigenvalues in {study.param}")
     return top, bottom
+
+
+def plot_optimization(result: Any, axes: Any = None, title: str | None = None) -> Any:
+    """The history of a gradient search (``optimize_stability``): the
+    objective max |lambda| per iteration above, with the unit line, and the
+    Newton problem's condition number cond(J - I) below, on a log scale.
+    ``axes``: two axes (top, bottom); returns them."""
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        _, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    top, bottom = axes
+    h = result.history
+    it = np.arange(len(h["objective"]))
+    top.plot(it, h["objective"], "o-", color="C0", label=r"max $|\lambda|$")
+    top.axhline(1.0, color="k", lw=0.8, label=r"$|\lambda| = 1$")
+    top.set_ylabel(r"largest eigenvalue modulus")
+    _legend(top)
+    bottom.semilogy(it, h["condition"], "s-", color="C1")
+    bottom.set_ylabel(r"cond$(J - I)$")
+    bottom.set_xlabel("iteration")
+    _title(top, title, result.model, f"gradient search, stopped: {result.reason}")
+    return top, bottom
+
+
+__all__ = [name for name in dir() if name.startswith(("plot_", "animate"))]
