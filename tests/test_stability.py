@@ -246,3 +246,134 @@ def test_search_bad_input():
         pw.optimize_stability(m, g, ["slope"], bounds={"hip_stiffness": (0, 1)})
     with pytest.raises(ValueError, match="max_condition"):
         pw.optimize_stability(m, g, ["slope"], max_condition=-1)
+
+
+# ----- sampled search ------------------------------------------------------------
+
+RANGES = {"hip_stiffness": (0.0, 0.4), "leg.com_outward": (0.0, 0.04)}
+
+
+@pytest.fixture(scope="module")
+def spring_walker():
+    m = pw.Walker3D.mcgeer(hip_stiffness=0.1)
+    return m, pw.find_gait(m, "reference")
+
+
+@pytest.fixture(scope="module")
+def local_search(spring_walker):
+    m, g = spring_walker
+    return pw.search_stable_gaits(m, g, RANGES, 6, chunk=2, refine=1, refine_iter=2)
+
+
+def _same_search(a, b):
+    np.testing.assert_array_equal(a.samples, b.samples)
+    np.testing.assert_array_equal(a.max_abs_eigenvalue, b.max_abs_eigenvalue)
+    np.testing.assert_array_equal(a.eigenvalues, b.eigenvalues)
+    assert len(a.best) == len(b.best)
+    for x, y in zip(a.best, b.best, strict=True):
+        assert x.params == y.params and x.max_abs_eigenvalue == y.max_abs_eigenvalue
+
+
+def test_search_samples_and_gaits(spring_walker, local_search):
+    m, g = spring_walker
+    s = local_search
+    assert s.samples.shape == (6, 2)
+    lo, hi = np.array([0.0, 0.0]), np.array([0.4, 0.04])
+    assert np.all(s.samples >= lo) and np.all(s.samples < hi)
+    # a Latin hypercube: one sample in each sixth of each range
+    for j in range(2):
+        strata = np.floor((s.samples[:, j] - lo[j]) / (hi[j] - lo[j]) * 6).astype(int)
+        assert sorted(strata) == list(range(6))
+    # each kept gait is find_gait's gait at its sample, with its eigenvalues
+    assert s.found.sum() >= 4
+    for i in np.nonzero(s.found)[0][:2]:
+        mi = m.replace(**dict(zip(s.names, s.samples[i], strict=True)))
+        ref = pw.find_gait(mi, s.states[i])
+        np.testing.assert_allclose(ref.state, s.states[i], atol=1e-9)
+        assert s.max_abs_eigenvalue[i] == pytest.approx(ref.max_abs_eigenvalue, rel=1e-8)
+    # refined from the best sample, never worse
+    i = int(np.nanargmin(s.max_abs_eigenvalue))
+    assert s.best[0].history["objective"][0] == pytest.approx(s.max_abs_eigenvalue[i], rel=1e-9)
+    assert s.best[0].max_abs_eigenvalue <= s.max_abs_eigenvalue[i]
+    text = s.report()
+    assert "largest |lambda|" in text and "stable gaits" in text and "heading" in text.lower()
+    # the same seed, the same samples; another seed, others
+    again = pw.search_stable_gaits(m, g, RANGES, 6, chunk=3, refine=0)
+    np.testing.assert_array_equal(again.max_abs_eigenvalue, s.max_abs_eigenvalue)
+    other = pw.search_stable_gaits(m, g, RANGES, 2, seed=1, refine=0)
+    assert not np.array_equal(other.samples, s.samples[:2])
+
+
+def test_search_on_dask_equals_local(spring_walker, local_search):
+    distributed = pytest.importorskip("dask.distributed")
+    m, g = spring_walker
+    cluster = distributed.LocalCluster(
+        n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None
+    )
+    try:
+        with distributed.Client(cluster) as client:
+            there = pw.search_stable_gaits(
+                m, g, RANGES, 6, chunk=2, refine=1, refine_iter=2, executor=client
+            )
+    finally:
+        cluster.close()
+    _same_search(there, local_search)
+
+
+def test_search_resumes_from_its_results_file(spring_walker, local_search, tmp_path, monkeypatch):
+    from passivewalk import stability
+
+    m, g = spring_walker
+    path = tmp_path / "search.npz"
+
+    def stop_after_two_chunks(done, total):
+        if done >= 4 and done < total:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        pw.search_stable_gaits(
+            m, g, RANGES, 6, chunk=2, results_file=path, progress=stop_after_two_chunks
+        )
+    assert path.exists()
+    calls = []
+    real = stability._search_chunk
+
+    def counted(*args):
+        calls.append(args[4].shape[0])
+        return real(*args)
+
+    monkeypatch.setattr(stability, "_search_chunk", counted)
+    s = pw.search_stable_gaits(m, g, RANGES, 6, chunk=2, refine=1, refine_iter=2, results_file=path)
+    assert calls == [2]  # only the third chunk ran
+    _same_search(s, local_search)
+    # a file of another search is refused
+    with pytest.raises(ValueError, match="results_file"):
+        pw.search_stable_gaits(m, g, RANGES, 6, chunk=2, seed=5, results_file=path)
+
+
+def test_search_saves_and_loads(local_search, tmp_path):
+    local_search.save(tmp_path / "s.npz")
+    back = pw.load(tmp_path / "s.npz")
+    _same_search(back, local_search)
+    assert back.names == local_search.names
+    df = local_search.to_dataframe()
+    assert list(df.columns) == ["hip_stiffness", "leg.com_outward", "max_abs_eigenvalue", "stable"]
+
+
+def test_search_sobol_and_bad_input(spring_walker):
+    pytest.importorskip("scipy")
+    m, g = spring_walker
+    s = pw.search_stable_gaits(m, g, {"hip_stiffness": (0.0, 0.3)}, 4, sampler="sobol", refine=0)
+    assert s.samples.shape == (4, 1) and np.all(np.isfinite(s.max_abs_eigenvalue))
+    with pytest.raises(ValueError, match="ranges"):
+        pw.search_stable_gaits(m, g, {"hip_stiffness": (0.3, 0.1)}, 4)
+    with pytest.raises(ValueError, match="param"):
+        pw.search_stable_gaits(m, g, {"knee": (0.0, 1.0)}, 4)
+    with pytest.raises(ValueError, match="n"):
+        pw.search_stable_gaits(m, g, RANGES, 0)
+    with pytest.raises(ValueError, match="sampler"):
+        pw.search_stable_gaits(m, g, RANGES, 4, sampler="grid")
+    with pytest.raises(ValueError, match="executor"):
+        pw.search_stable_gaits(m, g, RANGES, 4, executor=object())
+    with pytest.raises(ValueError, match="results_file"):
+        pw.search_stable_gaits(m, g, RANGES, 4, results_file="x.json")

@@ -38,8 +38,10 @@ from .scaling import (
 from .stability import (
     ParameterStudy,
     StabilityOptimum,
+    StableGaitSearch,
     optimize_stability,
     parameter_study,
+    search_stable_gaits,
     stability_gradient,
 )
 from .walker3d import Leg3D, Walker3D
@@ -47,6 +49,8 @@ from .walker3d import Leg3D, Walker3D
 __all__ = [
     "StabilityOptimum",
     "optimize_stability",
+    "StableGaitSearch",
+    "search_stable_gaits",
     "stability_gradient",
     "ParameterStudy",
     "parameter_study",
