@@ -26,6 +26,7 @@ bench:
 	$(PYTHON) benches/compare_scipy_planar.py
 	@if [ -f benches/compare_scipy_3d.py ]; then $(PYTHON) benches/compare_scipy_3d.py; fi
 	$(PYTHON) benches/analysis_bench.py
+	$(PYTHON) benches/search_bench.py
 
 lint:
 	cargo fmt --check

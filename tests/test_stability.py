@@ -377,3 +377,11 @@ def test_search_sobol_and_bad_input(spring_walker):
         pw.search_stable_gaits(m, g, RANGES, 4, executor=object())
     with pytest.raises(ValueError, match="results_file"):
         pw.search_stable_gaits(m, g, RANGES, 4, results_file="x.json")
+
+
+def test_search_plot(local_search):
+    from passivewalk.plotting import plot_stable_gait_search
+
+    left, right = plot_stable_gait_search(local_search)
+    assert right.get_xlabel() == "hip_stiffness" and right.get_ylabel() == "leg.com_outward"
+    assert "6 samples" in left.get_title()

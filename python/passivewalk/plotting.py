@@ -590,4 +590,51 @@ def plot_optimization(result: Any, axes: Any = None, title: str | None = None) -
     return top, bottom
 
 
+def plot_stable_gait_search(
+    search: Any, axes: Any = None, params: tuple[int, int] = (0, 1), title: str | None = None
+) -> Any:
+    """A sampled search for stable gaits (``search_stable_gaits``): the
+    distribution of the largest eigenvalue modulus over the samples (left,
+    the unit line marked) and the samples in two of the searched
+    parameters (right; indices ``params``), coloured by log10 max |lambda|,
+    with the samples where no gait was found as crosses and the refined
+    optima as stars. ``axes``: two axes; returns them."""
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        _, axes = plt.subplots(1, 2, figsize=(11, 4))
+    left, right = axes
+    f = np.asarray(search.max_abs_eigenvalue, dtype=float)
+    ok = np.isfinite(f)
+    if ok.any():
+        lo, hi = float(np.min(f[ok])), float(np.max(f[ok]))
+        left.hist(f[ok], bins=np.linspace(min(lo, 0.9), max(hi, 1.1), 30), color="C0")
+    left.axvline(1.0, color="k", lw=0.8, label=r"$|\lambda| = 1$")
+    left.set_xlabel(r"largest eigenvalue modulus max $|\lambda|$")
+    left.set_ylabel("samples")
+    _legend(left)
+    names = search.names
+    i, j = params if len(names) > 1 else (0, 0)
+    x, y = search.samples[:, i], search.samples[:, j]
+    sc = right.scatter(x[ok], y[ok], c=np.log10(f[ok]), s=18, cmap=_cmap())
+    right.figure.colorbar(sc, ax=right, label=r"log$_{10}$ max $|\lambda|$")
+    if (~ok).any():
+        right.plot(x[~ok], y[~ok], "x", color="0.5", ms=5, label="no gait found")
+    for k, o in enumerate(search.best):
+        right.plot(
+            o.params[names[i]],
+            o.params[names[j]],
+            "*",
+            color="C3",
+            ms=12,
+            label="refined optima" if k == 0 else None,
+        )
+    right.set_xlabel(names[i])
+    right.set_ylabel(names[j])
+    if (~ok).any() or search.best:
+        _legend(right)
+    _title(left, title, search.model, f"{search.samples.shape[0]} samples")
+    return left, right
+
+
 __all__ = [name for name in dir() if name.startswith(("plot_", "animate"))]
