@@ -353,11 +353,18 @@ def _gradient(
         b = fam.solve(p - e, z)
         if a is not None and b is not None:
             dj = (a[1] - b[1]) / (2 * h[i])
-        else:  # at the edge of the parameter's range: one-sided, second order
-            a2 = fam.solve(p + 2 * e, z) if a is not None else None
-            if a is None or a2 is None:
+        elif a is not None:  # at the lower edge of the parameter's range: one-sided
+            a2 = fam.solve(p + 2 * e, z)
+            if a2 is None:
                 return None
             dj = (-3 * jz + 4 * a[1] - a2[1]) / (2 * h[i])
+        elif b is not None:  # at the upper edge
+            b2 = fam.solve(p - 2 * e, z)
+            if b2 is None:
+                return None
+            dj = (3 * jz - 4 * b[1] + b2[1]) / (2 * h[i])
+        else:
+            return None
         dlam = np.vdot(vl, dj @ vr) / denom
         g[i] = float(np.real(np.conj(lam) / mod * dlam))
     return g
