@@ -385,3 +385,35 @@ def test_search_plot(local_search):
     left, right = plot_stable_gait_search(local_search)
     assert right.get_xlabel() == "hip_stiffness" and right.get_ylabel() == "leg.com_outward"
     assert "6 samples" in left.get_title()
+
+
+def test_a_stable_3d_gait_found_by_the_search():
+    # one of the refined optima of the 512-sample search on docs/stability-3d.md
+    # (parameters rounded): every section eigenvalue inside the unit circle, by
+    # the exact Jacobian and by finite differences, and perturbations decay
+    m = pw.Walker3D.mcgeer(hip_stiffness=0.68).replace(
+        **{
+            "leg.com": 0.416,
+            "leg.com_forward": -0.005,
+            "leg.com_outward": 0.024,
+            "hip_mass": 1.2,
+            "leg.mass": 3.0,
+        }
+    )
+    g = pw.find_gait(m, [-0.6467, 0.01715, 0.2584, -0.2436, 0.125, -0.0782, -0.3462, -0.1787])
+    assert g.stable and 0.85 < g.max_abs_eigenvalue < 1.0
+    fd = pw.find_gait(m, g.state, method="fd")
+    np.testing.assert_allclose(
+        np.abs(fd.section_eigenvalues), np.abs(g.section_eigenvalues), atol=1e-5
+    )
+    z = m.project(g.state)
+    rng = np.random.default_rng(3)
+    x = m.lift(z + 1e-4 * rng.standard_normal(7))
+    d0 = float(np.max(np.abs(x - g.state)))
+    for _ in range(100):
+        s = m.stride(x)
+        assert s.ok
+        x = s.state
+    assert float(np.max(np.abs(x - g.state))) < d0 / 100
+    # the same walker with McGeer's hip spring (k = 0.1) instead is unstable
+    assert not pw.find_gait(m.replace(hip_stiffness=0.1), g.state).stable
