@@ -8,7 +8,14 @@
 //! with the saltation matrix of every event: the exact stride-map Jacobian.
 
 use crate::error::CoreError;
-use crate::integrator::{Method, Stepper, bracketed_root};
+use crate::integrator::{Method, Stepper};
+
+pub mod events;
+pub mod record;
+pub mod variational;
+mod walk;
+
+pub use walk::{Walk, simulate, strides};
 
 /// Which zero crossings of a guard count.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -226,9 +233,6 @@ pub struct StrideOutcome {
     pub rhs_evaluations: usize,
 }
 
-/// Threshold under which a guard at the start of a segment counts as zero.
-const START_ZERO: f64 = 1e-9;
-
 /// Check a section state: right size, finite.
 pub fn check_state(model: &dyn HybridModel, x: &[f64], name: &str) -> Result<(), CoreError> {
     check_sized(x, model.state_dim(), name)
@@ -251,18 +255,6 @@ pub fn check_sized(x: &[f64], n: usize, name: &str) -> Result<(), CoreError> {
     Ok(())
 }
 
-fn matmul(a: &[f64], b: &[f64], out: &mut [f64], n: usize) {
-    for i in 0..n {
-        for j in 0..n {
-            let mut s = 0.0;
-            for k in 0..n {
-                s += a[i * n + k] * b[k * n + j];
-            }
-            out[i * n + j] = s;
-        }
-    }
-}
-
 /// Preallocated buffers of a stride; reusable across strides of one model
 /// with the same method and Jacobian flag (one per thread in a batch).
 pub struct Workspace {
@@ -278,9 +270,7 @@ pub struct Workspace {
     xr: Vec<f64>,
     xn: Vec<f64>,
     buf: Vec<f64>,
-    dr: Vec<f64>,
-    tmp: Vec<f64>,
-    dt: Vec<f64>,
+    jump: variational::JumpScratch,
     g_prev: Vec<f64>,
     g_new: Vec<f64>,
     candidates: Vec<(f64, usize)>,
@@ -303,9 +293,7 @@ impl Workspace {
             xr: vec![0.0; aug],
             xn: vec![0.0; n],
             buf: vec![0.0; n],
-            dr: vec![0.0; n * n],
-            tmp: vec![0.0; n * n],
-            dt: vec![0.0; n],
+            jump: variational::JumpScratch::new(n),
             g_prev: Vec::with_capacity(4),
             g_new: Vec::with_capacity(4),
             candidates: Vec::with_capacity(4),
@@ -330,7 +318,10 @@ pub fn stride(
     stride_with(&mut ws, model, x0, opts)
 }
 
-/// One stride using the buffers of `ws` (see [`Workspace`]).
+/// One stride using the buffers of `ws` (see [`Workspace`]): integrate from
+/// the section mode by mode, locate the events on the dense output, apply
+/// the resets, carry the variational equations through each event, and
+/// project the result onto the section's coordinates.
 pub fn stride_with(
     ws: &mut Workspace,
     model: &dyn HybridModel,
@@ -355,9 +346,7 @@ pub fn stride_with(
         xr,
         xn,
         buf,
-        dr,
-        tmp,
-        dt,
+        jump: js,
         g_prev,
         g_new,
         candidates,
@@ -404,43 +393,14 @@ pub fn stride_with(
             model.rhs(mode, &s[..n], &mut ds[..n]);
             if aug > n {
                 model.rhs_jacobian(mode, &s[..n], a_mat);
-                let phi = &s[n..];
-                let dphi = &mut ds[n..];
-                for i in 0..n {
-                    for j in 0..n {
-                        let mut acc = 0.0;
-                        for k in 0..n {
-                            acc += a_mat[i * n + k] * phi[k * n + j];
-                        }
-                        dphi[i * n + j] = acc;
-                    }
-                }
+                variational::propagate(a_mat, &s[n..], &mut ds[n..], n);
             }
         };
         stepper.reset(&mut f, 0.0, y, opts.rtol, opts.atol);
         let guards = model.guards(mode);
-        // signs of the guards at the start; a guard starting on its surface
-        // takes the sign it has just after the start.
-        g_prev.clear();
-        for g in guards {
-            let v = model.guard(mode, g.id, &y[..n]);
-            g_prev.push(if v.abs() > START_ZERO {
-                v
-            } else {
-                model.guard_gradient(mode, g.id, &y[..n], grad);
-                model.rhs(mode, &y[..n], fx);
-                let d: f64 = grad.iter().zip(fx.iter()).map(|(a, b)| a * b).sum();
-                if d == 0.0 {
-                    0.0
-                } else {
-                    d.signum() * f64::MIN_POSITIVE
-                }
-            });
-        }
+        events::initial_signs(model, mode, guards, &y[..n], grad, fx, g_prev);
         if opts.record {
-            out.times.push(t_seg0);
-            out.states.extend_from_slice(&y[..n]);
-            out.modes.push(mode);
+            record::push(&mut out, t_seg0, &y[..n], mode);
             next_sample = t_seg0 + opts.sample_dt;
         }
         let event = loop {
@@ -448,61 +408,36 @@ pub fn stride_with(
                 return Err(CoreError::Cancelled);
             }
             stepper.step(&mut f)?;
-            candidates.clear();
-            g_new.clear();
-            for (gi, g) in guards.iter().enumerate() {
-                let v = model.guard(mode, g.id, &stepper.y[..n]);
-                g_new.push(v);
-                let crossed = match g.direction {
-                    Direction::Rising => g_prev[gi] < 0.0 && v >= 0.0,
-                    Direction::Falling => g_prev[gi] > 0.0 && v <= 0.0,
-                };
-                if crossed {
-                    candidates.push((f64::NAN, gi));
-                }
-            }
+            events::crossings(
+                model,
+                mode,
+                guards,
+                &stepper.y[..n],
+                g_prev,
+                g_new,
+                candidates,
+            );
             if !candidates.is_empty() {
                 stepper.prepare_dense(&mut f);
-                for c in candidates.iter_mut() {
-                    let g = guards[c.1];
-                    let st = &*stepper;
-                    let root = bracketed_root(
-                        |t| {
-                            st.interpolate(t, buf, n);
-                            model.guard(mode, g.id, buf)
-                        },
-                        stepper.t_old,
-                        stepper.t,
-                        g_prev[c.1],
-                        g_new[c.1],
-                    );
-                    c.0 = root;
-                }
-                candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+                events::locate(stepper, model, mode, guards, g_prev, g_new, candidates, buf);
             }
-            let mut hit = None;
-            for &(tr, gi) in candidates.iter() {
-                stepper.interpolate(tr, xr, aug);
-                if model.guard_accepts(mode, guards[gi].id, &xr[..n]) {
-                    hit = Some((tr, gi));
-                    break;
-                }
-            }
+            let hit = events::first_accepted(stepper, model, mode, guards, candidates, xr, n);
             let t_end = hit.map(|h| h.0).unwrap_or(stepper.t);
             if opts.record {
                 if opts.sample_dt > 0.0 {
                     stepper.prepare_dense(&mut f);
-                    while next_sample - t_seg0 < t_end {
-                        stepper.interpolate(next_sample - t_seg0, buf, n);
-                        out.times.push(next_sample);
-                        out.states.extend_from_slice(buf);
-                        out.modes.push(mode);
-                        next_sample += opts.sample_dt;
-                    }
+                    record::samples(
+                        &mut out,
+                        stepper,
+                        t_seg0,
+                        t_end,
+                        &mut next_sample,
+                        opts.sample_dt,
+                        mode,
+                        buf,
+                    );
                 } else if hit.is_none() {
-                    out.times.push(t_seg0 + stepper.t);
-                    out.states.extend_from_slice(&stepper.y[..n]);
-                    out.modes.push(mode);
+                    record::push(&mut out, t_seg0 + stepper.t, &stepper.y[..n], mode);
                 }
             }
             if let Some(h) = hit {
@@ -530,9 +465,7 @@ pub fn stride_with(
         });
         let xm = xr[..n].to_vec();
         if opts.record {
-            out.times.push(t_abs);
-            out.states.extend_from_slice(&xm);
-            out.modes.push(mode);
+            record::push(&mut out, t_abs, &xm, mode);
         }
         let transition = model.transition(mode, guard.id);
         if let Transition::Fall(reason) = transition {
@@ -552,34 +485,20 @@ pub fn stride_with(
         y_next.fill(0.0);
         y_next[..n].copy_from_slice(xn);
         if opts.jacobian {
-            // saltation: d x-/d x0 = (I - f g^T / (g.f)) Phi, then the reset Jacobian
-            model.rhs(mode, &xm, fx);
-            model.guard_gradient(mode, guard.id, &xm, grad);
-            let denom: f64 = grad.iter().zip(fx.iter()).map(|(a, b)| a * b).sum();
-            if denom.abs() < 1e-300 || !denom.is_finite() {
-                return Err(CoreError::Numerical(format!(
-                    "{} is grazing (zero crossing speed)",
-                    guard.kind
-                )));
-            }
             let phi = &xr[n..];
-            for (j, d) in dt.iter_mut().enumerate() {
-                let mut s = 0.0;
-                for k in 0..n {
-                    s += grad[k] * phi[k * n + j];
-                }
-                *d = -s / denom;
-            }
-            for i in 0..n {
-                for j in 0..n {
-                    tmp[i * n + j] = phi[i * n + j] + fx[i] * dt[j];
-                }
-            }
-            model.reset_jacobian(mode, guard.id, &xm, dr);
-            matmul(dr, tmp, &mut y_next[n..], n);
+            variational::jump(
+                model,
+                mode,
+                guard.id,
+                guard.kind,
+                &xm,
+                phi,
+                js,
+                &mut y_next[n..],
+            )?;
             if let Some(pg) = out.period_gradient.as_mut() {
-                for j in 0..n {
-                    pg[j] += dt[j];
+                for (p, d) in pg.iter_mut().zip(js.dt.iter()) {
+                    *p += d;
                 }
             }
         }
@@ -596,31 +515,14 @@ pub fn stride_with(
                 out.state = leave(xn);
                 out.before_impact = leave(&xm);
                 if opts.jacobian {
-                    // section coordinates: leave' * Phi * enter'
-                    let mut e = vec![0.0; n * ns];
-                    let mut l = vec![0.0; ns * n];
-                    model.enter_jacobian(x0, &mut e);
-                    model.leave_jacobian(xn, &mut l);
-                    let phi = &y_next[n..];
-                    let mut pe = vec![0.0; n * ns];
-                    for i in 0..n {
-                        for j in 0..ns {
-                            pe[i * ns + j] = (0..n).map(|k| phi[i * n + k] * e[k * ns + j]).sum();
-                        }
-                    }
-                    let mut jac = vec![0.0; ns * ns];
-                    for i in 0..ns {
-                        for j in 0..ns {
-                            jac[i * ns + j] = (0..n).map(|k| l[i * n + k] * pe[k * ns + j]).sum();
-                        }
-                    }
+                    let jac = variational::section_jacobian(
+                        model,
+                        x0,
+                        xn,
+                        &y_next[n..],
+                        out.period_gradient.as_mut(),
+                    );
                     out.jacobian = Some(jac);
-                    if let Some(pg) = out.period_gradient.as_mut() {
-                        let g: Vec<f64> = (0..ns)
-                            .map(|j| (0..n).map(|k| pg[k] * e[k * ns + j]).sum())
-                            .collect();
-                        *pg = g;
-                    }
                 }
                 return Ok(out);
             }
@@ -635,87 +537,4 @@ pub fn stride_with(
             Transition::Fall(_) => unreachable!(),
         }
     }
-}
-
-/// A run of consecutive strides, stopped at the first fall.
-#[derive(Clone, Debug)]
-pub struct Walk {
-    pub status: Status,
-    pub times: Vec<f64>,
-    pub states: Vec<f64>,
-    pub modes: Vec<usize>,
-    pub events: Vec<EventRecord>,
-    /// State just after each completed heelstrike.
-    pub section_states: Vec<f64>,
-    pub periods: Vec<f64>,
-}
-
-/// Simulate `steps` consecutive strides from `x0`, recording the trajectory.
-pub fn simulate(
-    model: &dyn HybridModel,
-    x0: &[f64],
-    steps: usize,
-    opts: &StrideOptions,
-) -> Result<Walk, CoreError> {
-    let mut o = *opts;
-    o.record = true;
-    o.jacobian = false;
-    let n = model.state_dim();
-    let mut walk = Walk {
-        status: Status::Ok,
-        times: Vec::new(),
-        states: Vec::new(),
-        modes: Vec::new(),
-        events: Vec::new(),
-        section_states: x0.to_vec(),
-        periods: Vec::new(),
-    };
-    let mut x = x0.to_vec();
-    let mut t0 = 0.0;
-    for _ in 0..steps {
-        let r = stride(model, &x, &o)?;
-        walk.times.extend(r.times.iter().map(|t| t + t0));
-        walk.states.extend_from_slice(&r.states);
-        walk.modes.extend_from_slice(&r.modes);
-        walk.events.extend(r.events.iter().map(|e| EventRecord {
-            time: e.time + t0,
-            kind: e.kind,
-        }));
-        t0 += r.period;
-        if r.status != Status::Ok {
-            walk.status = r.status;
-            break;
-        }
-        walk.periods.push(r.period);
-        walk.section_states.extend_from_slice(&r.state);
-        x = r.state;
-        debug_assert_eq!(x.len(), n);
-    }
-    Ok(walk)
-}
-
-/// Many strides in parallel (rayon), one per row of `xs` (row-major, n wide).
-/// Each row runs the same code as [`stride`], so results are identical bit for bit.
-pub fn strides(
-    model: &dyn HybridModel,
-    xs: &[f64],
-    opts: &StrideOptions,
-) -> Result<Vec<Result<StrideOutcome, CoreError>>, CoreError> {
-    use rayon::prelude::*;
-    opts.validate()?;
-    let n = model.state_dim();
-    if !xs.len().is_multiple_of(n) {
-        return Err(CoreError::invalid("X", format!("must have {n} columns")));
-    }
-    let out: Vec<_> = xs
-        .par_chunks(n)
-        .map_init(
-            || Workspace::new(model, opts),
-            |ws, x| stride_with(ws, model, x, opts),
-        )
-        .collect();
-    if crate::cancel::requested() {
-        return Err(CoreError::Cancelled);
-    }
-    Ok(out)
 }
