@@ -53,10 +53,16 @@ pub enum Status {
 }
 
 impl Status {
+    /// Status codes of a stride in a batch: walked on, fell, or stopped by a
+    /// numerical failure (exported to Python as `STRIDE_OK`, ...).
+    pub const OK: u8 = 0;
+    pub const FELL: u8 = 1;
+    pub const FAILED: u8 = 2;
+
     pub fn code(&self) -> u8 {
         match self {
-            Status::Ok => 0,
-            Status::Fell(_) => 1,
+            Status::Ok => Self::OK,
+            Status::Fell(_) => Self::FELL,
         }
     }
     pub fn label(&self) -> &'static str {

@@ -114,3 +114,12 @@ def bifurcation_sweep(
     t_max: float | None = None,
     method: str = "dop853",
 ) -> tuple[NDArray[np.float64], NDArray[np.int64], list[str]]: ...
+
+#: status codes of a stride in a batch (``Strides.codes``)
+STRIDE_OK: int
+STRIDE_FELL: int
+STRIDE_FAILED: int
+#: modes of a planar kneed walker's step: swing knee held at its stop, free, locked
+PLANAR_KNEE_HELD: int
+PLANAR_KNEE_FREE: int
+PLANAR_KNEE_LOCKED: int

@@ -23,7 +23,7 @@ from ._common import (
 )
 from ._validate import FloatArray
 from .gait import Gait, GaitNotFound, find_gait
-from .models import Model
+from .models import Model, orbit_sweep
 from .progress import Progress
 from .progress import resolve as resolve_progress
 from .results import Result
@@ -144,17 +144,8 @@ def _diagram_chunk(
     rtol: float,
     atol: float,
 ) -> tuple[FloatArray, np.ndarray, list[str]]:
-    engines = [model_at(model, param, float(p))._engine for p in values]
-    pts, fell, reasons = _core.bifurcation_sweep(
-        engines,
-        np.array(starts, dtype=np.float64, order="C", copy=True),
-        transient,
-        keep,
-        chunk_len,
-        rtol,
-        atol,
-    )
-    return np.asarray(pts), np.asarray(fell), list(reasons)
+    models = [model_at(model, param, float(p)) for p in values]
+    return orbit_sweep(models, starts, transient, keep, chunk_len, rtol, atol)
 
 
 def bifurcation_diagram(
@@ -313,7 +304,7 @@ def _basin_chunk(
         if active.size == 0:
             break
         r = model.strides(x, rtol, atol)
-        ok = r.codes == 0
+        ok = r.codes == _core.STRIDE_OK
         fell = ~ok
         codes[active[fell]] = FELL
         when[active[fell]] = k

@@ -9,10 +9,9 @@ from typing import Any
 
 import numpy as np
 
-from . import _core
 from . import _validate as v
 from ._validate import FloatArray
-from .models import Model
+from .models import Model, orbit_sweep
 from .results import Result
 
 
@@ -58,9 +57,9 @@ def poincare_section(
     n = v.positive_int(n, "n")
     if isinstance(transient, bool) or not isinstance(transient, (int, np.integer)) or transient < 0:
         raise ValueError(f"transient: must be a non-negative integer, got {transient!r}")
-    pts, fell, reasons = _core.bifurcation_sweep(
-        [model._engine],
-        np.ascontiguousarray(x0[None, :]),
+    pts, fell, reasons = orbit_sweep(
+        [model],
+        x0[None, :],
         int(transient),
         n,
         1,

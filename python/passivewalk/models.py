@@ -337,3 +337,31 @@ class RimlessWheel(Model):
     def skeleton_masses(self, x: FloatArray) -> FloatArray:
         th = float(x[0])
         return np.array([[-math.sin(th), math.cos(th)]])
+
+
+def orbit_sweep(
+    models: list[Model],
+    starts: Any,
+    transient: int,
+    keep: int,
+    chunk_len: int,
+    rtol: float,
+    atol: float,
+) -> tuple[FloatArray, np.ndarray, list[str]]:
+    """Iterate the stride map of every model (one per row of ``starts``) in
+    the Rust core: ``transient`` strides dropped, ``keep`` kept. Chunks of
+    ``chunk_len`` consecutive models run in parallel; inside a chunk each model
+    starts from the previous one's last state. Returns (points, shape
+    (models, keep, dim), NaN after a fall; the stride index of each fall or -1;
+    the reasons). The one place the analyses reach the engine's sweep."""
+    engines = [m._engine for m in models]
+    pts, fell, reasons = _core.bifurcation_sweep(
+        engines,
+        np.array(starts, dtype=np.float64, order="C", copy=True),
+        int(transient),
+        int(keep),
+        int(chunk_len),
+        float(rtol),
+        float(atol),
+    )
+    return np.asarray(pts), np.asarray(fell), list(reasons)

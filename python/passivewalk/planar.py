@@ -550,7 +550,9 @@ class Walker2D(Model):
             )
         return length
 
-    def monitors(self, x: Any, mode: int = 2) -> tuple[float, float, float, float]:
+    def monitors(
+        self, x: Any, mode: int = _core.PLANAR_KNEE_LOCKED
+    ) -> tuple[float, float, float, float]:
         """(swing foot height, swing foot ahead of the stance foot, stance knee
         locking torque, swing knee stop torque) at an internal state in ``mode``."""
         return tuple(self._engine.monitors(self.internal_state(x), int(mode)))  # type: ignore[return-value]

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from . import _core
 from ._validate import FloatArray
 
 if TYPE_CHECKING:
@@ -90,15 +91,13 @@ class Strides(Result):
 
     @property
     def ok(self) -> np.ndarray:
-        return np.asarray(self.codes == 0)
+        return np.asarray(self.codes == _core.STRIDE_OK)
 
     def __len__(self) -> int:
         return int(self.periods.shape[0])
 
     def __repr__(self) -> str:
-        return (
-            f"Strides(n={len(self)}, ok={int(self.ok.sum())}, fell={int((self.codes == 1).sum())})"
-        )
+        return f"Strides(n={len(self)}, ok={int(self.ok.sum())}, fell={int((self.codes == _core.STRIDE_FELL).sum())})"
 
 
 @dataclass(frozen=True)

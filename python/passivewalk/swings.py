@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from . import _core
 from ._validate import FloatArray
 
 if TYPE_CHECKING:
@@ -28,7 +29,7 @@ def multi_swing_guess(model: Model, gait: str = "short", grid: int = 120) -> Flo
     z = np.c_[th.ravel(), w.ravel()]
     x = np.array([model.lift(zz) for zz in z])
     r = model.strides(x)
-    ok = r.codes == 0
+    ok = r.codes == _core.STRIDE_OK
     if not np.any(ok):
         raise ValueError(
             f"swings: no {model.params['swings']}-swing step found at slope {s}; try a smaller slope"

@@ -579,7 +579,7 @@ impl Engine {
                     )));
                 }
                 Err(e) => {
-                    codes[i] = 2;
+                    codes[i] = hybrid::Status::FAILED;
                     reasons[i] = e.to_string();
                 }
             }
@@ -747,6 +747,13 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Engine>()?;
     m.add("EngineError", m.py().get_type::<EngineError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // codes the core returns, so Python never matches magic numbers
+    m.add("STRIDE_OK", hybrid::Status::OK)?;
+    m.add("STRIDE_FELL", hybrid::Status::FELL)?;
+    m.add("STRIDE_FAILED", hybrid::Status::FAILED)?;
+    m.add("PLANAR_KNEE_HELD", crate::models::planar::LOCKED_PRE)?;
+    m.add("PLANAR_KNEE_FREE", crate::models::planar::FREE)?;
+    m.add("PLANAR_KNEE_LOCKED", crate::models::planar::LOCKED)?;
     sweep::register(m)?;
     Ok(())
 }
