@@ -298,15 +298,18 @@ class Walker3DReference:
     def stride(self, x8, tol: float = 1e-10, full: bool = False):
         """One stride from the section state x8: (section state after heelstrike
         and mirror, step period, rhs evaluations), or the 10-state with full=True.
-        Heelstrike: the swing foot's height rising through 0 with theta_st < 0 <
-        theta_sw (straight legs: the swing foot is below the slope through
-        mid-swing, the usual scuffing allowance)."""
+        Heelstrike: the swing foot's height falling through 0 with theta_st < 0 <
+        theta_sw (crossings near mid-stance are scuffing and do not count)."""
 
         def event(t: float, y: np.ndarray) -> float:
             return self.swing_height(y) if self._accepts(y) else -1.0
 
-        event.terminal = True  # type: ignore[attr-defined]
-        event.direction = 1  # type: ignore[attr-defined]
+        def fall(t: float, y: np.ndarray) -> float:
+            return self.hip_height(y)
+
+        for e in (event, fall):
+            e.terminal = True  # type: ignore[attr-defined]
+            e.direction = -1  # type: ignore[attr-defined]
         y = np.concatenate([np.asarray(x8, dtype=float), [0.0, 0.0]])
         t0, nfev = 0.0, 0
         while True:
@@ -317,14 +320,16 @@ class Walker3DReference:
                 method="DOP853",
                 rtol=tol,
                 atol=tol,
-                events=event,
+                events=(event, fall),
             )
             nfev += sol.nfev
             if sol.status != 1:
                 raise RuntimeError(f"no heelstrike before t_max ({sol.message})")
+            if sol.t_events[1].size:
+                raise RuntimeError(f"the walker fell (hip on the slope at t = {sol.t_events[1][0]:.4f})")
             y, t0 = sol.y_events[0][0], float(sol.t_events[0][0])
             if abs(self.swing_height(y)) < 1e-9:
                 break
-            # the acceptance switched on with the foot above the slope: not a crossing
+            # the acceptance switched off with the foot above the slope: not a crossing
         new = self.heelstrike(y)
         return (new if full else new[:8]), t0, nfev
