@@ -38,7 +38,11 @@ except ImportError:  # the SciPy side alone
 
 # the walker: McGeer-like straight legs on disk feet
 LEG = {"mass": 1.0, "length": 1.0, "com": 0.37, "com_forward": 0.0, "com_outward": 0.0}
-RADII = (0.326, 0.326, 0.06)  # of gyration about the leg's x (fore-aft), y (hip axis), z (long axis)
+RADII = (
+    0.326,
+    0.326,
+    0.06,
+)  # of gyration about the leg's x (fore-aft), y (hip axis), z (long axis)
 WALKER = {"slope": 0.032, "hip_mass": 0.0, "foot_radius": 0.3, "gravity": 1.0}
 
 
@@ -128,8 +132,7 @@ def main() -> None:
 
     sol = solve_ivp(ref.f, (0.0, t_ref), xl, method="DOP853", rtol=tol, atol=tol)
     rhs_gap = max(
-        float(np.max(np.abs(np.asarray(walker._engine.rhs(x, 0)) - ref.f(0.0, x))))
-        for x in sol.y.T
+        float(np.max(np.abs(np.asarray(walker._engine.rhs(x, 0)) - ref.f(0.0, x)))) for x in sol.y.T
     )
     ours = walker.stride(x0, tol, tol)
     gap = float(np.max(np.abs(np.asarray(ours.state) - y_ref)))

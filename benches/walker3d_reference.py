@@ -326,7 +326,9 @@ class Walker3DReference:
             if sol.status != 1:
                 raise RuntimeError(f"no heelstrike before t_max ({sol.message})")
             if sol.t_events[1].size:
-                raise RuntimeError(f"the walker fell (hip on the slope at t = {sol.t_events[1][0]:.4f})")
+                raise RuntimeError(
+                    f"the walker fell (hip on the slope at t = {sol.t_events[1][0]:.4f})"
+                )
             y, t0 = sol.y_events[0][0], float(sol.t_events[0][0])
             if abs(self.swing_height(y)) < 1e-9:
                 break
