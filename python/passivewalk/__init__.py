@@ -21,6 +21,8 @@ from .chaos import (
 from .continuation import BifurcationPoint, Branch, continuation
 from .control import ControlledWalk, Controller, stabilize
 from .gait import Gait, GaitNotFound, find_gait
+from .io import load
+from .modelfile import load_model
 from .models import Model, RimlessWheel, Simplest
 from .planar import Segment, Walker2D, combine_segments
 from .results import Step, Strides, Trajectory
@@ -33,8 +35,11 @@ from .scaling import (
     gait_scaling,
     power_law_fit,
 )
+from .walker3d import Leg3D, Walker3D
 
 __all__ = [
+    "Leg3D",
+    "Walker3D",
     "GaitScaling",
     "PowerLaw",
     "gait_scaling",
@@ -71,4 +76,6 @@ __all__ = [
     "Walker2D",
     "combine_segments",
     "find_gait",
+    "load",
+    "load_model",
 ]

@@ -14,10 +14,12 @@ from ._common import check_param, model_at
 from ._validate import FloatArray
 from .gait import Gait, find_gait
 from .models import Model
+from .progress import resolve as resolve_progress
+from .results import Result
 
 
 @dataclass(frozen=True)
-class PowerLaw:
+class PowerLaw(Result):
     """y ~ prefactor * x^exponent, fitted by least squares on log-log axes."""
 
     exponent: float
@@ -51,7 +53,7 @@ def power_law_fit(x: Any, y: Any) -> PowerLaw:
 
 
 @dataclass(frozen=True)
-class GaitScaling:
+class GaitScaling(Result):
     """Gaits along a range of slopes and the power laws of their characteristics.
 
     ``power`` is the mean mechanical power dissipated (= collision loss per
@@ -78,14 +80,21 @@ class GaitScaling:
 
 
 def gait_scaling(
-    model: Model, gait: str = "long", slopes: Any = None, param: str = "slope"
+    model: Model,
+    gait: str = "long",
+    slopes: Any = None,
+    param: str = "slope",
+    *,
+    progress: Any = None,
 ) -> GaitScaling:
     """Find the gait ``gait`` (a guess name, or a state) at each slope and fit
     power laws: "step_length", "speed", "stance_angle" and
     "cost_of_transport" against slope, "power" against speed. Each gait
     starts from the previous one. Default slopes: 8 between 1e-5 and 1e-3,
     where the simplest walker's small-slope laws hold (step length ~
-    slope^(1/3), power ~ speed^4)."""
+    slope^(1/3), power ~ speed^4). ``progress``: True or a callable
+    ``progress(done, total)`` in slopes (see ``passivewalk.progress``)."""
+    report = resolve_progress(progress, "gait scaling")
     param = check_param(model, param)
     s = np.geomspace(1e-5, 1e-3, 8) if slopes is None else np.asarray(slopes, dtype=float)
     if s.ndim != 1 or s.size < 2 or not np.all(np.isfinite(s)) or np.any(s <= 0):
@@ -97,6 +106,8 @@ def gait_scaling(
         g = find_gait(m, guess)
         gaits.append(g)
         guess = g.state
+        if report is not None:
+            report(len(gaits), s.size)
     length = np.array([g.step_length for g in gaits])
     speed = np.array([g.speed for g in gaits])
     stance = np.array([abs(float(g.state[0])) for g in gaits])
@@ -133,7 +144,7 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class Crossover:
+class Crossover(Result):
     """Where a point-foot walker with foot mass ratio ``beta`` changes scaling.
 
     With feet of mass beta > 0 the short-step gait has step length ~ slope at
@@ -187,7 +198,7 @@ def gait_family(make: Any, family: Any, slopes: Any) -> list[Gait]:
 
 def foot_mass_crossover(beta: float, family: str = "short", slopes: Any = None) -> Crossover:
     """Critical slope of the point-foot walker with foot mass ratio ``beta``
-    (``Walker2D.point_foot``), estimated and computed; see :class:`Crossover`."""
+    (``Walker2D.point_foot``), estimated and computed; see ``Crossover``."""
     from . import asymptotics
     from .planar import Walker2D
 
