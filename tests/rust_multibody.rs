@@ -2,6 +2,9 @@
 //! algorithm with motion in a plane, the composite-rigid-body mass matrix
 //! equals Newton-Euler columns, energy is conserved on a rolling disk
 //! (nonholonomic) and angular momentum through a plastic impact.
+mod common;
+use common::close;
+
 use _core::dual::{Dual, Real, solve};
 use _core::multibody::dynamics::{Pose, equations_of_motion, mass_matrix};
 use _core::multibody::impact::{contact_rows, extended_mass, free_tree, solve_impact};
@@ -22,13 +25,6 @@ fn compass(radius: f64) -> (Tree, CoordinateMap) {
     map.set(0, &[(0, 1.0)], 0.0)
         .set(1, &[(1, 1.0), (0, -1.0)], 0.0);
     (tree, map)
-}
-
-fn close(a: f64, b: f64, tol: f64, what: &str) {
-    assert!(
-        (a - b).abs() <= tol * 1f64.max(a.abs()),
-        "{what}: {a} vs {b}"
-    );
 }
 
 #[test]

@@ -1,4 +1,5 @@
 //! Engine-level checks of the linked-rigid-body planar walker.
+mod common;
 use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
 use _core::models::planar::{
     FREE, HEELSTRIKE, KNEESTRIKE, LOCKED, PlanarParams, PlanarWalker, Segment,
@@ -15,26 +16,7 @@ fn mcgeer(hip_stiffness: f64) -> PlanarWalker {
 const X: [f64; 6] = [0.21, -0.15, -0.32, -0.35, 0.6, -0.1];
 
 fn fd_check(f: impl Fn(&[f64], &mut [f64]), jac: &[f64], x: &[f64], tol: f64) {
-    let n = x.len();
-    let h = 1e-6;
-    for j in 0..n {
-        let mut xp = x.to_vec();
-        let mut xm = x.to_vec();
-        xp[j] += h;
-        xm[j] -= h;
-        let mut fp = vec![0.0; n];
-        let mut fm = vec![0.0; n];
-        f(&xp, &mut fp);
-        f(&xm, &mut fm);
-        for i in 0..n {
-            let d = (fp[i] - fm[i]) / (2.0 * h);
-            assert!(
-                (d - jac[i * n + j]).abs() < tol,
-                "J[{i},{j}] = {} vs fd {d}",
-                jac[i * n + j]
-            );
-        }
-    }
+    common::fd_check(f, jac, x, x.len(), tol);
 }
 
 #[test]

@@ -1,5 +1,8 @@
 //! Engine-level checks of the 3-D walker: the planar limit, energy during a
 //! swing, momentum through heelstrike, exact Jacobians against differences.
+mod common;
+use common::fd_check;
+
 use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
 use _core::models::planar::{PlanarParams, PlanarWalker, Segment};
 use _core::models::walker3d::{HEELSTRIKE, Leg3D, SWING, Walker3D, Walker3DParams};
@@ -174,29 +177,6 @@ fn heelstrike_conserves_momentum_about_the_new_contact() {
             before[k],
             mirrored[k]
         );
-    }
-}
-
-fn fd_check(f: impl Fn(&[f64], &mut [f64]), jac: &[f64], x: &[f64], nin: usize, tol: f64) {
-    let n = x.len();
-    let h = 1e-6;
-    for j in 0..nin {
-        let mut xp = x.to_vec();
-        let mut xm = x.to_vec();
-        xp[j] += h;
-        xm[j] -= h;
-        let mut fp = vec![0.0; n];
-        let mut fm = vec![0.0; n];
-        f(&xp, &mut fp);
-        f(&xm, &mut fm);
-        for i in 0..n {
-            let d = (fp[i] - fm[i]) / (2.0 * h);
-            assert!(
-                (d - jac[i * n + j]).abs() < tol,
-                "J[{i},{j}] = {} vs fd {d}",
-                jac[i * n + j]
-            );
-        }
     }
 }
 

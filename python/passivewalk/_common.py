@@ -11,9 +11,9 @@ from typing import Any
 
 import numpy as np
 
-from ._validate import FloatArray
 from .gait import Gait
 from .models import Model
+from .sectionmap import SectionMap as SectionMap
 
 #: A gait handed to an analysis must be a fixed point to this residual.
 GAIT_RESIDUAL = 1e-7
@@ -101,41 +101,6 @@ def warn_outside_gaits(model: Model, param: str, values: Sequence[float], what: 
 
 def model_at(model: Model, param: str, value: float) -> Model:
     return model.replace(**{param: float(value)})
-
-
-class SectionMap:
-    """The ``strides``-fold stride map of one model in section coordinates."""
-
-    def __init__(self, model: Model, strides: int, rtol: float, atol: float) -> None:
-        self.model = model
-        self.strides = strides
-        self.rtol = rtol
-        self.atol = atol
-
-    def __call__(
-        self, z: FloatArray, jacobian: bool = False
-    ) -> tuple[FloatArray, FloatArray | None, float, FloatArray] | None:
-        """(next z, d next z / dz or None, total period, full end state), None if it fell."""
-        m = self.model
-        x = m.lift(z)
-        if not np.all(np.isfinite(x)):
-            return None  # no state of the section has these coordinates
-        jac = np.eye(m.dim) if jacobian else None
-        period = 0.0
-        for _ in range(self.strides):
-            s = m.stride(x, self.rtol, self.atol, jacobian=jacobian)
-            if not s.ok:
-                return None
-            if jac is not None:
-                assert s.jacobian is not None
-                jac = s.jacobian @ jac
-            period += s.period
-            x = s.state
-        z1 = m.project(x)
-        jz = None
-        if jac is not None:
-            jz = m.project_jacobian(x) @ jac @ m.lift_jacobian(z)
-        return z1, jz, period, x
 
 
 def gait_residual(model: Model, gait: Gait, rtol: float = 1e-12, atol: float = 1e-12) -> float:

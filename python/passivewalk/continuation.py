@@ -16,7 +16,7 @@ from ._validate import FloatArray
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model
 from .progress import resolve as resolve_progress
-from .results import Result
+from .results import Result, sort_eigenvalues
 
 
 @dataclass(frozen=True)
@@ -151,11 +151,6 @@ class Branch(Result):
             math.nan,
             point.state,
         )
-
-
-def _sort(ev: np.ndarray) -> np.ndarray:
-    ev = np.asarray(ev, dtype=complex)
-    return ev[np.lexsort((-ev.imag, -ev.real, -np.abs(ev)))]
 
 
 class _Problem:
@@ -408,7 +403,7 @@ def continuation(
         report(1000, 1000)
     us = np.array([pt.u for pt in points])
     states = np.array([model_at(base, param, float(uu[-1])).lift(uu[:-1]) for uu in us])
-    eig = np.array([_sort(np.linalg.eigvals(pt.jz)) for pt in points])
+    eig = np.array([sort_eigenvalues(np.linalg.eigvals(pt.jz)) for pt in points])
     return Branch(
         param=param,
         values=us[:, -1].copy(),
@@ -445,7 +440,7 @@ def _point(
         kind=kind,
         value=float(u[-1]),
         state=m.lift(u[:-1]),
-        eigenvalues=_sort(w),
+        eigenvalues=sort_eigenvalues(w),
         eigenvector=vec,
         index=index,
     )

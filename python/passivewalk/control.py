@@ -14,7 +14,7 @@ from ._common import SectionMap, check_gait, model_at
 from ._validate import FloatArray
 from .gait import Gait
 from .models import Model
-from .results import Result
+from .results import Result, sort_eigenvalues
 
 CONTROLS = ("impulse", "hip_stiffness")
 
@@ -172,7 +172,7 @@ def stabilize(
         raise ValueError(f"fd_step: the walker falls when {control} changes by {h}")
     b = (rp[0] - rm[0]) / (2 * h)
     gain = _ackermann(a, b, pl)
-    closed = np.linalg.eigvals(a - np.outer(b, gain))
+    closed = sort_eigenvalues(np.linalg.eigvals(a - np.outer(b, gain)))
     return Controller(
         control=control,
         nominal=u0,
@@ -180,7 +180,7 @@ def stabilize(
         A=a,
         B=b,
         target=z0,
-        open_loop_eigenvalues=np.linalg.eigvals(a),
+        open_loop_eigenvalues=sort_eigenvalues(np.linalg.eigvals(a)),
         closed_loop_eigenvalues=closed,
         gait=gait,
         model=model,

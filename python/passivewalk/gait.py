@@ -12,7 +12,8 @@ import numpy as np
 from . import _validate as v
 from ._validate import FloatArray
 from .models import Model
-from .results import Result
+from .results import Result, sort_eigenvalues
+from .sectionmap import SectionMap
 
 METHODS = ("variational", "fd")
 
@@ -31,12 +32,6 @@ class GaitNotFound(RuntimeError):
         self.reason = reason
         self.residual = residual
         self.state = state
-
-
-def _sort_by_modulus(ev: np.ndarray) -> np.ndarray:
-    ev = np.asarray(ev, dtype=complex)
-    order = np.lexsort((-ev.imag, -ev.real, -np.abs(ev)))
-    return ev[order]
 
 
 @dataclass(frozen=True)
@@ -132,8 +127,9 @@ class Gait(Result):
         }
 
 
-class _Map:
-    """The n-fold stride map in section coordinates, with Jacobians."""
+class _Map(SectionMap):
+    """The n-fold stride map in section coordinates, with Jacobians by the
+    variational method or central differences; a fall raises ``_Fell``."""
 
     def __init__(
         self,
@@ -145,31 +141,18 @@ class _Map:
         fd_step: float,
         t_max: float | None,
     ) -> None:
-        self.model = model
-        self.strides = strides
-        self.rtol = rtol
-        self.atol = atol
+        super().__init__(model, strides, rtol, atol, t_max)
         self.method = method
         self.fd_step = fd_step
-        self.t_max = t_max
 
-    def run(
+    def run(  # type: ignore[override]
         self, x0: FloatArray, jacobian: bool
     ) -> tuple[FloatArray, list[Any], FloatArray | None]:
         """(final state, steps, full Jacobian or None); raises _Fell."""
-        x = x0
-        steps = []
-        jac = np.eye(self.model.dim) if jacobian else None
-        for _ in range(self.strides):
-            s = self.model.stride(x, self.rtol, self.atol, t_max=self.t_max, jacobian=jacobian)
-            if not s.ok:
-                raise _Fell(s.reason)
-            if jacobian:
-                assert s.jacobian is not None and jac is not None
-                jac = s.jacobian @ jac
-            steps.append(s)
-            x = s.state
-        return x, steps, jac
+        r = super().run(x0, jacobian)
+        if r is None:
+            raise _Fell(self.reason)
+        return r
 
     def section(self, z: FloatArray, jacobian: bool) -> tuple[FloatArray, FloatArray | None]:
         """z -> next z, and d(next z)/dz when asked (by the chosen method)."""
@@ -368,8 +351,8 @@ def _gait_at(
     return Gait(
         state=x0,
         period=total,
-        eigenvalues=_sort_by_modulus(np.linalg.eigvals(jfull)),
-        section_eigenvalues=_sort_by_modulus(np.linalg.eigvals(jz)),
+        eigenvalues=sort_eigenvalues(np.linalg.eigvals(jfull)),
+        section_eigenvalues=sort_eigenvalues(np.linalg.eigvals(jz)),
         jacobian=jfull,
         section_jacobian=jz,
         residual=residual,

@@ -144,3 +144,11 @@ def step_from_dict(d: dict[str, Any]) -> Step:
         period_gradient=d["period_gradient"],
         rhs_evaluations=int(d["rhs_evaluations"]),
     )
+
+
+def sort_eigenvalues(ev: Any) -> np.ndarray:
+    """Eigenvalues in the one order every result uses: by modulus, largest
+    first; ties by real part, then imaginary part, largest first (so a
+    complex pair reads +i before -i)."""
+    ev = np.asarray(ev, dtype=complex)
+    return ev[np.lexsort((-ev.imag, -ev.real, -np.abs(ev)))]
