@@ -26,6 +26,18 @@ def as_vector(value: Any, name: str, size: int | None = None) -> FloatArray:
     return arr
 
 
+def as_vector_unchecked(value: Any, name: str) -> FloatArray:
+    """A contiguous float64 1-D array (ValueError naming ``name`` otherwise),
+    for calls whose engine checks the size and finiteness itself."""
+    try:
+        arr = np.ascontiguousarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name}: must be an array of numbers ({exc})") from None
+    if arr.ndim != 1:
+        raise ValueError(f"{name}: must be 1-D, got shape {arr.shape}")
+    return arr
+
+
 def as_matrix(value: Any, name: str, columns: int) -> FloatArray:
     """A finite, C-contiguous float64 2-D array with ``columns`` columns."""
     try:

@@ -10,7 +10,7 @@ import numpy as np
 from . import _core, asymptotics
 from . import _validate as v
 from ._validate import FloatArray
-from .results import Step, Strides, Trajectory, step_from_dict
+from .results import Step, Strides, Trajectory, step_from_result
 
 
 class Model:
@@ -96,11 +96,13 @@ class Model:
         jacobian: bool = False,
     ) -> Step:
         """One step from section state ``x`` to just after the next heelstrike."""
-        x = v.as_vector(x, "x", self.dim)
-        d = self._engine.stride(
+        # the engine checks the size and finiteness of x (ValueError naming
+        # "x"); only the conversion and the shape are checked here
+        x = v.as_vector_unchecked(x, "x")
+        r = self._engine.stride(
             x, v.tolerance(rtol, "rtol"), v.tolerance(atol, "atol"), t_max, method, jacobian
         )
-        return step_from_dict(d)
+        return step_from_result(r)
 
     def strides(
         self,

@@ -132,17 +132,18 @@ class Trajectory(Result):
         )
 
 
-def step_from_dict(d: dict[str, Any]) -> Step:
+def step_from_result(r: Any) -> Step:
+    """A Step from the engine's typed stride result."""
     return Step(
-        state=d["state"],
-        before_impact=d["before_impact"],
-        period=float(d["period"]),
-        status=str(d["status"]),
-        reason=str(d["reason"]),
-        events=tuple((float(t), str(k)) for t, k in d["events"]),
-        jacobian=d["jacobian"],
-        period_gradient=d["period_gradient"],
-        rhs_evaluations=int(d["rhs_evaluations"]),
+        state=r.state,
+        before_impact=r.before_impact,
+        period=r.period,
+        status=r.status,
+        reason=r.reason,
+        events=tuple(r.events),
+        jacobian=r.jacobian,
+        period_gradient=r.period_gradient,
+        rhs_evaluations=r.rhs_evaluations,
     )
 
 

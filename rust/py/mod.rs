@@ -110,6 +110,24 @@ fn vector<'a>(a: &'a PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<&'a [f64
     })
 }
 
+/// What one stride returned: the state just after the next heelstrike (or
+/// where the walker fell), the state just before it, the step time, the
+/// status ("ok" or "fell") and its reason, the events (time, kind), the
+/// section Jacobian and period gradient when asked for, the right-hand-side
+/// evaluations.
+#[pyclass(module = "passivewalk._core", frozen, get_all)]
+pub struct StrideResult {
+    state: Py<numpy::PyArray1<f64>>,
+    before_impact: Py<numpy::PyArray1<f64>>,
+    period: f64,
+    status: &'static str,
+    reason: String,
+    events: Vec<(f64, &'static str)>,
+    jacobian: Option<Py<numpy::PyArray2<f64>>>,
+    period_gradient: Option<Py<numpy::PyArray1<f64>>>,
+    rhs_evaluations: usize,
+}
+
 /// The model families the engine holds, each with its own extras.
 enum Family {
     Simplest(Simplest),
@@ -464,8 +482,7 @@ impl Engine {
         self.model().section_dim()
     }
 
-    /// One stride; returns a dict (state, before_impact, period, status, reason,
-    /// events, jacobian, period_gradient, rhs_evaluations).
+    /// One stride, as a [`StrideResult`].
     #[pyo3(signature = (x, rtol=1e-10, atol=1e-10, t_max=None, method="dop853", jacobian=false))]
     #[allow(clippy::too_many_arguments)]
     fn stride<'py>(
@@ -477,36 +494,36 @@ impl Engine {
         t_max: Option<f64>,
         method: &str,
         jacobian: bool,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    ) -> PyResult<StrideResult> {
         let opts = options(rtol, atol, t_max, method, jacobian, 0.0)?;
         let x0 = vector(&x, "x")?.to_vec();
         let model = self.model();
         let r = py.detach(|| shielded(|| hybrid::stride(model, &x0, &opts)))?;
         let n = model.state_dim();
-        let d = PyDict::new(py);
-        d.set_item("state", r.state.into_pyarray(py))?;
-        d.set_item("before_impact", r.before_impact.into_pyarray(py))?;
-        d.set_item("period", r.period)?;
-        d.set_item("status", r.status.label())?;
-        d.set_item("reason", r.status.reason())?;
-        let events: Vec<(f64, &str)> = r.events.iter().map(|e| (e.time, e.kind)).collect();
-        d.set_item("events", events)?;
-        d.set_item("rhs_evaluations", r.rhs_evaluations)?;
-        match r.jacobian {
-            Some(j) => {
-                let a = Array2::from_shape_vec((n, n), j)
-                    .map_err(|e| EngineError::new_err(e.to_string()))?;
-                d.set_item("jacobian", a.into_pyarray(py))?;
-            }
-            None => d.set_item("jacobian", py.None())?,
-        }
-        match r.period_gradient {
-            Some(g) if r.status == hybrid::Status::Ok => {
-                d.set_item("period_gradient", g.into_pyarray(py))?
-            }
-            _ => d.set_item("period_gradient", py.None())?,
-        }
-        Ok(d)
+        let jacobian = match r.jacobian {
+            Some(j) => Some(
+                Array2::from_shape_vec((n, n), j)
+                    .map_err(|e| EngineError::new_err(e.to_string()))?
+                    .into_pyarray(py)
+                    .unbind(),
+            ),
+            None => None,
+        };
+        let period_gradient = match r.period_gradient {
+            Some(g) if r.status == hybrid::Status::Ok => Some(g.into_pyarray(py).unbind()),
+            _ => None,
+        };
+        Ok(StrideResult {
+            state: r.state.into_pyarray(py).unbind(),
+            before_impact: r.before_impact.into_pyarray(py).unbind(),
+            period: r.period,
+            status: r.status.label(),
+            reason: r.status.reason().to_string(),
+            events: r.events.iter().map(|e| (e.time, e.kind)).collect(),
+            jacobian,
+            period_gradient,
+            rhs_evaluations: r.rhs_evaluations,
+        })
     }
 
     /// Strides from every row of `X` in parallel with the GIL released;
@@ -745,6 +762,7 @@ impl Engine {
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Engine>()?;
+    m.add_class::<StrideResult>()?;
     m.add("EngineError", m.py().get_type::<EngineError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     // codes the core returns, so Python never matches magic numbers
