@@ -148,3 +148,22 @@ def test_a_fold_is_located_where_the_eigenvalue_is_plus_one():
     # past the fold the branch comes back on the other (unstable) side
     assert b.states[-1][0] < 0 and b.values[-1] > 0 and not b.stable[-1]
     assert np.all(b.stable[b.states[:, 0] > 0.01])
+
+
+def test_continuation_starts_at_and_stops_at_a_parameter_bound():
+    # a hip spring of stiffness 0 is a bound: the parameter derivative is
+    # one-sided there, and a branch walking into the bound says so
+    walker = pw.Simplest(0.009)
+    gait = pw.find_gait(walker, "long")
+    up = pw.continuation(walker, gait, "hip_stiffness", stop=0.01, max_points=20)
+    assert up.values[-1] >= 0.01 - 1e-12
+    # each point is a fixed point of its model
+    k = float(up.values[-1])
+    g = pw.find_gait(walker.replace(hip_stiffness=k), up.states[-1])
+    np.testing.assert_allclose(g.state, up.states[-1], atol=1e-8)
+    # the planar walkers' springs cannot be negative
+    start = pw.Walker2D.compass_goswami().replace(hip_stiffness=0.5)
+    g0 = pw.find_gait(start, pw.find_gait(pw.Walker2D.compass_goswami(), "reference").state)
+    down = pw.continuation(start, g0, "hip_stiffness", stop=-1.0, max_points=80)
+    assert "bound of hip_stiffness" in down.end_reason
+    assert 0.0 <= down.values[-1] < 1e-4

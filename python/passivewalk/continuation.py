@@ -159,31 +159,52 @@ class _Problem:
     def __init__(self, model: Model, param: str, strides: int, rtol: float, atol: float) -> None:
         self.model = model
         self.param = param
+        #: why the last parameter value asked for had no model ("" if none)
+        self.outside = ""
         self.strides = strides
         self.rtol = rtol
         self.atol = atol
 
-    def map(self, p: float) -> SectionMap:
-        return SectionMap(model_at(self.model, self.param, p), self.strides, self.rtol, self.atol)
+    def map(self, p: float) -> SectionMap | None:
+        """The section map at parameter value ``p``; None where the model
+        does not exist (e.g. a negative stiffness: the branch's bound)."""
+        try:
+            model = model_at(self.model, self.param, p)
+        except ValueError as exc:
+            self.outside = str(exc)
+            return None
+        return SectionMap(model, self.strides, self.rtol, self.atol)
+
+    def _apply(self, p: float, z: FloatArray, jacobian: bool = False) -> Any:
+        m = self.map(p)
+        return None if m is None else m(z, jacobian)
 
     def residual(self, u: FloatArray) -> FloatArray | None:
-        r = self.map(float(u[-1]))(u[:-1])
+        r = self._apply(float(u[-1]), u[:-1])
         return None if r is None else r[0] - u[:-1]
 
     def jacobian(self, u: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, float] | None:
         """(F, dF/du (k x k+1), J_z, period), None when the walker fell."""
         z, p = u[:-1], float(u[-1])
-        r = self.map(p)(z, True)
+        r = self._apply(p, z, True)
         if r is None:
             return None
         z1, jz, period, _ = r
         assert jz is not None
         h = 1e-6 * max(abs(p), 1e-3)
-        rp = self.map(p + h)(z)
-        rm = self.map(p - h)(z)
-        if rp is None or rm is None:
-            return None
-        fp = (rp[0] - rm[0]) / (2 * h)
+        rp = self._apply(p + h, z)
+        rm = self._apply(p - h, z)
+        if rp is not None and rm is not None:
+            fp = (rp[0] - rm[0]) / (2 * h)
+        else:
+            # at a bound of the parameter (a stiffness of 0): a second-order
+            # one-sided difference into the side where the model exists
+            side = 1.0 if rm is None else -1.0
+            r1 = self._apply(p + side * h, z)
+            r2 = self._apply(p + 2 * side * h, z)
+            if r1 is None or r2 is None:
+                return None
+            fp = side * (-3 * z1 + 4 * r1[0] - r2[0]) / (2 * h)
         k = z.shape[0]
         d = np.hstack([jz - np.eye(k), fp[:, None]])
         return z1 - z, d, jz, period
@@ -373,6 +394,8 @@ def continuation(
             h /= 2
             if h < min_step:
                 end = f"step below min_step at {param} = {a.u[-1]:.10g} (the walker falls or the corrector fails)"
+                if prob.outside:
+                    end = f"reached the bound of {param} at {a.u[-1]:.10g} ({prob.outside})"
                 break
             continue
         u, j, its = r
