@@ -201,3 +201,21 @@ def test_the_analyses_run_on_the_3d_walker():
     # models pickle (rebuilt from their parameters on a worker)
     w2 = pickle.loads(pickle.dumps(w))
     np.testing.assert_array_equal(w2.stride(g.state).state, one)
+
+
+def test_3d_walkers_and_their_results_go_to_files_and_back(tmp_path):
+    w = pw.Walker3D.mcgeer(hip_stiffness=0.1)
+    g = pw.find_gait(w, "reference")
+    f = tmp_path / "mcgeer3d.toml"
+    f.write_text(w.to_toml())
+    w2 = pw.load_model(f)
+    assert w2.params == w.params
+    np.testing.assert_array_equal(w2.stride(g.state).state, w.stride(g.state).state)
+    # a leg given by radii of gyration round-trips too
+    w3 = pw.Walker3D.from_planar(planar_walker(), hip_spacing=0.05, radii=(0.33, 0.06))
+    (tmp_path / "planar3d.toml").write_text(w3.to_toml())
+    assert pw.load_model(tmp_path / "planar3d.toml").params == w3.params
+    g.save(tmp_path / "gait.json")
+    back = pw.load(tmp_path / "gait.json")
+    np.testing.assert_array_equal(back.state, g.state)
+    assert back.model.params == w.params

@@ -37,6 +37,7 @@ import numpy as np
 from ._core import __version__
 from .models import Model, RimlessWheel, Simplest
 from .planar import Segment, Walker2D
+from .walker3d import Leg3D, Walker3D
 
 FORMAT = "passivewalk-result"
 FORMAT_VERSION = 1
@@ -45,6 +46,7 @@ MODEL_KINDS: dict[str, type[Model]] = {
     "Simplest": Simplest,
     "RimlessWheel": RimlessWheel,
     "Walker2D": Walker2D,
+    "Walker3D": Walker3D,
 }
 
 #: meanings of the integer codes of coded arrays, per result type and field
@@ -67,6 +69,16 @@ def model_to_dict(model: Model) -> dict[str, Any]:
     for k, val in model.params.items():
         if isinstance(val, Segment):
             params[k] = {f.name: float(getattr(val, f.name)) for f in dataclasses.fields(Segment)}
+        elif isinstance(val, Leg3D):
+            leg: dict[str, Any] = {
+                n: float(getattr(val, n))
+                for n in ("mass", "length", "com", "com_forward", "com_outward")
+            }
+            if val.inertia is None:
+                leg["radii"] = [float(x) for x in val.radii]
+            else:
+                leg["inertia"] = [[float(x) for x in row] for row in val.inertia]
+            params[k] = leg
         elif val is None:
             continue  # a straight walker's shank
         elif isinstance(val, (bool, np.bool_)):
@@ -76,7 +88,7 @@ def model_to_dict(model: Model) -> dict[str, Any]:
         else:
             params[k] = float(val)
     d: dict[str, Any] = {"kind": kind, "params": params}
-    if isinstance(model, Walker2D):
+    if isinstance(model, (Walker2D, Walker3D)):
         if model.reference_gait is not None:
             d["reference_gait"] = [float(x) for x in model.reference_gait]
         if model.source:
@@ -101,6 +113,17 @@ def model_from_dict(d: Any) -> Model:
                 except TypeError as exc:
                     raise ValueError(f"{seg}: {exc}") from None
         params.setdefault("shank", None)
+    if cls is Walker3D and isinstance(params.get("leg"), dict):
+        leg = dict(params["leg"])
+        if "radii" in leg:
+            leg["radii"] = tuple(float(x) for x in leg["radii"])
+        if "inertia" in leg:
+            leg["inertia"] = tuple(tuple(float(x) for x in row) for row in leg["inertia"])
+        try:
+            params["leg"] = Leg3D(**leg)
+        except TypeError as exc:
+            raise ValueError(f"leg: {exc}") from None
+    if cls in (Walker2D, Walker3D):
         if "reference_gait" in d:
             params["reference_gait"] = tuple(float(x) for x in d["reference_gait"])
         if "source" in d:
@@ -113,7 +136,7 @@ def model_from_dict(d: Any) -> Model:
 
 def model_units(model: Model | None) -> dict[str, str]:
     """The unit system of ``model``: time, length, energy, angle."""
-    si = isinstance(model, Walker2D) and model.gravity() != 1.0
+    si = isinstance(model, (Walker2D, Walker3D)) and model.gravity() != 1.0
     if si:
         return {"system": "SI", "time": "s", "length": "m", "energy": "J", "angle": "rad"}
     # l: leg length (spoke length for the rimless wheel), M: hip (total) mass

@@ -58,6 +58,25 @@ _PARAM_NOTES: dict[str, dict[str, str]] = {
         "hip_damping": "{torque} {time} per rad",
         "lock_knees": "hold both knees at the stop all step",
     },
+    "Walker3D": {
+        "slope": "rad",
+        "hip_mass": "{mass}",
+        "hip_spacing": "{length}, between the legs' hips along the axle",
+        "foot_radius": "{length}, disk feet",
+        "gravity": "{gravity}",
+        "hip_stiffness": "{torque} per rad, between the legs' pitches",
+        "hip_damping": "{torque} {time} per rad",
+        "steering_damping": "{torque} {time} per rad, on the heading",
+    },
+}
+_LEG_NOTES = {
+    "mass": "{mass}",
+    "length": "{length}",
+    "com": "{length}, centre of mass down the leg from its hip end",
+    "com_forward": "{length}, centre of mass ahead of the leg axis",
+    "com_outward": "{length}, centre of mass away from the midline",
+    "radii": "{length}, radii of gyration: fore-aft, pitch, twist",
+    "inertia": "{mass} {length}^2, about the centre of mass, right leg's frame",
 }
 _SEGMENT_NOTES = {
     "mass": "{mass}",
@@ -120,8 +139,9 @@ def to_toml(model: Model) -> str:
             lines.append(_line(k, val, notes.get(k, "").format(**sub)))
     for name, seg in tables:
         lines += ["", f"[params.{name}]"]
+        table_notes = _LEG_NOTES if kind == "Walker3D" else _SEGMENT_NOTES
         for k, val in seg.items():
-            lines.append(_line(k, val, _SEGMENT_NOTES.get(k, "").format(**sub)))
+            lines.append(_line(k, val, table_notes.get(k, "").format(**sub)))
     if "reference_gait" in d:
         names = ", ".join(model.state_names)
         lines += ["", "[gait]", _line("guess", d["reference_gait"], f"({names})")]
@@ -138,7 +158,9 @@ def model_from_toml(text: str, where: str = "model file") -> Model:
     if unknown:
         raise ValueError(f"{where}: unknown keys {sorted(unknown)}; known: {sorted(_TOP_KEYS)}")
     if "kind" not in doc:
-        raise ValueError(f'{where}: needs kind = "Simplest", "RimlessWheel" or "Walker2D"')
+        raise ValueError(
+            f'{where}: needs kind = "Simplest", "RimlessWheel", "Walker2D" or "Walker3D"'
+        )
     d: dict[str, Any] = {"kind": doc["kind"], "params": dict(doc.get("params", {}))}
     if "source" in doc:
         d["source"] = doc["source"]
@@ -146,8 +168,10 @@ def model_from_toml(text: str, where: str = "model file") -> Model:
     if not isinstance(gait, dict) or set(gait) - {"guess"}:
         raise ValueError(f"{where}: [gait] takes only guess = [...]")
     if "guess" in gait:
-        if doc["kind"] != "Walker2D":
-            raise ValueError(f"{where}: a gait guess is supported for Walker2D files only")
+        if doc["kind"] not in ("Walker2D", "Walker3D"):
+            raise ValueError(
+                f"{where}: a gait guess is supported for Walker2D and Walker3D files only"
+            )
         d["reference_gait"] = gait["guess"]
     model = model_from_dict(d)
     declared = doc.get("units")
