@@ -9,6 +9,26 @@ __version__: str
 
 class EngineError(Exception): ...
 
+class StrideResult:
+    @property
+    def state(self) -> NDArray[np.float64]: ...
+    @property
+    def before_impact(self) -> NDArray[np.float64]: ...
+    @property
+    def period(self) -> float: ...
+    @property
+    def status(self) -> str: ...
+    @property
+    def reason(self) -> str: ...
+    @property
+    def events(self) -> list[tuple[float, str]]: ...
+    @property
+    def jacobian(self) -> NDArray[np.float64] | None: ...
+    @property
+    def period_gradient(self) -> NDArray[np.float64] | None: ...
+    @property
+    def rhs_evaluations(self) -> int: ...
+
 class Engine:
     @staticmethod
     def simplest(
@@ -75,7 +95,7 @@ class Engine:
         t_max: float | None = None,
         method: str = "dop853",
         jacobian: bool = False,
-    ) -> dict[str, Any]: ...
+    ) -> StrideResult: ...
     def strides(
         self,
         xs: NDArray[np.float64],
@@ -114,3 +134,12 @@ def bifurcation_sweep(
     t_max: float | None = None,
     method: str = "dop853",
 ) -> tuple[NDArray[np.float64], NDArray[np.int64], list[str]]: ...
+
+#: status codes of a stride in a batch (``Strides.codes``)
+STRIDE_OK: int
+STRIDE_FELL: int
+STRIDE_FAILED: int
+#: modes of a planar kneed walker's step: swing knee held at its stop, free, locked
+PLANAR_KNEE_HELD: int
+PLANAR_KNEE_FREE: int
+PLANAR_KNEE_LOCKED: int

@@ -67,20 +67,18 @@ def model_to_dict(model: Model) -> dict[str, Any]:
         raise ValueError(f"model: cannot describe a {kind} (known: {sorted(MODEL_KINDS)})")
     params: dict[str, Any] = {}
     for k, val in model.params.items():
-        if isinstance(val, Leg3D):
-            params[k] = {
-                "mass": float(val.mass),
-                "length": float(val.length),
-                "com": float(val.com),
-                "com_forward": float(val.com_forward),
-                "com_outward": float(val.com_outward),
-                "radii": [float(x) for x in val.radii],
-                "inertia": None
-                if val.inertia is None
-                else [[float(x) for x in row] for row in val.inertia],
-            }
-        elif isinstance(val, Segment):
+        if isinstance(val, Segment):
             params[k] = {f.name: float(getattr(val, f.name)) for f in dataclasses.fields(Segment)}
+        elif isinstance(val, Leg3D):
+            leg: dict[str, Any] = {
+                n: float(getattr(val, n))
+                for n in ("mass", "length", "com", "com_forward", "com_outward")
+            }
+            if val.inertia is None:
+                leg["radii"] = [float(x) for x in val.radii]
+            else:
+                leg["inertia"] = [[float(x) for x in row] for row in val.inertia]
+            params[k] = leg
         elif val is None:
             continue  # a straight walker's shank
         elif isinstance(val, (bool, np.bool_)):
@@ -115,21 +113,17 @@ def model_from_dict(d: Any) -> Model:
                 except TypeError as exc:
                     raise ValueError(f"{seg}: {exc}") from None
         params.setdefault("shank", None)
-        if "reference_gait" in d:
-            params["reference_gait"] = tuple(float(x) for x in d["reference_gait"])
-        if "source" in d:
-            params["source"] = str(d["source"])
-    if cls is Walker3D:
-        leg = params.get("leg")
-        if isinstance(leg, dict):
-            leg = dict(leg)
-            leg["radii"] = tuple(float(x) for x in leg.get("radii", (0.327, 0.327, 0.059)))
-            if leg.get("inertia") is not None:
-                leg["inertia"] = tuple(tuple(float(x) for x in row) for row in leg["inertia"])
-            try:
-                params["leg"] = Leg3D(**leg)
-            except TypeError as exc:
-                raise ValueError(f"leg: {exc}") from None
+    if cls is Walker3D and isinstance(params.get("leg"), dict):
+        leg = dict(params["leg"])
+        if "radii" in leg:
+            leg["radii"] = tuple(float(x) for x in leg["radii"])
+        if "inertia" in leg:
+            leg["inertia"] = tuple(tuple(float(x) for x in row) for row in leg["inertia"])
+        try:
+            params["leg"] = Leg3D(**leg)
+        except TypeError as exc:
+            raise ValueError(f"leg: {exc}") from None
+    if cls in (Walker2D, Walker3D):
         if "reference_gait" in d:
             params["reference_gait"] = tuple(float(x) for x in d["reference_gait"])
         if "source" in d:
@@ -142,7 +136,7 @@ def model_from_dict(d: Any) -> Model:
 
 def model_units(model: Model | None) -> dict[str, str]:
     """The unit system of ``model``: time, length, energy, angle."""
-    si = isinstance(model, Walker2D) and model.gravity() != 1.0
+    si = isinstance(model, (Walker2D, Walker3D)) and model.gravity() != 1.0
     if si:
         return {"system": "SI", "time": "s", "length": "m", "energy": "J", "angle": "rad"}
     # l: leg length (spoke length for the rimless wheel), M: hip (total) mass

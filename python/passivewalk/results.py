@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from . import _core
 from ._validate import FloatArray
 
 if TYPE_CHECKING:
@@ -90,15 +91,13 @@ class Strides(Result):
 
     @property
     def ok(self) -> np.ndarray:
-        return np.asarray(self.codes == 0)
+        return np.asarray(self.codes == _core.STRIDE_OK)
 
     def __len__(self) -> int:
         return int(self.periods.shape[0])
 
     def __repr__(self) -> str:
-        return (
-            f"Strides(n={len(self)}, ok={int(self.ok.sum())}, fell={int((self.codes == 1).sum())})"
-        )
+        return f"Strides(n={len(self)}, ok={int(self.ok.sum())}, fell={int((self.codes == _core.STRIDE_FELL).sum())})"
 
 
 @dataclass(frozen=True)
@@ -133,15 +132,24 @@ class Trajectory(Result):
         )
 
 
-def step_from_dict(d: dict[str, Any]) -> Step:
+def step_from_result(r: Any) -> Step:
+    """A Step from the engine's typed stride result."""
     return Step(
-        state=d["state"],
-        before_impact=d["before_impact"],
-        period=float(d["period"]),
-        status=str(d["status"]),
-        reason=str(d["reason"]),
-        events=tuple((float(t), str(k)) for t, k in d["events"]),
-        jacobian=d["jacobian"],
-        period_gradient=d["period_gradient"],
-        rhs_evaluations=int(d["rhs_evaluations"]),
+        state=r.state,
+        before_impact=r.before_impact,
+        period=r.period,
+        status=r.status,
+        reason=r.reason,
+        events=tuple(r.events),
+        jacobian=r.jacobian,
+        period_gradient=r.period_gradient,
+        rhs_evaluations=r.rhs_evaluations,
     )
+
+
+def sort_eigenvalues(ev: Any) -> np.ndarray:
+    """Eigenvalues in the one order every result uses: by modulus, largest
+    first; ties by real part, then imaginary part, largest first (so a
+    complex pair reads +i before -i)."""
+    ev = np.asarray(ev, dtype=complex)
+    return ev[np.lexsort((-ev.imag, -ev.real, -np.abs(ev)))]
