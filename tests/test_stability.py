@@ -417,3 +417,28 @@ def test_a_stable_3d_gait_found_by_the_search():
     assert float(np.max(np.abs(x - g.state))) < d0 / 100
     # the same walker with McGeer's hip spring (k = 0.1) instead is unstable
     assert not pw.find_gait(m.replace(hip_stiffness=0.1), g.state).stable
+
+
+def test_search_on_the_simplest_walker_finds_its_stable_gaits():
+    # the long gait is stable below the period doubling at slope 0.0151 and
+    # unstable above it: the search must see both
+    m = pw.Simplest(0.009)
+    g = pw.find_gait(m, "long")
+    calls = []
+    s = pw.search_stable_gaits(
+        m,
+        g,
+        {"slope": (0.005, 0.0165)},
+        12,
+        chunk=5,
+        refine=1,
+        progress=lambda d, t: calls.append((d, t)),
+    )
+    assert s.found.all()
+    np.testing.assert_array_equal(s.stable, s.samples[:, 0] < PD1)
+    assert 0 < s.stable.sum() < 12
+    for i in (0, 5):
+        ref = pw.find_gait(pw.Simplest(float(s.samples[i, 0])), "long")
+        assert s.max_abs_eigenvalue[i] == pytest.approx(ref.max_abs_eigenvalue, rel=1e-9)
+    assert calls[-1] == (12, 12) and [c[0] for c in calls[:3]] == [5, 10, 12]
+    assert "stable gaits: " in s.report() and "(none found)" not in s.report()
