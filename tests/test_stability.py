@@ -102,6 +102,9 @@ def test_study_bad_input(mcgeer, mcgeer_gait):
         pw.parameter_study(mcgeer, mcgeer_gait, "slope", [0.03, float("nan")])
     with pytest.raises(ValueError, match="values_or_stop"):
         pw.parameter_study(mcgeer, mcgeer_gait, "slope", 0.032)
+    for bad in (["a"], "0.05", [[0.03, 0.04]], []):
+        with pytest.raises(ValueError, match="values_or_stop"):
+            pw.parameter_study(mcgeer, mcgeer_gait, "slope", bad)
     with pytest.raises(ValueError, match="gait"):
         pw.parameter_study(mcgeer.replace(slope=0.05), mcgeer_gait, "slope", 0.06)
 

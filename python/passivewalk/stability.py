@@ -191,12 +191,15 @@ def parameter_study(
     tol = v.tolerance(tol, "tol")
     max_points = v.positive_int(max_points, "max_points")
     p0 = param_value(model, param)
-    arr = (
-        np.atleast_1d(np.asarray(values_or_stop, dtype=float))
-        if not isinstance(values_or_stop, str)
-        else None
-    )
-    if arr is None or arr.size == 0 or not np.all(np.isfinite(arr)):
+    try:
+        arr = (
+            None
+            if isinstance(values_or_stop, str)
+            else np.atleast_1d(np.asarray(values_or_stop, dtype=float))
+        )
+    except (TypeError, ValueError):
+        arr = None
+    if arr is None or arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)):
         raise ValueError(
             f"values_or_stop: must be a number or an array of finite numbers, got {values_or_stop!r}"
         )
