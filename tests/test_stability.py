@@ -418,6 +418,12 @@ def test_a_stable_3d_gait_found_by_the_search():
         assert s.ok
         x = s.state
     assert float(np.max(np.abs(x - g.state))) < d0 / 100
+    # its slowest mode is heading's (near -1 on the mirrored one-step map)
+    w, vecs = np.linalg.eig(g.section_jacobian)
+    i = int(np.argmax(np.abs(w)))
+    vec = np.abs(vecs[:, i]) / np.max(np.abs(vecs[:, i]))
+    assert w[i].real < 0 and abs(w[i].imag) < 1e-12
+    assert vec[0] == 1.0 and np.all(vec[1:] < 0.2)
     # the same walker with McGeer's hip spring (k = 0.1) instead is unstable
     assert not pw.find_gait(m.replace(hip_stiffness=0.1), g.state).stable
 
