@@ -64,12 +64,10 @@ struct DiskFrame<G: Geometry<T>, T: Real> {
     up: G::V,
 }
 
-/// Per-body output of the backward pass: load transmitted across each
-/// body's joint (moment about its origin, force), and the joint forces.
-pub struct Loads<G: Geometry<T>, T: Real> {
-    pub moment: [G::W; MAX_BODIES],
-    pub force: [G::V; MAX_BODIES],
-    /// Generalised forces on the joint variables.
+/// Output of the backward pass: the generalised forces on the joint
+/// variables (the loads transmitted across each joint, projected on its
+/// motion; for a locked joint, its constraint torque).
+pub struct Loads<T: Real> {
     pub tau: [T; MAX_VARS],
 }
 
@@ -262,12 +260,7 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
     /// velocity-product terms), with gravity `gravity` (world vector, None:
     /// none) entering as an upward acceleration of the base.
     #[inline(always)]
-    pub fn inverse_dynamics(
-        &self,
-        sd: Option<&[T]>,
-        sdd: &[T],
-        gravity: Option<G::V>,
-    ) -> Loads<G, T> {
+    pub fn inverse_dynamics(&self, sd: Option<&[T]>, sdd: &[T], gravity: Option<G::V>) -> Loads<T> {
         self.inverse_dynamics_opt(sd, Some(sdd), gravity)
     }
 
@@ -279,7 +272,7 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
         sd: Option<&[T]>,
         sdd: Option<&[T]>,
         gravity: Option<G::V>,
-    ) -> Loads<G, T> {
+    ) -> Loads<T> {
         let tree = self.tree;
         let nb = tree.bodies.len();
         let nbase = self.nbase;
@@ -366,7 +359,7 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
         for i in 1..nb {
             tau[nbase + i - 1] = G::dot_w(self.axis[i], moment[i]);
         }
-        Loads { moment, force, tau }
+        Loads { tau }
     }
 
     /// Kinetic energy at joint rates `sd`.
