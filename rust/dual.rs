@@ -256,6 +256,7 @@ pub fn solve3<T: Real>(a: &[T], b: &mut [T]) -> bool {
 /// Solve A x = b in place for a symmetric positive definite N x N matrix A
 /// (row-major; a mass matrix) by an LDL^T factorisation without pivoting.
 /// Returns false when a pivot is not positive (A is not positive definite).
+#[inline(always)]
 pub fn solve_spd<T: Real, const N: usize>(a: &mut [T], b: &mut [T]) -> bool {
     // factor in place: L below the diagonal (unit diagonal implied), D on it
     for j in 0..N {

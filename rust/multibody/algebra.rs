@@ -179,6 +179,7 @@ impl<T: Real + Send + Sync + 'static> Geometry<T> for Space {
     fn rotate_w(r: &[[T; 3]; 3], l: &C3) -> [T; 3] {
         Self::rotate_v(r, l)
     }
+    #[inline(always)]
     fn turn(r: &[[T; 3]; 3], axis: &C3, angle: T) -> [[T; 3]; 3] {
         let (s, co) = angle.sin_cos();
         // about a coordinate axis (every joint of the walkers): only two of
@@ -249,6 +250,7 @@ impl<T: Real + Send + Sync + 'static> Geometry<T> for Space {
     fn zero_j() -> [[T; 3]; 3] {
         [[c(0.0); 3]; 3]
     }
+    #[inline(always)]
     fn body_moment(r: &[[T; 3]; 3], inertia: &[C3; 3], mass: f64, cv: [T; 3]) -> [[T; 3]; 3] {
         // R I R^T
         let mut ri = [[c::<T>(0.0); 3]; 3];
@@ -280,6 +282,7 @@ impl<T: Real + Send + Sync + 'static> Geometry<T> for Space {
         }
         o
     }
+    #[inline(always)]
     fn shift_j(jm: [[T; 3]; 3], m: T, h: [T; 3], d: [T; 3]) -> [[T; 3]; 3] {
         // J + m (|d|^2 E - d d^T) + 2 (d.h) E - d h^T - h d^T
         let dd = Self::dot_v(d, d);
