@@ -451,3 +451,61 @@ def test_search_on_the_simplest_walker_finds_its_stable_gaits():
         assert s.max_abs_eigenvalue[i] == pytest.approx(ref.max_abs_eigenvalue, rel=1e-9)
     assert calls[-1] == (12, 12) and [c[0] for c in calls[:3]] == [5, 10, 12]
     assert "stable gaits: " in s.report() and "(none found)" not in s.report()
+
+
+def test_the_stable_3d_gait_is_stable_for_the_independent_model_too():
+    # benches/walker3d_numpy.py + walker3d_reference.py: the same walker
+    # derived by Kane's method in SymPy, integrated by SciPy (shares no code
+    # with the engine; see tests/test_walker3d_oracle.py)
+    import sys
+    from pathlib import Path
+
+    pytest.importorskip("scipy")
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benches"))
+    import walker3d_numpy as gen
+    from walker3d_reference import Walker3DReference
+
+    m = pw.Walker3D.mcgeer(hip_stiffness=0.68).replace(
+        **{
+            "leg.com": 0.416,
+            "leg.com_forward": -0.005,
+            "leg.com_outward": 0.024,
+            "hip_mass": 1.2,
+            "leg.mass": 3.0,
+        }
+    )
+    g = pw.find_gait(m, [-0.6467, 0.01715, 0.2584, -0.2436, 0.125, -0.0782, -0.3462, -0.1787])
+    p, leg = m.params, m.leg
+    ref = Walker3DReference(
+        gen.parameters(
+            m=leg.mass,
+            m_h=p["hip_mass"],
+            length=leg.length,
+            R=p["foot_radius"],
+            h=p["hip_spacing"],
+            g=p["gravity"],
+            gamma=p["slope"],
+            k=p["hip_stiffness"],
+            c=p["hip_damping"],
+            c_s=p["steering_damping"],
+            com=leg.com,
+            com_forward=leg.com_forward,
+            com_outward=leg.com_outward,
+            inertia=leg.inertia_matrix(),
+        )
+    )
+    y, period, _ = ref.stride(g.state, 1e-11)
+    assert np.max(np.abs(y[:8] - g.state)) < 1e-9 and abs(period - g.period) < 1e-9
+    z0 = m.project(g.state)
+    jac = np.empty((7, 7))
+    h = 1e-6
+    for i in range(7):
+        zp, zm = z0.copy(), z0.copy()
+        zp[i] += h
+        zm[i] -= h
+        fp = m.project(ref.stride(m.lift(zp), 1e-11)[0][:8])
+        fm = m.project(ref.stride(m.lift(zm), 1e-11)[0][:8])
+        jac[:, i] = (fp - fm) / (2 * h)
+    theirs = np.sort(np.abs(np.linalg.eigvals(jac)))[::-1]
+    np.testing.assert_allclose(theirs, np.sort(np.abs(g.section_eigenvalues))[::-1], atol=1e-6)
+    assert theirs[0] < 1.0
