@@ -22,33 +22,16 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-import walker3d_numpy as gen
 from scipy.integrate import solve_ivp
 from scipy_reference import best_of
-from walker3d_reference import Walker3DReference
+from walker3d_reference import Walker3DReference, parameters_of
 
 import passivewalk as pw
 
 
 def reference_params(walker: pw.Walker3D) -> dict:
     """The engine walker's parameters for the independent model."""
-    p, leg = walker.params, walker.leg
-    return gen.parameters(
-        m=leg.mass,
-        m_h=p["hip_mass"],
-        length=leg.length,
-        R=p["foot_radius"],
-        h=p["hip_spacing"],
-        g=p["gravity"],
-        gamma=p["slope"],
-        k=p["hip_stiffness"],
-        c=p["hip_damping"],
-        c_s=p["steering_damping"],
-        com=leg.com,
-        com_forward=leg.com_forward,
-        com_outward=leg.com_outward,
-        inertia=leg.inertia_matrix(),
-    )
+    return parameters_of(walker)
 
 
 def main() -> None:

@@ -335,3 +335,25 @@ class Walker3DReference:
             # the acceptance switched off with the foot above the slope: not a crossing
         new = self.heelstrike(y)
         return (new if full else new[:8]), t0, nfev
+
+
+def parameters_of(walker: object) -> dict:
+    """The independent model's parameters for a ``passivewalk.Walker3D``
+    (only its parameters are taken from the engine's model)."""
+    p, leg = walker.params, walker.leg  # type: ignore[attr-defined]
+    return gen.parameters(
+        m=leg.mass,
+        m_h=p["hip_mass"],
+        length=leg.length,
+        R=p["foot_radius"],
+        h=p["hip_spacing"],
+        g=p["gravity"],
+        gamma=p["slope"],
+        k=p["hip_stiffness"],
+        c=p["hip_damping"],
+        c_s=p["steering_damping"],
+        com=leg.com,
+        com_forward=leg.com_forward,
+        com_outward=leg.com_outward,
+        inertia=leg.inertia_matrix(),
+    )

@@ -21,29 +21,11 @@ import passivewalk as pw
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benches"))
 
 import walker3d_numpy as gen  # noqa: E402
-from walker3d_reference import Walker3DReference  # noqa: E402
+from walker3d_reference import Walker3DReference, parameters_of  # noqa: E402
 
 
 def reference_of(walker: pw.Walker3D) -> Walker3DReference:
-    p, leg = walker.params, walker.leg
-    return Walker3DReference(
-        gen.parameters(
-            m=leg.mass,
-            m_h=p["hip_mass"],
-            length=leg.length,
-            R=p["foot_radius"],
-            h=p["hip_spacing"],
-            g=p["gravity"],
-            gamma=p["slope"],
-            k=p["hip_stiffness"],
-            c=p["hip_damping"],
-            c_s=p["steering_damping"],
-            com=leg.com,
-            com_forward=leg.com_forward,
-            com_outward=leg.com_outward,
-            inertia=leg.inertia_matrix(),
-        )
-    )
+    return Walker3DReference(parameters_of(walker))
 
 
 # a symmetric positive definite inertia with every product of inertia nonzero

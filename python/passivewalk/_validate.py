@@ -11,21 +11,6 @@ from numpy.typing import NDArray
 FloatArray = NDArray[np.float64]
 
 
-def as_vector(value: Any, name: str, size: int | None = None) -> FloatArray:
-    """A finite, contiguous float64 1-D array, or ValueError naming ``name``."""
-    try:
-        arr = np.ascontiguousarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name}: must be an array of numbers ({exc})") from None
-    if arr.ndim != 1:
-        raise ValueError(f"{name}: must be 1-D, got shape {arr.shape}")
-    if size is not None and arr.shape[0] != size:
-        raise ValueError(f"{name}: must have {size} entries, got {arr.shape[0]}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: must be finite, got {arr.tolist()}")
-    return arr
-
-
 def as_vector_unchecked(value: Any, name: str) -> FloatArray:
     """A contiguous float64 1-D array (ValueError naming ``name`` otherwise),
     for calls whose engine checks the size and finiteness itself."""
@@ -35,6 +20,16 @@ def as_vector_unchecked(value: Any, name: str) -> FloatArray:
         raise ValueError(f"{name}: must be an array of numbers ({exc})") from None
     if arr.ndim != 1:
         raise ValueError(f"{name}: must be 1-D, got shape {arr.shape}")
+    return arr
+
+
+def as_vector(value: Any, name: str, size: int | None = None) -> FloatArray:
+    """A finite, contiguous float64 1-D array, or ValueError naming ``name``."""
+    arr = as_vector_unchecked(value, name)
+    if size is not None and arr.shape[0] != size:
+        raise ValueError(f"{name}: must have {size} entries, got {arr.shape[0]}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name}: must be finite, got {arr.tolist()}")
     return arr
 
 
