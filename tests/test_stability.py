@@ -462,8 +462,7 @@ def test_the_stable_3d_gait_is_stable_for_the_independent_model_too():
 
     pytest.importorskip("scipy")
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benches"))
-    import walker3d_numpy as gen
-    from walker3d_reference import Walker3DReference
+    from walker3d_reference import Walker3DReference, parameters_of
 
     m = pw.Walker3D.mcgeer(hip_stiffness=0.68).replace(
         **{
@@ -475,25 +474,7 @@ def test_the_stable_3d_gait_is_stable_for_the_independent_model_too():
         }
     )
     g = pw.find_gait(m, [-0.6467, 0.01715, 0.2584, -0.2436, 0.125, -0.0782, -0.3462, -0.1787])
-    p, leg = m.params, m.leg
-    ref = Walker3DReference(
-        gen.parameters(
-            m=leg.mass,
-            m_h=p["hip_mass"],
-            length=leg.length,
-            R=p["foot_radius"],
-            h=p["hip_spacing"],
-            g=p["gravity"],
-            gamma=p["slope"],
-            k=p["hip_stiffness"],
-            c=p["hip_damping"],
-            c_s=p["steering_damping"],
-            com=leg.com,
-            com_forward=leg.com_forward,
-            com_outward=leg.com_outward,
-            inertia=leg.inertia_matrix(),
-        )
-    )
+    ref = Walker3DReference(parameters_of(m))
     y, period, _ = ref.stride(g.state, 1e-11)
     assert np.max(np.abs(y[:8] - g.state)) < 1e-9 and abs(period - g.period) < 1e-9
     z0 = m.project(g.state)
