@@ -141,7 +141,7 @@ class Model:
         ``dt`` when dt > 0, otherwise every accepted integrator step)."""
         x = v.as_vector(x, "x", self.dim)
         steps = v.positive_int(steps, "steps")
-        d = self._engine.simulate(
+        w = self._engine.simulate(
             x,
             steps,
             v.tolerance(rtol, "rtol"),
@@ -151,15 +151,15 @@ class Model:
             v.non_negative(dt, "dt"),
         )
         return Trajectory(
-            times=d["times"],
-            states=d["states"],
-            modes=d["modes"],
-            event_times=d["event_times"],
-            event_kinds=tuple(d["event_kinds"]),
-            section_states=d["section_states"],
-            periods=d["periods"],
-            status=str(d["status"]),
-            reason=str(d["reason"]),
+            times=w.times,
+            states=w.states,
+            modes=w.modes,
+            event_times=w.event_times,
+            event_kinds=tuple(w.event_kinds),
+            section_states=w.section_states,
+            periods=w.periods,
+            status=w.status,
+            reason=w.reason,
             model=self,
         )
 

@@ -128,6 +128,22 @@ pub struct StrideResult {
     rhs_evaluations: usize,
 }
 
+/// A recorded walk: sample times, internal states (rows), modes, the events
+/// (times and kinds), the section state at the start and after each
+/// completed step, the step periods, and how the walk ended.
+#[pyclass(module = "passivewalk._core", frozen, get_all)]
+pub struct WalkResult {
+    times: Py<numpy::PyArray1<f64>>,
+    states: Py<numpy::PyArray2<f64>>,
+    modes: Py<numpy::PyArray1<usize>>,
+    event_times: Py<numpy::PyArray1<f64>>,
+    event_kinds: Vec<&'static str>,
+    section_states: Py<numpy::PyArray2<f64>>,
+    periods: Py<numpy::PyArray1<f64>>,
+    status: &'static str,
+    reason: String,
+}
+
 /// The model families the engine holds, each with its own extras.
 enum Family {
     Simplest(Simplest),
@@ -625,7 +641,7 @@ impl Engine {
         t_max: Option<f64>,
         method: &str,
         dt: f64,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    ) -> PyResult<WalkResult> {
         let opts = options(rtol, atol, t_max, method, false, dt)?;
         let x0 = vector(&x, "x")?.to_vec();
         let model = self.model();
@@ -636,31 +652,30 @@ impl Engine {
         let m = w.times.len();
         let ns = model.state_dim();
         let k = w.section_states.len() / ns;
-        let d = PyDict::new(py);
-        d.set_item("times", w.times.into_pyarray(py))?;
-        let s = Array2::from_shape_vec((m, n), w.states)
-            .map_err(|e| EngineError::new_err(e.to_string()))?;
-        d.set_item("states", s.into_pyarray(py))?;
-        d.set_item("modes", w.modes.into_pyarray(py))?;
-        d.set_item(
-            "event_times",
-            w.events
+        let shape = |e: numpy::ndarray::ShapeError| EngineError::new_err(e.to_string());
+        Ok(WalkResult {
+            times: w.times.into_pyarray(py).unbind(),
+            states: Array2::from_shape_vec((m, n), w.states)
+                .map_err(shape)?
+                .into_pyarray(py)
+                .unbind(),
+            modes: w.modes.into_pyarray(py).unbind(),
+            event_times: w
+                .events
                 .iter()
                 .map(|e| e.time)
                 .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "event_kinds",
-            w.events.iter().map(|e| e.kind).collect::<Vec<_>>(),
-        )?;
-        let sec = Array2::from_shape_vec((k, ns), w.section_states)
-            .map_err(|e| EngineError::new_err(e.to_string()))?;
-        d.set_item("section_states", sec.into_pyarray(py))?;
-        d.set_item("periods", w.periods.into_pyarray(py))?;
-        d.set_item("status", w.status.label())?;
-        d.set_item("reason", w.status.reason())?;
-        Ok(d)
+                .into_pyarray(py)
+                .unbind(),
+            event_kinds: w.events.iter().map(|e| e.kind).collect(),
+            section_states: Array2::from_shape_vec((k, ns), w.section_states)
+                .map_err(shape)?
+                .into_pyarray(py)
+                .unbind(),
+            periods: w.periods.into_pyarray(py).unbind(),
+            status: w.status.label(),
+            reason: w.status.reason().to_string(),
+        })
     }
 
     /// Independent section coordinates -> full section state.
@@ -763,6 +778,7 @@ impl Engine {
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Engine>()?;
     m.add_class::<StrideResult>()?;
+    m.add_class::<WalkResult>()?;
     m.add("EngineError", m.py().get_type::<EngineError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     // codes the core returns, so Python never matches magic numbers
