@@ -19,11 +19,9 @@ Python, and ``strides`` on 1 and 2 cores.
 
 from __future__ import annotations
 
-import argparse
-
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy_reference import best_of
+from scipy_reference import best_of, stride_bench_arguments
 from walker3d_reference import Walker3DReference, parameters_of
 
 import passivewalk as pw
@@ -35,12 +33,7 @@ def reference_params(walker: pw.Walker3D) -> dict:
 
 
 def main() -> None:
-    p = argparse.ArgumentParser()
-    p.add_argument("--tol", type=float, default=1e-10)
-    p.add_argument("--scipy-strides", type=int, default=5)
-    p.add_argument("--batch", type=int, default=2000)
-    p.add_argument("--repeats", type=int, default=5)
-    args = p.parse_args()
+    args = stride_bench_arguments()
     tol, reps = args.tol, args.repeats
 
     walker = pw.Walker3D.mcgeer()

@@ -17,12 +17,11 @@ of the Python port.
 
 from __future__ import annotations
 
-import argparse
 import math
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy_reference import best_of
+from scipy_reference import best_of, stride_bench_arguments
 
 import passivewalk as pw
 
@@ -424,12 +423,7 @@ def gait_state(model: pw.Walker2D) -> np.ndarray:
 
 
 def main() -> None:
-    p = argparse.ArgumentParser()
-    p.add_argument("--tol", type=float, default=1e-10)
-    p.add_argument("--scipy-strides", type=int, default=5)
-    p.add_argument("--batch", type=int, default=2000)
-    p.add_argument("--repeats", type=int, default=5)
-    args = p.parse_args()
+    args = stride_bench_arguments()
     tol, reps = args.tol, args.repeats
     model = pw.Walker2D.mcgeer_kneed(foot_offset=FOOT_OFFSET)
     port = KneedWalker(model.params)

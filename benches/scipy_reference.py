@@ -3,6 +3,7 @@ solve_ivp (DOP853, the same heelstrike event as the engine), and a timer."""
 
 from __future__ import annotations
 
+import argparse
 import math
 import time
 from collections.abc import Callable
@@ -43,3 +44,14 @@ def best_of(fn: Callable[[], object], repeats: int) -> float:
         fn()
         best = min(best, time.perf_counter() - t0)
     return best
+
+
+def stride_bench_arguments() -> argparse.Namespace:
+    """The options every stride comparison takes: the tolerance, how many
+    SciPy strides to time, the batch size and the repeats."""
+    p = argparse.ArgumentParser()
+    p.add_argument("--tol", type=float, default=1e-10)
+    p.add_argument("--scipy-strides", type=int, default=5)
+    p.add_argument("--batch", type=int, default=2000)
+    p.add_argument("--repeats", type=int, default=5)
+    return p.parse_args()
