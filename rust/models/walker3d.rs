@@ -31,7 +31,7 @@
 use crate::dual::{Dual, Real, solve_spd, solve3};
 use crate::error::{CoreError, finite, non_negative, positive, slope as check_slope};
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
-use crate::multibody::dynamics::{Pose, equations_of_motion, spring_energy};
+use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion, spring_energy};
 use crate::multibody::impact::{contact_rows, extended_mass, free_tree, quadratic, solve_impact};
 use crate::multibody::tree::{BaseKind, Body, CoordinateMap, Joint, Tree};
 use crate::multibody::{C3, Space};
@@ -111,6 +111,9 @@ pub struct Walker3D {
     free: Tree,
     map: CoordinateMap,
     gravity: C3,
+    /// Indices of the named points the guards use.
+    hip: usize,
+    swing_foot: usize,
 }
 
 fn mirror(i: &[C3; 3]) -> [C3; 3] {
@@ -172,7 +175,10 @@ impl Walker3D {
         }
         let (tree, map) = describe(&p);
         let (gs, gc) = p.slope.sin_cos();
+        let find = |name: &str| tree.points.iter().position(|p| p.name == name).expect(name);
         Ok(Walker3D {
+            hip: find("hip centre"),
+            swing_foot: find("swing foot centre"),
             free: free_tree::<Space, f64>(&tree),
             tree,
             map,
@@ -248,15 +254,22 @@ impl Walker3D {
         [named("hip centre"), c1, c2, sub(c1, up), sub(c2, up)]
     }
 
+    /// A named point at internal state `x`, walking only its chain.
+    fn point_at<T: Real + Send + Sync + 'static>(&self, x: &[T], point: usize) -> [T; 3] {
+        let s = self.map.apply(&x[..4], true);
+        let p = &self.tree.points[point];
+        let origin = [x[8], x[9], x[1].cos() * self.p.foot_radius];
+        chain_point::<Space, T>(&self.tree, &s, origin, p.body, &p.local)
+    }
+
     fn guard_generic<T: Real + Send + Sync + 'static>(&self, id: usize, x: &[T]) -> T {
         match id {
             HEELSTRIKE => {
                 // the swing disk's lowest point over the slope: the disks share
                 // their bank, so it is the centres' height difference
-                let p = self.points(x);
-                p[2][2] - p[1][2]
+                self.point_at(x, self.swing_foot)[2] - x[1].cos() * self.p.foot_radius
             }
-            FALL => self.points(x)[0][2],
+            FALL => self.point_at(x, self.hip)[2],
             _ => x[0].cos(), // TURNED: heading past a right angle
         }
     }

@@ -76,9 +76,12 @@ pub trait Geometry<T: Real>: Copy + Send + Sync + 'static {
     /// 3x3 in space, the polar moment in the plane).
     type J: Copy;
     fn zero_j() -> Self::J;
-    /// A body's second moment about its frame origin: R I R^T + m (|c|^2 E - c c^T),
-    /// c the centre of mass relative to the origin (world).
-    fn body_moment(r: &Self::R, inertia: &[C3; 3], mass: f64, c: Self::V) -> Self::J;
+    /// A body's inertia about its centre of mass in the world: R I R^T.
+    fn world_inertia(r: &Self::R, inertia: &[C3; 3]) -> Self::J;
+    /// A body's second moment about its frame origin from its world inertia
+    /// about the centre of mass: iw + m (|c|^2 E - c c^T), c the centre of
+    /// mass relative to the origin (world).
+    fn about_origin(iw: Self::J, mass: f64, c: Self::V) -> Self::J;
     fn add_j(a: Self::J, b: Self::J) -> Self::J;
     /// The second moment about a point displaced by -d (the old point minus
     /// the new one is d), of a body of mass m with first moment h about the old point.
@@ -251,8 +254,7 @@ impl<T: Real + Send + Sync + 'static> Geometry<T> for Space {
         [[c(0.0); 3]; 3]
     }
     #[inline(always)]
-    fn body_moment(r: &[[T; 3]; 3], inertia: &[C3; 3], mass: f64, cv: [T; 3]) -> [[T; 3]; 3] {
-        // R I R^T
+    fn world_inertia(r: &[[T; 3]; 3], inertia: &[C3; 3]) -> [[T; 3]; 3] {
         let mut ri = [[c::<T>(0.0); 3]; 3];
         for i in 0..3 {
             for j in 0..3 {
@@ -260,14 +262,24 @@ impl<T: Real + Send + Sync + 'static> Geometry<T> for Space {
                     r[i][0] * inertia[0][j] + r[i][1] * inertia[1][j] + r[i][2] * inertia[2][j];
             }
         }
-        let cc = Self::dot_v(cv, cv);
         let mut out = [[c::<T>(0.0); 3]; 3];
         for i in 0..3 {
-            for j in 0..3 {
-                let mut v = ri[i][0] * r[j][0] + ri[i][1] * r[j][1] + ri[i][2] * r[j][2];
-                let e = if i == j { cc } else { c(0.0) };
-                v = v + (e - cv[i] * cv[j]) * mass;
+            for j in i..3 {
+                let v = ri[i][0] * r[j][0] + ri[i][1] * r[j][1] + ri[i][2] * r[j][2];
                 out[i][j] = v;
+                out[j][i] = v;
+            }
+        }
+        out
+    }
+    #[inline(always)]
+    fn about_origin(iw: [[T; 3]; 3], mass: f64, cv: [T; 3]) -> [[T; 3]; 3] {
+        let cc = Self::dot_v(cv, cv);
+        let mut out = iw;
+        for i in 0..3 {
+            for j in 0..3 {
+                let e = if i == j { cc } else { c(0.0) };
+                out[i][j] = iw[i][j] + (e - cv[i] * cv[j]) * mass;
             }
         }
         out
@@ -448,8 +460,12 @@ impl<T: Real + Send + Sync + 'static> Geometry<T> for Plane {
         c(0.0)
     }
     #[inline(always)]
-    fn body_moment(_r: &(T, T), inertia: &[C3; 3], mass: f64, cv: (T, T)) -> T {
-        (cv.0 * cv.0 + cv.1 * cv.1) * mass + inertia[1][1]
+    fn world_inertia(_r: &(T, T), inertia: &[C3; 3]) -> T {
+        c(inertia[1][1])
+    }
+    #[inline(always)]
+    fn about_origin(iw: T, mass: f64, cv: (T, T)) -> T {
+        (cv.0 * cv.0 + cv.1 * cv.1) * mass + iw
     }
     #[inline(always)]
     fn add_j(a: T, b: T) -> T {

@@ -40,6 +40,8 @@ pub struct Pose<'a, G: Geometry<T>, T: Real> {
     pub com: [G::V; MAX_BODIES],
     /// Each body's joint axis in the world (unused for the root).
     pub axis: [G::W; MAX_BODIES],
+    /// Each body's inertia about its centre of mass, in the world.
+    pub iw: [G::J; MAX_BODIES],
     /// Each body's origin relative to its parent's (unused for the root).
     pub rel: [G::V; MAX_BODIES],
     /// Each body's parent (the root's own index for the root).
@@ -93,6 +95,7 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
         let mut origin = [G::zero_v(); MAX_BODIES];
         let mut com = [G::zero_v(); MAX_BODIES];
         let mut axis = [G::zero_w(); MAX_BODIES];
+        let mut iw = [G::zero_j(); MAX_BODIES];
         let mut rel = [G::zero_v(); MAX_BODIES];
         let mut parent = [0usize; MAX_BODIES];
         let mut base_w = [G::zero_w(); 6];
@@ -136,6 +139,7 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
         origin[0] = base_origin;
         let b0 = &tree.bodies[0];
         com[0] = G::rotate_v(&rot[0], &b0.com);
+        iw[0] = G::world_inertia(&rot[0], &b0.inertia);
         for i in 1..nb {
             let b = &tree.bodies[i];
             let p = b.parent;
@@ -147,6 +151,7 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
             axis[i] = G::rotate_w(&rot[p], &j.axis);
             rot[i] = G::turn(&rot[p], &j.axis, angle);
             com[i] = G::rotate_v(&rot[i], &b.com);
+            iw[i] = G::world_inertia(&rot[i], &b.inertia);
         }
         Pose {
             tree,
@@ -155,6 +160,7 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
             origin,
             com,
             axis,
+            iw,
             rel,
             parent,
             base_w,
@@ -185,6 +191,7 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
             origin: self.origin,
             com: self.com,
             axis: self.axis,
+            iw: self.iw,
             rel: self.rel,
             parent: self.parent,
             base_w,
@@ -335,10 +342,10 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
             let b = &tree.bodies[i];
             let rc = self.com[i];
             let mut ac = G::add_v(acc[i], G::cross_wv(al[i], rc));
-            let mut n = G::inertia_times(&self.rot[i], &b.inertia, al[i]);
+            let mut n = G::j_times(self.iw[i], al[i]);
             if sd.is_some() {
                 ac = G::add_v(ac, G::cross_wv(w[i], G::cross_wv(w[i], rc)));
-                let iw = G::inertia_times(&self.rot[i], &b.inertia, w[i]);
+                let iw = G::j_times(self.iw[i], w[i]);
                 n = G::add_w(n, G::cross_ww(w[i], iw));
             }
             let f = G::scale_v(ac, T::cst(b.mass));
@@ -368,7 +375,7 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
         let mut ke = T::cst(0.0);
         for (i, b) in self.tree.bodies.iter().enumerate() {
             let vc = G::add_v(m.v[i], G::cross_wv(m.w[i], self.com[i]));
-            let iw = G::inertia_times(&self.rot[i], &b.inertia, m.w[i]);
+            let iw = G::j_times(self.iw[i], m.w[i]);
             ke = ke + (G::dot_v(vc, vc) * b.mass + G::dot_w(m.w[i], iw)) * 0.5;
         }
         ke
@@ -391,7 +398,7 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
             let b = &self.tree.bodies[i];
             let vc = G::add_v(m.v[i], G::cross_wv(m.w[i], self.com[i]));
             let r = G::sub_v(self.com_position(i), about);
-            let spin = G::inertia_times(&self.rot[i], &b.inertia, m.w[i]);
+            let spin = G::j_times(self.iw[i], m.w[i]);
             h = G::add_w(
                 h,
                 G::add_w(spin, G::cross_vv(r, G::scale_v(vc, T::cst(b.mass)))),
@@ -404,7 +411,7 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
 /// World position of the point `local` on body `body` at joint variables
 /// `s`, the root's origin at `base_origin`: only the chain from the root to
 /// that body is walked (guards evaluate this many times per step). Rolling
-/// arcs only (planar); other bases use [`Pose::point`].
+/// bases (arc or disk); a free base has no configuration of its own.
 pub fn chain_point<G: Geometry<T>, T: Real>(
     tree: &Tree,
     s: &[T],
@@ -412,7 +419,6 @@ pub fn chain_point<G: Geometry<T>, T: Real>(
     body: usize,
     local: &super::algebra::C3,
 ) -> G::V {
-    debug_assert!(matches!(tree.base, BaseKind::RollingArc { .. }));
     let nbase = tree.nbase();
     let mut path = [0usize; MAX_BODIES];
     let mut len = 0;
@@ -422,7 +428,14 @@ pub fn chain_point<G: Geometry<T>, T: Real>(
         len += 1;
         i = tree.bodies[i].parent;
     }
-    let mut rot = G::turn(&G::identity(), &[0.0, -1.0, 0.0], s[0]);
+    let mut rot = match tree.base {
+        BaseKind::RollingDisk { .. } => {
+            let rz = G::turn(&G::identity(), &[0.0, 0.0, 1.0], s[0]);
+            let rzx = G::turn(&rz, &[1.0, 0.0, 0.0], s[1]);
+            G::turn(&rzx, &[0.0, -1.0, 0.0], s[2])
+        }
+        _ => G::turn(&G::identity(), &[0.0, -1.0, 0.0], s[0]),
+    };
     let mut at = base_origin;
     for k in (0..len).rev() {
         let i = path[k];
@@ -463,7 +476,7 @@ pub fn mass_matrix<G: Geometry<T>, T: Real>(pose: &Pose<G, T>, map: &CoordinateM
     for (i, b) in tree.bodies.iter().enumerate() {
         cm[i] = T::cst(b.mass);
         ch[i] = G::scale_v(pose.com[i], T::cst(b.mass));
-        cj[i] = G::body_moment(&pose.rot[i], &b.inertia, b.mass, pose.com[i]);
+        cj[i] = G::about_origin(pose.iw[i], b.mass, pose.com[i]);
     }
     for i in (1..nb).rev() {
         let p = pose.parent[i];
