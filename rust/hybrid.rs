@@ -113,6 +113,12 @@ pub trait HybridModel: Send + Sync {
     fn rhs(&self, mode: usize, x: &[f64], dx: &mut [f64]);
     /// d rhs / d x, n x n.
     fn rhs_jacobian(&self, mode: usize, x: &[f64], jac: &mut [f64]);
+    /// The vector field and its Jacobian at once (one dual-number pass gives
+    /// both); by default the two calls.
+    fn rhs_and_jacobian(&self, mode: usize, x: &[f64], dx: &mut [f64], jac: &mut [f64]) {
+        self.rhs(mode, x, dx);
+        self.rhs_jacobian(mode, x, jac);
+    }
     fn guards(&self, mode: usize) -> &'static [Guard];
     fn guard(&self, mode: usize, id: usize, x: &[f64]) -> f64;
     fn guard_gradient(&self, mode: usize, id: usize, x: &[f64], grad: &mut [f64]);
@@ -290,7 +296,12 @@ impl Workspace {
             n,
             aug,
             method: opts.method,
-            stepper: Stepper::new(opts.method, aug),
+            stepper: {
+                let mut st = Stepper::new(opts.method, aug);
+                // the variational equations take the state's steps
+                st.control_leading(n);
+                st
+            },
             y: vec![0.0; aug],
             y_next: vec![0.0; aug],
             a_mat: vec![0.0; n * n],
@@ -396,10 +407,12 @@ pub fn stride_with(
     loop {
         // the vector field of this mode, plain or with the variational equations
         let mut f = |s: &[f64], ds: &mut [f64]| {
-            model.rhs(mode, &s[..n], &mut ds[..n]);
             if aug > n {
-                model.rhs_jacobian(mode, &s[..n], a_mat);
-                variational::propagate(a_mat, &s[n..], &mut ds[n..], n);
+                let (dx, dphi) = ds.split_at_mut(n);
+                model.rhs_and_jacobian(mode, &s[..n], dx, a_mat);
+                variational::propagate(a_mat, &s[n..], dphi, n);
+            } else {
+                model.rhs(mode, &s[..n], &mut ds[..n]);
             }
         };
         stepper.reset(&mut f, 0.0, y, opts.rtol, opts.atol);

@@ -46,6 +46,9 @@ impl Method {
 pub struct Stepper {
     tab: &'static Tableau,
     n: usize,
+    /// The leading components the step-size control watches (`n` unless
+    /// set by [`Stepper::control_leading`]).
+    err_dim: usize,
     rtol: f64,
     atol: f64,
     pub t: f64,
@@ -131,6 +134,23 @@ fn weighted(out: &mut [f64], coeffs: &[f64], k: &[f64], n: usize) {
 
 const ZEROS: [f64; 8] = [0.0; 8];
 
+/// `weighted` for the first `m` components of rows of `n`.
+#[inline(always)]
+fn weighted_leading(out: &mut [f64], coeffs: &[f64], k: &[f64], n: usize, m: usize) {
+    if m == n {
+        weighted(out, coeffs, k, n);
+        return;
+    }
+    out[..m].fill(0.0);
+    for (j, &a) in coeffs.iter().enumerate() {
+        if a != 0.0 {
+            for (o, kv) in out[..m].iter_mut().zip(&k[j * n..j * n + m]) {
+                *o += a * kv;
+            }
+        }
+    }
+}
+
 impl Stepper {
     pub fn new(method: Method, n: usize) -> Self {
         let tab = method.tableau();
@@ -138,6 +158,7 @@ impl Stepper {
         Stepper {
             tab,
             n,
+            err_dim: n,
             rtol: 1e-10,
             atol: 1e-10,
             t: 0.0,
@@ -159,6 +180,15 @@ impl Stepper {
 
     pub fn dim(&self) -> usize {
         self.n
+    }
+
+    /// Control the error of the first `m` components only. The variational
+    /// equations ride along a state's integration this way: they take the
+    /// state's steps and are integrated by the same method, without their
+    /// own error estimate steering the steps (at rtol = atol = 1e-10 the
+    /// stride Jacobians stay within about 1e-8 of those at 1e-13).
+    pub fn control_leading(&mut self, m: usize) {
+        self.err_dim = m.clamp(1, self.n);
     }
 
     /// Start at (t0, y0); chooses the first step size (Hairer's algorithm).
@@ -188,16 +218,17 @@ impl Stepper {
 
     fn initial_step<F: FnMut(&[f64], &mut [f64])>(&mut self, f: &mut F) -> f64 {
         let n = self.n;
+        let ne = self.err_dim;
         let (rtol, atol) = (self.rtol, self.atol);
         let mut d0 = 0.0;
         let mut d1 = 0.0;
-        for i in 0..n {
+        for i in 0..ne {
             let sc = atol + rtol * self.y[i].abs();
             d0 += (self.y[i] / sc).powi(2);
             d1 += (self.k[i] / sc).powi(2);
         }
-        d0 = (d0 / n as f64).sqrt();
-        d1 = (d1 / n as f64).sqrt();
+        d0 = (d0 / ne as f64).sqrt();
+        d1 = (d1 / ne as f64).sqrt();
         let h0 = if d0 < 1e-5 || d1 < 1e-5 {
             1e-6
         } else {
@@ -209,11 +240,11 @@ impl Stepper {
         f(&self.tmp, &mut self.y_new);
         self.nfev += 1;
         let mut d2 = 0.0;
-        for i in 0..n {
+        for i in 0..ne {
             let sc = atol + rtol * self.y[i].abs();
             d2 += ((self.y_new[i] - self.k[i]) / sc).powi(2);
         }
-        d2 = (d2 / n as f64).sqrt() / h0;
+        d2 = (d2 / ne as f64).sqrt() / h0;
         let order = self.tab.order as f64;
         let h1 = if d1 <= 1e-15 && d2 <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
@@ -225,25 +256,26 @@ impl Stepper {
 
     fn error_norm(&mut self, h: f64) -> f64 {
         let n = self.n;
+        let ne = self.err_dim;
         let s = self.tab.stages;
         let (rtol, atol) = (self.rtol, self.atol);
         let scale =
             |i: usize, y: &[f64], y_new: &[f64]| atol + rtol * y[i].abs().max(y_new[i].abs());
         match self.tab.error {
             ErrorEstimate::Embedded(e) => {
-                weighted(&mut self.tmp, &e[..=s], &self.k, n);
+                weighted_leading(&mut self.tmp, &e[..=s], &self.k, n, ne);
                 let mut acc = 0.0;
-                for i in 0..n {
+                for i in 0..ne {
                     acc += (h * self.tmp[i] / scale(i, &self.y, &self.y_new)).powi(2);
                 }
-                (acc / n as f64).sqrt()
+                (acc / ne as f64).sqrt()
             }
             ErrorEstimate::Dop853 { e5, e3 } => {
-                weighted(&mut self.tmp, &e5[..=s], &self.k, n);
-                weighted(&mut self.tmp2, &e3[..=s], &self.k, n);
+                weighted_leading(&mut self.tmp, &e5[..=s], &self.k, n, ne);
+                weighted_leading(&mut self.tmp2, &e3[..=s], &self.k, n, ne);
                 let mut n5 = 0.0;
                 let mut n3 = 0.0;
-                for i in 0..n {
+                for i in 0..ne {
                     let sc = scale(i, &self.y, &self.y_new);
                     n5 += (self.tmp[i] / sc).powi(2);
                     n3 += (self.tmp2[i] / sc).powi(2);
@@ -252,7 +284,7 @@ impl Stepper {
                     return 0.0;
                 }
                 let denom = n5 + 0.01 * n3;
-                h.abs() * n5 / (denom * n as f64).sqrt()
+                h.abs() * n5 / (denom * ne as f64).sqrt()
             }
         }
     }

@@ -107,3 +107,81 @@ fn bad_parameters_are_rejected_by_name() {
     let e = PlanarWalker::new(p.clone()).unwrap_err().to_string();
     assert!(e.contains("foot_radius"), "{e}");
 }
+
+/// The planar walkers' vector field comes from the closed form compiled out
+/// of the tree (multibody::closed_form); it must equal the recursive
+/// Newton-Euler + composite-rigid-body passes on the same description.
+#[test]
+fn closed_form_equals_the_recursive_passes() {
+    let leg = Segment {
+        mass: 0.3,
+        gyration: 0.2,
+        length: 1.0,
+        com: 0.4,
+        com_offset: 0.03,
+    };
+    let straight = |foot_radius: f64, foot_offset: f64, k: f64, c: f64| PlanarParams {
+        slope: 0.02,
+        gravity: 1.0,
+        hip_mass: 1.0,
+        thigh: leg,
+        shank: None,
+        foot_radius,
+        foot_offset,
+        knee_stop: 0.0,
+        hip_stiffness: k,
+        hip_damping: c,
+        lock_knees: false,
+    };
+    let walkers = [
+        straight(0.0, 0.0, 0.0, 0.0),
+        straight(0.3, 0.05, 0.4, 0.1),
+        PlanarParams::mcgeer_kneed(0.04),
+        PlanarParams {
+            knee_stop: 0.08,
+            hip_stiffness: 0.3,
+            hip_damping: 0.05,
+            ..PlanarParams::mcgeer_kneed(-0.02)
+        },
+        PlanarParams {
+            lock_knees: true,
+            ..PlanarParams::mcgeer_kneed(0.04)
+        },
+    ];
+    let states: [[f64; 6]; 3] = [
+        [0.21, -0.15, -0.32, -0.35, 0.6, -0.1],
+        [-0.3, 0.45, 0.9, 1.2, -0.7, 2.5],
+        [0.05, 0.02, -0.6, -0.01, 0.3, -1.4],
+    ];
+    let mut compared = 0;
+    for p in walkers {
+        let stop = p.knee_stop;
+        let w = PlanarWalker::new(p).unwrap();
+        for s in states {
+            for mode in [FREE, LOCKED] {
+                let mut x = s;
+                if !w.kneed() {
+                    x = [s[0], s[1], s[3], s[4], 0.0, 0.0];
+                } else if mode == LOCKED {
+                    // the swing shank at its stop, turning with the thigh
+                    x[2] = x[1] + stop;
+                    x[5] = x[4];
+                }
+                let n = if w.kneed() { 3 } else { 2 };
+                let (rec, closed) = w.accelerations_both(mode, &x);
+                let closed = closed.expect("every planar walker has a closed form");
+                for i in 0..n {
+                    let scale = 1.0 + rec[i].abs();
+                    assert!(
+                        (rec[i] - closed[i]).abs() < 1e-13 * scale,
+                        "mode {mode}, acceleration {i}: recursive {} closed form {}",
+                        rec[i],
+                        closed[i]
+                    );
+                }
+                compared += 1;
+            }
+        }
+    }
+    assert_eq!(compared, 30);
+}

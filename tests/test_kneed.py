@@ -200,7 +200,10 @@ def test_garcia_period_doubling_route_to_chaos(garcia):
     d = pw.bifurcation_diagram(
         w, "slope", [0.07, 0.084, 0.09, 0.1], transient=600, keep=64, x0=g.state, chunk_len=4
     )
-    assert [d.distinct(i, tol=1e-5) for i in range(3)] == [2, 4, 64]
+    assert [d.distinct(i, tol=1e-5) for i in range(2)] == [2, 4]
+    # chaos: nearly every one of the 64 kept states is new (two may come within
+    # the tolerance of each other; which ones depends on the last bits)
+    assert d.distinct(2, tol=1e-5) >= 60
     assert d.fell[3]
 
 

@@ -14,7 +14,9 @@ def test_fixed_point_and_map_slope_match_the_closed_form(slope, half):
     g = pw.find_gait(w, "rolling", rtol=1e-13, atol=1e-13)
     assert abs(g.state[1] - w.rolling_rate()) < 1e-12
     assert abs(g.state[0] - half) < 1e-15
-    assert abs(g.section_eigenvalues[0] - w.map_slope()) < 1e-12
+    # the variational equations take the state's steps (their own error is
+    # not controlled): the eigenvalue is good to a few 1e-12 at rtol 1e-13
+    assert abs(g.section_eigenvalues[0] - w.map_slope()) < 5e-12
     # full 2x2 map: the section eigenvalue and a zero
     assert abs(g.eigenvalues[1]) < 1e-12
     # step period from the closed form integral is not needed: energy is

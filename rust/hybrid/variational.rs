@@ -121,6 +121,18 @@ pub fn matmul(a: &[f64], b: &[f64], out: &mut [f64], n: usize) {
 
 /// The variational equations' right-hand side: d phi / dt = A phi, A the
 /// vector field's Jacobian (n x n), phi the flow's Jacobian (n x n).
+/// The exact zeros of A are skipped: a mechanical system's A is
+/// [[0, I], [A21, A22]], half of it zeros and ones.
 pub fn propagate(a: &[f64], phi: &[f64], dphi: &mut [f64], n: usize) {
-    matmul(a, phi, dphi, n);
+    for i in 0..n {
+        let out = &mut dphi[i * n..(i + 1) * n];
+        out.fill(0.0);
+        for (k, &aik) in a[i * n..(i + 1) * n].iter().enumerate() {
+            if aik != 0.0 {
+                for (o, p) in out.iter_mut().zip(&phi[k * n..(k + 1) * n]) {
+                    *o += aik * p;
+                }
+            }
+        }
+    }
 }

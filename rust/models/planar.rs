@@ -23,6 +23,7 @@
 use crate::dual::{Dual, Real, solve2, solve3};
 use crate::error::{CoreError, non_negative, positive, slope as check_slope};
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
+use crate::multibody::closed_form::PlanarClosedForm;
 use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion, spring_energy};
 use crate::multibody::impact::{contact_rows, extended_mass, free_tree, quadratic, solve_impact};
 use crate::multibody::tree::{BaseKind, Body, CoordinateMap, Joint, Tree};
@@ -275,6 +276,9 @@ pub struct PlanarWalker {
     tree: Tree,
     free: Tree,
     maps: Maps,
+    /// The same equations compiled to closed form, per map (free, locked):
+    /// the vector field's fast path (None: the recursive passes).
+    closed: Option<(PlanarClosedForm, PlanarClosedForm)>,
     /// Indices of the named points the guards use.
     hip: usize,
     swing_foot: usize,
@@ -368,7 +372,10 @@ impl PlanarWalker {
         let (gs, gc) = p.slope.sin_cos();
         let leg_length = p.thigh.length + p.shank.map(|s| s.length).unwrap_or(0.0);
         let (tree, maps) = describe(&p, lf);
+        let closed = PlanarClosedForm::compile(&tree, &maps.free)
+            .zip(PlanarClosedForm::compile(&tree, &maps.locked));
         Ok(PlanarWalker {
+            closed,
             kneed,
             beta: leg_f.atan2(leg_d),
             g_vec: (p.gravity * gs, -p.gravity * gc),
@@ -463,8 +470,80 @@ impl PlanarWalker {
         x: &[T],
         qdd: &mut [T; 3],
     ) -> bool {
+        if let Some(cf) = &self.closed {
+            return self.accelerations_closed(cf, mode, x, qdd);
+        }
+        self.accelerations_recursive(mode, x, qdd)
+    }
+
+    /// [`Self::accelerations`] by the recursive passes.
+    fn accelerations_recursive<T: Real + Send + Sync + 'static>(
+        &self,
+        mode: usize,
+        x: &[T],
+        qdd: &mut [T; 3],
+    ) -> bool {
         let pose = self.pose_only(x);
         self.accelerations_at(&pose, mode, x, qdd)
+    }
+
+    /// [`Self::accelerations`] from the closed form.
+    #[inline(always)]
+    fn accelerations_closed<T: Real + Send + Sync + 'static>(
+        &self,
+        cf: &(PlanarClosedForm, PlanarClosedForm),
+        mode: usize,
+        x: &[T],
+        qdd: &mut [T; 3],
+    ) -> bool {
+        let zero = T::cst(0.0);
+        if self.kneed {
+            if mode != FREE {
+                // swing knee held at its stop: two coordinates
+                let mut m = [zero; 4];
+                let mut h = [zero; 2];
+                cf.1.equations_of_motion::<T, 2>(&x[..2], &x[3..5], self.g_vec, &mut m, &mut h);
+                let mut b = [-h[0], -h[1]];
+                if !solve2(&m, &mut b) {
+                    return false;
+                }
+                *qdd = [b[0], b[1], b[1]];
+                return true;
+            }
+            let mut m = [zero; 9];
+            let mut h = [zero; 3];
+            cf.0.equations_of_motion::<T, 3>(&x[..3], &x[3..6], self.g_vec, &mut m, &mut h);
+            let mut b = [-h[0], -h[1], -h[2]];
+            if !solve3(&m, &mut b) {
+                return false;
+            }
+            *qdd = b;
+            return true;
+        }
+        let mut m = [zero; 4];
+        let mut h = [zero; 2];
+        cf.0.equations_of_motion::<T, 2>(&x[..2], &x[2..4], self.g_vec, &mut m, &mut h);
+        let mut b = [-h[0], -h[1]];
+        if !solve2(&m, &mut b) {
+            return false;
+        }
+        qdd[0] = b[0];
+        qdd[1] = b[1];
+        true
+    }
+
+    /// Accelerations in `mode` at internal state `x` by the recursive passes
+    /// and from the closed form (None if the walker has none), for the
+    /// agreement test.
+    pub fn accelerations_both(&self, mode: usize, x: &[f64]) -> ([f64; 3], Option<[f64; 3]>) {
+        let mut a = [0.0; 3];
+        self.accelerations_recursive(mode, x, &mut a);
+        let b = self.closed.as_ref().map(|cf| {
+            let mut b = [0.0; 3];
+            self.accelerations_closed(cf, mode, x, &mut b);
+            b
+        });
+        (a, b)
     }
 
     /// Accelerations in `mode` at the pose of `x`.
@@ -739,6 +818,18 @@ impl PlanarWalker {
         jac: &mut [f64],
         f: impl Fn(&[Dual<N>], &mut [Dual<N>]),
     ) {
+        let mut val = [0.0; N];
+        self.value_and_jacobian_of::<N>(x, &mut val, jac, f);
+    }
+
+    /// f(x) and its Jacobian from one dual-number pass.
+    fn value_and_jacobian_of<const N: usize>(
+        &self,
+        x: &[f64],
+        val: &mut [f64],
+        jac: &mut [f64],
+        f: impl Fn(&[Dual<N>], &mut [Dual<N>]),
+    ) {
         let mut xd = [Dual::<N>::constant(0.0); N];
         for (i, d) in xd.iter_mut().enumerate() {
             *d = Dual::variable(x[i], i);
@@ -746,6 +837,7 @@ impl PlanarWalker {
         let mut out = [Dual::<N>::constant(0.0); N];
         f(&xd, &mut out);
         for i in 0..N {
+            val[i] = out[i].v;
             jac[i * N..(i + 1) * N].copy_from_slice(&out[i].d);
         }
     }
@@ -819,6 +911,13 @@ impl HybridModel for PlanarWalker {
             self.jacobian_of::<6>(x, jac, |xd, o| self.rhs_generic(mode, xd, o));
         } else {
             self.jacobian_of::<4>(x, jac, |xd, o| self.rhs_generic(mode, xd, o));
+        }
+    }
+    fn rhs_and_jacobian(&self, mode: usize, x: &[f64], dx: &mut [f64], jac: &mut [f64]) {
+        if self.kneed {
+            self.value_and_jacobian_of::<6>(x, dx, jac, |xd, o| self.rhs_generic(mode, xd, o));
+        } else {
+            self.value_and_jacobian_of::<4>(x, dx, jac, |xd, o| self.rhs_generic(mode, xd, o));
         }
     }
     fn guards(&self, mode: usize) -> &'static [Guard] {

@@ -357,6 +357,20 @@ impl Walker3D {
         jac: &mut [f64],
         f: impl Fn(&[Dual<N>], &mut [Dual<N>]),
     ) {
+        let mut val = [0.0; 10];
+        self.value_and_jacobian_of::<N>(x, nin, &mut val, jac, f);
+    }
+
+    /// f(x) and its Jacobian (in the first `nin` inputs; zero in the others)
+    /// from one dual-number pass.
+    fn value_and_jacobian_of<const N: usize>(
+        &self,
+        x: &[f64],
+        nin: usize,
+        val: &mut [f64],
+        jac: &mut [f64],
+        f: impl Fn(&[Dual<N>], &mut [Dual<N>]),
+    ) {
         let n = x.len();
         let mut xd = [Dual::<N>::constant(0.0); 10];
         for (i, d) in xd.iter_mut().enumerate().take(n) {
@@ -370,6 +384,7 @@ impl Walker3D {
         f(&xd[..n], &mut out[..n]);
         jac.fill(0.0);
         for i in 0..n {
+            val[i] = out[i].v;
             jac[i * n..i * n + nin].copy_from_slice(&out[i].d[..nin]);
         }
     }
@@ -460,6 +475,9 @@ impl HybridModel for Walker3D {
     fn rhs_jacobian(&self, _mode: usize, x: &[f64], jac: &mut [f64]) {
         // nothing depends on the centre's position: 8 seeded inputs
         self.jacobian_of::<8>(x, 8, jac, |xd, o| self.rhs_generic(xd, o));
+    }
+    fn rhs_and_jacobian(&self, _mode: usize, x: &[f64], dx: &mut [f64], jac: &mut [f64]) {
+        self.value_and_jacobian_of::<8>(x, 8, dx, jac, |xd, o| self.rhs_generic(xd, o));
     }
     fn guards(&self, _mode: usize) -> &'static [Guard] {
         &GUARDS

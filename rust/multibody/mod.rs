@@ -10,7 +10,9 @@
 //!   and the linear map from a model's coordinates to joint variables;
 //! - [`dynamics`]: kinematics, recursive Newton-Euler inverse dynamics, the
 //!   mass matrix, point velocities and Jacobians, energy, angular momentum;
-//! - [`impact`]: plastic impacts in extended coordinates.
+//! - [`impact`]: plastic impacts in extended coordinates;
+//! - [`closed_form`]: a planar tree's equations of motion compiled once into
+//!   constants (the fast path of the planar walkers' vector field).
 //!
 //! A walker model (see `models::planar`, `models::walker3d`) fills a
 //! [`tree::Tree`] once, at construction; every right-hand side, guard and
@@ -18,6 +20,7 @@
 //! example (the compass gait in a dozen lines of description).
 
 pub mod algebra;
+pub mod closed_form;
 pub mod dynamics;
 pub mod impact;
 pub mod tree;
