@@ -119,6 +119,21 @@ pub trait HybridModel: Send + Sync {
         self.rhs(mode, x, dx);
         self.rhs_jacobian(mode, x, jac);
     }
+    /// The vector field and its derivative along the `m` columns of `psi`
+    /// (dim x m, row-major): dx = f(x), dpsi = (df/dx) psi, the right-hand
+    /// side of the variational equations. By default from the Jacobian;
+    /// models override it with one dual-number pass seeded by `psi`.
+    fn rhs_tangent(
+        &self,
+        mode: usize,
+        x: &[f64],
+        psi: &[f64],
+        m: usize,
+        dx: &mut [f64],
+        dpsi: &mut [f64],
+    ) {
+        tangent_from_jacobian(self, mode, x, psi, m, dx, dpsi);
+    }
     fn guards(&self, mode: usize) -> &'static [Guard];
     fn guard(&self, mode: usize, id: usize, x: &[f64]) -> f64;
     fn guard_gradient(&self, mode: usize, id: usize, x: &[f64], grad: &mut [f64]);
@@ -147,6 +162,26 @@ pub trait HybridModel: Send + Sync {
     fn kinetic_energy(&self, mode: usize, x: &[f64]) -> f64;
     /// Integration time after which a stride without heelstrike is a fall.
     fn default_t_max(&self) -> f64;
+}
+
+/// Largest internal state a model may have.
+pub const MAX_DIM: usize = 10;
+
+/// [`HybridModel::rhs_tangent`] from the model's Jacobian.
+pub fn tangent_from_jacobian<M: HybridModel + ?Sized>(
+    model: &M,
+    mode: usize,
+    x: &[f64],
+    psi: &[f64],
+    m: usize,
+    dx: &mut [f64],
+    dpsi: &mut [f64],
+) {
+    let n = x.len();
+    assert!(n <= MAX_DIM, "state of {n} > MAX_DIM");
+    let mut a = [0.0; MAX_DIM * MAX_DIM];
+    model.rhs_and_jacobian(mode, x, dx, &mut a[..n * n]);
+    variational::propagate(&a[..n * n], psi, dpsi, n, m);
 }
 
 fn identity(jac: &mut [f64], n: usize) {
@@ -276,7 +311,6 @@ pub struct Workspace {
     stepper: Stepper,
     y: Vec<f64>,
     y_next: Vec<f64>,
-    a_mat: Vec<f64>,
     grad: Vec<f64>,
     fx: Vec<f64>,
     xr: Vec<f64>,
@@ -291,7 +325,7 @@ pub struct Workspace {
 impl Workspace {
     pub fn new(model: &dyn HybridModel, opts: &StrideOptions) -> Self {
         let n = model.dim();
-        let aug = if opts.jacobian { n + n * n } else { n };
+        let aug = augmented_dim(model, opts);
         Workspace {
             n,
             aug,
@@ -304,7 +338,6 @@ impl Workspace {
             },
             y: vec![0.0; aug],
             y_next: vec![0.0; aug],
-            a_mat: vec![0.0; n * n],
             grad: vec![0.0; n],
             fx: vec![0.0; n],
             xr: vec![0.0; aug],
@@ -319,9 +352,18 @@ impl Workspace {
 
     fn fits(&self, model: &dyn HybridModel, opts: &StrideOptions) -> bool {
         let n = model.dim();
-        self.n == n
-            && self.method == opts.method
-            && self.aug == if opts.jacobian { n + n * n } else { n }
+        self.n == n && self.method == opts.method && self.aug == augmented_dim(model, opts)
+    }
+}
+
+/// Size of the integrated state: the model's state, and with a Jacobian the
+/// sensitivities d x(t) / d x0 to the section state (dim x state_dim).
+fn augmented_dim(model: &dyn HybridModel, opts: &StrideOptions) -> usize {
+    let n = model.dim();
+    if opts.jacobian {
+        n + n * model.state_dim()
+    } else {
+        n
     }
 }
 
@@ -357,7 +399,6 @@ pub fn stride_with(
         stepper,
         y,
         y_next,
-        a_mat,
         grad,
         fx,
         xr,
@@ -374,9 +415,8 @@ pub fn stride_with(
     y.fill(0.0);
     model.enter(x0, &mut y[..n]);
     if opts.jacobian {
-        for i in 0..n {
-            y[n + i * n + i] = 1.0;
-        }
+        // the sensitivities start as d enter / d x0
+        model.enter_jacobian(x0, &mut y[n..n + n * ns]);
     }
     let leave = |x: &[f64]| {
         let mut o = vec![0.0; ns];
@@ -393,7 +433,7 @@ pub fn stride_with(
         events: Vec::new(),
         jacobian: None,
         period_gradient: if opts.jacobian {
-            Some(vec![0.0; n])
+            Some(vec![0.0; ns])
         } else {
             None
         },
@@ -408,9 +448,8 @@ pub fn stride_with(
         // the vector field of this mode, plain or with the variational equations
         let mut f = |s: &[f64], ds: &mut [f64]| {
             if aug > n {
-                let (dx, dphi) = ds.split_at_mut(n);
-                model.rhs_and_jacobian(mode, &s[..n], dx, a_mat);
-                variational::propagate(a_mat, &s[n..], dphi, n);
+                let (dx, dpsi) = ds.split_at_mut(n);
+                model.rhs_tangent(mode, &s[..n], &s[n..], ns, dx, dpsi);
             } else {
                 model.rhs(mode, &s[..n], &mut ds[..n]);
             }
@@ -534,13 +573,7 @@ pub fn stride_with(
                 out.state = leave(xn);
                 out.before_impact = leave(&xm);
                 if opts.jacobian {
-                    let jac = variational::section_jacobian(
-                        model,
-                        x0,
-                        xn,
-                        &y_next[n..],
-                        out.period_gradient.as_mut(),
-                    );
+                    let jac = variational::section_jacobian(model, xn, &y_next[n..]);
                     out.jacobian = Some(jac);
                 }
                 return Ok(out);

@@ -171,7 +171,7 @@ fn the_stride_jacobian_and_period_gradient_match_the_closed_form() {
     assert!((pg[0] - 1.0 / d).abs() < 1e-10 && (pg[1] - (1.0 + v0 / d)).abs() < 1e-10);
     // with identity enter and leave maps the section Jacobian is the flow's
     let phi = [0.3, -0.2, 1.5, 0.7];
-    let sj = section_jacobian(&Ball, &[h0, v0], &r.state, &phi, None);
+    let sj = section_jacobian(&Ball, &r.state, &phi);
     assert_eq!(sj, phi.to_vec());
 }
 

@@ -26,12 +26,12 @@ impl JumpScratch {
     }
 }
 
-/// Carry the flow's Jacobian `phi` (d x- / d x0 at the event, n x n) through
-/// the event of guard `id` at state `xm`: the saltation matrix
-/// `I - f g^T / (g . f)` (the event time moves with the start), then the
-/// reset's Jacobian. The result goes to `out` (n x n); `s.dt` holds
-/// d(event time)/d x0, `-g^T phi / (g . f)`. A grazing crossing
-/// (g . f = 0) is a numerical failure.
+/// Carry the sensitivities `phi` (d x- / d x0 at the event, n x m: the
+/// internal state against the m section-state entries) through the event of
+/// guard `id` at state `xm`: the saltation matrix `I - f g^T / (g . f)` (the
+/// event time moves with the start), then the reset's Jacobian. The result
+/// goes to `out` (n x m); `s.dt[..m]` holds d(event time)/d x0,
+/// `-g^T phi / (g . f)`. A grazing crossing (g . f = 0) is a numerical failure.
 #[allow(clippy::too_many_arguments)]
 pub fn jump(
     model: &dyn HybridModel,
@@ -44,6 +44,7 @@ pub fn jump(
     out: &mut [f64],
 ) -> Result<(), CoreError> {
     let n = xm.len();
+    let m = phi.len() / n;
     model.rhs(mode, xm, &mut s.fx);
     model.guard_gradient(mode, id, xm, &mut s.grad);
     let denom: f64 = s.grad.iter().zip(s.fx.iter()).map(|(a, b)| a * b).sum();
@@ -52,84 +53,56 @@ pub fn jump(
             "{kind} is grazing (zero crossing speed)"
         )));
     }
-    for (j, d) in s.dt.iter_mut().enumerate() {
+    for (j, d) in s.dt[..m].iter_mut().enumerate() {
         let mut acc = 0.0;
         for k in 0..n {
-            acc += s.grad[k] * phi[k * n + j];
+            acc += s.grad[k] * phi[k * m + j];
         }
         *d = -acc / denom;
     }
     for i in 0..n {
-        for j in 0..n {
-            s.tmp[i * n + j] = phi[i * n + j] + s.fx[i] * s.dt[j];
+        for j in 0..m {
+            s.tmp[i * m + j] = phi[i * m + j] + s.fx[i] * s.dt[j];
         }
     }
     model.reset_jacobian(mode, id, xm, &mut s.dr);
-    matmul(&s.dr, &s.tmp, out, n);
+    propagate(&s.dr, &s.tmp[..n * m], &mut out[..n * m], n, m);
     Ok(())
 }
 
-/// The stride map's Jacobian in section states: leave' * phi * enter'
-/// (state_dim x state_dim), and the period gradient `pg` (d period / d x,
-/// internal) carried to section states the same way.
-pub fn section_jacobian(
-    model: &dyn HybridModel,
-    x0: &[f64],
-    xn: &[f64],
-    phi: &[f64],
-    pg: Option<&mut Vec<f64>>,
-) -> Vec<f64> {
+/// The stride map's Jacobian in section states: d leave / d x (state_dim x
+/// dim) times the sensitivities `psi` after the final event (dim x
+/// state_dim, already against the section state).
+pub fn section_jacobian(model: &dyn HybridModel, xn: &[f64], psi: &[f64]) -> Vec<f64> {
     let n = model.dim();
     let ns = model.state_dim();
-    let mut e = vec![0.0; n * ns];
     let mut l = vec![0.0; ns * n];
-    model.enter_jacobian(x0, &mut e);
     model.leave_jacobian(xn, &mut l);
-    let mut pe = vec![0.0; n * ns];
-    for i in 0..n {
-        for j in 0..ns {
-            pe[i * ns + j] = (0..n).map(|k| phi[i * n + k] * e[k * ns + j]).sum();
-        }
-    }
     let mut jac = vec![0.0; ns * ns];
     for i in 0..ns {
         for j in 0..ns {
-            jac[i * ns + j] = (0..n).map(|k| l[i * n + k] * pe[k * ns + j]).sum();
+            jac[i * ns + j] = (0..n).map(|k| l[i * n + k] * psi[k * ns + j]).sum();
         }
-    }
-    if let Some(pg) = pg {
-        let g: Vec<f64> = (0..ns)
-            .map(|j| (0..n).map(|k| pg[k] * e[k * ns + j]).sum())
-            .collect();
-        *pg = g;
     }
     jac
 }
 
 /// out = a b for n x n row-major matrices.
 pub fn matmul(a: &[f64], b: &[f64], out: &mut [f64], n: usize) {
-    for i in 0..n {
-        for j in 0..n {
-            let mut s = 0.0;
-            for k in 0..n {
-                s += a[i * n + k] * b[k * n + j];
-            }
-            out[i * n + j] = s;
-        }
-    }
+    propagate(a, b, out, n, n);
 }
 
-/// The variational equations' right-hand side: d phi / dt = A phi, A the
-/// vector field's Jacobian (n x n), phi the flow's Jacobian (n x n).
-/// The exact zeros of A are skipped: a mechanical system's A is
+/// out = a b, a n x n and b n x m (row-major): the variational equations'
+/// right-hand side d phi / dt = A phi, A the vector field's Jacobian. The
+/// exact zeros of A are skipped: a mechanical system's A is
 /// [[0, I], [A21, A22]], half of it zeros and ones.
-pub fn propagate(a: &[f64], phi: &[f64], dphi: &mut [f64], n: usize) {
+pub fn propagate(a: &[f64], phi: &[f64], out: &mut [f64], n: usize, m: usize) {
     for i in 0..n {
-        let out = &mut dphi[i * n..(i + 1) * n];
-        out.fill(0.0);
+        let row = &mut out[i * m..(i + 1) * m];
+        row.fill(0.0);
         for (k, &aik) in a[i * n..(i + 1) * n].iter().enumerate() {
             if aik != 0.0 {
-                for (o, p) in out.iter_mut().zip(&phi[k * n..(k + 1) * n]) {
+                for (o, p) in row.iter_mut().zip(&phi[k * m..(k + 1) * m]) {
                     *o += aik * p;
                 }
             }

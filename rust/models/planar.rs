@@ -913,6 +913,34 @@ impl HybridModel for PlanarWalker {
             self.jacobian_of::<4>(x, jac, |xd, o| self.rhs_generic(mode, xd, o));
         }
     }
+    fn rhs_tangent(
+        &self,
+        mode: usize,
+        x: &[f64],
+        psi: &[f64],
+        m: usize,
+        dx: &mut [f64],
+        dpsi: &mut [f64],
+    ) {
+        // one pass on duals seeded with the sensitivities' rows (4 columns:
+        // the section state)
+        if m != 4 {
+            crate::hybrid::tangent_from_jacobian(self, mode, x, psi, m, dx, dpsi);
+            return;
+        }
+        let n = x.len();
+        let mut xd = [Dual::<4>::constant(0.0); 6];
+        for i in 0..n {
+            xd[i].v = x[i];
+            xd[i].d.copy_from_slice(&psi[i * 4..i * 4 + 4]);
+        }
+        let mut out = [Dual::<4>::constant(0.0); 6];
+        self.rhs_generic(mode, &xd[..n], &mut out[..n]);
+        for i in 0..n {
+            dx[i] = out[i].v;
+            dpsi[i * 4..i * 4 + 4].copy_from_slice(&out[i].d);
+        }
+    }
     fn rhs_and_jacobian(&self, mode: usize, x: &[f64], dx: &mut [f64], jac: &mut [f64]) {
         if self.kneed {
             self.value_and_jacobian_of::<6>(x, dx, jac, |xd, o| self.rhs_generic(mode, xd, o));

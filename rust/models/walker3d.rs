@@ -476,6 +476,33 @@ impl HybridModel for Walker3D {
         // nothing depends on the centre's position: 8 seeded inputs
         self.jacobian_of::<8>(x, 8, jac, |xd, o| self.rhs_generic(xd, o));
     }
+    fn rhs_tangent(
+        &self,
+        mode: usize,
+        x: &[f64],
+        psi: &[f64],
+        m: usize,
+        dx: &mut [f64],
+        dpsi: &mut [f64],
+    ) {
+        // one pass on duals seeded with the sensitivities' rows (8 columns:
+        // the section state)
+        if m != 8 {
+            crate::hybrid::tangent_from_jacobian(self, mode, x, psi, m, dx, dpsi);
+            return;
+        }
+        let mut xd = [Dual::<8>::constant(0.0); 10];
+        for i in 0..10 {
+            xd[i].v = x[i];
+            xd[i].d.copy_from_slice(&psi[i * 8..i * 8 + 8]);
+        }
+        let mut out = [Dual::<8>::constant(0.0); 10];
+        self.rhs_generic(&xd, &mut out);
+        for i in 0..10 {
+            dx[i] = out[i].v;
+            dpsi[i * 8..i * 8 + 8].copy_from_slice(&out[i].d);
+        }
+    }
     fn rhs_and_jacobian(&self, _mode: usize, x: &[f64], dx: &mut [f64], jac: &mut [f64]) {
         self.value_and_jacobian_of::<8>(x, 8, dx, jac, |xd, o| self.rhs_generic(xd, o));
     }
