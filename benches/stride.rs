@@ -4,7 +4,7 @@ use std::hint::black_box;
 
 use _core::hybrid::HybridModel;
 use _core::hybrid::{StrideOptions, stride, strides};
-use _core::models::planar::{FREE, PlanarParams, PlanarWalker};
+use _core::models::planar::{FREE, PlanarParams, PlanarWalker, Segment};
 use _core::models::simplest::Simplest;
 
 const LONG: [f64; 4] = [
@@ -37,6 +37,56 @@ fn simplest(c: &mut Criterion) {
     g.finish();
 }
 
+fn compass(c: &mut Criterion) {
+    // Walker2D.compass_goswami(): Goswami et al.'s compass gait at 3 degrees
+    let deg = std::f64::consts::PI / 180.0;
+    let w = PlanarWalker::new(PlanarParams {
+        slope: 3.0 * deg,
+        gravity: 9.81,
+        hip_mass: 10.0,
+        thigh: Segment {
+            mass: 5.0,
+            gyration: 0.0,
+            length: 1.0,
+            com: 0.5,
+            com_offset: 0.0,
+        },
+        shank: None,
+        foot_radius: 0.0,
+        foot_offset: 0.0,
+        knee_stop: 0.0,
+        hip_stiffness: 0.0,
+        hip_damping: 0.0,
+        lock_knees: false,
+    })
+    .unwrap();
+    let gait = [
+        0.21867 + 3.0 * deg,
+        -0.32339 + 3.0 * deg,
+        -1.09238,
+        -0.37737,
+    ];
+    let opts = StrideOptions::default();
+    let jac = StrideOptions {
+        jacobian: true,
+        ..opts
+    };
+    let mut g = c.benchmark_group("compass");
+    g.sample_size(20);
+    let mut dx = [0.0; 4];
+    g.bench_function("rhs (closed form)", |b| {
+        b.iter(|| w.rhs(FREE, black_box(&gait), &mut dx))
+    });
+    g.sample_size(10);
+    g.bench_function("stride rtol=atol=1e-10", |b| {
+        b.iter(|| stride(&w, black_box(&gait), &opts).unwrap())
+    });
+    g.bench_function("stride with jacobian", |b| {
+        b.iter(|| stride(&w, black_box(&gait), &jac).unwrap())
+    });
+    g.finish();
+}
+
 fn mcgeer_kneed(c: &mut Criterion) {
     let w = PlanarWalker::new(PlanarParams::mcgeer_kneed(0.04)).unwrap();
     let gait = [0.311762341, -0.411679133, -0.367128844, -0.174536353];
@@ -45,7 +95,7 @@ fn mcgeer_kneed(c: &mut Criterion) {
     let mut g = c.benchmark_group("mcgeer_kneed");
     g.sample_size(20);
     let mut dx = [0.0; 6];
-    g.bench_function("rhs (knee free, Newton-Euler)", |b| {
+    g.bench_function("rhs (knee free, closed form)", |b| {
         b.iter(|| w.rhs(FREE, black_box(&x6), &mut dx))
     });
     let mut jac = [0.0; 36];
@@ -55,6 +105,13 @@ fn mcgeer_kneed(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function("stride rtol=atol=1e-10", |b| {
         b.iter(|| stride(&w, black_box(&gait), &opts).unwrap())
+    });
+    let jac = StrideOptions {
+        jacobian: true,
+        ..opts
+    };
+    g.bench_function("stride with jacobian", |b| {
+        b.iter(|| stride(&w, black_box(&gait), &jac).unwrap())
     });
     g.finish();
 }
@@ -137,5 +194,5 @@ fn mcgeer_3d(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, simplest, mcgeer_kneed, mcgeer_3d);
+criterion_group!(benches, simplest, compass, mcgeer_kneed, mcgeer_3d);
 criterion_main!(benches);

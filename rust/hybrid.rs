@@ -373,8 +373,20 @@ pub fn stride(
     x0: &[f64],
     opts: &StrideOptions,
 ) -> Result<StrideOutcome, CoreError> {
-    let mut ws = Workspace::new(model, opts);
-    stride_with(&mut ws, model, x0, opts)
+    // one workspace per thread, reused from call to call (it is rebuilt when
+    // the model's size or the options change)
+    thread_local! {
+        static WORKSPACE: std::cell::RefCell<Option<Workspace>> =
+            const { std::cell::RefCell::new(None) };
+    }
+    WORKSPACE.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut slot) => {
+            let ws = slot.get_or_insert_with(|| Workspace::new(model, opts));
+            stride_with(ws, model, x0, opts)
+        }
+        // re-entered (a model that strides inside a stride): a fresh one
+        Err(_) => stride_with(&mut Workspace::new(model, opts), model, x0, opts),
+    })
 }
 
 /// One stride using the buffers of `ws` (see [`Workspace`]): integrate from

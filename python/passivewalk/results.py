@@ -133,8 +133,14 @@ class Trajectory(Result):
 
 
 def step_from_result(r: Any) -> Step:
-    """A Step from the engine's typed stride result."""
-    return Step(
+    """A Step from the engine's typed stride result.
+
+    The fields are the engine's, already typed, so the frozen dataclass's
+    field-by-field ``__init__`` (about 1.5 us, most of a fast stride's Python
+    cost) is bypassed: the instance dictionary is filled in one update.
+    """
+    step = object.__new__(Step)
+    step.__dict__.update(
         state=r.state,
         before_impact=r.before_impact,
         period=r.period,
@@ -145,6 +151,7 @@ def step_from_result(r: Any) -> Step:
         period_gradient=r.period_gradient,
         rhs_evaluations=r.rhs_evaluations,
     )
+    return step
 
 
 def sort_eigenvalues(ev: Any) -> np.ndarray:
