@@ -96,8 +96,10 @@ def test_energy_is_conserved_during_a_swing_and_lost_at_heelstrike(planar_gait):
     e = np.array([w.energy(s) for s in traj.states[:-1]])
     assert np.max(np.abs(e - e[0])) < 1e-10
     rep = w.heelstrike_report(traj.states[-2])
-    assert rep["kinetic_after"] < rep["kinetic_before"]
-    assert rep["impulse"][2] > 0  # the ground pushes
+    assert rep.kinetic_after < rep.kinetic_before
+    assert rep.collision_loss > 0
+    assert rep.impulse[2] > 0  # the ground pushes
+    assert rep.stance_knee_impulse is None  # straight legs
 
 
 def test_angular_momentum_about_the_new_contact_is_conserved_through_heelstrike(planar_gait):

@@ -25,7 +25,7 @@ from .io import load
 from .modelfile import load_model
 from .models import Model, RimlessWheel, Simplest
 from .planar import Segment, Walker2D, combine_segments
-from .results import Step, Strides, Trajectory
+from .results import HeelstrikeReport, Step, Strides, Trajectory
 from .scaling import (
     Crossover,
     GaitScaling,
@@ -54,6 +54,7 @@ __all__ = [
     "stability_gradient",
     "ParameterStudy",
     "parameter_study",
+    "HeelstrikeReport",
     "Leg3D",
     "Walker3D",
     "GaitScaling",

@@ -121,10 +121,10 @@ class Model:
         X = v.as_matrix(X, "X", self.dim)
         if threads is not None:
             threads = v.positive_int(threads, "threads")
-        states, periods, codes, reasons = self._engine.strides(
+        r = self._engine.strides(
             X, v.tolerance(rtol, "rtol"), v.tolerance(atol, "atol"), t_max, method, threads
         )
-        return Strides(states=states, periods=periods, codes=codes, reasons=tuple(reasons))
+        return Strides(states=r.states, periods=r.periods, codes=r.codes, reasons=tuple(r.reasons))
 
     def simulate(
         self,

@@ -22,6 +22,7 @@ from . import _core, asymptotics
 from . import _validate as v
 from ._validate import FloatArray
 from .models import Model
+from .results import HeelstrikeReport
 
 DEG = math.pi / 180.0
 
@@ -557,9 +558,11 @@ class Walker2D(Model):
         locking torque, swing knee stop torque) at an internal state in ``mode``."""
         return tuple(self._engine.monitors(self.internal_state(x), int(mode)))  # type: ignore[return-value]
 
-    def heelstrike_report(self, before_impact: Any) -> dict[str, Any]:
+    def heelstrike_report(self, before_impact: Any) -> HeelstrikeReport:
         """Impulses and energies of the heelstrike from a pre-impact state."""
-        return dict(self._engine.heelstrike_report(self.internal_state(before_impact)))
+        return HeelstrikeReport.from_engine(
+            self._engine.heelstrike_report(self.internal_state(before_impact))
+        )
 
     def angular_momenta(self, x: Any, about: tuple[float, float]) -> tuple[float, float, float]:
         """(whole walker about ``about``, swing leg about the hip, stance leg about the hip)."""
@@ -646,19 +649,21 @@ class Walker2D(Model):
             out["min_knee_torque"] = math.nan
         before = traj.states[rows[-1] + 1] if hs else traj.states[-1]
         rep = self.heelstrike_report(before)
-        out["heelstrike_impulse"] = tuple(rep["impulse"])
-        out["knee_impulse"] = float(rep["swing_knee_impulse"])
-        out["stance_knee_impulse"] = float(rep["stance_knee_impulse"])
-        out["takeoff_speed"] = float(rep["takeoff_speed"])
-        if rep["impulse"][1] <= 0:
+        swing_knee = rep.swing_knee_impulse if rep.swing_knee_impulse is not None else 0.0
+        stance_knee = rep.stance_knee_impulse if rep.stance_knee_impulse is not None else 0.0
+        out["heelstrike_impulse"] = rep.impulse
+        out["knee_impulse"] = float(swing_knee)
+        out["stance_knee_impulse"] = float(stance_knee)
+        out["takeoff_speed"] = float(rep.takeoff_speed)
+        if rep.impulse[1] <= 0:
             flags.append("heelstrike impulse pulls the foot into the ground")
-        if rep["takeoff_speed"] <= 0:
+        if rep.takeoff_speed <= 0:
             flags.append("the trailing foot does not leave the ground")
-        if self.kneed and rep["swing_knee_impulse"] < 0:
+        if self.kneed and swing_knee < 0:
             flags.append(
                 "the impulsive torque holding the new swing knee at heelstrike would unlock it"
             )
-        if self.kneed and rep["stance_knee_impulse"] < 0:
+        if self.kneed and stance_knee < 0:
             flags.append(
                 "the impulsive torque holding the new stance knee at heelstrike would unlock it"
             )

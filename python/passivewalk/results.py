@@ -101,6 +101,44 @@ class Strides(Result):
 
 
 @dataclass(frozen=True)
+class HeelstrikeReport(Result):
+    """What one heelstrike did.
+
+    ``impulse`` is the impulse on the new stance foot: (along the slope,
+    normal to it) for planar walkers, (x, y, z) in the ground frame for the
+    3-D walker. ``stance_knee_impulse`` and ``swing_knee_impulse`` are the
+    impulsive torques the knee stops exert on the new stance and new swing
+    knee (kneed walkers; positive holds the knee at its stop, negative would
+    unlock it); None for straight legs. ``takeoff_speed`` is the old stance
+    foot's speed away from the ground just after (positive: it lifts off);
+    ``kinetic_before`` and ``kinetic_after`` are the kinetic energies.
+    """
+
+    impulse: tuple[float, ...]
+    takeoff_speed: float
+    kinetic_before: float
+    kinetic_after: float
+    stance_knee_impulse: float | None = None
+    swing_knee_impulse: float | None = None
+
+    @property
+    def collision_loss(self) -> float:
+        """Kinetic energy lost in the collision."""
+        return self.kinetic_before - self.kinetic_after
+
+    @classmethod
+    def from_engine(cls, r: Any) -> HeelstrikeReport:
+        return cls(
+            impulse=tuple(r.impulse),
+            takeoff_speed=r.takeoff_speed,
+            kinetic_before=r.kinetic_before,
+            kinetic_after=r.kinetic_after,
+            stance_knee_impulse=r.stance_knee_impulse,
+            swing_knee_impulse=r.swing_knee_impulse,
+        )
+
+
+@dataclass(frozen=True)
 class Trajectory(Result):
     """Consecutive strides with the motion recorded, for plotting.
 

@@ -47,6 +47,7 @@ from . import _core
 from . import _validate as v
 from ._validate import FloatArray
 from .models import Model
+from .results import HeelstrikeReport
 from .planar import Walker2D
 
 STATE_NAMES = (
@@ -464,11 +465,13 @@ class Walker3D(Model):
         centre at x = y = 0)."""
         return np.asarray(self._engine.points3d(self.internal_state(x)))
 
-    def heelstrike_report(self, before_impact: Any) -> dict[str, Any]:
+    def heelstrike_report(self, before_impact: Any) -> HeelstrikeReport:
         """Impulse on the new stance foot (ground frame), the old stance foot's
         takeoff speed and the kinetic energy before and after, from a
         pre-impact internal state."""
-        return dict(self._engine.heelstrike_report3d(self.internal_state(before_impact)))
+        return HeelstrikeReport.from_engine(
+            self._engine.heelstrike_report3d(self.internal_state(before_impact))
+        )
 
     def angular_momenta(self, x: Any, about: Any) -> tuple[FloatArray, float]:
         """(whole walker's angular momentum about point ``about`` (3-vector),

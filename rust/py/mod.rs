@@ -8,7 +8,6 @@ use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
 use crate::error::CoreError;
 use crate::hybrid::{self, HybridModel, StrideOptions};
@@ -142,6 +141,31 @@ pub struct WalkResult {
     periods: Py<numpy::PyArray1<f64>>,
     status: &'static str,
     reason: String,
+}
+
+/// What a heelstrike did: the impulse on the new stance foot (planar: along
+/// and normal to the slope; 3-D: ground frame), the impulsive knee torques
+/// holding the new stance and swing knees (planar kneed walkers; None
+/// otherwise), the old stance foot's takeoff speed, and the kinetic energy
+/// just before and just after.
+#[pyclass(module = "passivewalk._core", frozen, get_all)]
+pub struct ImpactReport {
+    impulse: Vec<f64>,
+    stance_knee_impulse: Option<f64>,
+    swing_knee_impulse: Option<f64>,
+    takeoff_speed: f64,
+    kinetic_before: f64,
+    kinetic_after: f64,
+}
+
+/// A batch of strides: the end states (rows), step periods, status codes
+/// (`STRIDE_OK`, `STRIDE_FELL`, `STRIDE_FAILED`) and reasons, row by row.
+#[pyclass(module = "passivewalk._core", frozen, get_all)]
+pub struct BatchResult {
+    states: Py<numpy::PyArray2<f64>>,
+    periods: Py<numpy::PyArray1<f64>>,
+    codes: Py<numpy::PyArray1<u8>>,
+    reasons: Vec<String>,
 }
 
 /// The model families the engine holds, each with its own extras.
@@ -362,19 +386,17 @@ impl Engine {
 
     /// 3-D walker: heelstrike from internal pre-impact state `x`: dict with the
     /// impulse (3), takeoff speed, kinetic energy before and after.
-    fn heelstrike_report3d<'py>(
-        &self,
-        py: Python<'py>,
-        x: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    fn heelstrike_report3d(&self, x: PyReadonlyArray1<'_, f64>) -> PyResult<ImpactReport> {
         let (w, x) = self.walker3d_state(&x)?;
         let r = w.heelstrike_report(x);
-        let d = PyDict::new(py);
-        d.set_item("impulse", (r.impulse[0], r.impulse[1], r.impulse[2]))?;
-        d.set_item("takeoff_speed", r.takeoff_speed)?;
-        d.set_item("kinetic_before", r.kinetic_before)?;
-        d.set_item("kinetic_after", r.kinetic_after)?;
-        Ok(d)
+        Ok(ImpactReport {
+            impulse: r.impulse.to_vec(),
+            stance_knee_impulse: None,
+            swing_knee_impulse: None,
+            takeoff_speed: r.takeoff_speed,
+            kinetic_before: r.kinetic_before,
+            kinetic_after: r.kinetic_after,
+        })
     }
 
     /// 3-D walker: angular momentum of the whole walker about `about` (3) and
@@ -448,21 +470,18 @@ impl Engine {
 
     /// Planar walkers: heelstrike from internal pre-impact state `x`: dict with
     /// impulse, knee impulses, takeoff speed, kinetic energy before and after.
-    fn heelstrike_report<'py>(
-        &self,
-        py: Python<'py>,
-        x: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    fn heelstrike_report(&self, x: PyReadonlyArray1<'_, f64>) -> PyResult<ImpactReport> {
         let (w, x) = self.planar_state(&x)?;
         let r = w.heelstrike_report(x);
-        let d = PyDict::new(py);
-        d.set_item("impulse", (r.impulse[0], r.impulse[1]))?;
-        d.set_item("stance_knee_impulse", r.stance_knee_impulse)?;
-        d.set_item("swing_knee_impulse", r.swing_knee_impulse)?;
-        d.set_item("takeoff_speed", r.takeoff_speed)?;
-        d.set_item("kinetic_before", r.kinetic_before)?;
-        d.set_item("kinetic_after", r.kinetic_after)?;
-        Ok(d)
+        let kneed = w.kneed();
+        Ok(ImpactReport {
+            impulse: r.impulse.to_vec(),
+            stance_knee_impulse: kneed.then_some(r.stance_knee_impulse),
+            swing_knee_impulse: kneed.then_some(r.swing_knee_impulse),
+            takeoff_speed: r.takeoff_speed,
+            kinetic_before: r.kinetic_before,
+            kinetic_after: r.kinetic_after,
+        })
     }
 
     /// Planar walkers: angular momentum of the whole walker about `about`, of the
@@ -546,7 +565,7 @@ impl Engine {
     /// returns (states, periods, status codes, reasons). Status 0 = ok, 1 = fell,
     /// 2 = numerical failure (reason says why).
     #[pyo3(signature = (xs, rtol=1e-10, atol=1e-10, t_max=None, method="dop853", threads=None))]
-    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
+    #[allow(clippy::too_many_arguments)]
     fn strides<'py>(
         &self,
         py: Python<'py>,
@@ -556,12 +575,7 @@ impl Engine {
         t_max: Option<f64>,
         method: &str,
         threads: Option<usize>,
-    ) -> PyResult<(
-        Bound<'py, numpy::PyArray2<f64>>,
-        Bound<'py, numpy::PyArray1<f64>>,
-        Bound<'py, numpy::PyArray1<u8>>,
-        Vec<String>,
-    )> {
+    ) -> PyResult<BatchResult> {
         let opts = options(rtol, atol, t_max, method, false, 0.0)?;
         let n = self.model().state_dim();
         let shape = xs.as_array().shape().to_vec();
@@ -619,12 +633,12 @@ impl Engine {
         }
         let s = Array2::from_shape_vec((rows, n), states)
             .map_err(|e| EngineError::new_err(e.to_string()))?;
-        Ok((
-            s.into_pyarray(py),
-            periods.into_pyarray(py),
-            codes.into_pyarray(py),
+        Ok(BatchResult {
+            states: s.into_pyarray(py).unbind(),
+            periods: periods.into_pyarray(py).unbind(),
+            codes: codes.into_pyarray(py).unbind(),
             reasons,
-        ))
+        })
     }
 
     /// Consecutive strides with the trajectory recorded (every accepted
@@ -779,6 +793,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Engine>()?;
     m.add_class::<StrideResult>()?;
     m.add_class::<WalkResult>()?;
+    m.add_class::<ImpactReport>()?;
+    m.add_class::<BatchResult>()?;
     m.add("EngineError", m.py().get_type::<EngineError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     // codes the core returns, so Python never matches magic numbers
