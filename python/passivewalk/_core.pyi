@@ -1,7 +1,5 @@
 """Type stubs of the Rust engine (passivewalk._core)."""
 
-from typing import Any
-
 import numpy as np
 from numpy.typing import NDArray
 

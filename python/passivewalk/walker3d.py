@@ -47,8 +47,8 @@ from . import _core
 from . import _validate as v
 from ._validate import FloatArray
 from .models import Model
-from .results import HeelstrikeReport
 from .planar import Walker2D
+from .results import HeelstrikeReport
 
 STATE_NAMES = (
     "heading",
