@@ -89,35 +89,42 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
         let nb = tree.bodies.len();
         let nv = tree.nvars();
         let zero = T::cst(0.0);
-        let mut sv = [zero; MAX_VARS];
-        sv[..nv].copy_from_slice(&s[..nv]);
-        let mut rot = [G::identity(); MAX_BODIES];
-        let mut origin = [G::zero_v(); MAX_BODIES];
-        let mut com = [G::zero_v(); MAX_BODIES];
-        let mut axis = [G::zero_w(); MAX_BODIES];
-        let mut iw = [G::zero_j(); MAX_BODIES];
-        let mut rel = [G::zero_v(); MAX_BODIES];
-        let mut parent = [0usize; MAX_BODIES];
-        let mut base_w = [G::zero_w(); 6];
-        let mut base_v = [G::zero_v(); 6];
-        let nbase = tree.nbase();
-        let mut disk = None;
+        // built in place (the struct is large in 3-D: no moves of its arrays)
+        let mut p = Pose {
+            tree,
+            s: [zero; MAX_VARS],
+            rot: [G::identity(); MAX_BODIES],
+            origin: [G::zero_v(); MAX_BODIES],
+            com: [G::zero_v(); MAX_BODIES],
+            axis: [G::zero_w(); MAX_BODIES],
+            iw: [G::zero_j(); MAX_BODIES],
+            rel: [G::zero_v(); MAX_BODIES],
+            parent: [0usize; MAX_BODIES],
+            base_w: [G::zero_w(); 6],
+            base_v: [G::zero_v(); 6],
+            nbase: tree.nbase(),
+            kind: tree.base,
+            disk: None,
+        };
+        p.s[..nv].copy_from_slice(&s[..nv]);
+        let sv = &p.s;
         // the root's orientation
         match tree.base {
             BaseKind::RollingArc { radius } => {
                 // one angle about -y; the centre stays at height R and rolls
-                let r0 = G::turn(&G::identity(), &[0.0, -1.0, 0.0], sv[0]);
-                rot[0] = r0;
-                base_w[0] = G::rotate_w(&G::identity(), &[0.0, -1.0, 0.0]);
+                p.rot[0] = G::turn(&G::identity(), &[0.0, -1.0, 0.0], sv[0]);
+                p.base_w[0] = G::rotate_w(&G::identity(), &[0.0, -1.0, 0.0]);
                 // w x (R up): the centre moves downhill by -R per unit angle
-                base_v[0] =
-                    G::cross_wv(base_w[0], G::scale_v(G::unit_v(G::LIN - 1), T::cst(radius)));
+                p.base_v[0] = G::cross_wv(
+                    p.base_w[0],
+                    G::scale_v(G::unit_v(G::LIN - 1), T::cst(radius)),
+                );
             }
             BaseKind::RollingDisk { radius, .. } => {
                 // heading psi about z, bank phi about x', pitch theta about -y''
                 let rz = G::turn(&G::identity(), &[0.0, 0.0, 1.0], sv[0]);
                 let rzx = G::turn(&rz, &[1.0, 0.0, 0.0], sv[1]);
-                rot[0] = G::turn(&rzx, &[0.0, -1.0, 0.0], sv[2]);
+                p.rot[0] = G::turn(&rzx, &[0.0, -1.0, 0.0], sv[2]);
                 let axes = [
                     G::rotate_w(&G::identity(), &[0.0, 0.0, 1.0]),
                     G::rotate_w(&rz, &[1.0, 0.0, 0.0]),
@@ -125,50 +132,36 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
                 ];
                 let up = G::scale_v(G::rotate_v(&rzx, &[0.0, 0.0, 1.0]), T::cst(radius));
                 for k in 0..3 {
-                    base_w[k] = axes[k];
-                    base_v[k] = G::cross_wv(axes[k], up);
+                    p.base_w[k] = axes[k];
+                    p.base_v[k] = G::cross_wv(axes[k], up);
                 }
-                disk = Some(DiskFrame { axes, up });
+                p.disk = Some(DiskFrame { axes, up });
             }
             BaseKind::Free { .. } => {
                 // velocity level only: orientation and positions come from
                 // the pose of a rolling tree (see `extended`)
-                set_free_subspace::<G, T>(&mut base_w, &mut base_v);
+                set_free_subspace::<G, T>(&mut p.base_w, &mut p.base_v);
             }
         }
-        origin[0] = base_origin;
+        p.origin[0] = base_origin;
         let b0 = &tree.bodies[0];
-        com[0] = G::rotate_v(&rot[0], &b0.com);
-        iw[0] = G::world_inertia(&rot[0], &b0.inertia);
+        p.com[0] = G::rotate_v(&p.rot[0], &b0.com);
+        p.iw[0] = G::world_inertia(&p.rot[0], &b0.inertia);
+        let nbase = p.nbase;
         for i in 1..nb {
             let b = &tree.bodies[i];
-            let p = b.parent;
+            let pa = b.parent;
             let j = b.joint.as_ref().expect("non-root bodies have a joint");
-            let angle = sv[nbase + i - 1];
-            parent[i] = p;
-            rel[i] = G::rotate_v(&rot[p], &j.origin);
-            origin[i] = G::add_v(origin[p], rel[i]);
-            axis[i] = G::rotate_w(&rot[p], &j.axis);
-            rot[i] = G::turn(&rot[p], &j.axis, angle);
-            com[i] = G::rotate_v(&rot[i], &b.com);
-            iw[i] = G::world_inertia(&rot[i], &b.inertia);
+            let angle = p.s[nbase + i - 1];
+            p.parent[i] = pa;
+            p.rel[i] = G::rotate_v(&p.rot[pa], &j.origin);
+            p.origin[i] = G::add_v(p.origin[pa], p.rel[i]);
+            p.axis[i] = G::rotate_w(&p.rot[pa], &j.axis);
+            p.rot[i] = G::turn(&p.rot[pa], &j.axis, angle);
+            p.com[i] = G::rotate_v(&p.rot[i], &b.com);
+            p.iw[i] = G::world_inertia(&p.rot[i], &b.inertia);
         }
-        Pose {
-            tree,
-            s: sv,
-            rot,
-            origin,
-            com,
-            axis,
-            iw,
-            rel,
-            parent,
-            base_w,
-            base_v,
-            nbase,
-            kind: tree.base,
-            disk,
-        }
+        p
     }
 
     /// The same configuration seen by `free`, the same bodies on a free
