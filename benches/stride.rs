@@ -58,6 +58,7 @@ fn compass(c: &mut Criterion) {
         hip_stiffness: 0.0,
         hip_damping: 0.0,
         lock_knees: false,
+        release_swing_knee: false,
     })
     .unwrap();
     let gait = [

@@ -98,6 +98,7 @@ fn bad_parameters_are_rejected_by_name() {
         hip_stiffness: 0.0,
         hip_damping: 0.0,
         lock_knees: false,
+        release_swing_knee: false,
     };
     p.thigh.mass = -1.0;
     let e = PlanarWalker::new(p.clone()).unwrap_err().to_string();
@@ -132,6 +133,7 @@ fn closed_form_equals_the_recursive_passes() {
         hip_stiffness: k,
         hip_damping: c,
         lock_knees: false,
+        release_swing_knee: false,
     };
     let walkers = [
         straight(0.0, 0.0, 0.0, 0.0),

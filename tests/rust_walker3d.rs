@@ -61,6 +61,7 @@ fn planar() -> PlanarWalker {
         hip_stiffness: 0.1,
         hip_damping: 0.0,
         lock_knees: false,
+        release_swing_knee: false,
     })
     .unwrap()
 }

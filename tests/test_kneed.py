@@ -258,3 +258,78 @@ def test_a_step_of_zero_duration_is_not_a_gait():
         except pw.GaitNotFound:
             continue
         assert g.period > 0 and np.isfinite(g.speed)
+
+
+# ----- the thesis's heelstrike: the new swing knee released (fig. 2.12) -----
+
+
+@pytest.fixture(scope="module")
+def garcia_released(garcia):
+    w0, g0 = garcia
+    w = w0.replace(release_swing_knee=True)
+    return w, pw.find_gait(w, np.append(g0.state, g0.state[3]))
+
+
+def test_released_swing_knee_section_state_and_gait(garcia_released):
+    w, g = garcia_released
+    assert w.releases_swing_knee and w.dim == 5 and w.section_dim == 4
+    assert w.state_names[-1] == "rate_swing_shank"
+    # the knee was released: the new swing shank turns faster backward than
+    # its thigh at the start of the step, so the step starts with the knee free
+    assert g.state[4] < g.state[3] - 0.5
+    # measured 2026-12-14 at rtol = atol = 1e-12 (docs/kneed-walkers.md)
+    np.testing.assert_allclose(
+        g.state,
+        [0.1449099916, -0.3389099916, -1.0167162982, -0.2302235147, -1.4525068265],
+        atol=1e-8,
+    )
+    assert g.period == pytest.approx(0.8062906398, abs=1e-8)
+    ev = np.sort(np.real(g.section_eigenvalues))
+    np.testing.assert_allclose(ev, [-0.78434435, -0.09686281, 0.0, 0.42793159], atol=1e-6)
+    assert np.max(np.abs(g.section_eigenvalues)) < 1
+    # the reachable section states are 3-dimensional (the knees are locked
+    # just before heelstrike): one eigenvalue is exactly zero
+    assert np.min(np.abs(g.section_eigenvalues)) < 1e-9
+    # straight legs and locked knees keep the 4-entry state
+    assert pw.Walker2D.compass_goswami().replace(release_swing_knee=True).dim == 4
+    assert w.replace(lock_knees=True).dim == 4
+
+
+def test_released_heelstrike_conserves_each_momentum_it_should(garcia_released):
+    w, g = garcia_released
+    traj = w.simulate(g.state, steps=1, rtol=1e-12, atol=1e-12)
+    t = traj.event_times[list(traj.event_kinds).index("heelstrike")]
+    rows = np.nonzero(traj.times == t)[0]
+    a, b = traj.states[rows[0]], traj.states[rows[-1]]
+    # whole walker about the new contact, trailing leg about the hip
+    la = w.angular_momenta(a, w.points(a)[4])
+    lb = w.angular_momenta(b, w.points(b)[3])
+    assert la[0] == pytest.approx(lb[0], abs=1e-12)
+    assert la[2] == pytest.approx(lb[1], abs=1e-12)
+    # the released knee takes no impulsive torque: the old stance shank keeps
+    # its angular momentum about its knee
+    sa, sb = w.shank_momenta(a), w.shank_momenta(b)
+    assert sa[0] == pytest.approx(sb[1], abs=1e-12)
+    held = w.replace(release_swing_knee=False)
+    hb = held._engine.heelstrike_report(a)
+    assert hb.swing_knee_impulse < -1e-3  # holding it would pull on the stop
+    rep = w.heelstrike_report(a)
+    assert rep.swing_knee_impulse == 0.0
+    # fewer constraints, less loss
+    assert rep.collision_loss < hb.kinetic_before - hb.kinetic_after
+
+
+def test_released_stride_jacobian_matches_differences(garcia_released):
+    w, g = garcia_released
+    x = g.state + np.array([0.002, -0.002, 0.003, -0.002, 0.004])
+    s = w.stride(x, rtol=1e-12, atol=1e-12, jacobian=True)
+    h = 1e-6
+    fd = np.empty((5, 5))
+    for j in range(5):
+        e = np.zeros(5)
+        e[j] = h
+        fd[:, j] = (
+            w.stride(x + e, rtol=1e-12, atol=1e-12).state
+            - w.stride(x - e, rtol=1e-12, atol=1e-12).state
+        ) / (2 * h)
+    np.testing.assert_allclose(s.jacobian, fd, atol=1e-6)

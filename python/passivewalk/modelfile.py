@@ -57,6 +57,7 @@ _PARAM_NOTES: dict[str, dict[str, str]] = {
         "hip_stiffness": "{torque} per rad",
         "hip_damping": "{torque} {time} per rad",
         "lock_knees": "hold both knees at the stop all step",
+        "release_swing_knee": "heelstrike frees the new swing knee unless its stop must push",
     },
     "Walker3D": {
         "slope": "rad",

@@ -90,10 +90,18 @@ class Walker2D(Model):
 
     Units are whatever the parameters are in (``gravity=1`` and unit leg
     length for the dimensionless models, SI for the physical ones).
+
+    Heelstrike holds both knees at their stops through the impact, unless
+    ``release_swing_knee=True`` (kneed walkers): then the new swing knee is
+    free during the impact whenever holding it would take an impulse of the
+    unlocking sign (the thesis's heelstrike, its fig. 2.12: the new swing
+    shank keeps its angular momentum about the knee), and the next step may
+    start with that knee already flexing. The section state then has a fifth
+    entry, the swing shank's rate (``rate_swing_shank``).
     """
 
-    state_names = ("q_stance", "q_swing", "rate_stance", "rate_swing")
-    section_names = ("q_stance", "rate_stance", "rate_swing")
+    _STATE_NAMES = ("q_stance", "q_swing", "rate_stance", "rate_swing")
+    _SECTION_NAMES = ("q_stance", "rate_stance", "rate_swing")
 
     def __init__(
         self,
@@ -108,6 +116,7 @@ class Walker2D(Model):
         hip_stiffness: float = 0.0,
         hip_damping: float = 0.0,
         lock_knees: bool = False,
+        release_swing_knee: bool = False,
         reference_gait: tuple[float, ...] | None = None,
         source: str = "",
     ) -> None:
@@ -130,6 +139,7 @@ class Walker2D(Model):
             "hip_stiffness": v.non_negative(hip_stiffness, "hip_stiffness"),
             "hip_damping": v.non_negative(hip_damping, "hip_damping"),
             "lock_knees": bool(lock_knees),
+            "release_swing_knee": bool(release_swing_knee),
         }
         self.reference_gait = (
             None if reference_gait is None else tuple(float(x) for x in reference_gait)
@@ -147,6 +157,7 @@ class Walker2D(Model):
             self._params["hip_stiffness"],
             self._params["hip_damping"],
             self._params["lock_knees"],
+            self._params["release_swing_knee"],
         )
         self._mass, self._leg_length, self._beta = self._engine.planar_constants()
 
@@ -202,6 +213,23 @@ class Walker2D(Model):
         return self._params["shank"] is not None
 
     @property
+    def releases_swing_knee(self) -> bool:
+        """Whether heelstrike can release the new swing knee (then the section
+        state carries the swing shank's rate)."""
+        p = self._params
+        return self.kneed and p["release_swing_knee"] and not p["lock_knees"]
+
+    @property
+    def state_names(self) -> tuple[str, ...]:  # type: ignore[override]
+        extra = ("rate_swing_shank",) if self.releases_swing_knee else ()
+        return self._STATE_NAMES + extra
+
+    @property
+    def section_names(self) -> tuple[str, ...]:  # type: ignore[override]
+        extra = ("rate_swing_shank",) if self.releases_swing_knee else ()
+        return self._SECTION_NAMES + extra
+
+    @property
     def beta(self) -> float:
         """Angle of the hip-to-foot-centre line from the (locked) leg's thigh axis."""
         return float(self._beta)
@@ -236,6 +264,8 @@ class Walker2D(Model):
                 parts.append(f"{k}={p[k]!r}")
         if p["lock_knees"]:
             parts.append("lock_knees=True")
+        if p["release_swing_knee"]:
+            parts.append("release_swing_knee=True")
         return f"Walker2D({', '.join(parts)})"
 
     # ----- presets -----------------------------------------------------
@@ -521,7 +551,10 @@ class Walker2D(Model):
         if gait == "reference":
             if self.reference_gait is None:
                 raise ValueError("gait: this walker has no reference gait")
-            return np.array(self.reference_gait, dtype=float)
+            ref = np.array(self.reference_gait, dtype=float)
+            if self.releases_swing_knee and ref.size == 4:
+                ref = np.append(ref, ref[3])  # the shank turning with the thigh
+            return ref
         if gait not in asymptotics.GAITS:
             raise ValueError(f"gait: must be 'long', 'short' or 'reference', got {gait!r}")
         s = self.slope
@@ -529,7 +562,10 @@ class Walker2D(Model):
             raise ValueError(f"slope: the small-slope formulas need slope > 0, got {s}")
         th = asymptotics.stance_angle(s, gait)
         rate = asymptotics.stance_rate(s, gait) * math.sqrt(self.gravity() / self.leg_length)
-        return self.lift(np.array([th - self.beta, rate, rate * math.cos(2 * th)]))
+        z = [th - self.beta, rate, rate * math.cos(2 * th)]
+        if self.releases_swing_knee:
+            z.append(z[-1])
+        return self.lift(np.array(z))
 
     # ----- geometry and characteristics ---------------------------------
     def points(self, x: Any) -> FloatArray:
@@ -563,6 +599,14 @@ class Walker2D(Model):
         return HeelstrikeReport.from_engine(
             self._engine.heelstrike_report(self.internal_state(before_impact))
         )
+
+    def shank_momenta(self, x: Any) -> tuple[float, float]:
+        """Angular momentum of each shank about its own knee: (stance shank
+        about the stance knee, swing shank about the swing knee), kneed
+        walkers. Conserved through an impact that leaves that knee free."""
+        if not self.kneed:
+            raise ValueError("model: shank momenta need a kneed walker")
+        return tuple(self._engine.shank_momenta(self.internal_state(x)))  # type: ignore[return-value]
 
     def angular_momenta(self, x: Any, about: tuple[float, float]) -> tuple[float, float, float]:
         """(whole walker about ``about``, swing leg about the hip, stance leg about the hip)."""

@@ -120,6 +120,13 @@ pub struct PlanarParams {
     pub hip_damping: f64,
     /// Hold both knees locked all step (kneed walkers only).
     pub lock_knees: bool,
+    /// Heelstrike of a kneed walker: false holds both knees at their stops
+    /// through the impact; true is the thesis's rule (its fig. 2.12): the
+    /// new swing knee is free during the impact unless its stop has to push,
+    /// so the new swing shank's angular momentum about the knee is
+    /// conserved and the next step can start with that knee already
+    /// flexing. The section state then carries the swing shank's rate.
+    pub release_swing_knee: bool,
 }
 
 impl PlanarParams {
@@ -150,6 +157,7 @@ impl PlanarParams {
             hip_stiffness: 0.0,
             hip_damping: 0.0,
             lock_knees: false,
+            release_swing_knee: false,
         }
     }
 }
@@ -409,16 +417,26 @@ impl PlanarWalker {
     /// For each internal state entry, the section state entry it copies (the
     /// swing shank follows the locked swing thigh; kneed walkers add the stop).
     fn enter_map(&self) -> &'static [usize] {
-        if self.kneed {
+        if self.released() {
+            &[0, 1, 1, 2, 3, 4]
+        } else if self.kneed {
             &[0, 1, 1, 2, 3, 3]
         } else {
             &[0, 1, 2, 3]
         }
     }
 
+    /// Whether the new swing knee is released at heelstrike (then the section
+    /// state has a fifth entry, the swing shank's rate).
+    pub fn released(&self) -> bool {
+        self.kneed && self.p.release_swing_knee && !self.p.lock_knees
+    }
+
     /// For each section state entry, the internal state entry it is.
     fn leave_map(&self) -> &'static [usize] {
-        if self.kneed {
+        if self.released() {
+            &[0, 1, 3, 4, 5]
+        } else if self.kneed {
             &[0, 1, 3, 4]
         } else {
             &[0, 1, 2, 3]
@@ -694,14 +712,28 @@ impl PlanarWalker {
         }
         let mut up = [zero; 6];
         let mut mu = [zero; 4];
-        if !solve_impact(
+        let mut solved = solve_impact(
             &me[..ne * ne],
             &g[..nc * ne],
             nc,
             &u[..ne],
             &mut up[..ne],
             &mut mu[..nc],
-        ) {
+        );
+        // the thesis's rule: the new swing knee (the old stance knee, row 2)
+        // is held only if its stop has to push; otherwise it is free during
+        // the impact (its shank keeps its angular momentum about the knee)
+        let mut swing_knee_free = false;
+        if solved && self.released() && mu[2].value() > 0.0 {
+            swing_knee_free = true;
+            let mut g3 = [zero; 18];
+            g3[..2 * ne].copy_from_slice(&g[..2 * ne]);
+            g3[2 * ne..3 * ne].copy_from_slice(&g[3 * ne..4 * ne]);
+            let mut mu3 = [zero; 3];
+            solved = solve_impact(&me[..ne * ne], &g3, 3, &u[..ne], &mut up[..ne], &mut mu3);
+            mu = [mu3[0], mu3[1], zero, mu3[2]];
+        }
+        if !solved {
             for o in out.iter_mut() {
                 *o = T::cst(f64::NAN);
             }
@@ -736,7 +768,11 @@ impl PlanarWalker {
         ImpactReport {
             impulse: [mu[0].value(), mu[1].value()],
             stance_knee_impulse: if self.kneed { -mu[3].value() } else { 0.0 },
-            swing_knee_impulse: if self.kneed { -mu[2].value() } else { 0.0 },
+            swing_knee_impulse: if self.kneed && !swing_knee_free {
+                -mu[2].value()
+            } else {
+                0.0
+            },
             takeoff_speed: takeoff.value(),
             kinetic_before: quadratic(&me[..ne * ne], &u[..ne]).value(),
             kinetic_after: quadratic(&me[..ne * ne], &up[..ne]).value(),
@@ -793,6 +829,23 @@ impl PlanarWalker {
         )
     }
 
+    /// Angular momentum of each shank about its own knee: (stance shank
+    /// about the stance knee, swing shank about the swing knee); kneed
+    /// walkers (zeros otherwise). A knee free during an impact takes no
+    /// impulsive torque, so its shank's value is conserved through it.
+    pub fn shank_momenta(&self, x: &[f64]) -> (f64, f64) {
+        if !self.kneed {
+            return (0.0, 0.0);
+        }
+        let (pose, sd) = self.pose(x);
+        let k_st = self.named(&pose, "stance knee");
+        let k_sw = self.named(&pose, "swing knee");
+        (
+            pose.angular_momentum(&sd, k_st, &[0]),
+            pose.angular_momentum(&sd, k_sw, &[3]),
+        )
+    }
+
     /// The swing foot's contact point (lowest point of its arc).
     pub fn swing_contact(&self, x: &[f64]) -> (f64, f64) {
         let (_, _, c2) = self.points(x);
@@ -820,6 +873,29 @@ impl PlanarWalker {
     ) {
         let mut val = [0.0; N];
         self.value_and_jacobian_of::<N>(x, &mut val, jac, f);
+    }
+
+    /// The vector field and its derivative along the M columns of `psi`.
+    fn tangent_of<const M: usize>(
+        &self,
+        mode: usize,
+        x: &[f64],
+        psi: &[f64],
+        dx: &mut [f64],
+        dpsi: &mut [f64],
+    ) {
+        let n = x.len();
+        let mut xd = [Dual::<M>::constant(0.0); 6];
+        for i in 0..n {
+            xd[i].v = x[i];
+            xd[i].d.copy_from_slice(&psi[i * M..(i + 1) * M]);
+        }
+        let mut out = [Dual::<M>::constant(0.0); 6];
+        self.rhs_generic(mode, &xd[..n], &mut out[..n]);
+        for i in 0..n {
+            dx[i] = out[i].v;
+            dpsi[i * M..(i + 1) * M].copy_from_slice(&out[i].d);
+        }
     }
 
     /// f(x) and its Jacobian from one dual-number pass.
@@ -861,10 +937,10 @@ impl HybridModel for PlanarWalker {
         2 * self.ndof()
     }
     fn state_dim(&self) -> usize {
-        4
+        if self.released() { 5 } else { 4 }
     }
     fn section_dim(&self) -> usize {
-        3
+        self.state_dim() - 1
     }
     fn enter(&self, x: &[f64], out: &mut [f64]) {
         for (o, &j) in out.iter_mut().zip(self.enter_map()) {
@@ -876,8 +952,9 @@ impl HybridModel for PlanarWalker {
     }
     fn enter_jacobian(&self, _x: &[f64], jac: &mut [f64]) {
         jac.fill(0.0);
+        let ns = self.state_dim();
         for (i, &j) in self.enter_map().iter().enumerate() {
-            jac[i * 4 + j] = 1.0;
+            jac[i * ns + j] = 1.0;
         }
     }
     fn leave(&self, x: &[f64], out: &mut [f64]) {
@@ -895,6 +972,10 @@ impl HybridModel for PlanarWalker {
     fn initial_mode(&self, x: &[f64]) -> usize {
         if !self.kneed || self.p.lock_knees {
             return LOCKED;
+        }
+        // a swing knee released at heelstrike may start flexing
+        if self.released() && x[5] - x[4] < -1e-12 * (1.0 + x[4].abs()) {
+            return FREE;
         }
         // the swing knee stays at its stop only while the stop has to push
         if self.knee_torques(LOCKED_PRE, x).1 > 0.0 {
@@ -922,23 +1003,12 @@ impl HybridModel for PlanarWalker {
         dx: &mut [f64],
         dpsi: &mut [f64],
     ) {
-        // one pass on duals seeded with the sensitivities' rows (4 columns:
-        // the section state)
-        if m != 4 {
-            crate::hybrid::tangent_from_jacobian(self, mode, x, psi, m, dx, dpsi);
-            return;
-        }
-        let n = x.len();
-        let mut xd = [Dual::<4>::constant(0.0); 6];
-        for i in 0..n {
-            xd[i].v = x[i];
-            xd[i].d.copy_from_slice(&psi[i * 4..i * 4 + 4]);
-        }
-        let mut out = [Dual::<4>::constant(0.0); 6];
-        self.rhs_generic(mode, &xd[..n], &mut out[..n]);
-        for i in 0..n {
-            dx[i] = out[i].v;
-            dpsi[i * 4..i * 4 + 4].copy_from_slice(&out[i].d);
+        // one pass on duals seeded with the sensitivities' rows (one column
+        // per section-state entry)
+        match m {
+            4 => self.tangent_of::<4>(mode, x, psi, dx, dpsi),
+            5 => self.tangent_of::<5>(mode, x, psi, dx, dpsi),
+            _ => crate::hybrid::tangent_from_jacobian(self, mode, x, psi, m, dx, dpsi),
         }
     }
     fn rhs_and_jacobian(&self, mode: usize, x: &[f64], dx: &mut [f64], jac: &mut [f64]) {
@@ -1021,28 +1091,35 @@ impl HybridModel for PlanarWalker {
         }
     }
     fn lift(&self, z: &[f64], x: &mut [f64]) {
+        // the legs symmetric about the normal; the rates as they are
+        let ns = self.state_dim();
         x[0] = z[0];
         x[1] = -z[0] - 2.0 * self.beta;
-        x[2] = z[1];
-        x[3] = z[2];
+        x[2..ns].copy_from_slice(&z[1..ns - 1]);
     }
     fn project(&self, x: &[f64], z: &mut [f64]) {
+        let ns = self.state_dim();
         z[0] = x[0];
-        z[1] = x[2];
-        z[2] = x[3];
+        z[1..ns - 1].copy_from_slice(&x[2..ns]);
     }
     fn lift_jacobian(&self, _z: &[f64], jac: &mut [f64]) {
+        // ns x (ns - 1)
+        let (ns, k) = (self.state_dim(), self.section_dim());
         jac.fill(0.0);
         jac[0] = 1.0;
-        jac[3] = -1.0;
-        jac[6 + 1] = 1.0;
-        jac[9 + 2] = 1.0;
+        jac[k] = -1.0;
+        for i in 2..ns {
+            jac[i * k + i - 1] = 1.0;
+        }
     }
     fn project_jacobian(&self, _x: &[f64], jac: &mut [f64]) {
+        // (ns - 1) x ns
+        let ns = self.state_dim();
         jac.fill(0.0);
         jac[0] = 1.0;
-        jac[4 + 2] = 1.0;
-        jac[8 + 3] = 1.0;
+        for i in 1..ns - 1 {
+            jac[i * ns + i + 1] = 1.0;
+        }
     }
     fn energy(&self, _mode: usize, x: &[f64]) -> f64 {
         let (pose, sd) = self.pose(x);

@@ -287,7 +287,7 @@ impl Engine {
     /// A planar walker of linked rigid bodies. Segments are tuples
     /// (mass, gyration, length, com, com_offset); `shank=None` for straight legs.
     #[staticmethod]
-    #[pyo3(signature = (slope, thigh, shank=None, hip_mass=0.0, foot_radius=0.0, foot_offset=0.0, knee_stop=0.0, gravity=1.0, hip_stiffness=0.0, hip_damping=0.0, lock_knees=false))]
+    #[pyo3(signature = (slope, thigh, shank=None, hip_mass=0.0, foot_radius=0.0, foot_offset=0.0, knee_stop=0.0, gravity=1.0, hip_stiffness=0.0, hip_damping=0.0, lock_knees=false, release_swing_knee=false))]
     #[allow(clippy::too_many_arguments)]
     fn planar(
         slope: f64,
@@ -301,6 +301,7 @@ impl Engine {
         hip_stiffness: f64,
         hip_damping: f64,
         lock_knees: bool,
+        release_swing_knee: bool,
     ) -> PyResult<Self> {
         let w = PlanarWalker::new(PlanarParams {
             slope,
@@ -314,6 +315,7 @@ impl Engine {
             hip_stiffness,
             hip_damping,
             lock_knees,
+            release_swing_knee,
         })
         .map_err(to_py)?;
         Ok(Engine {
@@ -493,6 +495,13 @@ impl Engine {
     ) -> PyResult<(f64, f64, f64)> {
         let (w, x) = self.planar_state(&x)?;
         Ok(w.angular_momenta(x, about))
+    }
+
+    /// Planar kneed walkers: angular momentum of each shank about its own
+    /// knee (stance, swing) at internal state `x`.
+    fn shank_momenta(&self, x: PyReadonlyArray1<'_, f64>) -> PyResult<(f64, f64)> {
+        let (w, x) = self.planar_state(&x)?;
+        Ok(w.shank_momenta(x))
     }
 
     /// Planar walkers: (total mass, leg length, beta), beta the angle of the
