@@ -289,6 +289,17 @@ impl Stepper {
         }
     }
 
+    /// err^exponent, the step-size factor's power: for the eighth-order pair
+    /// (exponent -1/8) three square roots, which cost a fraction of `powf`.
+    #[inline(always)]
+    fn err_power(&self, err: f64, exponent: f64) -> f64 {
+        if self.tab.error_order == 7 {
+            1.0 / err.sqrt().sqrt().sqrt()
+        } else {
+            err.powf(exponent)
+        }
+    }
+
     /// Take one accepted step. On return `t_old, y_old` .. `t, y` is the step.
     pub fn step<F: FnMut(&[f64], &mut [f64])>(&mut self, f: &mut F) -> Result<(), CoreError> {
         let n = self.n;
@@ -322,7 +333,7 @@ impl Stepper {
                 let mut factor = if err == 0.0 {
                     MAX_FACTOR
                 } else {
-                    MAX_FACTOR.min(SAFETY * err.powf(exponent))
+                    MAX_FACTOR.min(SAFETY * self.err_power(err, exponent))
                 };
                 if self.step_rejected {
                     factor = factor.min(1.0);
@@ -349,7 +360,7 @@ impl Stepper {
                 )));
             }
             let factor = if finite {
-                MIN_FACTOR.max(SAFETY * err.powf(exponent))
+                MIN_FACTOR.max(SAFETY * self.err_power(err, exponent))
             } else {
                 MIN_FACTOR
             };
