@@ -96,12 +96,19 @@ class Model:
         jacobian: bool = False,
     ) -> Step:
         """One step from section state ``x`` to just after the next heelstrike."""
-        # the engine checks the size and finiteness of x (ValueError naming
-        # "x"); only the conversion and the shape are checked here
-        x = v.as_vector_unchecked(x, "x")
-        r = self._engine.stride(
-            x, v.tolerance(rtol, "rtol"), v.tolerance(atol, "atol"), t_max, method, jacobian
-        )
+        # The engine checks the size and finiteness of x and the tolerances
+        # (ValueError naming the argument). A float64 array and float
+        # tolerances go straight to it; anything else is converted and
+        # checked here first.
+        if not (type(x) is np.ndarray and type(rtol) is float and type(atol) is float):
+            x = v.as_vector_unchecked(x, "x")
+            rtol, atol = v.tolerance(rtol, "rtol"), v.tolerance(atol, "atol")
+        try:
+            r = self._engine.stride(x, rtol, atol, t_max, method, jacobian)
+        except TypeError:
+            # an array of another dtype or shape
+            x = v.as_vector_unchecked(x, "x")
+            r = self._engine.stride(x, rtol, atol, t_max, method, jacobian)
         return step_from_result(r)
 
     def strides(

@@ -184,7 +184,7 @@ def step_from_result(r: Any) -> Step:
         period=r.period,
         status=r.status,
         reason=r.reason,
-        events=tuple(r.events),
+        events=r.events,
         jacobian=r.jacobian,
         period_gradient=r.period_gradient,
         rhs_evaluations=r.rhs_evaluations,

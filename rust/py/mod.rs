@@ -121,7 +121,8 @@ pub struct StrideResult {
     period: f64,
     status: &'static str,
     reason: String,
-    events: Vec<(f64, &'static str)>,
+    /// A tuple of (time, kind), built once.
+    events: Py<pyo3::types::PyTuple>,
     jacobian: Option<Py<numpy::PyArray2<f64>>>,
     period_gradient: Option<Py<numpy::PyArray1<f64>>>,
     rhs_evaluations: usize,
@@ -540,7 +541,8 @@ impl Engine {
         jacobian: bool,
     ) -> PyResult<StrideResult> {
         let opts = options(rtol, atol, t_max, method, jacobian, 0.0)?;
-        let x0 = vector(&x, "x")?.to_vec();
+        // any float64 1-D array, contiguous or not
+        let x0 = x.as_array().to_vec();
         let model = self.model();
         let r = py.detach(|| shielded(|| hybrid::stride(model, &x0, &opts)))?;
         let n = model.state_dim();
@@ -563,7 +565,8 @@ impl Engine {
             period: r.period,
             status: r.status.label(),
             reason: r.status.reason().to_string(),
-            events: r.events.iter().map(|e| (e.time, e.kind)).collect(),
+            events: pyo3::types::PyTuple::new(py, r.events.iter().map(|e| (e.time, e.kind)))?
+                .unbind(),
             jacobian,
             period_gradient,
             rhs_evaluations: r.rhs_evaluations,
