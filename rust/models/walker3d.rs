@@ -31,7 +31,7 @@
 use crate::dual::{Dual, Real, solve_spd, solve3};
 use crate::error::{CoreError, finite, non_negative, positive, slope as check_slope};
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
-use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion, spring_energy};
+use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion_n, spring_energy};
 use crate::multibody::impact::{contact_rows, extended_mass, free_tree, quadratic, solve_impact};
 use crate::multibody::tree::{BaseKind, Body, CoordinateMap, Joint, Tree};
 use crate::multibody::{C3, Space};
@@ -212,11 +212,21 @@ impl Walker3D {
     }
 
     fn rhs_generic<T: Real + Send + Sync + 'static>(&self, x: &[T], dx: &mut [T]) {
-        let pose = self.pose(x);
+        // the two-body tree, unrolled
+        let s = self.map.apply(&x[..4], true);
+        let r = self.p.foot_radius;
+        let pose = Pose::<Space, T>::new_n::<2>(&self.tree, &s, [x[8], x[9], x[1].cos() * r]);
         let zero = T::cst(0.0);
         let mut m = [zero; 16];
         let mut h = [zero; 4];
-        equations_of_motion(&pose, &self.map, &x[4..8], self.gravity_t(), &mut m, &mut h);
+        equations_of_motion_n::<2, Space, T>(
+            &pose,
+            &self.map,
+            &x[4..8],
+            self.gravity_t(),
+            &mut m,
+            &mut h,
+        );
         let mut b = [-h[0], -h[1], -h[2], -h[3]];
         if !solve_spd::<T, 4>(&mut m, &mut b) {
             b = [T::cst(f64::NAN); 4];

@@ -86,7 +86,14 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
     /// matter (see [`BaseKind`]).
     #[inline(always)]
     pub fn new(tree: &'a Tree, s: &[T], base_origin: G::V) -> Self {
-        let nb = tree.bodies.len();
+        Self::new_n::<0>(tree, s, base_origin)
+    }
+
+    /// [`Self::new`] for a tree of exactly `NB` bodies (0: any), so that the
+    /// passes over the bodies unroll in a model's hot path.
+    #[inline(always)]
+    pub fn new_n<const NB: usize>(tree: &'a Tree, s: &[T], base_origin: G::V) -> Self {
+        let nb = bodies::<NB>(tree);
         let nv = tree.nvars();
         let zero = T::cst(0.0);
         // built in place (the struct is large in 3-D: no moves of its arrays)
@@ -273,8 +280,19 @@ impl<'a, G: Geometry<T>, T: Real> Pose<'a, G, T> {
         sdd: Option<&[T]>,
         gravity: Option<G::V>,
     ) -> Loads<T> {
+        self.inverse_dynamics_n::<0>(sd, sdd, gravity)
+    }
+
+    /// [`Self::inverse_dynamics_opt`] for a tree of exactly `NB` bodies (0: any).
+    #[inline(always)]
+    pub fn inverse_dynamics_n<const NB: usize>(
+        &self,
+        sd: Option<&[T]>,
+        sdd: Option<&[T]>,
+        gravity: Option<G::V>,
+    ) -> Loads<T> {
         let tree = self.tree;
-        let nb = tree.bodies.len();
+        let nb = bodies::<NB>(tree);
         let nbase = self.nbase;
         let mut w = [G::zero_w(); MAX_BODIES];
         let mut al = [G::zero_w(); MAX_BODIES];
@@ -455,8 +473,18 @@ fn set_free_subspace<G: Geometry<T>, T: Real>(base_w: &mut [G::W; 6], base_v: &m
 /// its own and every ancestor's motion. `m` is ncoords x ncoords, row-major.
 #[inline(always)]
 pub fn mass_matrix<G: Geometry<T>, T: Real>(pose: &Pose<G, T>, map: &CoordinateMap, m: &mut [T]) {
+    mass_matrix_n::<0, G, T>(pose, map, m)
+}
+
+/// [`mass_matrix`] for a tree of exactly `NB` bodies (0: any).
+#[inline(always)]
+pub fn mass_matrix_n<const NB: usize, G: Geometry<T>, T: Real>(
+    pose: &Pose<G, T>,
+    map: &CoordinateMap,
+    m: &mut [T],
+) {
     let tree = pose.tree;
-    let nb = tree.bodies.len();
+    let nb = bodies::<NB>(tree);
     let nbase = pose.nbase;
     let n = map.ncoords;
     let zero = T::cst(0.0);
@@ -543,13 +571,37 @@ pub fn equations_of_motion<G: Geometry<T>, T: Real>(
     m: &mut [T],
     h: &mut [T],
 ) {
+    equations_of_motion_n::<0, G, T>(pose, map, qd, gravity, m, h)
+}
+
+/// [`equations_of_motion`] for a tree of exactly `NB` bodies (0: any).
+#[inline(always)]
+pub fn equations_of_motion_n<const NB: usize, G: Geometry<T>, T: Real>(
+    pose: &Pose<G, T>,
+    map: &CoordinateMap,
+    qd: &[T],
+    gravity: G::V,
+    m: &mut [T],
+    h: &mut [T],
+) {
     let nv = map.nvars;
     let sd = map.apply(qd, false);
-    let bias = pose.inverse_dynamics_opt(Some(&sd[..nv]), None, Some(gravity));
+    let bias = pose.inverse_dynamics_n::<NB>(Some(&sd[..nv]), None, Some(gravity));
     let mut tau = bias.tau;
     add_applied(pose, &sd, &mut tau);
     map.project(&tau[..nv], h);
-    mass_matrix(pose, map, m);
+    mass_matrix_n::<NB, G, T>(pose, map, m);
+}
+
+/// The number of bodies: `NB` when given (checked in debug builds), else the tree's.
+#[inline(always)]
+fn bodies<const NB: usize>(tree: &Tree) -> usize {
+    if NB == 0 {
+        tree.bodies.len()
+    } else {
+        debug_assert_eq!(tree.bodies.len(), NB);
+        NB
+    }
 }
 
 /// Add the joints' spring and damper forces and the steering damper to the
