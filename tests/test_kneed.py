@@ -2,6 +2,7 @@
 (docs/kneed-walkers.md), continuation in segment fields, and the design story
 of thesis section 2.13 / Table 2.1."""
 
+import differences
 import numpy as np
 import pytest
 
@@ -323,13 +324,5 @@ def test_released_stride_jacobian_matches_differences(garcia_released):
     w, g = garcia_released
     x = g.state + np.array([0.002, -0.002, 0.003, -0.002, 0.004])
     s = w.stride(x, rtol=1e-12, atol=1e-12, jacobian=True)
-    h = 1e-6
-    fd = np.empty((5, 5))
-    for j in range(5):
-        e = np.zeros(5)
-        e[j] = h
-        fd[:, j] = (
-            w.stride(x + e, rtol=1e-12, atol=1e-12).state
-            - w.stride(x - e, rtol=1e-12, atol=1e-12).state
-        ) / (2 * h)
+    fd = differences.stride_jacobian(w, x, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(s.jacobian, fd, atol=1e-6)

@@ -3,6 +3,7 @@ limits between models, and conservation laws."""
 
 import math
 
+import differences
 import numpy as np
 import pytest
 
@@ -137,15 +138,7 @@ def test_variational_jacobian_through_every_event_matches_differences(mcgeer):
     x = g.state + np.array([0.003, -0.002, 0.004, -0.003])
     s = w.stride(x, rtol=1e-12, atol=1e-12, jacobian=True)
     assert [k for _, k in s.events] == ["kneestrike", "heelstrike"]
-    h = 1e-6
-    fd = np.empty((4, 4))
-    for i in range(4):
-        e = np.zeros(4)
-        e[i] = h
-        fd[:, i] = (
-            w.stride(x + e, rtol=1e-12, atol=1e-12).state
-            - w.stride(x - e, rtol=1e-12, atol=1e-12).state
-        ) / (2 * h)
+    fd = differences.stride_jacobian(w, x, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(s.jacobian, fd, atol=1e-6)
     gf = pw.find_gait(w, g.state, method="fd")
     np.testing.assert_allclose(gf.section_eigenvalues, g.section_eigenvalues, atol=1e-6)
