@@ -4,7 +4,7 @@ use std::hint::black_box;
 
 use _core::hybrid::HybridModel;
 use _core::hybrid::{StrideOptions, stride, strides};
-use _core::models::planar::{FREE, PlanarParams, PlanarWalker, Segment};
+use _core::models::planar::{FREE, PlanarParams, PlanarWalker};
 use _core::models::simplest::Simplest;
 
 const LONG: [f64; 4] = [
@@ -40,27 +40,7 @@ fn simplest(c: &mut Criterion) {
 fn compass(c: &mut Criterion) {
     // Walker2D.compass_goswami(): Goswami et al.'s compass gait at 3 degrees
     let deg = std::f64::consts::PI / 180.0;
-    let w = PlanarWalker::new(PlanarParams {
-        slope: 3.0 * deg,
-        gravity: 9.81,
-        hip_mass: 10.0,
-        thigh: Segment {
-            mass: 5.0,
-            gyration: 0.0,
-            length: 1.0,
-            com: 0.5,
-            com_offset: 0.0,
-        },
-        shank: None,
-        foot_radius: 0.0,
-        foot_offset: 0.0,
-        knee_stop: 0.0,
-        hip_stiffness: 0.0,
-        hip_damping: 0.0,
-        lock_knees: false,
-        release_swing_knee: false,
-    })
-    .unwrap();
+    let w = PlanarWalker::new(PlanarParams::compass_goswami(3.0 * deg)).unwrap();
     let gait = [
         0.21867 + 3.0 * deg,
         -0.32339 + 3.0 * deg,

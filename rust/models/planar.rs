@@ -130,6 +130,32 @@ pub struct PlanarParams {
 }
 
 impl PlanarParams {
+    /// Goswami, Thuilot & Espiau's (1998) compass gait walker (SI units): legs
+    /// of mass 5 with the centre of mass 0.5 from the hip and no inertia
+    /// about it, hip mass 10, leg length 1, point feet, on slope `slope`.
+    pub fn compass_goswami(slope: f64) -> Self {
+        PlanarParams {
+            slope,
+            gravity: 9.81,
+            hip_mass: 10.0,
+            thigh: Segment {
+                mass: 5.0,
+                gyration: 0.0,
+                length: 1.0,
+                com: 0.5,
+                com_offset: 0.0,
+            },
+            shank: None,
+            foot_radius: 0.0,
+            foot_offset: 0.0,
+            knee_stop: 0.0,
+            hip_stiffness: 0.0,
+            hip_damping: 0.0,
+            lock_knees: false,
+            release_swing_knee: false,
+        }
+    }
+
     /// McGeer's (1990) nominal kneed walker (l = g = 1); the foot-centre offset
     /// is not printed in the paper (the Python preset documents the choice).
     pub fn mcgeer_kneed(foot_offset: f64) -> Self {
