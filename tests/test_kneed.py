@@ -326,3 +326,30 @@ def test_released_stride_jacobian_matches_differences(garcia_released):
     s = w.stride(x, rtol=1e-12, atol=1e-12, jacobian=True)
     fd = differences.stride_jacobian(w, x, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(s.jacobian, fd, atol=1e-6)
+
+
+def test_mcgeer_with_the_released_knee_walks_without_flags():
+    # the thesis's heelstrike on McGeer's walker, the foot in the lowest-point
+    # reading at epsilon_T = 0.1305 (docs/kneed-walkers.md, section 4); measured
+    # 2026-12-14 at rtol = atol = 1e-12
+    w = pw.Walker2D.mcgeer_kneed(foot="lowest-point", epsilon_t=0.1305, release_swing_knee=True)
+    ref = [0.2156109528, -0.4766109528, -0.3641778273, 0.0941044576, -0.7607093802]
+    g = pw.find_gait(w, np.round(ref, 3), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(g.state, ref, atol=1e-8)
+    assert g.period == pytest.approx(2.6498538815, abs=1e-8)
+    ev = g.section_eigenvalues
+    k = int(np.argmax(np.abs(ev)))
+    # a complex pair as McGeer's (modulus 0.447 at +-0.947 rad)
+    assert abs(ev[k]) == pytest.approx(0.44692, abs=1e-5)
+    assert abs(np.angle(ev[k])) == pytest.approx(0.92250, abs=1e-5)
+    c = w.characteristics(g.state, rtol=1e-12, atol=1e-12)
+    assert c["flags"] == ()
+    assert c["min_foot_clearance"] > 0.008 and c["min_knee_torque"] > 0.02
+    assert c["stance_knee_impulse"] > 0.004
+    # holding the new swing knee through this heelstrike would take an
+    # impulse of the unlocking sign: that is the flag the release removes
+    traj = w.simulate(g.state, steps=1, rtol=1e-12, atol=1e-12)
+    t = traj.event_times[list(traj.event_kinds).index("heelstrike")]
+    before = traj.states[np.nonzero(traj.times == t)[0][0]]
+    held = w.replace(release_swing_knee=False)
+    assert held.heelstrike_report(before).swing_knee_impulse < -1e-4

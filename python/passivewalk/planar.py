@@ -308,6 +308,7 @@ class Walker2D(Model):
         foot_offset: float = 0.04,
         foot: str | None = None,
         epsilon_t: float | None = None,
+        release_swing_knee: bool = False,
     ) -> Walker2D:
         """McGeer (1990) "Passive walking with knees", nominal walker: thigh
         m = 0.1, r = 0.135, l = 0.46, c = 0.20; shank m = 0.062, r = 0.186,
@@ -326,13 +327,15 @@ class Walker2D(Model):
         and heelstrike impulses of the unlocking sign on both knees. A search
         over the unprinted offset and the conventions (docs/kneed-walkers.md,
         section 4: 3 foot readings x epsilon_T 0-0.12 x the sign of w x where c
-        is measured from; 122 gaits) found no version without flags: every gait
-        has an impulse of the unlocking sign on the new *swing* knee at
-        heelstrike, which our engine holds locked through the impact and McGeer
-        and Garcia release. Versions with only that flag exist, e.g.
-        ``mcgeer_kneed(foot="lowest-point", epsilon_t=0.10)``: stable (largest
-        eigenvalue modulus 0.426, a complex pair as McGeer's 0.447), stance
-        knee torque 0.010, new stance knee impulse 0.0026, clearance 0.0155.
+        is measured from; 122 gaits) found that with the knees held through
+        heelstrike every gait has an impulse of the unlocking sign on the new
+        *swing* knee. McGeer and Garcia release that knee at heelstrike:
+        ``release_swing_knee=True``. With it,
+        ``mcgeer_kneed(foot="lowest-point", epsilon_t=0.1305,
+        release_swing_knee=True)`` walks with no flag at all: stable, its
+        dominant eigenvalues a complex pair of modulus 0.447 at +-0.92 rad
+        (McGeer prints 0.447 at +-0.947), stance knee torque 0.022, new
+        stance knee impulse 0.0046, clearance 0.0081.
         """
         shank_length, offset, stop = 0.54, foot_offset, 0.0
         if foot is not None:
@@ -354,6 +357,7 @@ class Walker2D(Model):
             reference_gait=(0.311762341, -0.411679133, -0.367128844, -0.174536353)
             if foot is None
             else None,
+            release_swing_knee=release_swing_knee,
             source="McGeer 1990, passive walking with knees",
         )
 
@@ -406,9 +410,12 @@ class Walker2D(Model):
         foot: str = "lowest-point",
         com_from: str = "proximal",
         hip_mass: float = 0.0,
+        release_swing_knee: bool = False,
     ) -> Walker2D:
         """Garcia's physical kneed walker (thesis fig. 4.3, SI), in the reading
         of its caption chosen by computation (docs/kneed-walkers.md).
+        ``release_swing_knee=True`` uses the thesis's heelstrike (the new swing
+        knee free through the impact unless its stop must push).
 
         Printed: thigh l_t = 0.35, m_t = 2.345, r_t = 0.099, c_t = 0.091,
         w_t = 0; shank l_s = 0.46, m_s = 1.013, r_s = 0.197, c_s = 0.17,
@@ -471,6 +478,7 @@ class Walker2D(Model):
             foot_offset=offset,
             knee_stop=stop,
             gravity=9.81,
+            release_swing_knee=release_swing_knee,
             source="Garcia 1999 thesis, fig. 4.3",
         )
 
