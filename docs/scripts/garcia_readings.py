@@ -12,7 +12,9 @@ Run (about 5-10 minutes on one core)::
 
     python docs/scripts/garcia_readings.py --out /tmp/garcia_readings.json > /tmp/garcia.log
 
-The table in docs/kneed-walkers.md was made with it.
+The table in docs/kneed-walkers.md was made with it. ``--release-swing-knee``
+runs the same survey with the thesis's heelstrike (the new swing knee free
+through the impact unless its stop must push).
 """
 
 from __future__ import annotations
@@ -32,6 +34,8 @@ from passivewalk.gait import GaitNotFound
 
 # fig. 4.3: the printed |w_s| and epsilon_T (their signs are readings)
 WS, EPS = 0.025, 0.097
+# the heelstrike rule (set by --release-swing-knee)
+RELEASE = {"swing_knee": False}
 
 GEOMETRIES = {
     "offset": "straight knee stop; foot centre at the shank end, offset forward by "
@@ -70,6 +74,7 @@ def walker(r: Reading, slope: float) -> pw.Walker2D:
         foot=r.geometry,
         com_from=r.com_from,
         hip_mass=r.hip_mass,
+        release_swing_knee=RELEASE["swing_knee"],
     )
 
 
@@ -80,11 +85,16 @@ def guesses(w: pw.Walker2D) -> list[np.ndarray]:
             out.append(w.project(w.guess(fam)))
         except ValueError:
             pass
-    for q, rs, ratio in itertools.product(
-        (0.08, 0.13, 0.18, 0.24, 0.3), (-0.5, -0.9, -1.3, -1.7), (0.2, 0.5, 0.8)
-    ):
-        out.append(np.array([q - w.beta, rs, rs * ratio]))
-    return out
+    grid = [
+        np.array([q - w.beta, rs, rs * ratio])
+        for q, rs, ratio in itertools.product(
+            (0.08, 0.13, 0.18, 0.24, 0.3), (-0.5, -0.9, -1.3, -1.7), (0.2, 0.5, 0.8)
+        )
+    ]
+    if w.releases_swing_knee:
+        # the swing shank's rate: with its thigh, or already flexing
+        grid = [np.append(z, z[2] + d) for z in grid for d in (0.0, -1.0)]
+    return out + grid
 
 
 SCAN_SLOPES = (0.03, 0.04, 0.05, 0.06, 0.075, 0.09)
@@ -320,7 +330,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--hip-mass", type=float, nargs="*", default=[0.0])
     ap.add_argument("--only", type=int, nargs="*", help="indices of readings to run")
     ap.add_argument("--table", help="print the markdown table of a results file and stop")
+    ap.add_argument(
+        "--release-swing-knee", action="store_true", help="the thesis's heelstrike rule"
+    )
     a = ap.parse_args(argv)
+    RELEASE["swing_knee"] = a.release_swing_knee
     if a.table:
         with open(a.table) as f:
             print(table(json.load(f)))
