@@ -353,3 +353,21 @@ def test_mcgeer_with_the_released_knee_walks_without_flags():
     before = traj.states[np.nonzero(traj.times == t)[0][0]]
     held = w.replace(release_swing_knee=False)
     assert held.heelstrike_report(before).swing_knee_impulse < -1e-4
+
+
+def test_a_swing_shank_turning_into_its_stop_locks_at_the_start(garcia_released):
+    # a section state the knee does not allow (the shank turning forward into
+    # its stop, faster than its thigh): the knee locks at once, plastically,
+    # and the stride map stays smooth there (basins sweep such states)
+    w, g = garcia_released
+    x = g.state.copy()
+    x[4] = x[3] + 0.5
+    y = w.internal_state(x)
+    assert y[5] == pytest.approx(y[4], abs=1e-14)
+    # a plastic lock: the swing leg's common rate lies between its thigh's
+    # and its shank's rates before it
+    assert x[3] < y[4] < x[4]
+    s = w.stride(x, rtol=1e-12, atol=1e-12, jacobian=True)
+    assert s.ok
+    fd = differences.stride_jacobian(w, x, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(s.jacobian, fd, atol=1e-6)

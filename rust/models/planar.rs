@@ -452,6 +452,12 @@ impl PlanarWalker {
         }
     }
 
+    /// A released walker's internal state whose swing shank turns into its
+    /// knee stop (shank rate above the thigh's): not a state the knee allows.
+    fn shank_into_stop(&self, x: &[f64]) -> bool {
+        self.released() && x[5] - x[4] > 1e-12 * (1.0 + x[4].abs())
+    }
+
     /// Whether the new swing knee is released at heelstrike (then the section
     /// state has a fifth entry, the swing shank's rate).
     pub fn released(&self) -> bool {
@@ -975,12 +981,35 @@ impl HybridModel for PlanarWalker {
         if self.kneed {
             out[2] += self.p.knee_stop;
         }
+        if self.shank_into_stop(out) {
+            // the swing shank turns into its stop: it locks at once (plastic)
+            let y: [f64; 6] = out[..6].try_into().expect("kneed state");
+            self.kneestrike_generic(&y, out);
+        }
     }
-    fn enter_jacobian(&self, _x: &[f64], jac: &mut [f64]) {
+    fn enter_jacobian(&self, x: &[f64], jac: &mut [f64]) {
         jac.fill(0.0);
         let ns = self.state_dim();
         for (i, &j) in self.enter_map().iter().enumerate() {
             jac[i * ns + j] = 1.0;
+        }
+        let mut y = [0.0; 6];
+        for (o, &j) in y.iter_mut().zip(self.enter_map()) {
+            *o = x[j];
+        }
+        if self.kneed {
+            y[2] += self.p.knee_stop;
+        }
+        if self.shank_into_stop(&y) {
+            // chain rule through the lock: d lock / d y times the copy
+            let mut dk = [0.0; 36];
+            self.jacobian_of::<6>(&y, &mut dk, |yd, o| self.kneestrike_generic(yd, o));
+            let e: Vec<f64> = jac[..6 * ns].to_vec();
+            for i in 0..6 {
+                for j in 0..ns {
+                    jac[i * ns + j] = (0..6).map(|k| dk[i * 6 + k] * e[k * ns + j]).sum();
+                }
+            }
         }
     }
     fn leave(&self, x: &[f64], out: &mut [f64]) {
