@@ -198,6 +198,14 @@ FIELD_UNITS: dict[str, dict[str, str]] = {
     },
     "Step": {"state": _STATE, "before_impact": _STATE, "period": "{time}"},
     "Strides": {"states": _STATE, "periods": "{time}"},
+    "HeelstrikeReport": {
+        "impulse": "{energy} {time}/{length} (momentum)",
+        "stance_knee_impulse": "{energy} {time} (angular impulse)",
+        "swing_knee_impulse": "{energy} {time} (angular impulse)",
+        "takeoff_speed": "{length}/{time}",
+        "kinetic_before": "{energy}",
+        "kinetic_after": "{energy}",
+    },
     "GaitScaling": {
         "slopes": "rad",
         "step_length": "{length}",
