@@ -81,7 +81,6 @@ fn a_kneed_stride_runs_through_kneestrike_and_heelstrike() {
 #[test]
 fn bad_parameters_are_rejected_by_name() {
     let mut p = PlanarParams {
-        slope: 0.01,
         gravity: 1.0,
         hip_mass: 1.0,
         thigh: Segment {
@@ -91,14 +90,7 @@ fn bad_parameters_are_rejected_by_name() {
             com: 0.5,
             com_offset: 0.0,
         },
-        shank: None,
-        foot_radius: 0.0,
-        foot_offset: 0.0,
-        knee_stop: 0.0,
-        hip_stiffness: 0.0,
-        hip_damping: 0.0,
-        lock_knees: false,
-        release_swing_knee: false,
+        ..PlanarParams::compass_goswami(0.01)
     };
     p.thigh.mass = -1.0;
     let e = PlanarWalker::new(p.clone()).unwrap_err().to_string();
