@@ -58,6 +58,30 @@ impl Real for f64 {
     }
 }
 
+/// f at `x` and its derivative along the M columns of `psi` (x.len() x M,
+/// row-major), from one pass on duals whose derivative parts are the rows of
+/// `psi`: dx = f(x), dpsi = (df/dx) psi. At most 10 inputs and outputs.
+pub fn tangent<const M: usize>(
+    x: &[f64],
+    psi: &[f64],
+    dx: &mut [f64],
+    dpsi: &mut [f64],
+    f: impl Fn(&[Dual<M>], &mut [Dual<M>]),
+) {
+    let n = x.len();
+    let mut xd = [Dual::<M>::constant(0.0); 10];
+    for i in 0..n {
+        xd[i].v = x[i];
+        xd[i].d.copy_from_slice(&psi[i * M..(i + 1) * M]);
+    }
+    let mut out = [Dual::<M>::constant(0.0); 10];
+    f(&xd[..n], &mut out[..n]);
+    for i in 0..n {
+        dx[i] = out[i].v;
+        dpsi[i * M..(i + 1) * M].copy_from_slice(&out[i].d);
+    }
+}
+
 /// A value with N partial derivatives.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dual<const N: usize> {

@@ -113,12 +113,6 @@ pub trait HybridModel: Send + Sync {
     fn rhs(&self, mode: usize, x: &[f64], dx: &mut [f64]);
     /// d rhs / d x, n x n.
     fn rhs_jacobian(&self, mode: usize, x: &[f64], jac: &mut [f64]);
-    /// The vector field and its Jacobian at once (one dual-number pass gives
-    /// both); by default the two calls.
-    fn rhs_and_jacobian(&self, mode: usize, x: &[f64], dx: &mut [f64], jac: &mut [f64]) {
-        self.rhs(mode, x, dx);
-        self.rhs_jacobian(mode, x, jac);
-    }
     /// The vector field and its derivative along the `m` columns of `psi`
     /// (dim x m, row-major): dx = f(x), dpsi = (df/dx) psi, the right-hand
     /// side of the variational equations. By default from the Jacobian;
@@ -180,7 +174,8 @@ pub fn tangent_from_jacobian<M: HybridModel + ?Sized>(
     let n = x.len();
     assert!(n <= MAX_DIM, "state of {n} > MAX_DIM");
     let mut a = [0.0; MAX_DIM * MAX_DIM];
-    model.rhs_and_jacobian(mode, x, dx, &mut a[..n * n]);
+    model.rhs(mode, x, dx);
+    model.rhs_jacobian(mode, x, &mut a[..n * n]);
     variational::propagate(&a[..n * n], psi, dpsi, n, m);
 }
 

@@ -20,7 +20,7 @@
 // `!(x > 0.0)` is meant: it rejects NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::dual::{Dual, Real, solve2, solve3};
+use crate::dual::{Dual, Real, solve2, solve3, tangent};
 use crate::error::{CoreError, non_negative, positive, slope as check_slope};
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
 use crate::multibody::closed_form::PlanarClosedForm;
@@ -450,6 +450,19 @@ impl PlanarWalker {
         } else {
             &[0, 1, 2, 3]
         }
+    }
+
+    /// Section state -> internal state before any knee lock: each entry
+    /// copied, the swing shank at its stop (the first `dim` entries count).
+    fn copied_in(&self, x: &[f64]) -> [f64; 6] {
+        let mut y = [0.0; 6];
+        for (o, &j) in y.iter_mut().zip(self.enter_map()) {
+            *o = x[j];
+        }
+        if self.kneed {
+            y[2] += self.p.knee_stop;
+        }
+        y
     }
 
     /// A released walker's internal state whose swing shank turns into its
@@ -903,41 +916,6 @@ impl PlanarWalker {
         jac: &mut [f64],
         f: impl Fn(&[Dual<N>], &mut [Dual<N>]),
     ) {
-        let mut val = [0.0; N];
-        self.value_and_jacobian_of::<N>(x, &mut val, jac, f);
-    }
-
-    /// The vector field and its derivative along the M columns of `psi`.
-    fn tangent_of<const M: usize>(
-        &self,
-        mode: usize,
-        x: &[f64],
-        psi: &[f64],
-        dx: &mut [f64],
-        dpsi: &mut [f64],
-    ) {
-        let n = x.len();
-        let mut xd = [Dual::<M>::constant(0.0); 6];
-        for i in 0..n {
-            xd[i].v = x[i];
-            xd[i].d.copy_from_slice(&psi[i * M..(i + 1) * M]);
-        }
-        let mut out = [Dual::<M>::constant(0.0); 6];
-        self.rhs_generic(mode, &xd[..n], &mut out[..n]);
-        for i in 0..n {
-            dx[i] = out[i].v;
-            dpsi[i * M..(i + 1) * M].copy_from_slice(&out[i].d);
-        }
-    }
-
-    /// f(x) and its Jacobian from one dual-number pass.
-    fn value_and_jacobian_of<const N: usize>(
-        &self,
-        x: &[f64],
-        val: &mut [f64],
-        jac: &mut [f64],
-        f: impl Fn(&[Dual<N>], &mut [Dual<N>]),
-    ) {
         let mut xd = [Dual::<N>::constant(0.0); N];
         for (i, d) in xd.iter_mut().enumerate() {
             *d = Dual::variable(x[i], i);
@@ -945,7 +923,6 @@ impl PlanarWalker {
         let mut out = [Dual::<N>::constant(0.0); N];
         f(&xd, &mut out);
         for i in 0..N {
-            val[i] = out[i].v;
             jac[i * N..(i + 1) * N].copy_from_slice(&out[i].d);
         }
     }
@@ -975,16 +952,12 @@ impl HybridModel for PlanarWalker {
         self.state_dim() - 1
     }
     fn enter(&self, x: &[f64], out: &mut [f64]) {
-        for (o, &j) in out.iter_mut().zip(self.enter_map()) {
-            *o = x[j];
-        }
-        if self.kneed {
-            out[2] += self.p.knee_stop;
-        }
-        if self.shank_into_stop(out) {
+        let y = self.copied_in(x);
+        if self.shank_into_stop(&y) {
             // the swing shank turns into its stop: it locks at once (plastic)
-            let y: [f64; 6] = out[..6].try_into().expect("kneed state");
             self.kneestrike_generic(&y, out);
+        } else {
+            out.copy_from_slice(&y[..out.len()]);
         }
     }
     fn enter_jacobian(&self, x: &[f64], jac: &mut [f64]) {
@@ -993,13 +966,7 @@ impl HybridModel for PlanarWalker {
         for (i, &j) in self.enter_map().iter().enumerate() {
             jac[i * ns + j] = 1.0;
         }
-        let mut y = [0.0; 6];
-        for (o, &j) in y.iter_mut().zip(self.enter_map()) {
-            *o = x[j];
-        }
-        if self.kneed {
-            y[2] += self.p.knee_stop;
-        }
+        let y = self.copied_in(x);
         if self.shank_into_stop(&y) {
             // chain rule through the lock: d lock / d y times the copy
             let mut dk = [0.0; 36];
@@ -1061,16 +1028,9 @@ impl HybridModel for PlanarWalker {
         // one pass on duals seeded with the sensitivities' rows (one column
         // per section-state entry)
         match m {
-            4 => self.tangent_of::<4>(mode, x, psi, dx, dpsi),
-            5 => self.tangent_of::<5>(mode, x, psi, dx, dpsi),
+            4 => tangent::<4>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(mode, xd, o)),
+            5 => tangent::<5>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(mode, xd, o)),
             _ => crate::hybrid::tangent_from_jacobian(self, mode, x, psi, m, dx, dpsi),
-        }
-    }
-    fn rhs_and_jacobian(&self, mode: usize, x: &[f64], dx: &mut [f64], jac: &mut [f64]) {
-        if self.kneed {
-            self.value_and_jacobian_of::<6>(x, dx, jac, |xd, o| self.rhs_generic(mode, xd, o));
-        } else {
-            self.value_and_jacobian_of::<4>(x, dx, jac, |xd, o| self.rhs_generic(mode, xd, o));
         }
     }
     fn guards(&self, mode: usize) -> &'static [Guard] {

@@ -28,7 +28,7 @@
 
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
-use crate::dual::{Dual, Real, solve_spd, solve3};
+use crate::dual::{Dual, Real, solve_spd, solve3, tangent};
 use crate::error::{CoreError, finite, non_negative, positive, slope as check_slope};
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
 use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion_n, spring_energy};
@@ -367,20 +367,6 @@ impl Walker3D {
         jac: &mut [f64],
         f: impl Fn(&[Dual<N>], &mut [Dual<N>]),
     ) {
-        let mut val = [0.0; 10];
-        self.value_and_jacobian_of::<N>(x, nin, &mut val, jac, f);
-    }
-
-    /// f(x) and its Jacobian (in the first `nin` inputs; zero in the others)
-    /// from one dual-number pass.
-    fn value_and_jacobian_of<const N: usize>(
-        &self,
-        x: &[f64],
-        nin: usize,
-        val: &mut [f64],
-        jac: &mut [f64],
-        f: impl Fn(&[Dual<N>], &mut [Dual<N>]),
-    ) {
         let n = x.len();
         let mut xd = [Dual::<N>::constant(0.0); 10];
         for (i, d) in xd.iter_mut().enumerate().take(n) {
@@ -394,7 +380,6 @@ impl Walker3D {
         f(&xd[..n], &mut out[..n]);
         jac.fill(0.0);
         for i in 0..n {
-            val[i] = out[i].v;
             jac[i * n..i * n + nin].copy_from_slice(&out[i].d[..nin]);
         }
     }
@@ -501,20 +486,7 @@ impl HybridModel for Walker3D {
             crate::hybrid::tangent_from_jacobian(self, mode, x, psi, m, dx, dpsi);
             return;
         }
-        let mut xd = [Dual::<8>::constant(0.0); 10];
-        for i in 0..10 {
-            xd[i].v = x[i];
-            xd[i].d.copy_from_slice(&psi[i * 8..i * 8 + 8]);
-        }
-        let mut out = [Dual::<8>::constant(0.0); 10];
-        self.rhs_generic(&xd, &mut out);
-        for i in 0..10 {
-            dx[i] = out[i].v;
-            dpsi[i * 8..i * 8 + 8].copy_from_slice(&out[i].d);
-        }
-    }
-    fn rhs_and_jacobian(&self, _mode: usize, x: &[f64], dx: &mut [f64], jac: &mut [f64]) {
-        self.value_and_jacobian_of::<8>(x, 8, dx, jac, |xd, o| self.rhs_generic(xd, o));
+        tangent::<8>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(xd, o));
     }
     fn guards(&self, _mode: usize) -> &'static [Guard] {
         &GUARDS
