@@ -254,3 +254,80 @@ fn plastic_impact_conserves_angular_momentum_about_the_contact() {
     // hip axis is not either; the whole walker's about the contact is.
     let _ = Dual::<1>::constant(0.0).value();
 }
+
+/// A leg pair on a rolling disk compiled for its banked frame
+/// (multibody::banked_form) equals the recursive passes, for the swing
+/// coordinate absolute (the 3-D walker's) or relative to the stance leg with
+/// an offset, an axle either way round, and gravity with a sideways part.
+#[test]
+fn banked_form_equals_the_recursive_passes_in_any_pitch_coordinates() {
+    use _core::multibody::banked_form::BankedForm;
+    let inertia = [
+        [0.2, 0.01, -0.02],
+        [0.01, 0.18, 0.015],
+        [-0.02, 0.015, 0.03],
+    ];
+    let mut stance = Body {
+        name: "stance",
+        mass: 1.3,
+        com: [0.02, -0.03, 0.4],
+        inertia,
+        parent: 0,
+        joint: None,
+    };
+    stance.add_point_mass(0.7, [0.0, 0.08, 0.7]);
+    let mut compared = 0;
+    for axis_y in [-1.0, 1.0] {
+        let mut tree = Tree::new(
+            BaseKind::RollingDisk {
+                radius: 0.25,
+                steering_damping: 0.2,
+            },
+            stance.clone(),
+        );
+        let swing = Body {
+            name: "swing",
+            mass: 0.9,
+            com: [-0.01, 0.05, -0.35],
+            inertia,
+            parent: 0,
+            joint: None,
+        };
+        tree.add(
+            0,
+            Joint::revolute([0.0, 0.16, 0.7], [0.0, axis_y, 0.0]).with_spring(0.8, 0.15),
+            swing,
+        );
+        let mut absolute = CoordinateMap::new(4, 4);
+        absolute
+            .set(0, &[(0, 1.0)], 0.0)
+            .set(1, &[(1, 1.0)], 0.0)
+            .set(2, &[(2, 1.0)], 0.0)
+            .set(3, &[(3, -axis_y), (2, axis_y)], 0.0);
+        let mut relative = absolute.clone();
+        relative.set(3, &[(3, 1.0)], 0.05);
+        for map in [absolute, relative] {
+            let form = BankedForm::compile(&tree, &map).expect("a leg pair on a disk");
+            let g = [0.3, -0.1, -9.7];
+            for x in [
+                [0.1, -0.05, 0.21, -0.15, 0.3, -0.2, -0.32, -0.35],
+                [-0.7, 0.4, -0.3, 0.45, -1.1, 0.9, 1.2, -0.7],
+            ] {
+                let s = map.apply(&x[..4], true);
+                let pose = Pose::<Space, f64>::new(&tree, &s, [0.0, 0.0, 0.25 * x[1].cos()]);
+                let (mut m_rec, mut h_rec) = ([0.0; 16], [0.0; 4]);
+                equations_of_motion(&pose, &map, &x[4..], g, &mut m_rec, &mut h_rec);
+                let (mut m, mut h) = ([0.0; 16], [0.0; 4]);
+                form.equations(&x[..4], &x[4..], &g, &mut m, &mut h);
+                for i in 0..16 {
+                    close(m[i], m_rec[i], 1e-13, &format!("M[{i}]"));
+                }
+                for i in 0..4 {
+                    close(h[i], h_rec[i], 1e-13, &format!("h[{i}]"));
+                }
+                compared += 1;
+            }
+        }
+    }
+    assert_eq!(compared, 8);
+}

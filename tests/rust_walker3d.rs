@@ -235,3 +235,63 @@ fn the_section_constraint_holds_after_heelstrike() {
         );
     }
 }
+
+/// The vector field comes from the banked form compiled out of the tree
+/// (multibody::banked_form); it must equal the recursive Newton-Euler and
+/// composite-rigid-body passes in the ground frame on the same description.
+#[test]
+fn banked_form_equals_the_recursive_passes() {
+    let walkers = [
+        walker(0.0, 0.0, 0.0, 0.0, 0.0),
+        walker(0.15, 0.02, 0.0, 0.0, 0.0),
+        walker(-0.1, -0.03, 0.4, 0.1, 0.2),
+        Walker3D::new(Walker3DParams {
+            slope: 0.05,
+            gravity: 9.81,
+            leg: Leg3D {
+                mass: 2.0,
+                length: 0.9,
+                com: 0.3,
+                com_forward: -0.02,
+                com_outward: 0.04,
+                inertia: [
+                    [0.2, 0.01, -0.02],
+                    [0.01, 0.18, 0.015],
+                    [-0.02, 0.015, 0.03],
+                ],
+            },
+            hip_mass: 0.0,
+            hip_spacing: 0.2,
+            foot_radius: 0.0,
+            hip_stiffness: 1.5,
+            hip_damping: 0.0,
+            steering_damping: 0.3,
+        })
+        .unwrap(),
+    ];
+    let states: [[f64; 10]; 4] = [
+        [0.0, 0.0, 0.2, -0.2, 0.0, 0.0, -0.3, -0.4, 0.0, 0.0],
+        [0.1, -0.05, 0.21, -0.15, 0.3, -0.2, -0.32, -0.35, 0.4, -0.1],
+        [-0.7, 0.4, -0.3, 0.45, -1.1, 0.9, 1.2, -0.7, 1.0, 2.0],
+        [2.0, -0.6, 0.9, -1.1, 0.5, 1.5, -2.0, 3.0, -0.3, 0.2],
+    ];
+    let mut worst: f64 = 0.0;
+    for w in &walkers {
+        for x in &states {
+            let (rec, banked) = w.accelerations_both(x);
+            for i in 0..6 {
+                let d = (rec[i] - banked[i]).abs() / (1.0 + rec[i].abs());
+                assert!(
+                    d < 1e-13,
+                    "entry {i}: recursive {} banked {} at {x:?}",
+                    rec[i],
+                    banked[i]
+                );
+                worst = worst.max(d);
+            }
+            // the states are far from equilibrium: the check is not 0 = 0
+            assert!(rec[..4].iter().any(|a| a.abs() > 0.1));
+        }
+    }
+    eprintln!("banked form vs recursive passes: worst relative difference {worst:e}");
+}

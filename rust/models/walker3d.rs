@@ -31,6 +31,7 @@
 use crate::dual::{Dual, Real, solve_spd, solve3, tangent};
 use crate::error::{CoreError, finite, non_negative, positive, slope as check_slope};
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
+use crate::multibody::banked_form::BankedForm;
 use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion_n, spring_energy};
 use crate::multibody::impact::{contact_rows, extended_mass, free_tree, quadratic, solve_impact};
 use crate::multibody::tree::{BaseKind, Body, CoordinateMap, Joint, Tree};
@@ -110,6 +111,8 @@ pub struct Walker3D {
     tree: Tree,
     free: Tree,
     map: CoordinateMap,
+    /// The tree compiled for its banked frame: the vector field's fast path.
+    form: BankedForm,
     gravity: C3,
     /// Indices of the named points the guards use.
     hip: usize,
@@ -176,7 +179,10 @@ impl Walker3D {
         let (tree, map) = describe(&p);
         let (gs, gc) = p.slope.sin_cos();
         let find = |name: &str| tree.points.iter().position(|p| p.name == name).expect(name);
+        let form =
+            BankedForm::compile(&tree, &map).expect("the walker's tree is a leg pair on a disk");
         Ok(Walker3D {
+            form,
             hip: find("hip centre"),
             swing_foot: find("swing foot centre"),
             free: free_tree::<Space, f64>(&tree),
@@ -207,42 +213,59 @@ impl Walker3D {
         Pose::<Space, T>::new(&self.tree, &s, [x[8], x[9], x[1].cos() * r])
     }
 
-    fn gravity_t<T: Real>(&self) -> [T; 3] {
-        self.gravity.map(T::cst)
-    }
-
     fn rhs_generic<T: Real + Send + Sync + 'static>(&self, x: &[T], dx: &mut [T]) {
-        // the two-body tree, unrolled
-        let s = self.map.apply(&x[..4], true);
-        let r = self.p.foot_radius;
-        let pose = Pose::<Space, T>::new_n::<2>(&self.tree, &s, [x[8], x[9], x[1].cos() * r]);
         let zero = T::cst(0.0);
         let mut m = [zero; 16];
-        let mut h = [zero; 4];
-        equations_of_motion_n::<2, Space, T>(
-            &pose,
-            &self.map,
-            &x[4..8],
-            self.gravity_t(),
-            &mut m,
-            &mut h,
-        );
-        let mut b = [-h[0], -h[1], -h[2], -h[3]];
+        let mut b = [zero; 4];
+        let v = self
+            .form
+            .equations(&x[..4], &x[4..8], &self.gravity, &mut m, &mut b);
+        for bi in b.iter_mut() {
+            *bi = -*bi;
+        }
         if !solve_spd::<T, 4>(&mut m, &mut b) {
             b = [T::cst(f64::NAN); 4];
         }
         dx[..4].copy_from_slice(&x[4..8]);
         dx[4..8].copy_from_slice(&b);
-        // the stance disk centre's rolling velocity
-        let sd = self.map.apply(&x[4..8], false);
-        let mut v = [zero; 3];
-        for k in 0..3 {
-            for (i, vi) in v.iter_mut().enumerate() {
-                *vi = *vi + pose.base_v[k][i] * sd[k];
-            }
-        }
         dx[8] = v[0];
         dx[9] = v[1];
+    }
+
+    /// The accelerations and the disk centre's velocity at internal state `x`
+    /// from the recursive passes (Newton-Euler and composite rigid bodies in
+    /// the ground frame) and from the banked form: (recursive, banked).
+    pub fn accelerations_both(&self, x: &[f64]) -> ([f64; 6], [f64; 6]) {
+        let s = self.map.apply(&x[..4], true);
+        let r = self.p.foot_radius;
+        let pose = Pose::<Space, f64>::new_n::<2>(&self.tree, &s, [x[8], x[9], x[1].cos() * r]);
+        let mut m = [0.0; 16];
+        let mut h = [0.0; 4];
+        equations_of_motion_n::<2, Space, f64>(
+            &pose,
+            &self.map,
+            &x[4..8],
+            self.gravity,
+            &mut m,
+            &mut h,
+        );
+        let mut b = [-h[0], -h[1], -h[2], -h[3]];
+        let ok = solve_spd::<f64, 4>(&mut m, &mut b);
+        let sd = self.map.apply(&x[4..8], false);
+        let mut v = [0.0; 3];
+        for k in 0..3 {
+            for (i, vi) in v.iter_mut().enumerate() {
+                *vi += pose.base_v[k][i] * sd[k];
+            }
+        }
+        let rec = if ok {
+            [b[0], b[1], b[2], b[3], v[0], v[1]]
+        } else {
+            [f64::NAN; 6]
+        };
+        let mut dx = [0.0; 10];
+        self.rhs_generic(x, &mut dx);
+        (rec, [dx[4], dx[5], dx[6], dx[7], dx[8], dx[9]])
     }
 
     /// World positions: (hip centre, stance disk centre, swing disk centre,

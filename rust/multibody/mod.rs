@@ -12,7 +12,9 @@
 //!   mass matrix, point velocities and Jacobians, energy, angular momentum;
 //! - [`impact`]: plastic impacts in extended coordinates;
 //! - [`closed_form`]: a planar tree's equations of motion compiled once into
-//!   constants (the fast path of the planar walkers' vector field).
+//!   constants (the fast path of the planar walkers' vector field);
+//! - [`banked_form`]: a leg pair on a rolling disk written in its banked
+//!   frame (the fast path of the 3-D walker's vector field).
 //!
 //! A walker model (see `models::planar`, `models::walker3d`) fills a
 //! [`tree::Tree`] once, at construction; every right-hand side, guard and
@@ -20,6 +22,7 @@
 //! example (the compass gait in a dozen lines of description).
 
 pub mod algebra;
+pub mod banked_form;
 pub mod closed_form;
 pub mod dynamics;
 pub mod impact;
