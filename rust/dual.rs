@@ -42,15 +42,15 @@ impl Real for f64 {
     }
     #[inline(always)]
     fn sin(self) -> Self {
-        f64::sin(self)
+        crate::trig::sin_cos(self).0
     }
     #[inline(always)]
     fn cos(self) -> Self {
-        f64::cos(self)
+        crate::trig::sin_cos(self).1
     }
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
-        f64::sin_cos(self)
+        crate::trig::sin_cos(self)
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
@@ -221,15 +221,15 @@ impl<const N: usize> Real for Dual<N> {
         self.v
     }
     fn sin(self) -> Self {
-        let (s, c) = self.v.sin_cos();
+        let (s, c) = crate::trig::sin_cos(self.v);
         self.chain(s, c)
     }
     fn cos(self) -> Self {
-        let (s, c) = self.v.sin_cos();
+        let (s, c) = crate::trig::sin_cos(self.v);
         self.chain(c, -s)
     }
     fn sin_cos(self) -> (Self, Self) {
-        let (s, c) = self.v.sin_cos();
+        let (s, c) = crate::trig::sin_cos(self.v);
         (self.chain(s, c), self.chain(c, -s))
     }
     fn sqrt(self) -> Self {

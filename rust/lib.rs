@@ -13,6 +13,7 @@ pub mod models;
 pub mod multibody;
 pub mod sweep;
 pub mod tableau;
+pub mod trig;
 
 #[cfg(feature = "python")]
 mod py;
