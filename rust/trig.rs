@@ -90,7 +90,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if a <= std::f64::consts::FRAC_PI_4 {
         return kernel(x, 0.0);
     }
-    if !(a < REDUCE_LIMIT) {
+    if a.is_nan() || a >= REDUCE_LIMIT {
         return x.sin_cos();
     }
     let (y0, y1, n) = reduce(x);
@@ -124,7 +124,7 @@ mod tests {
         xs.extend([
             1e3,
             -1234.5678,
-            98_765.4321,
+            98_765.432_1,
             1.6e6,
             1e7,
             1e300,
