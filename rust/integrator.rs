@@ -78,6 +78,7 @@ fn combine(out: &mut [f64], base: &[f64], scale: f64, coeffs: &[f64], k: &[f64],
         4 => combine_fixed::<4>(out, base, scale, coeffs, k),
         6 => combine_fixed::<6>(out, base, scale, coeffs, k),
         8 => combine_fixed::<8>(out, base, scale, coeffs, k),
+        10 => combine_fixed::<10>(out, base, scale, coeffs, k),
         _ => {
             out.copy_from_slice(base);
             for (j, &a) in coeffs.iter().enumerate() {
@@ -132,7 +133,7 @@ fn weighted(out: &mut [f64], coeffs: &[f64], k: &[f64], n: usize) {
     }
 }
 
-const ZEROS: [f64; 8] = [0.0; 8];
+const ZEROS: [f64; 10] = [0.0; 10];
 
 /// `weighted` for the first `m` components of rows of `n`.
 #[inline(always)]

@@ -53,6 +53,20 @@ fn kernel(x: f64, y: f64) -> (f64, f64) {
     (s, c)
 }
 
+/// [`kernel`] with no tail.
+#[inline(always)]
+fn kernel0(x: f64) -> (f64, f64) {
+    let z = x * x;
+    let w = z * z;
+    let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+    let s = x + z * x * (S1 + z * r);
+    let rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let hz = 0.5 * z;
+    let one_minus = 1.0 - hz;
+    let c = one_minus + (((1.0 - one_minus) - hz) + z * rc);
+    (s, c)
+}
+
 /// x - n pi/2 as a head and tail, and n, for |x| < [`REDUCE_LIMIT`].
 #[inline(always)]
 fn reduce(x: f64) -> (f64, f64, i64) {
@@ -88,7 +102,7 @@ fn reduce(x: f64) -> (f64, f64, i64) {
 pub fn sin_cos(x: f64) -> (f64, f64) {
     let a = x.abs();
     if a <= std::f64::consts::FRAC_PI_4 {
-        return kernel(x, 0.0);
+        return kernel0(x);
     }
     if a.is_nan() || a >= REDUCE_LIMIT {
         return x.sin_cos();

@@ -5,7 +5,7 @@ use common::fd_check;
 
 use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
 use _core::models::planar::{PlanarParams, PlanarWalker, Segment};
-use _core::models::walker3d::{HEELSTRIKE, Leg3D, SWING, Walker3D, Walker3DParams};
+use _core::models::walker3d::{FALL, HEELSTRIKE, Leg3D, SWING, Walker3D, Walker3DParams};
 
 fn leg(com_outward: f64, tilt: f64) -> Leg3D {
     let (m, rx, ry, rz) = (1.0, 0.33, 0.326, 0.06);
@@ -294,4 +294,23 @@ fn banked_form_equals_the_recursive_passes() {
         }
     }
     eprintln!("banked form vs recursive passes: worst relative difference {worst:e}");
+    // the guards' heights from the banked form equal the points the tree's
+    // kinematics put in the ground frame
+    for w in &walkers {
+        for x in &states {
+            let pts = w.points(x);
+            let hs = w.guard(SWING, HEELSTRIKE, x);
+            let fall = w.guard(SWING, FALL, x);
+            assert!(
+                (hs - pts[4][2]).abs() < 1e-14,
+                "heelstrike {hs} vs {}",
+                pts[4][2]
+            );
+            assert!(
+                (fall - pts[0][2]).abs() < 1e-14,
+                "hip {fall} vs {}",
+                pts[0][2]
+            );
+        }
+    }
 }

@@ -32,7 +32,7 @@ use crate::dual::{Dual, Real, solve_spd, solve3, tangent};
 use crate::error::{CoreError, finite, non_negative, positive, slope as check_slope};
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
 use crate::multibody::banked_form::BankedForm;
-use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion_n, spring_energy};
+use crate::multibody::dynamics::{Pose, equations_of_motion_n, spring_energy};
 use crate::multibody::impact::{contact_rows, extended_mass, free_tree, quadratic, solve_impact};
 use crate::multibody::tree::{BaseKind, Body, CoordinateMap, Joint, Tree};
 use crate::multibody::{C3, Space};
@@ -287,12 +287,10 @@ impl Walker3D {
         [named("hip centre"), c1, c2, sub(c1, up), sub(c2, up)]
     }
 
-    /// A named point at internal state `x`, walking only its chain.
-    fn point_at<T: Real + Send + Sync + 'static>(&self, x: &[T], point: usize) -> [T; 3] {
-        let s = self.map.apply(&x[..4], true);
+    /// The height of a named point over the slope at internal state `x`.
+    fn height_of<T: Real + Send + Sync + 'static>(&self, x: &[T], point: usize) -> T {
         let p = &self.tree.points[point];
-        let origin = [x[8], x[9], x[1].cos() * self.p.foot_radius];
-        chain_point::<Space, T>(&self.tree, &s, origin, p.body, &p.local)
+        self.form.height(&x[..4], p.body, &p.local)
     }
 
     fn guard_generic<T: Real + Send + Sync + 'static>(&self, id: usize, x: &[T]) -> T {
@@ -300,9 +298,9 @@ impl Walker3D {
             HEELSTRIKE => {
                 // the swing disk's lowest point over the slope: the disks share
                 // their bank, so it is the centres' height difference
-                self.point_at(x, self.swing_foot)[2] - x[1].cos() * self.p.foot_radius
+                self.height_of(x, self.swing_foot) - x[1].cos() * self.p.foot_radius
             }
-            FALL => self.point_at(x, self.hip)[2],
+            FALL => self.height_of(x, self.hip),
             _ => x[0].cos(), // TURNED: heading past a right angle
         }
     }

@@ -112,10 +112,13 @@ fn times<T: Real>(i: &[C3; 3], v: &V<T>) -> V<T> {
     std::array::from_fn(|r| v[0] * i[r][0] + v[1] * i[r][1] + v[2] * i[r][2])
 }
 
-/// a + w x (w x r) + alpha x r
+/// a + alpha x r + w x (w x r), |w|^2 = ww
 #[inline(always)]
-fn carried<T: Real>(a: &V<T>, alpha: &V<T>, w: &V<T>, r: &V<T>) -> V<T> {
-    add(&add(a, &cross(alpha, r)), &cross(w, &cross(w, r)))
+fn carried<T: Real>(a: &V<T>, alpha: &V<T>, w: &V<T>, ww: T, r: &V<T>) -> V<T> {
+    // w x (w x r) = w (w . r) - r |w|^2
+    let wr = dot(w, r);
+    let ar = cross(alpha, r);
+    std::array::from_fn(|i| a[i] + ar[i] + w[i] * wr - r[i] * ww)
 }
 
 impl BankedForm {
@@ -174,6 +177,24 @@ impl BankedForm {
             stiffness: j.stiffness,
             damping: j.damping,
         })
+    }
+
+    /// Height over the ground plane of the point `local` of body `body`
+    /// (0: the root, 1: the hinged body) at coordinates `q`: the disk
+    /// centre's height R cos(phi) plus the point's offset from it in B,
+    /// whose height is its (y, z) in B turned by the bank.
+    #[inline(always)]
+    pub fn height<T: Real>(&self, q: &[T], body: usize, local: &C3) -> T {
+        let (sf, cf) = q[1].sin_cos();
+        let (s1, c1) = q[2].sin_cos();
+        let v = if body == 0 {
+            to_banked(s1, c1, local)
+        } else {
+            let th2 = q[2] * self.kappa[2] + q[3] * self.kappa[3] + self.kappa0;
+            let (s2, c2) = th2.sin_cos();
+            add(&to_banked(s1, c1, &self.hinge), &to_banked(s2, c2, local))
+        };
+        cf * self.radius + sf * v[1] + cf * v[2]
     }
 
     /// M (4 x 4, row-major) and h with M q'' + h = 0 at coordinates `q`,
@@ -251,9 +272,11 @@ impl BankedForm {
         let e = [wb[1] * rr, -wb[0] * rr, zero];
         let we = cross(&om1, &e);
         let ac = [al1[1] * rr + we[0], we[1] - al1[0] * rr, we[2]];
-        let a1 = carried(&ac, &al1, &om1, &r1);
-        let ah = carried(&ac, &al1, &om1, &rh);
-        let a2 = carried(&ah, &al2, &om2, &r2);
+        let ww1 = dot(&om1, &om1);
+        let ww2 = dot(&om2, &om2);
+        let a1 = carried(&ac, &al1, &om1, ww1, &r1);
+        let ah = carried(&ac, &al1, &om1, ww1, &rh);
+        let a2 = carried(&ah, &al2, &om2, ww2, &r2);
 
         // gravity in B: Rx(-phi) Rz(-psi) g
         let ga = cp * g[0] + sp * g[1];
