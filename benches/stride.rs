@@ -158,7 +158,7 @@ fn mcgeer_3d(c: &mut Criterion) {
     let mut g = c.benchmark_group("mcgeer_3d");
     g.sample_size(20);
     let mut dx = [0.0; 10];
-    g.bench_function("rhs (rolling disk, Newton-Euler + CRBA)", |b| {
+    g.bench_function("rhs (rolling disk, banked form)", |b| {
         b.iter(|| w.rhs(0, black_box(&x10), &mut dx))
     });
     let mut j = [0.0; 100];
