@@ -244,6 +244,86 @@ def test_detuning_moves_the_lowest_walkable_slope_to_zero():
     assert abs(intercept) < 3e-4 < slope * 0.1
 
 
+# garcia_tuned(0.002): the short-step and the long-step gait, measured 2026-12-14
+# with find_gait at rtol = atol = 1e-12 (docs/kneed-walkers.md, section 3)
+TUNED_SHORT = [-0.0355188293, -0.1584811707, -0.2884059507, -0.2933698721]
+TUNED_LONG = [0.02934338, -0.22334338, -0.5502925313, -0.5226442617]
+# its section eigenvalue moduli, and the doublings 1 -> 2 -> 4 -> 8 of the long-step gait
+TUNED_SHORT_EIG = [0.04798111, 0.77596756, 1.75469913]
+TUNED_LONG_EIG = [0.18726124, 0.18726124, 0.85926318]
+TUNED_DOUBLINGS = [0.0720431752, 0.0828278947, 0.0850104516]
+
+
+@pytest.fixture(scope="module")
+def tuned_gaits():
+    w = pw.Walker2D.garcia_tuned(0.002)
+    return w, pw.find_gait(w, TUNED_SHORT), pw.find_gait(w, TUNED_LONG)
+
+
+def test_tuned_kneed_walker_has_two_gait_families_down_to_zero_slope(tuned_gaits):
+    w, short, long_ = tuned_gaits
+    assert w.is_tuned()
+    # the lab walker, tuned the same way, is its starting point: only the thigh's
+    # centre of mass and the shank's gyration differ before tuning
+    lab = pw.Walker2D.garcia_physical(0.002)
+    assert not lab.is_tuned()
+    assert w.params["shank"].mass == lab.params["shank"].mass
+    assert w.params["knee_stop"] == lab.params["knee_stop"]
+    np.testing.assert_allclose(short.state, TUNED_SHORT, atol=1e-8)
+    np.testing.assert_allclose(long_.state, TUNED_LONG, atol=1e-8)
+    np.testing.assert_allclose(
+        np.sort(np.abs(short.section_eigenvalues)), TUNED_SHORT_EIG, atol=1e-6
+    )
+    np.testing.assert_allclose(
+        np.sort(np.abs(long_.section_eigenvalues)), TUNED_LONG_EIG, atol=1e-6
+    )
+    assert short.step_length == pytest.approx(0.0991963909, abs=1e-8)
+    assert long_.step_length == pytest.approx(0.2035367177, abs=1e-8)
+    # at a cycle the collisions take what the slope gives: m g L sin(slope)
+    c = pw.design.characteristics(w, long_)
+    m = 2 * (w.params["thigh"].mass + w.params["shank"].mass)
+    assert c["collision_loss"] == pytest.approx(
+        m * 9.81 * long_.step_length * np.sin(0.002), rel=1e-7
+    )
+    assert c["works"]
+    opts = dict(rtol=1e-10, atol=1e-10, tol=1e-9)
+    steps = {}
+    for name, g, stable in (("short", short, False), ("long", long_, True)):
+        b = pw.continuation(w, g, "slope", stop=1e-4, step=2e-4, max_step=1e-3, **opts)
+        # both reach slope 1e-4 without a fold, the short one always unstable,
+        # the long one always stable
+        assert b.values.min() == pytest.approx(1e-4, abs=1e-12) and not b.folds
+        assert np.all(b.stable == stable)
+        i = int(np.argmin(b.values))
+        steps[name] = b.gait(i).step_length
+    # step length against slope from 0.002 to 1e-4 (a factor of 20): the short
+    # step in proportion to the slope (thesis: ~ slope), the long one much less
+    # and much longer (thesis: not necessarily ~ slope^(1/3))
+    p_short = np.log(short.step_length / steps["short"]) / np.log(20)
+    p_long = np.log(long_.step_length / steps["long"]) / np.log(20)
+    assert 0.95 < p_short < 1.0
+    assert 0.35 < p_long < 0.45
+    assert steps["long"] > 10 * steps["short"]
+
+
+def test_tuned_kneed_walker_period_doubling_route_to_chaos(tuned_gaits):
+    w, _, long_ = tuned_gaits
+    opts = dict(rtol=1e-10, atol=1e-10, tol=1e-9)
+    b = pw.continuation(w, long_, "slope", stop=0.08, step=2e-3, max_step=4e-3, **opts)
+    # stable from zero slope up to the first doubling
+    assert np.all(b.stable[b.values < TUNED_DOUBLINGS[0] - 1e-4])
+    found = []
+    while b.period_doublings and len(found) < 3:
+        pd = b.period_doublings[0]
+        assert np.min(np.abs(pd.eigenvalues + 1)) < 1e-6
+        found.append(pd.value)
+        b = b.switch(pd, stop=0.12)
+    np.testing.assert_allclose(found, TUNED_DOUBLINGS, atol=1e-6)
+    # the intervals shrink about as Feigenbaum's constant says (4.67)
+    ratio = (found[1] - found[0]) / (found[2] - found[1])
+    assert 4.5 < ratio < 5.5
+
+
 def test_a_step_of_zero_duration_is_not_a_gait():
     # this tuned walker's Newton search from these guesses once converged to a
     # "cycle" whose heelstrike comes at once (period 0) and divided by zero

@@ -2,15 +2,19 @@
 tuned walker toward the lab walker (thesis fig. 4.8), and the period-doubling
 route of its stable gaits (fig. 4.10).
 
-The tuned walker is ``pw.design.tune_kneed`` of the lab walker (same masses,
-inertias, lengths, foot and knee stop; the thigh's and shank's fore-aft
-centre-of-mass offsets moved so that it can stand still on level ground).
-``detuned(f)`` moves both offsets linearly from the tuned values (f = 0) to
-the lab's (f = 1). For each f, period-one gaits are searched on a grid of
+For ``garcia`` and ``mcgeer`` the tuned walker is ``pw.design.tune_kneed`` of
+the lab walker (same masses, inertias, lengths, foot and knee stop; the
+thigh's and shank's fore-aft centre-of-mass offsets moved so that it can
+stand still on level ground). For ``garcia-tuned`` it is
+``Walker2D.garcia_tuned()``, which also moves the thigh's centre of mass up
+and shrinks the shank's gyration. ``detuned(lab, tuned, f)`` moves every
+segment field in which the two differ linearly from the tuned values (f = 0)
+to the lab's (f = 1). For each f, period-one gaits are searched on a grid of
 slopes from many guesses and every one is continued in slope; stable parts
 are drawn thick.
 
 Run: python docs/scripts/detuning.py --walker garcia --png docs/img/detuning_garcia.png
+     python docs/scripts/detuning.py --walker garcia-tuned --png docs/img/detuning_garcia_tuned.png
 """
 
 from __future__ import annotations
@@ -26,39 +30,55 @@ import numpy as np
 import passivewalk as pw
 from passivewalk.gait import GaitNotFound
 
+# (the lab walker, its tuned walker): de-tuning moves every segment field in
+# which they differ linearly from the tuned walker's (f = 0) to the lab's (f = 1)
 WALKERS = {
-    "garcia": lambda: pw.Walker2D.garcia_physical(),
-    "mcgeer": lambda: pw.Walker2D.mcgeer_kneed(foot="lowest-point", epsilon_t=0.10),
+    "garcia": lambda: _tuned_pair(pw.Walker2D.garcia_physical()),
+    "mcgeer": lambda: _tuned_pair(pw.Walker2D.mcgeer_kneed(foot="lowest-point", epsilon_t=0.10)),
+    "garcia-tuned": lambda: (pw.Walker2D.garcia_physical(), pw.Walker2D.garcia_tuned()),
 }
 TOL = dict(rtol=1e-9, atol=1e-9)
+FIELDS = ("com", "gyration", "com_offset")
 
 
-def detuned(lab: pw.Walker2D, f: float) -> pw.Walker2D:
-    tuned = pw.design.tune_kneed(lab)
+def _tuned_pair(lab: pw.Walker2D) -> tuple[pw.Walker2D, pw.Walker2D]:
+    return lab, pw.design.tune_kneed(lab)
+
+
+def detuned(lab: pw.Walker2D, tuned: pw.Walker2D, f: float) -> pw.Walker2D:
     ch = {}
-    for seg in ("thigh", "shank"):
-        a = tuned.params[seg].com_offset
-        b = lab.params[seg].com_offset
-        ch[f"{seg}.com_offset"] = a + f * (b - a)
+    for seg, field in itertools.product(("thigh", "shank"), FIELDS):
+        a = getattr(tuned.params[seg], field)
+        b = getattr(lab.params[seg], field)
+        if a != b:
+            ch[f"{seg}.{field}"] = a + f * (b - a)
     return lab.replace(**ch)
 
 
-def guesses(w: pw.Walker2D) -> list[np.ndarray]:
+# the guesses' (leg-line angle, stance rate / sqrt(g), swing / stance rate);
+# "wide" adds small steps and legs leaving heelstrike together (garcia-tuned)
+GUESSES = ((0.03, 0.08, 0.13, 0.2, 0.28), (-0.15, -0.4, -0.8, -1.3), (0.2, 0.5, 0.8))
+WIDE = ((0.01, 0.02, 0.05), (-0.03, -0.08), (1.0,))
+WIDE_WALKERS = ("garcia-tuned",)
+
+
+def guesses(w: pw.Walker2D, wide: bool = False) -> list[np.ndarray]:
     out = []
-    for q, rs, ratio in itertools.product(
-        (0.03, 0.08, 0.13, 0.2, 0.28), (-0.15, -0.4, -0.8, -1.3), (0.2, 0.5, 0.8)
-    ):
+    grid = [tuple(a + b) for a, b in zip(GUESSES, WIDE, strict=True)] if wide else GUESSES
+    for q, rs, ratio in itertools.product(*grid):
         out.append(
             np.array([q - w.beta, rs * np.sqrt(w.gravity()), rs * ratio * np.sqrt(w.gravity())])
         )
     return out
 
 
-def family(w0: pw.Walker2D, slopes: tuple[float, ...], lo: float, hi: float) -> list[pw.Branch]:
+def family(
+    w0: pw.Walker2D, slopes: tuple[float, ...], lo: float, hi: float, wide: bool = False
+) -> list[pw.Branch]:
     branches: list[pw.Branch] = []
     for s in slopes:
         w = w0.replace(slope=s)
-        for z in guesses(w):
+        for z in guesses(w, wide):
             try:
                 g = pw.find_gait(w, z, tol=1e-9, max_iter=25, **TOL)
             except GaitNotFound:
@@ -102,12 +122,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--png")
     ap.add_argument("--json")
     a = ap.parse_args(argv)
-    lab = WALKERS[a.walker]()
+    lab, tuned = WALKERS[a.walker]()
     slopes = (0.002, 0.005, 0.01, 0.02, 0.035, 0.05, 0.07, 0.09)
     out: dict[str, Any] = {}
     for f in a.fractions:
-        w = detuned(lab, f)
-        bs = family(w, slopes, 1e-4, 0.1)
+        w = detuned(lab, tuned, f)
+        bs = family(w, slopes, 1e-4, 0.1, a.walker in WIDE_WALKERS)
         folds = sorted({round(p.value, 5) for b in bs for p in b.folds})
         pds = sorted({round(p.value, 5) for b in bs for p in b.period_doublings})
         lowest = min((float(b.values.min()) for b in bs), default=float("nan"))

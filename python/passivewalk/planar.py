@@ -482,6 +482,44 @@ class Walker2D(Model):
             source="Garcia 1999 thesis, fig. 4.3",
         )
 
+    # the tuned kneed walker's changes to the lab walker (docs/kneed-walkers.md, section 3)
+    GARCIA_TUNED_THIGH_COM = 0.0273
+    GARCIA_TUNED_SHANK_GYRATION = 0.0985
+
+    @classmethod
+    def garcia_tuned(cls, slope: float = 0.01, release_swing_knee: bool = False) -> Walker2D:
+        """A tuned kneed walker near the lab walker, with gaits down to zero
+        slope (thesis ch. 4, figs. 4.8-4.10; docs/kneed-walkers.md, section 3).
+
+        It is ``garcia_physical()`` with two changes and then tuned:
+
+        - the thigh's centre of mass 0.0273 m below the hip (lab: 0.091);
+        - the shank's radius of gyration 0.0985 m (lab: 0.197);
+        - ``pw.design.tune_kneed``: the fore-aft centre-of-mass offsets set so
+          that it stands still on level ground (thigh +0.01737 m, shank
+          -0.01256 m).
+
+        It is not the thesis's tuned walker C: Table 4.1's parameters are not
+        in our notes. Tuning the lab walker itself gives no gaits at any slope
+        we searched; this one came from a search over the segments' mass
+        distributions for tuned walkers with gaits at slope 0.002. It has the
+        thesis's two families to zero slope: a short-step gait, always
+        unstable, with step length proportional to the slope, and a long-step
+        gait, stable from zero slope to a period doubling at slope 0.0720.
+        """
+        from .design import tune_kneed
+
+        lab = cls.garcia_physical(slope, release_swing_knee=release_swing_knee)
+        w = tune_kneed(
+            lab.replace(
+                **{
+                    "thigh.com": cls.GARCIA_TUNED_THIGH_COM,
+                    "shank.gyration": cls.GARCIA_TUNED_SHANK_GYRATION,
+                }
+            )
+        )
+        return Walker2D(**w._params, source="tuned kneed walker near Garcia's lab walker")
+
     @classmethod
     def tuned(
         cls,
