@@ -67,6 +67,22 @@ fn kernel0(x: f64) -> (f64, f64) {
     (s, c)
 }
 
+/// One more round of the reduction: r - f (hi + lo) with the rounding error
+/// carried, from the last round's r; returns (r, w, r - w).
+#[inline(always)]
+fn another_round(r: f64, f: f64, hi: f64, lo: f64) -> (f64, f64, f64) {
+    let w = f * hi;
+    let r2 = r - w;
+    let w2 = f * lo - ((r - r2) - w);
+    (r2, w2, r2 - w2)
+}
+
+/// The binary exponent field of x.
+#[inline(always)]
+fn exponent(x: f64) -> i64 {
+    ((x.to_bits() >> 52) & 0x7ff) as i64
+}
+
 /// x - n pi/2 as a head and tail, and n, for |x| < [`REDUCE_LIMIT`].
 #[inline(always)]
 fn reduce(x: f64) -> (f64, f64, i64) {
@@ -76,21 +92,11 @@ fn reduce(x: f64) -> (f64, f64, i64) {
     let mut w = f * PIO2_1T;
     let mut y0 = r - w;
     // cancellation: x was close to a multiple of pi/2, take more bits
-    let ex = (x.to_bits() >> 52) & 0x7ff;
-    let ey = (y0.to_bits() >> 52) & 0x7ff;
-    if ex as i64 - ey as i64 > 16 {
-        let t = r;
-        w = f * PIO2_2;
-        r = t - w;
-        w = f * PIO2_2T - ((t - r) - w);
-        y0 = r - w;
-        let ey = (y0.to_bits() >> 52) & 0x7ff;
-        if ex as i64 - ey as i64 > 49 {
-            let t = r;
-            w = f * PIO2_3;
-            r = t - w;
-            w = f * PIO2_3T - ((t - r) - w);
-            y0 = r - w;
+    let ex = exponent(x);
+    if ex - exponent(y0) > 16 {
+        (r, w, y0) = another_round(r, f, PIO2_2, PIO2_2T);
+        if ex - exponent(y0) > 49 {
+            (r, w, y0) = another_round(r, f, PIO2_3, PIO2_3T);
         }
     }
     let y1 = (r - y0) - w;

@@ -121,6 +121,42 @@ fn carried<T: Real>(a: &V<T>, alpha: &V<T>, w: &V<T>, ww: T, r: &V<T>) -> V<T> {
     std::array::from_fn(|i| a[i] + ar[i] + w[i] * wr - r[i] * ww)
 }
 
+/// One body's rotation terms, in its frame (pitch (s, c) = sin_cos(theta)
+/// from B; bank (sf, cf)): the products W_k . I W_l of its partial angular
+/// velocities for (heading, bank, pitch), as rows (hh, hb, hp, bb, bp, pp),
+/// and W_k . (I alpha + w x I w) for the same three. In the body frame the
+/// heading axis is (s cos phi, sin phi, c cos phi), the bank axis (c, 0, -s)
+/// and a pitch turns about -e_y.
+#[inline(always)]
+fn rotation_rows<T: Real>(
+    s: T,
+    c: T,
+    sf: T,
+    cf: T,
+    i: &[C3; 3],
+    om: &V<T>,
+    al: &V<T>,
+) -> ([T; 6], [T; 3]) {
+    let omb = to_body(s, c, om);
+    let alb = to_body(s, c, al);
+    let n = add(&times(i, &alb), &cross(&omb, &times(i, &omb)));
+    let hb = [s * cf, sf, c * cf];
+    let (b0, b2) = (c, -s);
+    let bank_dot = |v: &V<T>| b0 * v[0] + b2 * v[2];
+    let y = [T::cst(i[0][1]), T::cst(i[1][1]), T::cst(i[2][1])]; // I e_y
+    let lh = times(i, &hb);
+    let lb: V<T> = std::array::from_fn(|r| b0 * i[r][0] + b2 * i[r][2]);
+    let rows = [
+        dot(&hb, &lh),
+        dot(&hb, &lb),
+        -dot(&hb, &y),
+        bank_dot(&lb),
+        -bank_dot(&y),
+        T::cst(i[1][1]),
+    ];
+    (rows, [dot(&hb, &n), bank_dot(&n), -n[1]])
+}
+
 impl BankedForm {
     /// Compile `tree` in coordinates `map`, or None if it is not a leg pair on
     /// a rolling disk: two bodies, the base's three angles the first three
@@ -290,55 +326,8 @@ impl BankedForm {
         // rotation, in the bodies' frames (a pitch turns about y, so -e_y is
         // the pitches' partial angular velocity there too)
         let (i1, i2) = (&self.root.inertia, &self.hinged.inertia);
-        let n_of = |s: T, c: T, i: &[C3; 3], om: &V<T>, al: &V<T>| {
-            let omb = to_body(s, c, om);
-            let alb = to_body(s, c, al);
-            add(&times(i, &alb), &cross(&omb, &times(i, &omb)))
-        };
-        let n1 = n_of(s1, c1, i1, &om1, &al1);
-        let n2 = n_of(s2, c2, i2, &om2, &al2);
-        // heading and bank axes in a body frame: (s cos phi, sin phi, c cos phi), (c, 0, -s)
-        let hb1 = [s1 * cf, sf, c1 * cf];
-        let bb1 = [c1, zero, -s1];
-        let hb2 = [s2 * cf, sf, c2 * cf];
-        let bb2 = [c2, zero, -s2];
-        let bank_dot = |b: &V<T>, v: &V<T>| b[0] * v[0] + b[2] * v[2];
-        let col = |i: &[C3; 3]| [T::cst(i[0][1]), T::cst(i[1][1]), T::cst(i[2][1])];
-        let (y1, y2) = (col(i1), col(i2)); // I e_y
-        let lh1 = times(i1, &hb1);
-        let lh2 = times(i2, &hb2);
-        let lb1 = [
-            bb1[0] * i1[0][0] + bb1[2] * i1[0][2],
-            bb1[0] * i1[1][0] + bb1[2] * i1[1][2],
-            bb1[0] * i1[2][0] + bb1[2] * i1[2][2],
-        ];
-        let lb2 = [
-            bb2[0] * i2[0][0] + bb2[2] * i2[0][2],
-            bb2[0] * i2[1][0] + bb2[2] * i2[1][2],
-            bb2[0] * i2[2][0] + bb2[2] * i2[2][2],
-        ];
-        // W_k . I W_l for (heading, bank, pitch) of one body: rows
-        // (hh, hb, hp, bb, bp, pp), a pitch with unit -e_y
-        let rot1 = [
-            dot(&hb1, &lh1),
-            dot(&hb1, &lb1),
-            -dot(&hb1, &y1),
-            bank_dot(&bb1, &lb1),
-            -bank_dot(&bb1, &y1),
-            T::cst(i1[1][1]),
-        ];
-        let rot2 = [
-            dot(&hb2, &lh2),
-            dot(&hb2, &lb2),
-            -dot(&hb2, &y2),
-            bank_dot(&bb2, &lb2),
-            -bank_dot(&bb2, &y2),
-            T::cst(i2[1][1]),
-        ];
-        // body 2's rotational rows per speed: heading, bank, then the pitch
-        // row scaled by k2 and k3
-        let hn1 = [dot(&hb1, &n1), bank_dot(&bb1, &n1), -n1[1]];
-        let hn2 = [dot(&hb2, &n2), bank_dot(&bb2, &n2), -n2[1]];
+        let (rot1, hn1) = rotation_rows(s1, c1, sf, cf, i1, &om1, &al1);
+        let (rot2, hn2) = rotation_rows(s2, c2, sf, cf, i2, &om2, &al2);
         let kk = [k2, k3];
 
         // h
