@@ -324,6 +324,44 @@ def test_tuned_kneed_walker_period_doubling_route_to_chaos(tuned_gaits):
     assert 4.5 < ratio < 5.5
 
 
+# de-tuning garcia_tuned() back to the lab walker (docs/scripts/detuning.py
+# --walker garcia-tuned): a stable gait and the family's lowest slope (a fold)
+# at 20% and 60%, measured 2026-12-14; at 100% it is the lab walker's fold
+TUNED_DETUNED = [
+    (0.2, 0.01, [0.10533757, -0.29933757, -0.85138132, -0.70787551], 0.0030649898),
+    (0.6, 0.02, [0.1198589, -0.3138589, -0.92435341, -0.69586651], 0.0113645447),
+]
+
+
+def _tuned_detuned(f):
+    lab, tuned = pw.Walker2D.garcia_physical(), pw.Walker2D.garcia_tuned()
+    ch = {}
+    for seg in ("thigh", "shank"):
+        for field in ("com", "gyration", "com_offset"):
+            a, b = getattr(tuned.params[seg], field), getattr(lab.params[seg], field)
+            ch[f"{seg}.{field}"] = a + f * (b - a)
+    return lab.replace(**ch)
+
+
+def test_detuning_the_tuned_walker_opens_a_gap_at_low_slope():
+    assert _tuned_detuned(0.0).is_tuned()
+    assert _tuned_detuned(1.0).params == pw.Walker2D.garcia_physical().params
+    opts = dict(rtol=1e-10, atol=1e-10, tol=1e-9)
+    folds = [0.0]
+    for f, s, x, pinned in TUNED_DETUNED:
+        w = _tuned_detuned(f).replace(slope=s)
+        g = pw.find_gait(w, x)
+        assert g.stable
+        b = pw.continuation(w, g, "slope", stop=1e-4, step=1e-3, max_step=2e-3, **opts)
+        fold = min(p.value for p in b.folds)
+        assert fold == pytest.approx(pinned, abs=1e-6)
+        assert b.values.min() >= fold - 1e-9
+        folds.append(fold)
+    # the lowest walkable slope rises from zero (tuned) toward the lab's fold
+    folds.append(GARCIA_FOLD)
+    assert np.all(np.diff(folds) > 0)
+
+
 def test_a_step_of_zero_duration_is_not_a_gait():
     # this tuned walker's Newton search from these guesses once converged to a
     # "cycle" whose heelstrike comes at once (period 0) and divided by zero
