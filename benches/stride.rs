@@ -37,6 +37,27 @@ fn simplest(c: &mut Criterion) {
     g.finish();
 }
 
+/// A plain stride and one with its Jacobian, from `gait`, in group `g`
+/// (10 samples each: a stride is tens of microseconds to a millisecond).
+fn stride_pair(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    model: &dyn HybridModel,
+    gait: &[f64],
+) {
+    let opts = StrideOptions::default();
+    let jac = StrideOptions {
+        jacobian: true,
+        ..opts
+    };
+    g.sample_size(10);
+    g.bench_function("stride rtol=atol=1e-10", |b| {
+        b.iter(|| stride(model, black_box(gait), &opts).unwrap())
+    });
+    g.bench_function("stride with jacobian", |b| {
+        b.iter(|| stride(model, black_box(gait), &jac).unwrap())
+    });
+}
+
 fn compass(c: &mut Criterion) {
     // Walker2D.compass_goswami(): Goswami et al.'s compass gait at 3 degrees
     let deg = std::f64::consts::PI / 180.0;
@@ -47,24 +68,13 @@ fn compass(c: &mut Criterion) {
         -1.09238,
         -0.37737,
     ];
-    let opts = StrideOptions::default();
-    let jac = StrideOptions {
-        jacobian: true,
-        ..opts
-    };
     let mut g = c.benchmark_group("compass");
     g.sample_size(20);
     let mut dx = [0.0; 4];
     g.bench_function("rhs (closed form)", |b| {
         b.iter(|| w.rhs(FREE, black_box(&gait), &mut dx))
     });
-    g.sample_size(10);
-    g.bench_function("stride rtol=atol=1e-10", |b| {
-        b.iter(|| stride(&w, black_box(&gait), &opts).unwrap())
-    });
-    g.bench_function("stride with jacobian", |b| {
-        b.iter(|| stride(&w, black_box(&gait), &jac).unwrap())
-    });
+    stride_pair(&mut g, &w, &gait);
     g.finish();
 }
 
@@ -72,7 +82,6 @@ fn mcgeer_kneed(c: &mut Criterion) {
     let w = PlanarWalker::new(PlanarParams::mcgeer_kneed(0.04)).unwrap();
     let gait = [0.311762341, -0.411679133, -0.367128844, -0.174536353];
     let x6 = [0.21, -0.15, -0.32, -0.35, 0.6, -0.1];
-    let opts = StrideOptions::default();
     let mut g = c.benchmark_group("mcgeer_kneed");
     g.sample_size(20);
     let mut dx = [0.0; 6];
@@ -83,17 +92,7 @@ fn mcgeer_kneed(c: &mut Criterion) {
     g.bench_function("rhs jacobian (dual numbers)", |b| {
         b.iter(|| w.rhs_jacobian(FREE, black_box(&x6), &mut jac))
     });
-    g.sample_size(10);
-    g.bench_function("stride rtol=atol=1e-10", |b| {
-        b.iter(|| stride(&w, black_box(&gait), &opts).unwrap())
-    });
-    let jac = StrideOptions {
-        jacobian: true,
-        ..opts
-    };
-    g.bench_function("stride with jacobian", |b| {
-        b.iter(|| stride(&w, black_box(&gait), &jac).unwrap())
-    });
+    stride_pair(&mut g, &w, &gait);
     g.finish();
 }
 
@@ -150,11 +149,6 @@ fn mcgeer_3d(c: &mut Criterion) {
     let x10 = [
         gait[0], gait[1], gait[2], gait[3], gait[4], gait[5], gait[6], gait[7], 0.0, 0.0,
     ];
-    let opts = StrideOptions::default();
-    let jac = StrideOptions {
-        jacobian: true,
-        ..StrideOptions::default()
-    };
     let mut g = c.benchmark_group("mcgeer_3d");
     g.sample_size(20);
     let mut dx = [0.0; 10];
@@ -165,13 +159,7 @@ fn mcgeer_3d(c: &mut Criterion) {
     g.bench_function("rhs jacobian (dual numbers)", |b| {
         b.iter(|| w.rhs_jacobian(0, black_box(&x10), &mut j))
     });
-    g.sample_size(10);
-    g.bench_function("stride rtol=atol=1e-10", |b| {
-        b.iter(|| stride(&w, black_box(&gait), &opts).unwrap())
-    });
-    g.bench_function("stride with jacobian", |b| {
-        b.iter(|| stride(&w, black_box(&gait), &jac).unwrap())
-    });
+    stride_pair(&mut g, &w, &gait);
     g.finish();
 }
 
