@@ -47,15 +47,23 @@ def _fixed_point(
     (z, exact section Jacobian at z, period), or None when it fails (the
     walker falls, J - I is singular, no convergence)."""
     fmap = SectionMap(model, 1, rtol, atol)
+
+    def residual(z: FloatArray) -> tuple[FloatArray, float, FloatArray, float] | None:
+        # f(z) - z, its max norm, the section Jacobian and the period
+        r = fmap(z, True)
+        if r is None:
+            return None
+        z1, jz, period, _ = r
+        assert jz is not None
+        res = z1 - z
+        return res, float(np.max(np.abs(res))), jz, period
+
     z = np.array(z0, dtype=float)
     k = z.shape[0]
-    r0 = fmap(z, True)
+    r0 = residual(z)
     if r0 is None:
         return None
-    z1, jz, period, _ = r0
-    assert jz is not None
-    res = z1 - z
-    rn = float(np.max(np.abs(res)))
+    res, rn, jz, period = r0
     for _ in range(max_iter):
         if rn <= tol:
             return z, jz, period
@@ -73,13 +81,10 @@ def _fixed_point(
         else:
             return None
         z = zt
-        r1 = fmap(z, True)
+        r1 = residual(z)
         if r1 is None:
             return None
-        z1, jz, period, _ = r1
-        assert jz is not None
-        res = z1 - z
-        rn = float(np.max(np.abs(res)))
+        res, rn, jz, period = r1
     return (z, jz, period) if rn <= tol else None
 
 
