@@ -29,6 +29,12 @@ pub trait Real:
         (self.sin(), self.cos())
     }
     fn sqrt(self) -> Self;
+    /// True when the number is exactly zero: its value and, for a dual
+    /// number, every derivative part. Code that skips work on a zero (a
+    /// multiplier in an elimination, say) must ask this, not `value() == 0.0`:
+    /// a value of exactly 0 can carry a derivative that is not 0 (at a
+    /// symmetric state, a lateral term vanishes but its sensitivity does not).
+    fn is_zero(self) -> bool;
 }
 
 impl Real for f64 {
@@ -55,6 +61,10 @@ impl Real for f64 {
     #[inline(always)]
     fn sqrt(self) -> Self {
         f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn is_zero(self) -> bool {
+        self == 0.0
     }
 }
 
@@ -236,6 +246,10 @@ impl<const N: usize> Real for Dual<N> {
         let r = self.v.sqrt();
         self.chain(r, 0.5 / r)
     }
+    #[inline(always)]
+    fn is_zero(self) -> bool {
+        self.v == 0.0 && self.d.iter().all(|&x| x == 0.0)
+    }
 }
 
 /// Solve the 2 x 2 system A x = b (row-major A) by Cramer's rule; false if singular.
@@ -348,7 +362,7 @@ pub fn solve<T: Real>(a: &mut [T], b: &mut [T], n: usize, m: usize) -> bool {
         let p = a[col * n + col];
         for r in col + 1..n {
             let f = a[r * n + col] / p;
-            if f.value() == 0.0 {
+            if f.is_zero() {
                 continue;
             }
             for k in col..n {
@@ -438,5 +452,53 @@ mod tests {
         let mut s = [1.0, 2.0, 2.0, 4.0];
         let mut r = [1.0, 1.0];
         assert!(!solve(&mut s, &mut r, 2, 1));
+    }
+
+    /// A(t) x(t) = b with an entry of A that is exactly 0 at t = 0 but whose
+    /// derivative is not: the elimination must still carry it (a symmetric
+    /// state of the 3-D walker has such lateral terms). dx/dt from the dual
+    /// solve against central differences of the plain solve.
+    #[test]
+    fn linear_solve_keeps_derivatives_of_exact_zeros() {
+        // A(t) = [[2, 3t, 1], [0.5 + t, 4, t^2 + t], [t, 1, 3]], b(t) = (1, 2t, 0.3)
+        let solve_at = |t: Dual<1>| {
+            let c = Dual::<1>::constant;
+            let mut a = [
+                c(2.0),
+                t * 3.0,
+                c(1.0),
+                t + 0.5,
+                c(4.0),
+                t * t + t,
+                t,
+                c(1.0),
+                c(3.0),
+            ];
+            let mut b = [c(1.0), t * 2.0, c(0.3)];
+            assert!(solve(&mut a, &mut b, 3, 1));
+            b
+        };
+        let x = solve_at(Dual::variable(0.0, 0));
+        let h = 1e-6;
+        let xp = solve_at(Dual::constant(h));
+        let xm = solve_at(Dual::constant(-h));
+        for i in 0..3 {
+            let fd = (xp[i].v - xm[i].v) / (2.0 * h);
+            assert!((x[i].d[0] - fd).abs() < 1e-8, "x{i}: {} vs {fd}", x[i].d[0]);
+        }
+        // a zero entry with a derivative below the pivot, the case that was skipped
+        let mut a = [
+            Dual::<1>::constant(1.0),
+            Dual::constant(0.0),
+            Dual::variable(0.0, 0),
+            Dual::constant(1.0),
+        ];
+        let mut b = [Dual::<1>::constant(1.0), Dual::constant(1.0)];
+        assert!(solve(&mut a, &mut b, 2, 1));
+        // [[1, 0], [t, 1]] x = [1, 1]: x = (1, 1 - t), dx/dt = (0, -1)
+        assert_eq!(b[1].v, 1.0);
+        assert_eq!(b[1].d[0], -1.0);
+        assert!(!Dual::<1>::variable(0.0, 0).is_zero());
+        assert!(Dual::<1>::constant(0.0).is_zero());
     }
 }
