@@ -203,6 +203,49 @@ fn dual_number_jacobians_match_finite_differences() {
     }
 }
 
+/// At a symmetric state of a symmetric walker (no hip spacing, no outward
+/// offset, no products of inertia; zero heading, bank and lateral rates) the
+/// lateral terms of the heelstrike's KKT system are exactly zero but their
+/// derivatives are not. The dual-number elimination must keep them: with a
+/// multiplier skipped on its value alone, the heading- and bank-rate rows of
+/// the reset Jacobian were wrong (and the stride Jacobian's eigenvalues with it).
+#[test]
+fn reset_jacobian_at_a_symmetric_state_matches_finite_differences() {
+    let mut symmetric = leg(0.0, 0.0);
+    symmetric.com_forward = 0.0;
+    let w = Walker3D::new(Walker3DParams {
+        slope: 0.03,
+        gravity: 9.81,
+        leg: symmetric,
+        hip_mass: 0.0,
+        hip_spacing: 0.0,
+        foot_radius: 0.3,
+        hip_stiffness: 0.0,
+        hip_damping: 0.0,
+        steering_damping: 0.0,
+    })
+    .unwrap();
+    // just before heelstrike: legs at +-0.3, no lateral motion
+    let mut x = [0.0, 0.0, -0.3, 0.3, 0.0, 0.0, -1.2, -0.9, 0.0, 0.0];
+    for _ in 0..50 {
+        let g = w.guard(SWING, HEELSTRIKE, &x);
+        let mut grad = [0.0; 10];
+        w.guard_gradient(SWING, HEELSTRIKE, &x, &mut grad);
+        x[3] -= g / grad[3];
+    }
+    let mut j = vec![0.0; 100];
+    w.reset_jacobian(SWING, HEELSTRIKE, &x, &mut j);
+    fd_check(|a, o| w.reset(SWING, HEELSTRIKE, a, o), &j, &x, 10, 1e-7);
+    // the lateral rows are not all zero: the derivative carried something
+    let lateral: f64 = (0..10)
+        .map(|c| j[4 * 10 + c].abs() + j[5 * 10 + c].abs())
+        .sum();
+    assert!(
+        lateral > 1e-3,
+        "heading and bank rate rows vanished: {lateral}"
+    );
+}
+
 #[test]
 fn the_section_constraint_holds_after_heelstrike() {
     let w = walker(0.15, 0.02, 0.0, 0.0, 0.0);

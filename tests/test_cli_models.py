@@ -80,7 +80,9 @@ def test_gait_saves_results_that_load(tmp_path, capsys):
         (["bifurcate", "--from", "0.02", "--to", "0.01"], "--to"),
         (["basin", "--resolution", "x"], "--resolution"),
         (["continue", "--param", "swings", "--stop", "3"], "swings"),
-        (["continue", "--model", "compass"], "--stop"),
+        (["continue", "--model", "compass", "--state", "0.2", "-0.2"], "--state"),
+        (["gait", "--model", "compass", "--from", "missing.json"], "--from"),
+        (["basin", "--model", "compass", "--state", "1", "--gait", "long"], "--gait"),
     ],
 )
 def test_errors_are_one_line_naming_the_option(args, option, capsys, tmp_path):

@@ -110,7 +110,7 @@ def _starts(model: Model, param: str, values: FloatArray, chunk_len: int, x0: An
         state: FloatArray | None = None
         for guess in ([prev] if prev is not None else []) + [None]:
             try:
-                g = find_gait(m, guess if guess is not None else m.guess())
+                g = find_gait(m, guess)
                 state = g.state
                 break
             except (GaitNotFound, ValueError, NotImplementedError):

@@ -145,6 +145,19 @@ def guesses(model: Model) -> list[str]:
     return names
 
 
+def working_guesses(model: Model) -> list[str]:
+    """The guesses from which ``find_gait`` finds a gait of ``model`` (what
+    ``--list-guesses`` offers)."""
+    out = []
+    for name in guesses(model):
+        try:
+            find_gait(model, name)
+        except GaitNotFound:
+            continue
+        out.append(name)
+    return out
+
+
 def default_gaits(model: Model) -> list[str]:
     """What ``passivewalk gait`` finds when no ``--gait`` is given."""
     g = guesses(model)
@@ -158,8 +171,75 @@ def check_guess(model: Model, name: str | None) -> str:
         return default_gaits(model)[0]
     g = guesses(model)
     if name not in g:
-        raise CliError(f"--gait: {model!r} has the guesses {', '.join(g)}; got {name!r}")
+        raise CliError(
+            f"--gait: {model!r} has the guesses {', '.join(g)} (or give a saved gait "
+            f"FILE.json, or --state); got {name!r}"
+        )
     return name
+
+
+def add_start_options(p: argparse.ArgumentParser, from_file: bool = True) -> None:
+    """``--state`` (numbers) and ``--from FILE`` (a saved gait): where the
+    gait search starts instead of a named guess."""
+    p.add_argument(
+        "--state",
+        type=finite_float,
+        nargs="+",
+        default=None,
+        metavar="X",
+        help="start the gait search from this state: the full section state or its "
+        "independent coordinates (order: gait --list-guesses prints it)",
+    )
+    if from_file:
+        p.add_argument(
+            "--from",
+            dest="gait_file",
+            default=None,
+            metavar="FILE",
+            help="start from a saved gait (gait --save, Gait.save)",
+        )
+
+
+def _saved_gait_state(model: Model, path: str, option: str) -> Any:
+    from .io import load
+
+    try:
+        g = load(path)
+    except (OSError, ValueError) as exc:
+        raise CliError(f"{option}: cannot read a saved gait from {path!r} ({exc})") from None
+    state = getattr(g, "state", None)
+    if not isinstance(g, Gait) or state is None:
+        raise CliError(f"{option}: {path!r} holds a {type(g).__name__}, not a saved gait")
+    if len(state) != model.dim:
+        raise CliError(
+            f"{option}: the gait in {path!r} has {len(state)} state entries; "
+            f"{model!r} takes {model.dim}"
+        )
+    return state
+
+
+def start_of(model: Model, args: argparse.Namespace) -> tuple[str, Any]:
+    """(label, guess for find_gait) from ``--state``, ``--from``, ``--gait``
+    (a name or a saved gait file), or the model's default."""
+    state = getattr(args, "state", None)
+    gait_file = getattr(args, "gait_file", None)
+    name = getattr(args, "gait", None)
+    given = [o for o, x in (("--state", state), ("--from", gait_file), ("--gait", name)) if x]
+    if len(given) > 1:
+        raise CliError(f"{given[1]}: give only one of {', '.join(given)}")
+    if state:
+        if len(state) not in (model.dim, model.section_dim):
+            raise CliError(
+                f"--state: {model!r} takes {model.dim} numbers ({', '.join(model.state_names)}) "
+                f"or {model.section_dim} ({', '.join(model.section_names)}); got {len(state)}"
+            )
+        return "state", list(state)
+    if gait_file:
+        return "saved", _saved_gait_state(model, gait_file, "--from")
+    if name and (name.endswith((".json", ".npz")) or Path(name).is_file()):
+        return "saved", _saved_gait_state(model, name, "--gait")
+    label = check_guess(model, name)
+    return label, label
 
 
 def out_dir(path: str, option: str = "--out") -> Path:
@@ -225,13 +305,17 @@ def gait_table(rows: list[tuple[str, Gait]]) -> str:
 def cmd_gait(args: argparse.Namespace) -> int:
     model = model_from_args(args)
     if args.list_guesses:
-        print(f"{model!r}: guesses {', '.join(guesses(model))}")
+        print(f"{model!r}: guesses {', '.join(working_guesses(model))}")
+        print(f"state order: ({', '.join(model.state_names)})")
         return 0
-    names = [check_guess(model, args.gait)] if args.gait else default_gaits(model)
+    if args.gait or args.state or args.gait_file:
+        starts = [start_of(model, args)]
+    else:
+        starts = [(n, n) for n in default_gaits(model)]
     rows = []
-    for name in names:
+    for name, guess in starts:
         try:
-            rows.append((name, find_gait(model, name)))
+            rows.append((name, find_gait(model, guess)))
         except GaitNotFound as exc:
             print(f"passivewalk: {name}: {exc}", file=sys.stderr)
             return 1
@@ -356,10 +440,14 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument(
         "--gait",
         default=None,
-        help="a guess name (see --list-guesses; default: long and short for simplest, "
-        "the preset's reference gait, rolling for rimless)",
+        help="a guess name (see --list-guesses) or a saved gait FILE.json (default: long and "
+        "short for simplest, the preset's reference gait, rolling for rimless, else the long "
+        "gait from the parameters alone)",
     )
-    g.add_argument("--list-guesses", action="store_true", help="print the model's gait guesses")
+    g.add_argument(
+        "--list-guesses", action="store_true", help="print the model's gait guesses that work"
+    )
+    add_start_options(g)
     g.add_argument("--json", action="store_true", help="machine-readable output")
     g.add_argument("--save", default=None, metavar="DIR", help="also save each gait as JSON here")
     add_version(g)

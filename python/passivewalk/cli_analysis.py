@@ -11,18 +11,19 @@ from typing import Any
 
 import numpy as np
 
-from ._common import check_param
+from ._common import GAIT_RANGES, check_param, param_value
 from .analysis import basin, bifurcation_diagram
 from .cli import (
     CliError,
     add_model_options,
+    add_start_options,
     add_version,
-    check_guess,
     finite_float,
     model_from_args,
     non_negative_int,
     out_dir,
     positive_int,
+    start_of,
 )
 from .continuation import Branch, continuation
 from .gait import GaitNotFound, find_gait
@@ -105,12 +106,27 @@ def branch_dict(b: Branch) -> dict[str, Any]:
     }
 
 
-def _gait(model: Any, name: str | None) -> Any:
-    name = check_guess(model, name)
+def _gait(model: Any, args: argparse.Namespace) -> Any:
+    """(label, gait) from --state, --from, --gait or the model's default."""
+    name, guess = start_of(model, args)
     try:
-        return name, find_gait(model, name)
+        return name, find_gait(model, guess)
     except GaitNotFound as exc:
-        raise CliError(f"--gait: no {name} gait of {model!r} ({exc})") from None
+        option = {"state": "--state", "saved": "--from"}.get(name, "--gait")
+        raise CliError(f"{option}: no gait of {model!r} from the {name} start ({exc})") from None
+
+
+def _around(model: Any, param: str, low: float = 0.75, high: float = 1.25) -> tuple[float, float]:
+    """A default range for a parameter: around the model's own value, inside
+    the range where the model's family has gaits."""
+    value = param_value(model, param)
+    lo, hi = (low * value, high * value) if value > 0 else (value, value + 0.01)
+    if value < 0:
+        lo, hi = high * value, low * value
+    family = GAIT_RANGES.get((type(model).__name__, param))
+    if family is not None:
+        lo, hi = max(lo, family[0]), min(hi, family[1])
+    return lo, hi
 
 
 def _param(model: Any, param: str) -> str:
@@ -126,12 +142,15 @@ def cmd_continue(args: argparse.Namespace) -> int:
     out = out_dir(args.out)
     model = model_from_args(args)
     _param(model, args.param)
-    name, gait = _gait(model, args.gait)
+    name, gait = _gait(model, args)
     stop = args.stop
     if stop is None:
-        if not (isinstance(model, Simplest) and args.param == "slope"):
-            raise CliError("--stop: give the parameter value to continue to")
-        stop = 0.0165
+        if isinstance(model, Simplest) and args.param == "slope":
+            stop = 0.0165
+        else:
+            stop = _around(model, args.param)[1]
+            if stop == param_value(model, args.param):
+                raise CliError(f"--stop: give the value of {args.param} to continue to")
     print(f"continuing the {name} gait in {args.param} to {stop}", file=sys.stderr)
     branches = [continuation(model, gait, args.param, stop=stop, step=args.step, progress=True)]
     for _ in range(args.switch):
@@ -171,9 +190,18 @@ def cmd_bifurcate(args: argparse.Namespace) -> int:
     out = out_dir(args.out)
     model = model_from_args(args)
     _param(model, args.param)
-    if args.hi <= args.lo:
-        raise CliError(f"--to: must exceed --from ({args.lo} >= {args.hi})")
-    values = np.linspace(args.lo, args.hi, args.values)
+    if isinstance(model, Simplest) and args.param == "slope":
+        lo, hi = 0.014, 0.0192
+    else:
+        lo, hi = _around(model, args.param)
+    lo = args.lo if args.lo is not None else lo
+    hi = args.hi if args.hi is not None else hi
+    if hi <= lo:
+        raise CliError(f"--to: must exceed --from ({lo} >= {hi})")
+    values = np.linspace(lo, hi, args.values)
+    x0 = None
+    if args.state or args.gait:
+        x0 = _gait(model, args)[1].state
     ex = _executor(args)
     t0 = time.perf_counter()
     try:
@@ -183,9 +211,17 @@ def cmd_bifurcate(args: argparse.Namespace) -> int:
             values,
             transient=args.transient,
             keep=args.keep,
+            x0=x0,
             executor=ex,
             progress=True,
         )
+    except ValueError as exc:
+        text = str(exc)
+        if text.startswith("x0:"):
+            raise CliError(
+                f"--state: {text[3:].strip()}".replace("give x0", "give --state")
+            ) from None
+        raise
     finally:
         _close(ex)
     dt = time.perf_counter() - t0
@@ -211,7 +247,7 @@ def cmd_basin(args: argparse.Namespace) -> int:
 
     out = out_dir(args.out)
     model = model_from_args(args)
-    name, gait = _gait(model, args.gait)
+    name, gait = _gait(model, args)
     z = model.project(gait.state)
     if len(z) < 2:
         raise CliError(f"--model: a basin needs two section coordinates; {model!r} has {len(z)}")
@@ -266,10 +302,16 @@ def add_commands(sub: Any) -> None:
     add_model_options(c)
     c.add_argument("--param", default="slope", help="a continuous model parameter")
     c.add_argument(
-        "--gait", default=None, help="gait guess to start from (see gait --list-guesses)"
+        "--gait",
+        default=None,
+        help="gait guess to start from (see gait --list-guesses) or a saved gait FILE.json",
     )
+    add_start_options(c)
     c.add_argument(
-        "--stop", type=finite_float, default=None, help="value to continue to (simplest: 0.0165)"
+        "--stop",
+        type=finite_float,
+        default=None,
+        help="value to continue to (simplest's slope: 0.0165; else 1.25 times the model's value)",
     )
     c.add_argument("--step", type=finite_float, default=2e-3, help="initial arclength step")
     c.add_argument(
@@ -284,8 +326,27 @@ def add_commands(sub: Any) -> None:
     b = sub.add_parser("bifurcate", help="brute-force bifurcation diagram")
     add_model_options(b, "the model's slope before the sweep (when --param is not slope)")
     b.add_argument("--param", default="slope", help="a continuous model parameter")
-    b.add_argument("--from", dest="lo", type=finite_float, default=0.014, help="first value")
-    b.add_argument("--to", dest="hi", type=finite_float, default=0.0192, help="last value")
+    b.add_argument(
+        "--from",
+        dest="lo",
+        type=finite_float,
+        default=None,
+        help="first value (simplest's slope: 0.014; else 0.75 times the model's value)",
+    )
+    b.add_argument(
+        "--to",
+        dest="hi",
+        type=finite_float,
+        default=None,
+        help="last value (simplest's slope: 0.0192; else 1.25 times the model's value)",
+    )
+    b.add_argument(
+        "--gait",
+        default=None,
+        help="start every value from this gait: a guess name or a saved gait FILE.json "
+        "(default: the period-one gait found at each chunk's first value)",
+    )
+    add_start_options(b, from_file=False)
     b.add_argument("--values", type=positive_int, default=400, help="number of values")
     b.add_argument("--transient", type=non_negative_int, default=500, help="strides dropped")
     b.add_argument("--keep", type=positive_int, default=200, help="strides kept per value")
@@ -295,7 +356,10 @@ def add_commands(sub: Any) -> None:
     b.set_defaults(func=cmd_bifurcate)
     a = sub.add_parser("basin", help="basin of attraction of a gait")
     add_model_options(a)
-    a.add_argument("--gait", default=None, help="gait guess (see gait --list-guesses)")
+    a.add_argument(
+        "--gait", default=None, help="gait guess (see gait --list-guesses) or a saved FILE.json"
+    )
+    add_start_options(a)
     a.add_argument(
         "--x-range",
         "--theta",

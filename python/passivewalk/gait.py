@@ -10,28 +10,13 @@ from typing import Any
 import numpy as np
 
 from . import _validate as v
+from . import homotopy
 from ._validate import FloatArray
-from .models import Model
+from .fixedpoint import METHODS, GaitNotFound, NewtonResult, StrideMapZ, newton
+from .models import Model, RimlessWheel
 from .results import Result, sort_eigenvalues
-from .sectionmap import SectionMap
 
-METHODS = ("variational", "fd")
-
-
-class GaitNotFound(RuntimeError):
-    """The Newton search for a gait cycle failed.
-
-    ``reason`` is one of "fell", "singular", "no convergence"; ``residual`` the
-    last residual norm; ``state`` the last iterate (full section state).
-    """
-
-    def __init__(
-        self, reason: str, message: str, residual: float, state: FloatArray | None
-    ) -> None:
-        super().__init__(f"gait not found ({reason}): {message}; last residual {residual:.3e}")
-        self.reason = reason
-        self.residual = residual
-        self.state = state
+__all__ = ["METHODS", "Gait", "GaitNotFound", "find_gait"]
 
 
 @dataclass(frozen=True)
@@ -127,83 +112,9 @@ class Gait(Result):
         }
 
 
-class _Map(SectionMap):
-    """The n-fold stride map in section coordinates, with Jacobians by the
-    variational method or central differences; a fall raises ``_Fell``."""
-
-    def __init__(
-        self,
-        model: Model,
-        strides: int,
-        rtol: float,
-        atol: float,
-        method: str,
-        fd_step: float,
-        t_max: float | None,
-    ) -> None:
-        super().__init__(model, strides, rtol, atol, t_max)
-        self.method = method
-        self.fd_step = fd_step
-
-    def run(  # type: ignore[override]
-        self, x0: FloatArray, jacobian: bool
-    ) -> tuple[FloatArray, list[Any], FloatArray | None]:
-        """(final state, steps, full Jacobian or None); raises _Fell."""
-        r = super().run(x0, jacobian)
-        if r is None:
-            raise _Fell(self.reason)
-        return r
-
-    def section(self, z: FloatArray, jacobian: bool) -> tuple[FloatArray, FloatArray | None]:
-        """z -> next z, and d(next z)/dz when asked (by the chosen method)."""
-        x0 = self.model.lift(z)
-        if not np.all(np.isfinite(x0)):
-            raise _Fell("no state of the section has these coordinates (both feet cannot touch)")
-        use_var = jacobian and self.method == "variational"
-        x1, _, jx = self.run(x0, use_var)
-        z1 = self.model.project(x1)
-        if not jacobian:
-            return z1, None
-        if use_var:
-            assert jx is not None
-            return z1, self.model.project_jacobian(x1) @ jx @ self.model.lift_jacobian(z)
-        k = z.shape[0]
-        jz = np.empty((k, k))
-        for i in range(k):
-            h = self.fd_step * max(1.0, abs(z[i]))
-            zp, zm = z.copy(), z.copy()
-            zp[i] += h
-            zm[i] -= h
-            fp, _ = self.section(zp, False)
-            fm, _ = self.section(zm, False)
-            jz[:, i] = (fp - fm) / (2 * h)
-        return z1, jz
-
-    def full_jacobian(self, x0: FloatArray) -> FloatArray:
-        if self.method == "variational":
-            _, _, j = self.run(x0, True)
-            assert j is not None
-            return j
-        n = x0.shape[0]
-        j = np.empty((n, n))
-        for i in range(n):
-            h = self.fd_step * max(1.0, abs(x0[i]))
-            xp, xm = x0.copy(), x0.copy()
-            xp[i] += h
-            xm[i] -= h
-            fp, _, _ = self.run(xp, False)
-            fm, _, _ = self.run(xm, False)
-            j[:, i] = (fp - fm) / (2 * h)
-        return j
-
-
-class _Fell(Exception):
-    pass
-
-
 def find_gait(
     model: Model,
-    guess: Any = "long",
+    guess: Any = None,
     period: int = 1,
     method: str = "variational",
     *,
@@ -218,11 +129,23 @@ def find_gait(
     """Find a gait cycle: a fixed point of the ``period``-fold stride map.
 
     ``guess`` is a full section state, the section's independent coordinates,
-    or a name the model's ``Model.guess`` understands ("long", "short").
+    or a name the model's ``Model.guess`` understands ("long", "short",
+    "reference" for presets with a published gait, "rolling" for the
+    rimless wheel). A name of a gait family ("long", "short") that does not
+    converge from the model's own guess is continued from a walker whose gait
+    is known (``passivewalk.homotopy``). With no guess (``None``), the
+    search tries the preset's reference gait, the long gait by homotopy, the
+    long gait from the model's own guess, then the short gait by homotopy:
+    it finds a gait from the parameters alone whenever a homotopy's path
+    reaches one.
+
     Newton's method on g(z) = f(z) - z in the independent coordinates, with
     step halving while the residual grows; the Jacobian is the exact
     variational one (``method="variational"``) or central differences
-    (``method="fd"``). Raises ``GaitNotFound`` saying why it failed.
+    (``method="fd"``). A residual that no step reduces but that is at the
+    precision floor of the strides (100 times the integration tolerance) is
+    a success; ``Gait.residual`` reports it. Raises ``GaitNotFound`` saying
+    why it failed (and, after a homotopy, where: ``.where``).
 
     ``swings = n`` searches a multiple-swing gait of a model with a ``swings``
     parameter (heelstrike at the n-th crossing of the heelstrike guard).
@@ -239,8 +162,9 @@ def find_gait(
     atol = v.tolerance(atol, "atol")
     tol = v.tolerance(tol, "tol")
     fd_step = v.tolerance(fd_step, "fd_step")
-    if isinstance(guess, str):
-        x_guess = model.guess(guess)
+    fmap = StrideMapZ(model, period, rtol, atol, method, fd_step, t_max)
+    if guess is None or isinstance(guess, str):
+        res = _search_named(model, fmap, guess, tol, max_iter)
     else:
         g = v.as_vector(guess, "guess")
         if g.shape[0] == model.dim:
@@ -251,65 +175,54 @@ def find_gait(
             raise ValueError(
                 f"guess: must have {model.dim} (full state) or {model.section_dim} (section) entries, got {g.shape[0]}"
             )
-    fmap = _Map(model, period, rtol, atol, method, fd_step, t_max)
-    z = model.project(x_guess)
-    k = z.shape[0]
-    try:
-        fz, jz = fmap.section(z, True)
-    except _Fell as exc:
-        raise GaitNotFound(
-            "fell", f"the walker fell from the guess ({exc})", math.inf, x_guess
-        ) from None
-    r = fz - z
-    rn = float(np.max(np.abs(r)))
-    it = 0
-    while rn > tol:
-        if it >= max_iter:
-            raise GaitNotFound("no convergence", f"{max_iter} Newton iterations", rn, model.lift(z))
-        it += 1
-        assert jz is not None
-        a = jz - np.eye(k)
-        if not np.all(np.isfinite(a)) or np.linalg.cond(a) > 1e14:
-            raise GaitNotFound("singular", "the Newton matrix J - I is singular", rn, model.lift(z))
-        dz = np.linalg.solve(a, -r)
-        lam = 1.0
-        accepted = False
-        last_fall = ""
-        while lam > 1e-4:
-            zt = z + lam * dz
-            try:
-                ft, _ = fmap.section(zt, False)
-            except _Fell as exc:
-                last_fall = str(exc)
-                lam *= 0.5
-                continue
-            rt = float(np.max(np.abs(ft - zt)))
-            if rt < rn or rt <= tol:
-                accepted = True
-                break
-            lam *= 0.5
-        if not accepted:
-            if last_fall:
-                raise GaitNotFound(
-                    "fell", f"every damped Newton step fell ({last_fall})", rn, model.lift(z)
-                )
-            raise GaitNotFound(
-                "no convergence", "no damped Newton step reduced the residual", rn, model.lift(z)
-            )
-        z = zt
-        try:
-            fz, jz = fmap.section(z, True)
-        except _Fell as exc:  # pragma: no cover - the step above just succeeded
-            raise GaitNotFound("fell", str(exc), rn, model.lift(z)) from None
-        r = fz - z
-        rn = float(np.max(np.abs(r)))
-    found = _gait_at(model, fmap, z, rn, it, jz)
+        res = newton(fmap, model.project(x_guess), tol, max_iter)
+    found = _gait_at(model, fmap, res.z, res.residual, res.iterations, res.jacobian)
     object.__setattr__(found, "tolerances", {"rtol": rtol, "atol": atol, "tol": tol})
     return found
 
 
+def _search_named(
+    model: Model, fmap: StrideMapZ, name: str | None, tol: float, max_iter: int
+) -> NewtonResult:
+    """Newton from each start a guess name stands for, in turn (see find_gait)."""
+    if name is None:
+        if isinstance(model, RimlessWheel):
+            tries: list[tuple[str, str]] = [("guess", "rolling")]
+        else:
+            tries = []
+            if getattr(model, "reference_gait", None) is not None:
+                tries.append(("guess", "reference"))
+            tries += [("homotopy", "long"), ("guess", "long"), ("homotopy", "short")]
+    elif name in homotopy.FAMILIES and not isinstance(model, RimlessWheel):
+        tries = [("guess", name), ("homotopy", name)]
+    else:
+        tries = [("guess", name)]
+    errors: list[GaitNotFound] = []
+    for how, family in tries:
+        try:
+            if how == "guess":
+                x = model.guess(family)
+                z = model.project(x)
+            else:
+                z = homotopy.gait_state(model, family, homotopy.Options(strides=1))
+            return newton(fmap, z, tol, max_iter)
+        except GaitNotFound as exc:
+            errors.append(exc)
+        except ValueError:
+            if len(tries) == 1:
+                raise  # a bad name, or a guess this model has not: the caller's error
+    # the most telling failure: a homotopy's (it says where), else the first
+    told = [e for e in errors if e.where]
+    raise told[0] if told else errors[0]
+
+
 def _gait_at(
-    model: Model, fmap: _Map, z: FloatArray, residual: float, iterations: int, jz: FloatArray | None
+    model: Model,
+    fmap: StrideMapZ,
+    z: FloatArray,
+    residual: float,
+    iterations: int,
+    jz: FloatArray | None,
 ) -> Gait:
     x0 = model.lift(z)
     _, steps, _ = fmap.run(x0, False)

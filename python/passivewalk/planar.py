@@ -479,8 +479,14 @@ class Walker2D(Model):
             knee_stop=stop,
             gravity=9.81,
             release_swing_knee=release_swing_knee,
+            # the gait of fig. 4.3 at slope 0.036 in the default reading (a guess
+            # elsewhere; find_gait(model) also reaches it from the parameters alone)
+            reference_gait=cls.GARCIA_GAIT_036,
             source="Garcia 1999 thesis, fig. 4.3",
         )
+
+    #: garcia_physical()'s gait at slope 0.036 (find_gait at rtol = atol = 1e-12)
+    GARCIA_GAIT_036 = (0.153383231, -0.347383231, -1.0725167686, -0.7058003661)
 
     # the tuned kneed walker's changes to the lab walker (docs/kneed-walkers.md, section 3)
     GARCIA_TUNED_THIGH_COM = 0.0273

@@ -1,0 +1,214 @@
+"""Fixed points of the stride map: the map in the section's independent
+coordinates (Jacobians by the variational equations or central differences)
+and the damped Newton search that the gait search and the homotopy share."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ._validate import FloatArray
+from .models import Model
+from .sectionmap import SectionMap
+
+METHODS = ("variational", "fd")
+
+#: a residual this many times the integration tolerance (times the state's
+#: size) is the precision floor: strides are not computed more exactly, so
+#: Newton cannot reduce the residual below it
+FLOOR_FACTOR = 100.0
+
+
+class GaitNotFound(RuntimeError):
+    """The Newton search for a gait cycle failed.
+
+    ``reason`` is one of "fell", "singular", "no convergence", "fold";
+    ``residual`` the last residual norm; ``state`` the last iterate (full
+    section state); ``where`` says where a homotopy stopped ("" otherwise).
+    """
+
+    def __init__(
+        self,
+        reason: str,
+        message: str,
+        residual: float,
+        state: FloatArray | None,
+        where: str = "",
+    ) -> None:
+        tail = f"; last residual {residual:.3e}" if not math.isnan(residual) else ""
+        super().__init__(f"gait not found ({reason}): {message}{tail}")
+        self.reason = reason
+        self.message = message
+        self.residual = residual
+        self.state = state
+        self.where = where
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # pickled whole (a process pool sends it back from a worker)
+        return (type(self), (self.reason, self.message, self.residual, self.state, self.where))
+
+
+class Fell(Exception):
+    """The walker fell (or no section state has the coordinates asked for)."""
+
+
+class StrideMapZ(SectionMap):
+    """The n-fold stride map in section coordinates, with Jacobians by the
+    variational method or central differences; a fall raises ``Fell``."""
+
+    def __init__(
+        self,
+        model: Model,
+        strides: int,
+        rtol: float,
+        atol: float,
+        method: str = "variational",
+        fd_step: float = 1e-6,
+        t_max: float | None = None,
+    ) -> None:
+        super().__init__(model, strides, rtol, atol, t_max)
+        self.method = method
+        self.fd_step = fd_step
+
+    def run(  # type: ignore[override]
+        self, x0: FloatArray, jacobian: bool
+    ) -> tuple[FloatArray, list[Any], FloatArray | None]:
+        """(final state, steps, full Jacobian or None); raises Fell."""
+        r = super().run(x0, jacobian)
+        if r is None:
+            raise Fell(self.reason)
+        return r
+
+    def section(self, z: FloatArray, jacobian: bool) -> tuple[FloatArray, FloatArray | None]:
+        """z -> next z, and d(next z)/dz when asked (by the chosen method)."""
+        x0 = self.model.lift(z)
+        if not np.all(np.isfinite(x0)):
+            raise Fell("no state of the section has these coordinates (both feet cannot touch)")
+        use_var = jacobian and self.method == "variational"
+        x1, _, jx = self.run(x0, use_var)
+        z1 = self.model.project(x1)
+        if not jacobian:
+            return z1, None
+        if use_var:
+            assert jx is not None
+            return z1, self.model.project_jacobian(x1) @ jx @ self.model.lift_jacobian(z)
+        k = z.shape[0]
+        jz = np.empty((k, k))
+        for i in range(k):
+            h = self.fd_step * max(1.0, abs(z[i]))
+            zp, zm = z.copy(), z.copy()
+            zp[i] += h
+            zm[i] -= h
+            fp, _ = self.section(zp, False)
+            fm, _ = self.section(zm, False)
+            jz[:, i] = (fp - fm) / (2 * h)
+        return z1, jz
+
+    def full_jacobian(self, x0: FloatArray) -> FloatArray:
+        if self.method == "variational":
+            _, _, j = self.run(x0, True)
+            assert j is not None
+            return j
+        n = x0.shape[0]
+        j = np.empty((n, n))
+        for i in range(n):
+            h = self.fd_step * max(1.0, abs(x0[i]))
+            xp, xm = x0.copy(), x0.copy()
+            xp[i] += h
+            xm[i] -= h
+            fp, _, _ = self.run(xp, False)
+            fm, _, _ = self.run(xm, False)
+            j[:, i] = (fp - fm) / (2 * h)
+        return j
+
+    def floor(self, z: FloatArray) -> float:
+        """The residual below which the strides' own error hides any progress."""
+        scale = max(1.0, float(np.max(np.abs(z)))) if z.size else 1.0
+        return FLOOR_FACTOR * max(self.rtol, self.atol) * scale
+
+
+@dataclass(frozen=True)
+class NewtonResult:
+    z: FloatArray
+    residual: float
+    iterations: int
+    jacobian: FloatArray
+    #: True when the residual is above ``tol`` but at the precision floor
+    at_floor: bool = False
+
+
+def newton(fmap: StrideMapZ, z0: FloatArray, tol: float, max_iter: int) -> NewtonResult:
+    """Damped Newton on g(z) = f(z) - z from ``z0``, halving the step while
+    the residual (max norm) grows. A residual that no step reduces is a
+    success when it is at the precision floor of the strides
+    (``fmap.floor``); otherwise, and for falls or a singular J - I, raises
+    ``GaitNotFound`` saying why."""
+    z = np.array(z0, dtype=float)
+    model = fmap.model
+    k = z.shape[0]
+    try:
+        fz, jz = fmap.section(z, True)
+    except Fell as exc:
+        raise GaitNotFound(
+            "fell", f"the walker fell from the guess ({exc})", math.inf, _lift(model, z)
+        ) from None
+    r = fz - z
+    rn = float(np.max(np.abs(r)))
+    it = 0
+    while rn > tol:
+        if it >= max_iter:
+            if rn <= fmap.floor(z):
+                break
+            raise GaitNotFound("no convergence", f"{max_iter} Newton iterations", rn, model.lift(z))
+        it += 1
+        assert jz is not None
+        a = jz - np.eye(k)
+        if not np.all(np.isfinite(a)) or np.linalg.cond(a) > 1e14:
+            raise GaitNotFound("singular", "the Newton matrix J - I is singular", rn, model.lift(z))
+        dz = np.linalg.solve(a, -r)
+        lam = 1.0
+        accepted = False
+        last_fall = ""
+        while lam > 1e-4:
+            zt = z + lam * dz
+            try:
+                ft, _ = fmap.section(zt, False)
+            except Fell as exc:
+                last_fall = str(exc)
+                lam *= 0.5
+                continue
+            rt = float(np.max(np.abs(ft - zt)))
+            if rt < rn or rt <= tol:
+                accepted = True
+                break
+            lam *= 0.5
+        if not accepted:
+            if rn <= fmap.floor(z):
+                # the strides' own error: this is as fixed as the point gets
+                break
+            if last_fall:
+                raise GaitNotFound(
+                    "fell", f"every damped Newton step fell ({last_fall})", rn, model.lift(z)
+                )
+            raise GaitNotFound(
+                "no convergence", "no damped Newton step reduced the residual", rn, model.lift(z)
+            )
+        z = zt
+        try:
+            fz, jz = fmap.section(z, True)
+        except Fell as exc:  # pragma: no cover - the step above just succeeded
+            raise GaitNotFound("fell", str(exc), rn, model.lift(z)) from None
+        r = fz - z
+        rn = float(np.max(np.abs(r)))
+    assert jz is not None
+    return NewtonResult(z, rn, it, jz, at_floor=rn > tol)
+
+
+def _lift(model: Model, z: FloatArray) -> FloatArray | None:
+    try:
+        return model.lift(z)
+    except ValueError:
+        return None

@@ -1,0 +1,416 @@
+"""Gaits from parameters alone: homotopy from a walker whose gait is known.
+
+A walker's gait is continued from one that is known, along straight lines in
+parameter space:
+
+- planar walkers start from a point-foot walker with the target's leg
+  length, gravity and total mass (nearly all of it at the hip) at slope
+  0.009, whose gait the simplest walker's small-slope formulas give; then
+  the target's masses, lengths, centres of mass, feet, springs and knee stop
+  (knees locked); then its slope; then its knees are freed (and, for the
+  thesis's heelstrike, the swing knee released at heelstrike);
+- 3-D walkers start from the planar gait of their planar equivalent, which
+  is a 3-D gait when the hips are not spaced, the centre of mass has no
+  outward offset and the inertia has no products; then hip spacing,
+  outward offset and the full inertia;
+- the simplest walker starts at slope 0.009 and continues in slope, push-off
+  impulse and hip stiffness.
+
+Each stretch is followed by natural-parameter continuation with a secant
+predictor, the damped Newton of ``fixedpoint.newton`` as corrector and step
+halving. When a stretch cannot be followed (the gait family folds back or
+the walker falls), ``GaitNotFound`` says which stretch, how far along, and
+why (``.where``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import asymptotics
+from ._validate import FloatArray
+from .fixedpoint import GaitNotFound, NewtonResult, StrideMapZ, newton
+from .models import Model, RimlessWheel, Simplest
+
+#: the slope every planar and simplest-walker route starts from
+START_SLOPE = 0.009
+#: foot mass / hip mass of the point-foot walker a planar route starts from
+START_FOOT_RATIO = 0.01
+
+FAMILIES = asymptotics.GAITS  # ("long", "short")
+
+
+@dataclass(frozen=True)
+class Stretch:
+    """One straight line in parameter space: ``at(t)`` is the walker at
+    ``t`` in [0, 1] (``at(0)`` the walker the previous stretch ended on);
+    ``lift(z)`` carries a section state of the previous stretch into this
+    one's section (for a change of state layout, else the identity)."""
+
+    name: str
+    at: Callable[[float], Model]
+    changes: tuple[str, ...]
+    lift: Callable[[FloatArray], FloatArray] | None = None
+
+
+@dataclass(frozen=True)
+class Options:
+    rtol: float = 1e-11
+    atol: float = 1e-11
+    tol: float = 1e-9
+    max_iter: int = 12
+    first_step: float = 0.125
+    min_step: float = 1.0 / 4096
+    strides: int = 1
+
+
+def _solve(model: Model, z: FloatArray, opt: Options) -> NewtonResult:
+    fmap = StrideMapZ(model, opt.strides, opt.rtol, opt.atol)
+    return newton(fmap, z, opt.tol, opt.max_iter)
+
+
+def follow(
+    stretch: Stretch, z0: FloatArray, opt: Options
+) -> tuple[FloatArray, list[tuple[float, FloatArray]]]:
+    """The gait at the end of ``stretch`` from the fixed point ``z0`` at its
+    start, and the points (t, z) the walk passed."""
+    z = np.array(z0, dtype=float)
+    path = [(0.0, z)]
+    t, dt = 0.0, opt.first_step
+    last_error: GaitNotFound | None = None
+    last_jz: FloatArray | None = None
+    while t < 1.0:
+        t_next = min(1.0, t + dt)
+        if len(path) >= 2:
+            (t0, z0_), (t1, z1_) = path[-2], path[-1]
+            z_pred = z1_ + (z1_ - z0_) * (t_next - t1) / (t1 - t0)
+        else:
+            z_pred = z
+        try:
+            model = stretch.at(t_next)
+            res = _solve(model, z_pred, opt)
+        except GaitNotFound as exc:
+            last_error = exc
+            res = None
+        except ValueError as exc:  # a walker that cannot be built there
+            last_error = GaitNotFound("fell", str(exc), math.nan, None)
+            res = None
+        if res is None and len(path) >= 2:
+            # the secant can overshoot near a turn: try the last point as it is
+            try:
+                res = _solve(stretch.at(t_next), z, opt)
+            except (GaitNotFound, ValueError):
+                res = None
+        if res is None:
+            dt /= 2
+            if dt < opt.min_step:
+                raise _stuck(stretch, t, z, last_error, last_jz)
+            continue
+        t, z, last_jz = t_next, res.z, res.jacobian
+        path.append((t, z))
+        if res.iterations <= 3:
+            dt = min(0.5, dt * 1.5)
+    return z, path
+
+
+def _stuck(
+    stretch: Stretch,
+    t: float,
+    z: FloatArray,
+    error: GaitNotFound | None,
+    jz: FloatArray | None,
+) -> GaitNotFound:
+    where = f"{stretch.name}, {100 * t:.1f}% of the way ({', '.join(stretch.changes)})"
+    model = stretch.at(t)
+    near_fold = False
+    if jz is not None:
+        ev = np.linalg.eigvals(jz)
+        near_fold = bool(np.any(np.abs(ev - 1.0) < 0.15))
+    why = f"{error}" if error is not None else "no step converged"
+    if near_fold:
+        return GaitNotFound(
+            "fold",
+            f"the gait family folds back (an eigenvalue near +1) at {where}: {model!r}",
+            math.nan,
+            model.lift(z),
+            where=where,
+        )
+    reason = error.reason if error is not None else "no convergence"
+    return GaitNotFound(
+        reason,
+        f"the homotopy stopped at {where}: {model!r} ({why})",
+        math.nan,
+        model.lift(z),
+        where=where,
+    )
+
+
+# ----- the routes ------------------------------------------------------------------
+
+
+def _lerp(a: Any, b: Any, t: float) -> Any:
+    """Straight line between two parameter values of the same kind (numbers,
+    dataclasses of numbers field by field, tuples of numbers); others
+    switch at the end."""
+    if isinstance(a, bool) or isinstance(b, bool) or a is None or b is None:
+        return b if t >= 1.0 else a
+    if isinstance(a, int | float) and isinstance(b, int | float):
+        return b if t >= 1.0 else (1.0 - t) * float(a) + t * float(b)
+    if dataclasses.is_dataclass(a) and type(a) is type(b):
+        changes = {
+            f.name: _lerp(getattr(a, f.name), getattr(b, f.name), t)
+            for f in dataclasses.fields(a)
+            if getattr(a, f.name) != getattr(b, f.name)
+        }
+        return dataclasses.replace(a, **changes) if changes else a  # type: ignore[type-var]
+    if isinstance(a, tuple) and isinstance(b, tuple) and len(a) == len(b):
+        return tuple(_lerp(x, y, t) for x, y in zip(a, b, strict=True))
+    return b if t >= 1.0 else a
+
+
+def _between(make: Callable[..., Model], a: dict[str, Any], b: dict[str, Any]) -> Callable:
+    changed = [k for k in a if a[k] != b[k]]
+
+    def at(t: float) -> Model:
+        return make(**{k: (_lerp(a[k], b[k], t) if k in changed else a[k]) for k in a})
+
+    return at
+
+
+def _changed(a: dict[str, Any], b: dict[str, Any]) -> tuple[str, ...]:
+    out = []
+    for k in a:
+        if a[k] == b[k]:
+            continue
+        if dataclasses.is_dataclass(a[k]) and dataclasses.is_dataclass(b[k]):
+            out += [
+                f"{k}.{f.name}"
+                for f in dataclasses.fields(a[k])
+                if getattr(a[k], f.name) != getattr(b[k], f.name)
+            ]
+        else:
+            out.append(k)
+    return tuple(out)
+
+
+def _stretch(name: str, make: Callable[..., Model], a: dict, b: dict, **kw: Any) -> Stretch:
+    return Stretch(name, _between(make, a, b), _changed(a, b), **kw)
+
+
+#: the planar walker's parameters by kind, for routes that change one kind at a time
+PLANAR_GROUPS = {
+    "feet": ("foot_radius", "foot_offset", "knee_stop"),
+    "masses": ("thigh", "shank", "hip_mass", "hip_stiffness", "hip_damping"),
+}
+#: the planar routes: groups changed one after another ("slope" last or with them)
+PLANAR_ORDERS: tuple[tuple[tuple[str, ...], ...], ...] = (
+    (("feet", "masses"), ("slope",)),
+    (("feet", "masses", "slope"),),
+    (("feet",), ("masses",), ("slope",)),
+    (("masses",), ("feet",), ("slope",)),
+)
+
+
+def planar_route(
+    model: Any, family: str, order: tuple[tuple[str, ...], ...] = PLANAR_ORDERS[0]
+) -> tuple[Model, FloatArray, list[Stretch]]:
+    """(start walker, its gait's section coordinates, the stretches) to the
+    planar walker ``model`` (a ``Walker2D``), changing the parameter groups
+    of ``order`` stretch by stretch."""
+    p = model.params
+    kneed = p["shank"] is not None
+    make = type(model)
+    mass = model.total_mass()
+    hip = mass / (1.0 + 2.0 * START_FOOT_RATIO)
+    foot = START_FOOT_RATIO * hip
+    thigh = p["thigh"]
+    seg = type(thigh)
+    if kneed:
+        shank = p["shank"]
+        start_thigh = seg(0.0, 0.0, thigh.length, thigh.length, 0.0)
+        start_shank = seg(foot, 0.0, shank.length, shank.length, 0.0)
+    else:
+        start_thigh = seg(foot, 0.0, thigh.length, thigh.length, 0.0)
+        start_shank = None
+    locked = dict(p, lock_knees=kneed, release_swing_knee=False)
+    start = dict(
+        locked,
+        slope=START_SLOPE,
+        thigh=start_thigh,
+        shank=start_shank,
+        hip_mass=hip,
+        foot_radius=0.0,
+        foot_offset=0.0,
+        knee_stop=0.0,
+        hip_stiffness=0.0,
+        hip_damping=0.0,
+    )
+    w0 = make(**start)
+    z0 = w0.project(w0.guess(family))
+    stretches = []
+    here = start
+    for groups in order:
+        keys = [k for g in groups for k in PLANAR_GROUPS.get(g, (g,))]
+        there = dict(here, **{k: locked[k] for k in keys})
+        if there != here:
+            name = "the walker's " + ", ".join(groups)
+            stretches.append(_stretch(name, make, here, there))
+        here = there
+    if kneed and not p["lock_knees"]:
+        free = dict(locked, lock_knees=False)
+        stretches.append(Stretch("freeing the knees", _fixed(make, free), ("lock_knees",)))
+        if p["release_swing_knee"]:
+            stretches.append(
+                Stretch(
+                    "releasing the swing knee at heelstrike",
+                    _fixed(make, p),
+                    ("release_swing_knee",),
+                    lift=lambda z: np.append(z, z[-1]),  # the shank turning with the thigh
+                )
+            )
+    return w0, z0, stretches
+
+
+def _fixed(make: Callable[..., Model], params: dict[str, Any]) -> Callable[[float], Model]:
+    model = make(**params)
+    return lambda t: model
+
+
+def walker3d_route(model: Any, family: str) -> tuple[Model, FloatArray, list[Stretch]]:
+    """The planar equivalent's gait, placed in the plane, then hip spacing,
+    outward offset and products of inertia to the 3-D walker ``model``."""
+    p = model.params
+    leg = p["leg"]
+    inertia = np.array(leg.inertia_matrix(), dtype=float)
+    flat_leg = dataclasses.replace(
+        leg,
+        com_outward=0.0,
+        inertia=tuple(tuple(float(x) for x in row) for row in np.diag(np.diag(inertia))),
+    )
+    full_leg = dataclasses.replace(leg, inertia=tuple(tuple(float(x) for x in r) for r in inertia))
+    flat = dict(p, leg=flat_leg, hip_spacing=0.0)
+    target = dict(p, leg=full_leg)
+    make = type(model)
+    w_flat = make(**flat)
+    planar = model.planar_equivalent()
+    z2 = gait_state(planar, family)
+    q, qs, w1, w2 = planar.lift(z2)
+    z0 = w_flat.project(np.array([0.0, 0.0, q, qs, 0.0, 0.0, w1, w2]))
+    stretches = [_stretch("out of the plane", make, flat, target)]
+    return w_flat, z0, stretches
+
+
+def simplest_route(model: Simplest, family: str) -> tuple[Model, FloatArray, list[Stretch]]:
+    p = model.params
+    start = dict(p, slope=START_SLOPE, impulse=0.0, hip_stiffness=0.0)
+    w0 = Simplest(**start)
+    z0 = w0.project(w0.guess(family))
+    return w0, z0, [_stretch("slope, impulse and hip stiffness", Simplest, start, p)]
+
+
+Route = tuple[Model, FloatArray, list[Stretch]]
+
+
+def routes(model: Model, family: str) -> list[Callable[[], Route]]:
+    """The routes to ``model``'s gait, in the order they are tried."""
+    if family not in FAMILIES:
+        raise ValueError(f"gait: must be one of {FAMILIES}, got {family!r}")
+    if isinstance(model, Simplest):
+        return [lambda: simplest_route(model, family)]
+    if hasattr(model, "planar_equivalent"):
+        return [lambda: walker3d_route(model, family)]
+    if hasattr(model, "kneed") and "thigh" in model.params:
+        return [functools.partial(planar_route, model, family, o) for o in PLANAR_ORDERS]
+    raise ValueError(f"model: no homotopy route to a {type(model).__name__}")
+
+
+def gait_state(model: Model, family: str = "long", opt: Options | None = None) -> FloatArray:
+    """Section coordinates of ``model``'s gait of ``family`` ("long" or
+    "short": the simplest walker's gait it is continued from), a fixed point
+    to ``opt.tol``. Raises ``GaitNotFound`` with ``where`` set when the route
+    meets a fold or a fall."""
+    opt = opt or Options()
+    if isinstance(model, RimlessWheel):
+        return model.project(model.guess("rolling"))
+    first: GaitNotFound | None = None
+    for make_route in routes(model, family):
+        try:
+            return _walk(*make_route(), family, opt)
+        except GaitNotFound as exc:
+            first = first or exc
+    assert first is not None
+    raise first
+
+
+def _walk(
+    start: Model, z: FloatArray, stretches: list[Stretch], family: str, opt: Options
+) -> FloatArray:
+    try:
+        z = _solve(start, z, opt).z
+    except GaitNotFound as exc:
+        raise GaitNotFound(
+            exc.reason,
+            f"the start of the homotopy, {start!r}, has no {family} gait ({exc})",
+            exc.residual,
+            exc.state,
+            where="start",
+        ) from None
+    branch: list[tuple[float, FloatArray]] = []
+    for k, s in enumerate(stretches):
+        if s.lift is not None:
+            z = s.lift(z)
+        if s.changes and s.changes[0] in ("lock_knees", "release_swing_knee"):
+            z = _switch(s, z, branch, stretches[k - 1] if k else None, opt)
+            continue
+        z, branch = follow(s, z, opt)
+    return z
+
+
+def _slope_between(model: Model, a: float, b: float, t: float) -> Model:
+    return model.replace(slope=(1 - t) * a + t * b)
+
+
+def _switch(
+    s: Stretch,
+    z: FloatArray,
+    branch: list[tuple[float, FloatArray]],
+    previous: Stretch | None,
+    opt: Options,
+) -> FloatArray:
+    """A discrete change (knees freed or released): Newton from the gait
+    before it; failing that, from the points the previous stretch (the slope)
+    passed, then the slope continued on the changed walker back to the end."""
+    target = s.at(1.0)
+    try:
+        return _solve(target, z, opt).z
+    except GaitNotFound as exc:
+        first = exc
+    if previous is None or len(branch) < 2:
+        raise _stuck(s, 0.0, z, first, None)
+    slope_end = float(target.params["slope"])
+    for t, zb in reversed(branch[:-1]):
+        m_prev = previous.at(t)
+        slope_t = float(m_prev.params["slope"])
+        changed = target.replace(slope=slope_t)
+        zt = s.lift(zb) if s.lift is not None else zb
+        try:
+            zt = _solve(changed, zt, opt).z
+        except GaitNotFound:
+            continue
+        back = Stretch(
+            f"the slope after {s.name}",
+            functools.partial(_slope_between, target, slope_t, slope_end),
+            ("slope",),
+        )
+        try:
+            return follow(back, zt, opt)[0]
+        except GaitNotFound:
+            continue
+    raise _stuck(s, 0.0, z, first, None)

@@ -1,0 +1,120 @@
+"""A gait from parameters alone: ``find_gait(model)`` with no guess, on every
+preset at its published slope, on walkers users build, and on random walkers
+whose gaits a slow independent scan finds; named guesses that work; Newton at
+the precision floor; a homotopy that stops says where."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from gait_scan import distinct, random_walker, scan_gaits
+
+import passivewalk as pw
+
+PRESETS = {
+    "simplest": lambda: pw.Simplest(0.009),
+    "rimless": lambda: pw.RimlessWheel(0.1, math.pi / 8),
+    "compass_goswami": pw.Walker2D.compass_goswami,
+    "drake-compass": lambda: pw.Walker2D.straight(
+        0.0525, pw.Segment(5, 0, 1, 0.5, 0), hip_mass=10, foot_radius=0, gravity=9.81
+    ),
+    "point_foot": pw.Walker2D.point_foot,
+    "mcgeer_straight": pw.Walker2D.mcgeer_straight,
+    "mcgeer_kneed": pw.Walker2D.mcgeer_kneed,
+    "mcgeer_kneed-released": lambda: pw.Walker2D.mcgeer_kneed(release_swing_knee=True),
+    "hsu_chen_kneed": pw.Walker2D.hsu_chen_kneed,
+    "garcia_physical-0.036": pw.Walker2D.garcia_physical,
+    "garcia_physical-released": lambda: pw.Walker2D.garcia_physical(release_swing_knee=True),
+    "garcia_tuned": pw.Walker2D.garcia_tuned,
+    "walker3d-mcgeer": pw.Walker3D.mcgeer,
+}
+
+
+@pytest.mark.parametrize("key", sorted(PRESETS))
+def test_every_preset_has_a_gait_from_its_parameters_alone(key: str) -> None:
+    m = PRESETS[key]()
+    g = pw.find_gait(m)
+    assert g.residual <= 1e-9
+    # a fixed point of the package's own stride, at the search's tolerances
+    s = m.stride(g.state, 1e-12, 1e-12)
+    assert s.ok and np.max(np.abs(m.project(s.state) - m.project(g.state))) < 1e-9
+
+
+def test_garcia_physical_at_the_thesis_slope_is_its_pinned_gait() -> None:
+    # the state pinned in test_kneed.py (the chosen reading at 0.036); the
+    # released heelstrike's largest modulus 0.78434
+    g = pw.find_gait(pw.Walker2D.garcia_physical())
+    assert g.max_abs_eigenvalue == pytest.approx(0.95816, abs=1e-4)
+    r = pw.find_gait(pw.Walker2D.garcia_physical(release_swing_knee=True))
+    assert r.max_abs_eigenvalue == pytest.approx(0.78434, abs=1e-4)
+
+
+@pytest.mark.parametrize(
+    "key, slopes",
+    [
+        ("garcia_physical-0.036", (0.03, 0.05)),
+        ("compass_goswami", (0.02, 0.08)),
+        ("mcgeer_kneed", (0.03, 0.06)),
+        ("simplest", (0.004, 0.015)),
+    ],
+)
+def test_presets_at_other_slopes_of_their_family(key: str, slopes: tuple[float, ...]) -> None:
+    for slope in slopes:
+        m = PRESETS[key]().replace(slope=slope)
+        g = pw.find_gait(m)
+        assert g.residual <= 1e-9 and g.period > 0
+
+
+@pytest.mark.parametrize("key", sorted(PRESETS))
+def test_every_named_guess_works(key: str) -> None:
+    m = PRESETS[key]()
+    names = ["rolling"] if isinstance(m, pw.RimlessWheel) else ["long", "short"]
+    if getattr(m, "reference_gait", None) is not None:
+        names.append("reference")
+    for name in names:
+        assert pw.find_gait(m, name).residual <= 1e-9, name
+
+
+def test_newton_at_the_precision_floor_is_a_success() -> None:
+    # the residual cannot be reduced below ~2e-11 at these integration
+    # tolerances; tol 1e-11 asks for less, which the strides cannot give
+    m = pw.Walker2D.point_foot(beta=1e-7, slope=0.009)
+    g = pw.find_gait(m, m.guess())
+    assert g.residual < 1e-9
+    # but a residual that is not small is still a failure
+    with pytest.raises(pw.GaitNotFound):
+        pw.find_gait(m, m.guess(), max_iter=1)
+
+
+def test_a_homotopy_that_stops_says_where() -> None:
+    # the lab walker's gaits end in a fold near slope 0.0214 (thesis fig. 4.3
+    # walker, docs/kneed-walkers.md): at 0.01 it has none, and every route folds
+    m = pw.Walker2D.garcia_physical(slope=0.01)
+    with pytest.raises(pw.GaitNotFound) as info:
+        pw.find_gait(m)
+    assert info.value.reason == "fold"
+    assert "% of the way" in info.value.where
+    assert "last residual" not in str(info.value)
+
+
+@pytest.mark.parametrize("kneed", [False, True], ids=["straight", "kneed"])
+def test_random_walkers_default_finds_the_scans_gait(kneed: bool) -> None:
+    rng = np.random.default_rng(1)
+    with_gait = same = 0
+    tries = 0
+    while with_gait < 50:
+        tries += 1
+        assert tries < 250, "too few random walkers with gaits"
+        m = random_walker(rng, kneed)
+        found = scan_gaits(m)
+        if not found:
+            continue
+        with_gait += 1
+        try:
+            g = pw.find_gait(m)
+        except pw.GaitNotFound:
+            continue
+        same += not distinct(found, g)
+    assert same >= 48, f"{same} of {with_gait}"
