@@ -11,7 +11,15 @@ from typing import Any
 import numpy as np
 
 from . import _validate as v
-from ._common import SectionMap, check_gait, check_param, model_at, param_value, warn_outside_gaits
+from ._common import (
+    GAIT_RANGES,
+    SectionMap,
+    check_gait,
+    check_param,
+    model_at,
+    param_value,
+    warn_outside_gaits,
+)
 from ._validate import FloatArray
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model
@@ -339,7 +347,11 @@ def continuation(
     ``find_gait``) in the model parameter ``param`` up to ``param = stop``
     by pseudo-arclength continuation (arclength ``step`` in the space of
     section coordinates and parameter, adapted between ``min_step`` and
-    ``max_step``).
+    ``max_step``). With no ``stop``, the branch goes up to the end of the
+    range where the model's family has gaits (a slope of 0.0195 for the
+    simplest walker, 0.3 for the planar and 3-D walkers), or to twice the
+    parameter's value (1 when it is 0) for other parameters; it ends
+    earlier where the walker falls (``Branch.end_reason``).
 
     Returns a ``Branch``: every point a fixed point to ``tol``, its
     eigenvalues and stability; folds and period doublings located on the
@@ -352,7 +364,7 @@ def continuation(
     report = resolve_progress(progress, f"continuation in {param}")
     param = check_param(model, param)
     if stop is None:
-        raise ValueError("stop: the parameter value to continue to is required")
+        stop = default_stop(model, param)
     stop = v.finite(stop, "stop")
     step = v.positive(step, "step")
     max_step = v.positive(max_step, "max_step") if max_step is not None else 5 * step
@@ -448,6 +460,15 @@ def continuation(
             "atol": atol,
         },
     )
+
+
+def default_stop(model: Model, param: str) -> float:
+    """Where a continuation with no ``stop`` goes (see ``continuation``)."""
+    family = GAIT_RANGES.get((type(model).__name__, param))
+    if family is not None:
+        return float(family[1])
+    p0 = float(param_value(model, param))
+    return 2.0 * p0 if p0 != 0 else 1.0
 
 
 def _point(
