@@ -352,7 +352,8 @@ def basin(
     """Classify a grid of section states (coordinates ``axes``, each over its
     ``ranges`` pair, ``resolution`` points per axis or a pair (nx, ny); the
     other section coordinates at the gait's values; lifted to full states by
-    ``model.lift``) by iterating the stride map up to ``max_strides`` times:
+    ``model.lift``; default ranges: the gait's value +- 10% and 0.01) by
+    iterating the stride map up to ``max_strides`` times:
     converged (within ``tol`` of a state of the gait cycle), fell, or
     undecided. All cells advance together one stride at a time, in parallel
     in the Rust core; with ``executor`` the grid rows run in ``chunks``
@@ -365,7 +366,10 @@ def basin(
     ia, ib = _axis(model, axes[0]), _axis(model, axes[1])
     if ia == ib:
         raise ValueError(f"axes: must be two different coordinates, got {axes!r}")
-    if ranges is None or len(ranges) != 2:
+    if ranges is None:
+        z = model.project(gait.state)
+        ranges = [(z[i] - 0.1 * abs(z[i]) - 0.01, z[i] + 0.1 * abs(z[i]) + 0.01) for i in (ia, ib)]
+    if len(ranges) != 2:
         raise ValueError(f"ranges: must be two (low, high) pairs, got {ranges!r}")
     (xa, xb), (ya, yb) = finite_range(ranges[0], "ranges"), finite_range(ranges[1], "ranges")
     if isinstance(resolution, (int, np.integer)) and not isinstance(resolution, bool):

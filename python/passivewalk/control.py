@@ -124,7 +124,7 @@ def _ackermann(a: FloatArray, b: FloatArray, poles: np.ndarray) -> FloatArray:
 def stabilize(
     model: Model,
     gait: Gait,
-    control: str = "impulse",
+    control: str | None = None,
     poles: Any = None,
     *,
     fd_step: float = 1e-6,
@@ -137,7 +137,10 @@ def stabilize(
     eigenvalues of the section map of ``gait`` (a period-one gait of
     ``model``) at ``poles`` (default: all at 0, deadbeat), by Ackermann's
     formula. A = exact section Jacobian; B = d(next z)/du by central
-    differences with step ``fd_step``."""
+    differences with step ``fd_step``. Default ``control``: "impulse" where
+    the model has it, else "hip_stiffness"."""
+    if control is None:
+        control = next((c for c in CONTROLS if c in model.params), "impulse")
     if not isinstance(control, str) or control not in model.params:
         raise ValueError(
             f"control: {control!r} is not a parameter of {type(model).__name__}; "
@@ -166,8 +169,16 @@ def stabilize(
     assert r is not None  # check_gait passed
     a = r[1]
     assert a is not None
-    rp = SectionMap(model_at(model, control, u0 + h), 1, rtol, atol)(z0)
-    rm = SectionMap(model_at(model, control, u0 - h), 1, rtol, atol)(z0)
+    try:
+        below, above = model_at(model, control, u0 - h), model_at(model, control, u0 + h)
+    except ValueError as exc:
+        raise ValueError(
+            f"control: {control} = {u0:g} is at the bound of its range ({exc}), where a "
+            f"linear feedback cannot act both ways; start from a walker with {control} "
+            f"inside its range (e.g. model.replace({control}=0.1))"
+        ) from None
+    rp = SectionMap(above, 1, rtol, atol)(z0)
+    rm = SectionMap(below, 1, rtol, atol)(z0)
     if rp is None or rm is None:
         raise ValueError(f"fd_step: the walker falls when {control} changes by {h}")
     b = (rp[0] - rm[0]) / (2 * h)
