@@ -118,3 +118,21 @@ def test_random_walkers_default_finds_the_scans_gait(kneed: bool) -> None:
             continue
         same += not distinct(found, g)
     assert same >= 48, f"{same} of {with_gait}"
+
+
+def test_analyses_with_default_arguments_on_a_walker_a_user_builds() -> None:
+    w = pw.Walker2D.straight(0.03, pw.Segment(1, 0.3, 1, 0.4), hip_mass=0.5, foot_radius=0.2)
+    g = pw.find_gait(w)
+    # continuation with no stop heads for the end of the family's slope range
+    b = pw.continuation(w, g, max_points=5)
+    assert len(b) == 5 and b.values[-1] > b.values[0]
+    # a basin with no ranges: around the gait
+    basin = pw.basin(w, g, resolution=4, max_strides=3)
+    z = w.project(g.state)
+    assert basin.x[0] < z[0] < basin.x[-1] and basin.y[0] < z[1] < basin.y[-1]
+    # a controller on an input at its bound says so, naming the argument
+    with pytest.raises(ValueError, match="control: hip_stiffness = 0 is at the bound"):
+        pw.stabilize(w, g)
+    sprung = w.replace(hip_stiffness=0.1)
+    ctl = pw.stabilize(sprung, pw.find_gait(sprung))
+    assert np.max(np.abs(ctl.closed_loop_eigenvalues)) < 1e-3
