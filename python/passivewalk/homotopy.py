@@ -62,6 +62,10 @@ class Stretch:
 
 @dataclass(frozen=True)
 class Options:
+    """Tolerances of the homotopy's corrector (looser than a final search:
+    ``find_gait`` polishes the end point) and its step in t: the first, the
+    smallest before it gives up (1/4096 of a stretch)."""
+
     rtol: float = 1e-11
     atol: float = 1e-11
     tol: float = 1e-9
