@@ -64,14 +64,14 @@ class Stretch:
 class Options:
     """Tolerances of the homotopy's corrector (looser than a final search:
     ``find_gait`` polishes the end point) and its step in t: the first, the
-    smallest before it gives up (1/4096 of a stretch)."""
+    smallest before it gives up (1/1024 of a stretch)."""
 
     rtol: float = 1e-11
     atol: float = 1e-11
     tol: float = 1e-9
     max_iter: int = 12
     first_step: float = 0.125
-    min_step: float = 1.0 / 4096
+    min_step: float = 1.0 / 1024
     strides: int = 1
 
 
@@ -287,9 +287,24 @@ def _fixed(make: Callable[..., Model], params: dict[str, Any]) -> Callable[[floa
     return lambda t: model
 
 
-def walker3d_route(model: Any, family: str) -> tuple[Model, FloatArray, list[Stretch]]:
-    """The planar equivalent's gait, placed in the plane, then hip spacing,
-    outward offset and products of inertia to the 3-D walker ``model``."""
+#: the 3-D routes out of the plane: which parameters change in each stretch
+WALKER3D_ORDERS: tuple[tuple[tuple[str, ...], ...], ...] = (
+    (("hip_spacing", "leg"),),
+    (("hip_spacing",), ("leg",)),
+    (("leg",), ("hip_spacing",)),
+)
+
+
+def walker3d_route(
+    model: Any,
+    family: str,
+    order: tuple[tuple[str, ...], ...] = WALKER3D_ORDERS[0],
+    planar_state: Callable[[], FloatArray] | None = None,
+) -> tuple[Model, FloatArray, list[Stretch]]:
+    """The planar equivalent's gait, placed in the plane, then hip spacing
+    and the leg's outward offset and products of inertia ("leg"), together
+    or one after the other as ``order`` says, to the 3-D walker ``model``.
+    ``planar_state`` gives the planar gait (computed once for all orders)."""
     p = model.params
     leg = p["leg"]
     inertia = np.array(leg.inertia_matrix(), dtype=float)
@@ -304,10 +319,16 @@ def walker3d_route(model: Any, family: str) -> tuple[Model, FloatArray, list[Str
     make = type(model)
     w_flat = make(**flat)
     planar = model.planar_equivalent()
-    z2 = gait_state(planar, family)
+    z2 = planar_state() if planar_state is not None else gait_state(planar, family)
     q, qs, w1, w2 = planar.lift(z2)
     z0 = w_flat.project(np.array([0.0, 0.0, q, qs, 0.0, 0.0, w1, w2]))
-    stretches = [_stretch("out of the plane", make, flat, target)]
+    stretches = []
+    here = flat
+    for keys in order:
+        there = dict(here, **{k: target[k] for k in keys})
+        if there != here:
+            stretches.append(_stretch("out of the plane: " + ", ".join(keys), make, here, there))
+        here = there
     return w_flat, z0, stretches
 
 
@@ -329,7 +350,23 @@ def routes(model: Model, family: str) -> list[Callable[[], Route]]:
     if isinstance(model, Simplest):
         return [lambda: simplest_route(model, family)]
     if hasattr(model, "planar_equivalent"):
-        return [lambda: walker3d_route(model, family)]
+        memo: list[FloatArray | GaitNotFound] = []
+
+        def planar_state() -> FloatArray:
+            # once for every order: the planar gait, or why there is none
+            if not memo:
+                try:
+                    memo.append(gait_state(model.planar_equivalent(), family))  # type: ignore[attr-defined]
+                except GaitNotFound as exc:
+                    memo.append(exc)
+            if isinstance(memo[0], GaitNotFound):
+                raise memo[0]
+            return memo[0]
+
+        return [
+            functools.partial(walker3d_route, model, family, o, planar_state)
+            for o in WALKER3D_ORDERS
+        ]
     if hasattr(model, "kneed") and "thigh" in model.params:
         return [functools.partial(planar_route, model, family, o) for o in PLANAR_ORDERS]
     raise ValueError(f"model: no homotopy route to a {type(model).__name__}")
