@@ -118,9 +118,24 @@ def _rotate(points: np.ndarray, slope: float) -> np.ndarray:
     return np.asarray(points @ r.T)
 
 
+def _step_ends(traj: Trajectory) -> np.ndarray:
+    """The time of each completed step's heelstrike: the recorded event at
+    the cumulative step period. Other events (kneestrikes, a knee unlocking,
+    the guard crossings a multiple-swing step passes through) are not steps."""
+    t0 = float(traj.times[0]) if traj.times.size else 0.0
+    ends = t0 + np.cumsum(np.asarray(traj.periods, dtype=float))
+    ev = np.asarray(traj.event_times, dtype=float)
+    if ev.size == 0:
+        return ends
+    # the engine's own event times, so that samples at a heelstrike match exactly
+    near = np.abs(ev[None, :] - ends[:, None]).argmin(axis=1)
+    return np.asarray(ev[near])
+
+
 class _Placement:
     """Puts each sample of a trajectory in the world frame: steps laid end to
-    end along the slope, the slope rotated to its angle."""
+    end along the slope, the slope rotated to its angle. The stance contact
+    moves on only at heelstrikes (the ends of the steps)."""
 
     def __init__(self, traj: Trajectory) -> None:
         model = traj.model
@@ -128,39 +143,32 @@ class _Placement:
             raise ValueError("traj: needs the model that made it (Model.simulate sets it)")
         self.traj = traj
         self.model = model
+        self.ends = _step_ends(traj)
         self.contacts = [0.0]
-        for k in range(traj.steps):
-            before = _state_before_event(traj, k)
+        for k, te in enumerate(self.ends):
+            # the first of the two samples at the heelstrike: just before it
+            before = traj.states[int(np.nonzero(traj.times == te)[0][0])]
             self.contacts.append(
                 self.contacts[-1] + model.step_length(before, traj.section_states[k])
             )
-        self.events = list(traj.event_times)
-
-    def event_index(self, i: int) -> int:
-        """How many events precede sample ``i`` (the sample just before an
-        event belongs to the old phase)."""
-        t = self.traj.times
-        events = self.events
-        k = int(np.searchsorted(events, t[i], side="right")) if events else 0
-        if k > 0 and i + 1 < len(t) and t[i] == events[k - 1] and (i == 0 or t[i - 1] != t[i]):
-            k -= 1
-        return k
 
     def step_index(self, i: int) -> int:
-        """The step sample ``i`` belongs to (steps end at the cumulative step
-        periods; the sample just before a heelstrike belongs to the old step)."""
+        """The step sample ``i`` belongs to (steps end at their heelstrikes).
+        Several samples share a heelstrike's time: the first, just before the
+        impact, belongs to the old step; the others, after it, to the new one."""
         t = self.traj.times
-        ends = float(t[0]) + np.cumsum(self.traj.periods)
+        ends = self.ends
         k = int(np.searchsorted(ends, t[i], side="right"))
-        if k > 0 and t[i] == ends[k - 1] and i + 1 < len(t) and t[i + 1] == t[i]:
+        first = i == 0 or t[i - 1] != t[i]
+        if k > 0 and t[i] == ends[k - 1] and first and i + 1 < len(t) and t[i + 1] == t[i]:
             k -= 1
         return k
 
     def origin(self, i: int) -> np.ndarray:
-        k = self.event_index(i)
-        kk = min(k, len(self.contacts) - 1, self.traj.section_states.shape[0] - 1)
+        k = min(self.step_index(i), len(self.contacts) - 1)
+        kk = min(k, self.traj.section_states.shape[0] - 1)
         shift = self.model.contact_origin(self.traj.section_states[kk])
-        return np.array([self.contacts[min(k, len(self.contacts) - 1)] - shift, 0.0])
+        return np.array([self.contacts[k] - shift, 0.0])
 
     def lines(self, i: int) -> tuple[list[np.ndarray], np.ndarray | None]:
         """Polylines and point masses of sample ``i``, world frame."""
@@ -304,12 +312,6 @@ def _cmap() -> Any:
     import matplotlib
 
     return matplotlib.colormaps["viridis"]
-
-
-def _state_before_event(traj: Trajectory, k: int) -> np.ndarray:
-    te = traj.event_times[k]
-    idx = np.nonzero(traj.times == te)[0]
-    return np.asarray(traj.states[idx[0]])
 
 
 # ----- gait analyses (continuation, bifurcations, chaos, basins) -------------
