@@ -130,6 +130,10 @@ def equivalent_legs(
 TABLE_2_1 = ("max_eig", "min_foot_clearance", "min_knee_torque", "heelstrike_knee_impulse")
 
 
+#: the flag of ``Walker2D.characteristics`` that is a note here, not a failure
+_SWING_KNEE_NOTE = "holding the new swing knee"
+
+
 def characteristics(model: Any, gait: Any) -> dict[str, Any]:
     """Every characteristic of a candidate walker's gait, in one flat dict.
 
@@ -142,9 +146,15 @@ def characteristics(model: Any, gait: Any) -> dict[str, Any]:
     heelstrike, "hstr imp" of Table 2.1; < 0 would unlock it),
     ``swing_knee_impulse`` (the same on the new swing knee),
     ``heelstrike_impulse`` (along and normal to the slope), ``takeoff_speed``,
-    the collision losses, ``cost_of_transport``, ``flags`` and ``works``
-    (stable, clears the ground, the stance knee locked with a positive torque
-    and kept locked at heelstrike: the "final" test of Table 2.1).
+    the collision losses, ``cost_of_transport``, ``flags``, ``notes`` and
+    ``works`` (stable, clears the ground, the stance knee locked with a
+    positive torque and kept locked at heelstrike: the "final" test of Table
+    2.1, and no flag raised).
+
+    ``flags`` are the failures: any flag makes ``works`` False. ``notes`` are
+    remarks outside Table 2.1's test: the new swing knee's impulse would
+    unlock it (the thesis releases that knee at heelstrike, see
+    ``Walker2D(release_swing_knee=True)``; the engine holds it by default).
     """
     from .gait import Gait
     from .planar import Walker2D
@@ -155,7 +165,9 @@ def characteristics(model: Any, gait: Any) -> dict[str, Any]:
         raise ValueError(f"gait: must be a Gait from find_gait, got {type(gait).__name__}")
     per_step = [model.characteristics(x) for x in _cycle(gait)]
     first = per_step[0]
-    flags = tuple(sorted({f for c in per_step for f in c["flags"]}))
+    every = sorted({f for c in per_step for f in c["flags"]})
+    notes = tuple(f for f in every if _SWING_KNEE_NOTE in f)
+    flags = tuple(f for f in every if f not in notes)
     out: dict[str, Any] = {
         "max_eig": gait.max_abs_eigenvalue,
         "stable": gait.stable,
@@ -174,12 +186,13 @@ def characteristics(model: Any, gait: Any) -> dict[str, Any]:
         "collision_loss": gait.collision_loss,
         "cost_of_transport": gait.cost_of_transport,
         "flags": flags,
+        "notes": notes,
     }
     # Table 2.1's test: the stance knee locked all step and at heelstrike. The
     # new swing knee is not part of it: the thesis releases it at heelstrike
     # (its fig. 2.12), while our engine holds it and only flags the sign.
     knees = not model.kneed or (out["min_knee_torque"] > 0 and out["heelstrike_knee_impulse"] >= 0)
-    out["works"] = bool(gait.stable and out["min_foot_clearance"] > 0 and knees)
+    out["works"] = bool(gait.stable and out["min_foot_clearance"] > 0 and knees and not flags)
     return out
 
 

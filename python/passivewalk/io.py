@@ -138,7 +138,16 @@ def model_units(model: Model | None) -> dict[str, str]:
     """The unit system of ``model``: time, length, energy, angle."""
     si = isinstance(model, (Walker2D, Walker3D)) and model.gravity() != 1.0
     if si:
-        return {"system": "SI", "time": "s", "length": "m", "energy": "J", "angle": "rad"}
+        return {
+            "system": "SI",
+            "time": "s",
+            "length": "m",
+            "energy": "J",
+            "angle": "rad",
+            "torque": "N m",
+            "momentum": "N s",
+            "angular_impulse": "N m s",
+        }
     # l: leg length (spoke length for the rimless wheel), M: hip (total) mass
     return {
         "system": "nondimensional",
@@ -146,6 +155,9 @@ def model_units(model: Model | None) -> dict[str, str]:
         "length": "l",
         "energy": "M g l",
         "angle": "rad",
+        "torque": "M g l",
+        "momentum": "M sqrt(g l)",
+        "angular_impulse": "M l sqrt(g l)",
     }
 
 
@@ -161,6 +173,13 @@ def _describe_model(model: Model) -> dict[str, Any]:
 
 _STATE = "section state ({names}): rad and rad/{time}"
 _POINTS = "independent section coordinates ({section}): rad and rad/{time}"
+_JACOBIAN = (
+    "d state after / d state before ({names}): 1 for an angle by an angle or a rate by a "
+    "rate, {time} for an angle by a rate, 1/{time} for a rate by an angle"
+)
+_SECTION_JACOBIAN = (
+    "the same in the independent section coordinates ({section}): 1, {time} or 1/{time}"
+)
 FIELD_UNITS: dict[str, dict[str, str]] = {
     "Gait": {
         "state": _STATE,
@@ -175,7 +194,12 @@ FIELD_UNITS: dict[str, dict[str, str]] = {
         "kneestrike_loss": "{energy} per step",
         "cost_of_transport": "1",
         "min_foot_clearance": "{length}",
-        "min_knee_torque": "{energy} (torque)",
+        "min_knee_torque": "{torque} (torque)",
+        "heelstrike_impulse": "{momentum} (along the slope, normal to it)",
+        "knee_impulse": "{angular_impulse} (angular impulse)",
+        "jacobian": _JACOBIAN,
+        "section_jacobian": _SECTION_JACOBIAN,
+        "residual": "the section state's units (norm of the fixed-point residual)",
         "cycle_states": _STATE,
     },
     "Branch": {
@@ -191,17 +215,23 @@ FIELD_UNITS: dict[str, dict[str, str]] = {
     "Lyapunov": {"exponents": "1/stride"},
     "Trajectory": {
         "times": "{time}",
-        "states": "internal state ({angles}, then their rates): rad and rad/{time}",
+        "states": "internal state ({internal}): angles in rad, rates in rad/{time}{positions}",
         "event_times": "{time}",
         "section_states": _STATE,
         "periods": "{time}",
     },
-    "Step": {"state": _STATE, "before_impact": _STATE, "period": "{time}"},
+    "Step": {
+        "state": _STATE,
+        "before_impact": _STATE,
+        "period": "{time}",
+        "jacobian": _JACOBIAN,
+        "period_gradient": "d period / d state: {time}/rad by an angle, {time}^2/rad by a rate",
+    },
     "Strides": {"states": _STATE, "periods": "{time}"},
     "HeelstrikeReport": {
-        "impulse": "{energy} {time}/{length} (momentum)",
-        "stance_knee_impulse": "{energy} {time} (angular impulse)",
-        "swing_knee_impulse": "{energy} {time} (angular impulse)",
+        "impulse": "{momentum} (linear impulse)",
+        "stance_knee_impulse": "{angular_impulse} (angular impulse)",
+        "swing_knee_impulse": "{angular_impulse} (angular impulse)",
         "takeoff_speed": "{length}/{time}",
         "kinetic_before": "{energy}",
         "kinetic_after": "{energy}",
@@ -224,9 +254,17 @@ def _units_for(kind: str, model: Model | None) -> dict[str, str]:
         "time": u["time"],
         "length": u["length"],
         "energy": u["energy"],
+        "torque": u["torque"],
+        "momentum": u["momentum"],
+        "angular_impulse": u["angular_impulse"],
         "names": ", ".join(model.state_names) if model is not None else "",
         "section": ", ".join(model.section_names) if model is not None else "",
-        "angles": ", ".join(model.angle_names()) if model is not None else "",
+        "internal": ", ".join(model.internal_names) if model is not None else "",
+        "positions": (
+            f", positions in {u['length']}"
+            if model is not None and "stance_disk_x" in model.internal_names
+            else ""
+        ),
     }
     return {k: val.format(**sub) for k, val in FIELD_UNITS.get(kind, {}).items()}
 
@@ -568,8 +606,7 @@ def to_dataframe(obj: Any) -> Any:
         d = {"stride": np.arange(obj.points.shape[0]), **_cols("z", sec, obj.points)}
         return pd.DataFrame(d)
     if kind == "Trajectory":
-        ang = model.angle_names() if model is not None else ()
-        cols = tuple(ang) + tuple(f"{a} rate" for a in ang)
+        cols = model.internal_names if model is not None else ()
         return pd.DataFrame({"time": obj.times, "mode": obj.modes, **_cols("x", cols, obj.states)})
     if kind == "Strides":
         d = {**_cols("x", names, obj.states), "period": obj.periods, "code": obj.codes}

@@ -29,6 +29,21 @@ class Model:
     def params(self) -> dict[str, Any]:
         return dict(self._params)
 
+    def __eq__(self, other: object) -> bool:
+        """The same kind of walker with the same parameters (and the same
+        reference gait and source label, where the kind has them)."""
+        if type(other) is not type(self):
+            return NotImplemented
+        assert isinstance(other, Model)
+        return bool(
+            self._params == other._params
+            and getattr(self, "reference_gait", None) == getattr(other, "reference_gait", None)
+            and getattr(self, "source", "") == getattr(other, "source", "")
+        )
+
+    def __hash__(self) -> int:
+        return hash((type(self).__name__, self.slope))
+
     def __reduce__(self) -> tuple[Any, ...]:
         # the engine does not pickle; rebuild the model from its parameters
         return (_rebuild, (type(self), self.params))
@@ -217,9 +232,17 @@ class Model:
         """Polylines (arrays of points in the slope frame) drawing the walker."""
         raise NotImplementedError
 
+    @property
+    def internal_names(self) -> tuple[str, ...]:
+        """Names of the entries of the internal state (trajectory rows), in
+        order: the section state's names where an entry is a section entry."""
+        return self.state_names
+
     def angle_names(self) -> tuple[str, ...]:
-        """Names of the angles of the internal state (the first half of it)."""
-        return self.state_names[: self.internal_dim // 2]
+        """Names of the angles of the internal state (entries of
+        ``internal_names``): by default its first half, the rates after them."""
+        names = self.internal_names
+        return names[: len(names) // 2]
 
     def contact_origin(self, start: FloatArray) -> float:
         """Where ``skeleton`` puts the stance contact at the start of a step."""
@@ -248,6 +271,9 @@ class Simplest(Model):
 
     state_names = ("theta", "theta_dot", "phi", "phi_dot")
     section_names = ("theta", "theta_dot")
+
+    def angle_names(self) -> tuple[str, ...]:
+        return ("theta", "phi")
 
     def __init__(
         self,

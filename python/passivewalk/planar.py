@@ -693,10 +693,20 @@ class Walker2D(Model):
                 lines.append(c + r * np.column_stack([np.cos(ang), np.sin(ang)]))
         return lines
 
-    def angle_names(self) -> tuple[str, ...]:
+    @property
+    def internal_names(self) -> tuple[str, ...]:
+        """Straight legs: the section state. Kneed: the stance leg, the swing
+        thigh (``q_swing``) and the swing shank, then their rates."""
         if self.kneed:
-            return ("stance leg", "swing thigh", "swing shank")
-        return ("stance leg", "swing leg")
+            return (
+                "q_stance",
+                "q_swing",
+                "q_swing_shank",
+                "rate_stance",
+                "rate_swing",
+                "rate_swing_shank",
+            )
+        return self._STATE_NAMES
 
     def contact_origin(self, start: FloatArray) -> float:
         stop = self._params["knee_stop"] if self.kneed else 0.0

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -14,9 +15,56 @@ if TYPE_CHECKING:
     from .models import Model
 
 
+def same(a: Any, b: Any) -> bool:
+    """Exact equality of result fields: arrays element by element (shapes
+    equal, NaN equal to NaN), numbers with NaN equal to NaN, sequences and
+    dicts entry by entry, anything else by ``==``."""
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        x, y = np.asarray(a), np.asarray(b)
+        if x.shape != y.shape:
+            return False
+        if x.dtype.kind in "biufc" and y.dtype.kind in "biufc":
+            return bool(
+                np.array_equal(x, y, equal_nan=x.dtype.kind in "fc" or y.dtype.kind in "fc")
+            )
+        return all(same(p, q) for p, q in zip(x.ravel().tolist(), y.ravel().tolist(), strict=True))
+    if isinstance(a, (float, complex, np.floating, np.complexfloating)) and isinstance(
+        b, (float, complex, np.floating, np.complexfloating)
+    ):
+        return bool(a == b or (np.isnan(a) and np.isnan(b)))
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(same(p, q) for p, q in zip(a, b, strict=True))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
+    return bool(a == b)
+
+
 class Result:
-    """Saving and tabulating, shared by every result type (the work is in
-    ``passivewalk.io``)."""
+    """Saving, tabulating and comparing, shared by every result type (the
+    work is in ``passivewalk.io``).
+
+    ``==`` compares two results of the same type field by field with
+    :func:`same` (arrays exactly, NaN equal to NaN); fields declared with
+    ``compare=False`` (the model, tolerances) are ignored.
+    """
+
+    def __init_subclass__(cls, **kw: Any) -> None:
+        super().__init_subclass__(**kw)
+        # @dataclass writes its own __eq__ only when the class has none in its
+        # own namespace, so this one is kept by every result type
+        if "__eq__" not in cls.__dict__:
+            setattr(cls, "__eq__", Result.__eq__)  # noqa: B010
+
+    def __eq__(self, other: object) -> bool:
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        if not dataclasses.is_dataclass(self):
+            return self is other
+        return all(
+            same(getattr(self, f.name), getattr(other, f.name))
+            for f in dataclasses.fields(self)
+            if f.compare
+        )
 
     def save(self, path: Any) -> Any:
         """Write this result to ``path``: ``.json`` (standard JSON, NaN as

@@ -76,7 +76,10 @@ class GaitScaling(Result):
 
     def __repr__(self) -> str:
         ex = ", ".join(f"{k}={f.exponent:.4f}" for k, f in self.fits.items())
-        return f"GaitScaling(slopes {self.slopes[0]:.3g}..{self.slopes[-1]:.3g}: {ex})"
+        return (
+            f"GaitScaling(slopes {self.slopes[0]:.3g}..{self.slopes[-1]:.3g}, "
+            f"power-law exponents: {ex})"
+        )
 
 
 def gait_scaling(

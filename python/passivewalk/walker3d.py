@@ -218,6 +218,15 @@ class Walker3D(Model):
     state_names = STATE_NAMES
     section_names = tuple(n for n in STATE_NAMES if n != "pitch_swing")
 
+    @property
+    def internal_names(self) -> tuple[str, ...]:
+        """The section state, then the stance disk centre's position along
+        the slope (x downhill, y to the left), integrated for drawing."""
+        return STATE_NAMES + ("stance_disk_x", "stance_disk_y")
+
+    def angle_names(self) -> tuple[str, ...]:
+        return STATE_NAMES[:4]
+
     def __init__(
         self,
         slope: float,
