@@ -81,3 +81,25 @@ def test_multiple_swing_step_is_one_step():
     feet = np.array([place.lines(i)[0][0][0] for i in range(n)])  # stance foot
     moved = np.nonzero(np.hypot(*np.diff(feet, axis=0).T) > 1e-12)[0]
     assert list(moved) == _heelstrike_rows(traj)
+
+
+def test_3d_stance_disk_moves_only_at_heelstrikes():
+    from passivewalk.plotting3d import _Placement3D
+
+    m = pw.Walker3D.mcgeer()
+    g = pw.find_gait(m, "reference")
+    traj = m.simulate(g.state, steps=3, dt=0.05)
+    place = _Placement3D(traj)
+    n = len(traj.times)
+    stance = np.array([place.skeleton(i)["stance"][0] for i in range(n)])
+    swing = np.array([place.skeleton(i)["swing"][0] for i in range(n)])
+    hs = _heelstrike_rows(traj)
+    jumps = np.linalg.norm(np.diff(stance, axis=0), axis=1)
+    within = np.ones(n - 1, dtype=bool)
+    within[hs] = False
+    assert jumps[within].max() < 0.02
+    for i in hs:
+        if i + 1 < n:
+            # the sample after the impact is drawn in the new step, on the new foot
+            np.testing.assert_allclose(stance[i + 1], swing[i], atol=1e-9)
+            assert place.step[i + 1] == place.step[i] + 1

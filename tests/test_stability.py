@@ -92,7 +92,7 @@ def test_study_saves_loads_tabulates_and_plots(mcgeer, mcgeer_gait, tmp_path):
 
     top, bottom = plot_parameter_study(s)
     assert "3-D walker" in top.get_title()
-    assert bottom.get_xlabel() == "leg.com"
+    assert bottom.get_xlabel() == "leg.com [l]"  # the parameter with its unit
 
 
 def test_study_bad_input(mcgeer, mcgeer_gait):
@@ -386,7 +386,8 @@ def test_search_plot(local_search):
     from passivewalk.plotting import plot_stable_gait_search
 
     left, right = plot_stable_gait_search(local_search)
-    assert right.get_xlabel() == "hip_stiffness" and right.get_ylabel() == "leg.com_outward"
+    assert right.get_xlabel() == "hip_stiffness [M g l / rad]"
+    assert right.get_ylabel() == "leg.com_outward [l]"
     assert "6 samples" in left.get_title()
 
 

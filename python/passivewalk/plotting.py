@@ -14,101 +14,344 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
 
-def describe_model(model: Any) -> str:
-    """A short title for figures: the model and its parameters that are set."""
+#: the resolution every saved figure uses (the command line's too)
+FIGURE_DPI = 120
+
+#: What each state entry of each kind of walker is: its description and its
+#: kind of quantity ("angle", "rate" or "length"), which with the model's
+#: unit system (``passivewalk.io.model_units``) gives its unit. Keyed by the
+#: names in ``Model.internal_names`` (a superset of ``state_names``).
+STATE_QUANTITIES: dict[str, dict[str, tuple[str, str]]] = {
+    "Simplest": {
+        "theta": ("stance leg angle", "angle"),
+        "theta_dot": ("stance leg rate", "rate"),
+        "phi": ("angle between the legs", "angle"),
+        "phi_dot": ("rate of the angle between the legs", "rate"),
+    },
+    "RimlessWheel": {
+        "theta": ("stance spoke angle", "angle"),
+        "theta_dot": ("stance spoke rate", "rate"),
+    },
+    "Walker2D": {
+        "q_stance": ("stance leg angle", "angle"),
+        "q_swing": ("swing leg (thigh) angle", "angle"),
+        "q_swing_shank": ("swing shank angle", "angle"),
+        "rate_stance": ("stance leg rate", "rate"),
+        "rate_swing": ("swing leg (thigh) rate", "rate"),
+        "rate_swing_shank": ("swing shank rate", "rate"),
+    },
+    "Walker3D": {
+        "heading": ("heading", "angle"),
+        "bank": ("bank", "angle"),
+        "pitch_stance": ("stance leg pitch", "angle"),
+        "pitch_swing": ("swing leg pitch", "angle"),
+        "heading_rate": ("heading rate", "rate"),
+        "bank_rate": ("bank rate", "rate"),
+        "pitch_rate_stance": ("stance leg pitch rate", "rate"),
+        "pitch_rate_swing": ("swing leg pitch rate", "rate"),
+        "stance_disk_x": ("stance disk centre, downhill", "length"),
+        "stance_disk_y": ("stance disk centre, to the left", "length"),
+    },
+}
+
+#: the kind of quantity of each model parameter (a segment's or leg's fields
+#: by their own name: ``thigh.length`` is a length)
+PARAM_QUANTITIES: dict[str, str] = {
+    "slope": "angle",
+    "half_angle": "angle",
+    "knee_stop": "angle",
+    "hip_spacing": "length",
+    "foot_radius": "length",
+    "foot_offset": "length",
+    "length": "length",
+    "com": "length",
+    "com_offset": "length",
+    "com_forward": "length",
+    "com_outward": "length",
+    "gyration": "length",
+    "hip_mass": "mass",
+    "mass": "mass",
+    "gravity": "acceleration",
+    "hip_stiffness": "stiffness",
+    "hip_damping": "damping",
+    "steering_damping": "damping",
+    "impulse": "momentum",
+    "swings": "count",
+}
+
+_SQRT_LG = r"$\sqrt{l/g}$"
+_UNITS = {
+    "SI": {
+        "angle": "rad",
+        "rate": "rad / s",
+        "time": "s",
+        "length": "m",
+        "mass": "kg",
+        "acceleration": r"m / s$^2$",
+        "stiffness": "N m / rad",
+        "damping": "N m s / rad",
+        "momentum": "N s",
+        "count": "1",
+    },
+    "nondimensional": {
+        "angle": "rad",
+        "rate": f"rad / {_SQRT_LG}",
+        "time": _SQRT_LG,
+        "length": "l",
+        "mass": "M",
+        "acceleration": "g",
+        "stiffness": "M g l / rad",
+        "damping": r"M l $\sqrt{g l}$ / rad",
+        "momentum": r"M $\sqrt{g l}$",
+        "count": "1",
+    },
+}
+
+
+def _system(model: Any) -> str:
+    from .io import model_units
+
+    return model_units(model)["system"]
+
+
+def unit_of(model: Any, kind: str) -> str:
+    """The unit of a kind of quantity ("angle", "rate", "time", "length", ...)
+    in ``model``'s unit system, as figure text."""
+    return _UNITS[_system(model)][kind]
+
+
+def state_quantity(model: Any, name: str) -> tuple[str, str]:
+    """(description, unit) of the state entry ``name`` of ``model``, from
+    :data:`STATE_QUANTITIES`. ValueError for a name the model does not have."""
+    table = STATE_QUANTITIES.get(type(model).__name__, {})
+    if name not in table:
+        raise ValueError(f"name: {name!r} is not a state entry of {type(model).__name__}")
+    what, kind = table[name]
+    if name == "q_swing" and not getattr(model, "kneed", False):
+        what = "swing leg angle"
+    if name == "rate_swing" and not getattr(model, "kneed", False):
+        what = "swing leg rate"
+    return what, unit_of(model, kind)
+
+
+def state_label(model: Any, name: str) -> str:
+    """An axis label for a state entry: its name and unit, ``theta [rad]``."""
+    return f"{name} [{state_quantity(model, name)[1]}]"
+
+
+def param_label(model: Any, param: str) -> str:
+    """An axis label for a model parameter: its name and unit (``slope
+    [rad]``); the name alone for a parameter of no known kind."""
+    kind = PARAM_QUANTITIES.get(param.rsplit(".", 1)[-1])
+    return f"{param} [{unit_of(model, kind)}]" if kind else param
+
+
+def describe_model(model: Any, swept: str | None = None, values: Any = None) -> str:
+    """A short title for figures: the model and its parameters that are set.
+    ``swept``: a parameter that varies over the figure; it is shown as the
+    range of ``values`` (or as "swept") instead of the model's one value."""
     if model is None:
         return ""
     kind = type(model).__name__
     p = model.params
+
+    shown: set[str] = set()
+
+    def span(fmt: str) -> str:
+        if values is not None and len(values):
+            v = np.asarray(values, dtype=float)
+            return f"{format(float(v[0]), fmt)} to {format(float(v[-1]), fmt)}"
+        return "swept"
+
+    def val(name: str, fmt: str) -> str:
+        shown.add(name)
+        return span(fmt) if name == swept else format(p[name], fmt)
+
     if kind == "Simplest":
-        parts = [f"simplest walker, slope {p['slope']:.6g}"]
+        parts = [f"simplest walker, slope {val('slope', '.6g')}"]
         if p.get("swings", 1) != 1:
             parts.append(f"{p['swings']} swings")
-        if p.get("impulse"):
-            parts.append(f"push-off {p['impulse']:.4g}")
-        if p.get("hip_stiffness"):
-            parts.append(f"hip spring {p['hip_stiffness']:.4g}")
-        return ", ".join(parts)
-    if kind == "RimlessWheel":
-        return f"rimless wheel, slope {p['slope']:.6g}, half-angle {p['half_angle']:.4g}"
-    if kind == "Walker2D":
+        if p.get("impulse") or swept == "impulse":
+            parts.append(f"push-off {val('impulse', '.4g')}")
+        if p.get("hip_stiffness") or swept == "hip_stiffness":
+            parts.append(f"hip spring {val('hip_stiffness', '.4g')}")
+        text = ", ".join(parts)
+    elif kind == "RimlessWheel":
+        text = f"rimless wheel, slope {val('slope', '.6g')}, half-angle {val('half_angle', '.4g')}"
+    elif kind == "Walker2D":
         name = getattr(model, "source", "") or (
             "kneed planar walker" if p.get("shank") is not None else "straight-legged planar walker"
         )
         extra = ""
-        if p.get("foot_radius"):
-            extra += f", foot radius {p['foot_radius']:.3g}"
-        return f"{name}, slope {p['slope']:.6g}{extra}"
-    if kind == "Walker3D":
-        return (
-            f"3-D walker, slope {p['slope']:.4g}, hip spacing {p['hip_spacing']:.3g}, "
-            f"foot radius {p['foot_radius']:.3g}"
+        if p.get("foot_radius") or swept == "foot_radius":
+            extra += f", foot radius {val('foot_radius', '.3g')}"
+        text = f"{name}, slope {val('slope', '.6g')}{extra}"
+    elif kind == "Walker3D":
+        text = (
+            f"3-D walker, slope {val('slope', '.4g')}, hip spacing {val('hip_spacing', '.3g')}, "
+            f"foot radius {val('foot_radius', '.3g')}"
         )
-    return repr(model)
+    else:
+        return repr(model)
+    if swept is not None and swept not in shown:
+        text += f", {swept} {span('.4g')}"
+    return text
 
 
 def _time_label(model: Any) -> str:
     """The time axis label in the model's units."""
-    from .io import model_units
-
-    unit = model_units(model)["time"]
-    return "time [s]" if unit == "s" else r"time $[\sqrt{l/g}]$"
+    return f"time [{unit_of(model, 'time')}]"
 
 
-def _coord_label(model: Any, name: str) -> str:
-    """A state coordinate's axis label with its unit."""
-    rate = name.endswith("_dot") or name.startswith("rate")
-    if not rate:
-        return f"{name} [rad]"
-    unit = "s" if _time_label(model) == "time [s]" else r"$\sqrt{l/g}$"
-    return f"{name} [rad / {unit}]"
+def _length_unit(model: Any) -> str:
+    return unit_of(model, "length")
 
 
-def _title(ax: Axes, title: str | None, model: Any, what: str = "") -> None:
+def wrap_title(title: str, width: int) -> str:
+    """``title`` on lines of at most about ``width`` characters, broken only
+    after a comma or a colon (so that "slope 0.009" stays together)."""
+    if len(title) <= width:
+        return title
+    import re
+
+    chunks = re.findall(r"[^,:]+(?:[,:]|$)", title)
+    lines: list[str] = []
+    line = ""
+    for c in chunks:
+        if line and len(line) + len(c) > width:
+            lines.append(line.rstrip())
+            line = c.lstrip()
+        else:
+            line += c
+    if line:
+        lines.append(line.rstrip())
+    return "\n".join(lines)
+
+
+def _title_width(ax: Any, fontsize: float) -> int:
+    """How many characters of a title fit over ``ax``."""
+    fig = ax.figure
+    # a 3-D axes box is narrower than the title room above it
+    share = 0.85 if getattr(ax, "name", "") == "3d" else ax.get_position().width
+    width_in = fig.get_figwidth() * share
+    return max(30, int(width_in * 72 / (0.52 * fontsize)))
+
+
+TITLE_SIZE = 10
+LEGEND_SIZE = 8
+
+
+def _title(ax: Axes, title: str | None, model: Any, what: str = "", swept: Any = None) -> None:
     """Every figure says what it shows and for which model and parameters:
-    ``title`` when given, else the model's description (and ``what``)."""
+    ``title`` when given, else the model's description (and ``what``);
+    wrapped to fit over the axes. ``swept``: (parameter, values) varied over
+    the figure, shown as a range, not the model's value."""
     if title is None:
-        title = describe_model(model) + (f": {what}" if what else "")
+        desc = describe_model(model, *(swept or (None, None)))
+        title = desc + (f": {what}" if what and desc else what)
     if title:
-        ax.set_title(title, fontsize=10)
+        ax.set_title(wrap_title(title, _title_width(ax, TITLE_SIZE)), fontsize=TITLE_SIZE)
 
 
 def _legend(ax: Axes, **kw: Any) -> None:
     kw.setdefault("loc", "best")
-    ax.legend(fontsize=8, framealpha=0.85, **kw)
+    ax.legend(fontsize=LEGEND_SIZE, framealpha=0.85, **kw)
 
 
-def _axes(ax: Axes | None) -> Axes:
+def _once(ax: Axes, label: str) -> str | None:
+    """``label`` the first time a kind of mark is drawn on ``ax``, else None
+    (one legend entry per kind)."""
+    seen = getattr(ax, "_passivewalk_labels", None)
+    if seen is None:
+        seen = set()
+        ax._passivewalk_labels = seen  # type: ignore[attr-defined]
+    if label in seen:
+        return None
+    seen.add(label)
+    return label
+
+
+def _style(ax: Axes) -> None:
+    """The look every 2-D plot shares: a light grid behind the data."""
+    ax.grid(True, color="0.92", lw=0.6)
+    ax.set_axisbelow(True)
+    ax.tick_params(labelsize=9)
+
+
+def _axes(ax: Axes | None, figsize: tuple[float, float] = (7, 4)) -> Axes:
     if ax is not None:
         return ax
     import matplotlib.pyplot as plt
 
-    _, ax = plt.subplots(figsize=(7, 4))
+    _, ax = plt.subplots(figsize=figsize)
     return ax
+
+
+#: how the events of a trajectory are marked on time axes
+EVENT_STYLES: dict[str, dict[str, Any]] = {
+    "heelstrike": {"color": "0.45", "ls": "--", "lw": 0.9},
+    "kneestrike": {"color": "C2", "ls": ":", "lw": 1.1},
+    "knee unlock": {"color": "C4", "ls": "-.", "lw": 0.9},
+}
+
+
+def _mark_events(ax: Axes, traj: Trajectory) -> None:
+    """Vertical lines at the events, one legend entry per kind. Heelstrikes
+    are the ends of the steps; other events (kneestrikes, a guard crossing a
+    multiple-swing step passes through) keep their own kind."""
+    ends = set(_step_ends(traj).tolist()) if traj.times.size else set()
+    for te, kind in zip(traj.event_times, traj.event_kinds, strict=False):
+        if kind == "heelstrike" and float(te) not in ends:
+            kind = "swing crossing (no heelstrike)"
+        style = EVENT_STYLES.get(kind, {"color": "0.7", "ls": ":", "lw": 0.8})
+        ax.axvline(float(te), label=_once(ax, kind), **style)
 
 
 def plot_angles(traj: Trajectory, ax: Axes | None = None, title: str | None = None) -> Axes:
-    """Leg angles (from the slope normal) against time: stance and swing leg."""
+    """Leg angles (from the slope normal) against time: stance and swing leg,
+    with the events marked (heelstrikes, kneestrikes) and named in the legend."""
     ax = _axes(ax)
     model = traj.model
-    names = model.state_names if model is not None else ()
     t = traj.times
     x = traj.states
-    if names[:1] == ("theta",) and len(names) >= 3 and names[2] == "phi":
-        ax.plot(t, x[:, 0], label=r"stance leg $\theta$")
-        ax.plot(t, x[:, 0] - x[:, 2], label=r"swing leg $\theta-\phi$")
-    else:
+    if model is None:
         n = x.shape[1] // 2
-        labels = model.angle_names() if model is not None else tuple(f"q{i}" for i in range(n))
         for i in range(n):
-            ax.plot(t, x[:, i], label=labels[i] if i < len(labels) else f"q{i}")
-    for te in traj.event_times:
-        ax.axvline(te, color="0.7", lw=0.8, ls=":")
-    ax.set_xlabel(_time_label(model))
-    ax.set_ylabel("angle from the slope normal [rad]")
-    _legend(ax)
+            ax.plot(t, x[:, i], label=f"q{i}")
+        ax.set_xlabel("time")
+        ax.set_ylabel("angle [rad]")
+    else:
+        names = model.internal_names
+        if isinstance(model, _simplest_type()):
+            ax.plot(t, x[:, 0], label=r"stance leg $\theta$")
+            ax.plot(t, x[:, 0] - x[:, 2], label=r"swing leg $\theta-\phi$")
+            ylabel = "leg angle from the slope normal"
+        else:
+            angles = model.angle_names()
+            for a in angles:
+                what = state_quantity(model, a)[0]
+                ax.plot(t, x[:, names.index(a)], label=_named(what, a))
+            planar = type(model).__name__ in ("Walker2D", "RimlessWheel")
+            ylabel = "angle from the slope normal" if planar else "angle"
+        ax.set_xlabel(_time_label(model))
+        ax.set_ylabel(f"{ylabel} [{unit_of(model, 'angle')}]")
+        _mark_events(ax, traj)
+    _style(ax)
+    # below the axes: the curves fill them
+    _legend(ax, loc="upper center", bbox_to_anchor=(0.5, -0.25), ncol=3)
     _title(ax, title, model, "leg angles")
     return ax
+
+
+def _named(what: str, name: str) -> str:
+    """A legend entry: the description, and the state name when it differs."""
+    return what if what.replace(" ", "_") == name else f"{what} ({name})"
+
+
+def _simplest_type() -> type:
+    from .models import Simplest
+
+    return Simplest
 
 
 def _rotate(points: np.ndarray, slope: float) -> np.ndarray:
@@ -132,6 +375,22 @@ def _step_ends(traj: Trajectory) -> np.ndarray:
     return np.asarray(ev[near])
 
 
+def _step_indices(traj: Trajectory, ends: np.ndarray | None = None) -> np.ndarray:
+    """The step each sample belongs to. Steps end at their heelstrikes
+    (``ends``, from :func:`_step_ends`); several samples share a heelstrike's
+    time: the first, just before the impact, belongs to the old step, the
+    others, after it, to the new one."""
+    t = np.asarray(traj.times)
+    ends = _step_ends(traj) if ends is None else ends
+    k = np.searchsorted(ends, t, side="right")
+    if t.size:
+        first = np.r_[True, t[1:] != t[:-1]]
+        repeated = np.r_[t[1:] == t[:-1], False]
+        at_end = (k > 0) & (t == ends[np.maximum(k - 1, 0)]) if ends.size else np.zeros_like(first)
+        k = k - (at_end & first & repeated)
+    return np.asarray(k, dtype=int)
+
+
 class _Placement:
     """Puts each sample of a trajectory in the world frame: steps laid end to
     end along the slope, the slope rotated to its angle. The stance contact
@@ -144,6 +403,7 @@ class _Placement:
         self.traj = traj
         self.model = model
         self.ends = _step_ends(traj)
+        self.steps_of_samples = _step_indices(traj, self.ends)
         self.contacts = [0.0]
         for k, te in enumerate(self.ends):
             # the first of the two samples at the heelstrike: just before it
@@ -153,16 +413,8 @@ class _Placement:
             )
 
     def step_index(self, i: int) -> int:
-        """The step sample ``i`` belongs to (steps end at their heelstrikes).
-        Several samples share a heelstrike's time: the first, just before the
-        impact, belongs to the old step; the others, after it, to the new one."""
-        t = self.traj.times
-        ends = self.ends
-        k = int(np.searchsorted(ends, t[i], side="right"))
-        first = i == 0 or t[i - 1] != t[i]
-        if k > 0 and t[i] == ends[k - 1] and first and i + 1 < len(t) and t[i + 1] == t[i]:
-            k -= 1
-        return k
+        """The step sample ``i`` belongs to (see :func:`_step_indices`)."""
+        return int(self.steps_of_samples[i])
 
     def origin(self, i: int) -> np.ndarray:
         k = min(self.step_index(i), len(self.contacts) - 1)
@@ -224,13 +476,21 @@ def plot_strobe(
     g = place.ground()
     ax.plot(g[:, 0], g[:, 1], color="k", lw=1)
     ax.set_aspect("equal")
-    length = "m" if _time_label(place.model) == "time [s]" else "l"
-    ax.set_xlabel(f"x [{length}]")
-    ax.set_ylabel(f"y [{length}]")
+    length = _length_unit(place.model)
+    ax.set_xlabel(f"x, horizontal [{length}]")
+    ax.set_ylabel(f"y, vertical [{length}]")
     key = [
         Line2D([], [], color=maps[0](0.8), lw=2, label="leg 1 (stance first)"),
         Line2D([], [], color=maps[1](0.8), lw=2, label="leg 2 (swing first)"),
     ]
+    other = [Line2D([], [], color="k", lw=1, label="slope")]
+    if getattr(place.model, "skeleton_masses", None) is not None:
+        other.insert(
+            0, Line2D([], [], ls="", marker="o", color="0.4", ms=5, label=_hip_name(place.model))
+        )
+    _style(ax)
+    # the other marks in a second legend, so that the legs' key stays the axes' legend
+    ax.add_artist(ax.legend(handles=other, loc="lower left", fontsize=LEGEND_SIZE))
     _legend(ax, handles=key, loc="upper right")
     norm = matplotlib.colors.Normalize(t0, t1)
     grey = matplotlib.colors.LinearSegmentedColormap.from_list(
@@ -242,6 +502,14 @@ def plot_strobe(
     return ax
 
 
+def _hip_name(model: Any) -> str:
+    return "hub" if type(model).__name__ == "RimlessWheel" else "hip"
+
+
+#: the two legs' colours in animations (the strobes shade them)
+LEG_COLOURS = ("C0", "C1")
+
+
 def animate(
     traj: Trajectory,
     path: str | None = None,
@@ -251,7 +519,10 @@ def animate(
 ) -> Any:
     """An animation of the walker going down the slope, in real time at
     ``fps`` frames per second of simulated time (or ``frames`` frames spread
-    over the trajectory). Saved to ``path`` when given (.gif with Pillow,
+    over the trajectory). The legs keep their colours through heelstrikes
+    (blue: the leg that starts as the stance leg, orange: the other); the
+    axes carry the model's units, the title the model (``title`` when
+    given), a clock the time. Saved to ``path`` when given (.gif with Pillow,
     other suffixes with matplotlib's default movie writer). Returns the
     matplotlib ``FuncAnimation``. Simulate with ``dt`` for smooth motion."""
     from .walker3d import Walker3D
@@ -262,8 +533,10 @@ def animate(
         return animate_3d(traj, path, fps=fps, frames=frames, title=title)
     import matplotlib.pyplot as plt
     from matplotlib import animation
+    from matplotlib.lines import Line2D
 
     place = _Placement(traj)
+    model = place.model
     t = traj.times
     if t.size < 2:
         raise ValueError("traj: needs at least two samples")
@@ -271,16 +544,14 @@ def animate(
     if n < 2:
         raise ValueError(f"frames: must be at least 2, got {n}")
     picks = [int(i) for i in np.searchsorted(t, np.linspace(t[0], t[-1], n)).clip(0, len(t) - 1)]
-    fig, ax = plt.subplots(figsize=(8, 3.5))
+    fig, ax = plt.subplots(figsize=(8, 3.8))
     g = place.ground()
     ax.plot(g[:, 0], g[:, 1], color="k", lw=1)
     first_lines, first_dots = place.lines(picks[0])
-    artists = [
-        ax.plot(w[:, 0], w[:, 1], color="C0", lw=2, solid_capstyle="round")[0] for w in first_lines
-    ]
+    artists = [ax.plot([], [], lw=2, solid_capstyle="round")[0] for _ in first_lines]
     dot_artist = None
     if first_dots is not None:
-        dot_artist = ax.plot(first_dots[:, 0], first_dots[:, 1], "o", color="C3", ms=7)[0]
+        dot_artist = ax.plot(first_dots[:, 0], first_dots[:, 1], "o", color="0.3", ms=7)[0]
     all_pts = np.vstack(
         [np.vstack(place.lines(i)[0]) for i in picks[:: max(1, len(picks) // 20)]] + [g]
     )
@@ -288,23 +559,40 @@ def animate(
     ax.set_xlim(all_pts[:, 0].min() - pad, all_pts[:, 0].max() + pad)
     ax.set_ylim(all_pts[:, 1].min() - pad, all_pts[:, 1].max() + pad)
     ax.set_aspect("equal")
-    if title:
-        ax.set_title(title)
-    clock = ax.text(0.01, 0.95, "", transform=ax.transAxes, va="top")
+    length = _length_unit(model)
+    ax.set_xlabel(f"x, horizontal [{length}]")
+    ax.set_ylabel(f"y, vertical [{length}]")
+    _style(ax)
+    key = [
+        Line2D([], [], color=LEG_COLOURS[0], lw=2, label="leg 1 (stance first)"),
+        Line2D([], [], color=LEG_COLOURS[1], lw=2, label="leg 2 (swing first)"),
+    ]
+    if dot_artist is not None:
+        key.append(Line2D([], [], ls="", marker="o", color="0.3", ms=6, label=_hip_name(model)))
+    _legend(ax, handles=key, loc="upper right")
+    _title(ax, title, model, "walking")
+    time_unit = unit_of(model, "time")
+    clock = ax.text(0.01, 0.95, "", transform=ax.transAxes, va="top", fontsize=9)
+    fig.tight_layout()
 
     def update(j: int) -> list[Any]:
-        lines, dots = place.lines(picks[j])
-        for a, w in zip(artists, lines, strict=False):
+        i = picks[j]
+        lines, dots = place.lines(i)
+        swapped = place.step_index(i) % 2
+        for k, (a, w) in enumerate(zip(artists, lines, strict=False)):
             a.set_data(w[:, 0], w[:, 1])
+            role = _leg_of_line(model, k, len(lines))
+            a.set_color("0.35" if role is None else LEG_COLOURS[(role + swapped) % 2])
         if dot_artist is not None and dots is not None:
             dot_artist.set_data(dots[:, 0], dots[:, 1])
-        clock.set_text(f"t = {t[picks[j]]:.2f}")
+        clock.set_text(f"t = {t[i]:.2f} {time_unit}, step {place.step_index(i) + 1}")
         return [*artists, clock]
 
+    update(0)
     anim = animation.FuncAnimation(fig, update, frames=len(picks), interval=1000 / fps, blit=False)
     if path is not None:
         writer = animation.PillowWriter(fps=fps) if str(path).lower().endswith(".gif") else None
-        anim.save(path, writer=writer)
+        anim.save(path, writer=writer, dpi=100)
     return anim
 
 
@@ -346,15 +634,20 @@ def plot_branch(
     if quantity == "state":
         y = np.asarray(branch.states[:, coordinate], dtype=float)
         names = branch.model.state_names
-        label = names[coordinate] if coordinate < len(names) else f"x{coordinate}"
+        label = (
+            f"{state_label(branch.model, names[coordinate])} after heelstrike"
+            if coordinate < len(names)
+            else f"x{coordinate}"
+        )
         extra = [float(p.state[coordinate]) for p in marks]
     elif quantity == "period":
-        y, label = np.asarray(branch.periods, dtype=float), "cycle period"
+        y = np.asarray(branch.periods, dtype=float)
+        label = f"cycle period [{unit_of(branch.model, 'time')}]"
         marks, extra = [], []
     elif quantity == "max_eigenvalue":
-        y, label = np.asarray(branch.max_abs_eigenvalue, dtype=float), r"max $|\lambda|$"
+        y = np.asarray(branch.max_abs_eigenvalue, dtype=float)
+        label = r"largest eigenvalue modulus max $|\lambda|$"
         extra = [float(np.max(np.abs(p.eigenvalues))) for p in marks]
-        ax.axhline(1.0, color="0.6", lw=0.8)
     else:
         raise ValueError(f"quantity: one of state, period, max_eigenvalue; got {quantity!r}")
     # insert the located bifurcation points; they belong to both styles
@@ -370,17 +663,43 @@ def plot_branch(
     for i in np.nonzero((fl[1:] != fl[:-1]) & (fl[1:] != 2) & (fl[:-1] != 2))[0]:
         dashed[i : i + 2] = ya[i : i + 2]
     c = color or f"C{int(round(math.log2(max(branch.strides, 1))))}"
-    ax.plot(xa, solid, "-", color=c, lw=1.8, label=f"period {branch.strides}, stable")
-    ax.plot(xa, dashed, "--", color=c, lw=1.0, label=f"period {branch.strides}, unstable")
+    # the stable and unstable lines first (their legend entries lead), then the marks
+    ax.plot(xa, solid, "-", color=c, lw=1.8, label=_once(ax, f"period {branch.strides}, stable"))
+    ax.plot(
+        xa, dashed, "--", color=c, lw=1.0, label=_once(ax, f"period {branch.strides}, unstable")
+    )
+    if quantity == "max_eigenvalue":
+        ax.axhline(1.0, color="0.6", lw=0.8, label=_once(ax, r"$|\lambda| = 1$"))
     for p in branch.period_doublings:
-        ax.axvline(p.value, color="C3", lw=0.8, ls=":")
+        ax.axvline(p.value, color="C3", lw=0.8, ls=":", label=_once(ax, "period doubling"))
     for p in branch.folds:
-        ax.axvline(p.value, color="C2", lw=0.8, ls=":")
-    ax.set_xlabel(branch.param)
+        ax.axvline(p.value, color="C2", lw=0.8, ls="-.", label=_once(ax, "fold"))
+    ax.set_xlabel(param_label(branch.model, branch.param))
     ax.set_ylabel(label)
+    _style(ax)
     _legend(ax)
-    _title(ax, title, branch.model, f"gait branches in {branch.param}")
+    _title(
+        ax,
+        title,
+        branch.model,
+        f"gait branches in {branch.param}",
+        swept=(branch.param, _span_of(ax, branch)),
+    )
     return ax
+
+
+def _span_of(ax: Axes, branch: Any) -> list[float]:
+    """The parameter range (lowest, highest) of every branch drawn on ``ax``
+    so far."""
+    v = [float(x) for x in np.asarray(branch.values, dtype=float)]
+    seen = getattr(ax, "_passivewalk_span", None)
+    if seen is not None and seen[0] == branch.param:
+        v = [*seen[1], *v]
+    if not v:
+        return []
+    span = [min(v), max(v)]
+    ax._passivewalk_span = (branch.param, span)  # type: ignore[attr-defined]
+    return span
 
 
 def plot_eigenvalue_locus(branch: Any, ax: Axes | None = None, title: str | None = None) -> Axes:
@@ -397,12 +716,18 @@ def plot_eigenvalue_locus(branch: Any, ax: Axes | None = None, title: str | None
     vals = np.concatenate(
         [np.repeat(b.values[:, None], b.eigenvalues.shape[1], axis=1).ravel() for b in branches]
     )
-    sc = ax.scatter(ev.real, ev.imag, c=vals, s=8, cmap=_cmap())
-    ax.figure.colorbar(sc, ax=ax, label=branches[0].param)
+    sc = ax.scatter(ev.real, ev.imag, c=vals, s=8, cmap=_cmap(), label="section eigenvalues")
+    ax.lines[-1].set_label(r"unit circle $|\lambda| = 1$")
+    model = branches[0].model
+    ax.figure.colorbar(sc, ax=ax, label=param_label(model, branches[0].param))
     ax.set_aspect("equal")
     ax.set_xlabel(r"Re $\lambda$")
     ax.set_ylabel(r"Im $\lambda$")
-    _title(ax, title, branches[0].model, "eigenvalue locus")
+    _style(ax)
+    _legend(ax, loc="lower left")
+    lo = min(float(b.values[0]) for b in branches)
+    hi = max(float(b.values[-1]) for b in branches)
+    _title(ax, title, model, "eigenvalue locus", swept=(branches[0].param, [lo, hi]))
     return ax
 
 
@@ -415,19 +740,33 @@ def plot_bifurcation_diagram(
     x = np.repeat(diagram.values, keep)
     y = diagram.points[:, :, coordinate].ravel()
     ax.plot(x, y, ",", color="k", alpha=0.6)
+    from matplotlib.lines import Line2D
+
+    handles: list[Any] = [
+        Line2D(
+            [], [], ls="", marker=".", color="k", ms=4, label=f"the last {keep} strides per value"
+        )
+    ]
     if np.any(diagram.fell):
-        ax.plot(
+        (falls,) = ax.plot(
             diagram.values[diagram.fell],
             np.full(int(diagram.fell.sum()), np.nanmin(y) if np.isfinite(y).any() else 0.0),
             "|",
             color="C3",
             label="falls",
         )
-        _legend(ax)
-    names = diagram.model.state_names
-    ax.set_xlabel(diagram.param)
-    ax.set_ylabel(names[coordinate] if coordinate < len(names) else f"x{coordinate}")
-    _title(ax, title, diagram.model, "bifurcation diagram")
+        handles.append(falls)
+    _legend(ax, handles=handles)
+    model = diagram.model
+    names = model.state_names
+    ax.set_xlabel(param_label(model, diagram.param))
+    ax.set_ylabel(
+        f"{state_label(model, names[coordinate])} after heelstrike"
+        if coordinate < len(names)
+        else f"x{coordinate}"
+    )
+    _style(ax)
+    _title(ax, title, model, "bifurcation diagram", swept=(diagram.param, diagram.values))
     return ax
 
 
@@ -437,8 +776,9 @@ def plot_poincare_section(section: Any, ax: Axes | None = None, title: str | Non
     p = section.points
     ax.plot(p[:, 0], p[:, 1], ",", color="k")
     names = section.model.section_names
-    ax.set_xlabel(_coord_label(section.model, names[0]) if names else "z0")
-    ax.set_ylabel(_coord_label(section.model, names[1]) if len(names) > 1 else "z1")
+    ax.set_xlabel(state_label(section.model, names[0]) if names else "z0")
+    ax.set_ylabel(state_label(section.model, names[1]) if len(names) > 1 else "z1")
+    _style(ax)
     n = int(np.all(np.isfinite(p), axis=1).sum())
     _title(ax, title, section.model, f"Poincare section, {n} points")
     return ax
@@ -459,8 +799,9 @@ def plot_box_counting(result: Any, ax: Axes | None = None, title: str | None = N
         color="C3",
         label=f"fit: dimension {result.dimension:.3f}",
     )
-    ax.set_xlabel("1 / box size")
-    ax.set_ylabel("occupied boxes")
+    ax.set_xlabel("1 / box size [1 / the points' units]")
+    ax.set_ylabel("occupied boxes [count]")
+    _style(ax)
     _legend(ax)
     _title(ax, title, None, f"box counting: dimension {result.dimension:.3f}")
     return ax
@@ -493,8 +834,8 @@ def plot_basin(basin: Any, ax: Axes | None = None, title: str | None = None) -> 
     ia = names.index(basin.axes[0]) if basin.axes[0] in names else 0
     ib = names.index(basin.axes[1]) if basin.axes[1] in names else 1
     (mark,) = ax.plot(z[ia], z[ib], "x", color="C3", ms=8, mew=2, label="gait cycle")
-    ax.set_xlabel(_coord_label(basin.model, basin.axes[0]))
-    ax.set_ylabel(_coord_label(basin.model, basin.axes[1]))
+    ax.set_xlabel(state_label(basin.model, basin.axes[0]))
+    ax.set_ylabel(state_label(basin.model, basin.axes[1]))
     frac = {k: basin.fraction(k) for k in ("converged", "fell", "undecided")}
     handles = [
         Patch(color=BASIN_COLOURS[1], label=f"converged ({100 * frac['converged']:.0f}%)"),
@@ -557,7 +898,9 @@ def plot_parameter_study(
     bottom.plot(x, study.stability_ratio, "-", color="C2", lw=1.5)
     bottom.axhline(1.0, color="k", lw=0.8)
     bottom.set_ylabel(r"stability ratio $z_1 / z_2$")
-    bottom.set_xlabel(study.param)
+    bottom.set_xlabel(param_label(study.model, study.param))
+    for a in (top, bottom):
+        _style(a)
     for f in study.folds:
         for a in (top, bottom):
             a.axvline(f.value, color="C3", lw=0.8, ls=":")
@@ -565,7 +908,7 @@ def plot_parameter_study(
         top.plot([], [], ":", color="C3", label="fold")
     if legend:
         _legend(top)
-    _title(top, title, study.model, f"eigenvalues in {study.param}")
+    _title(top, title, study.model, f"eigenvalues in {study.param}", swept=(study.param, x))
     return top, bottom
 
 
@@ -588,6 +931,8 @@ def plot_optimization(result: Any, axes: Any = None, title: str | None = None) -
     bottom.semilogy(it, h["condition"], "s-", color="C1")
     bottom.set_ylabel(r"cond$(J - I)$")
     bottom.set_xlabel("iteration")
+    for a in (top, bottom):
+        _style(a)
     _title(top, title, result.model, f"gradient search, stopped: {result.reason}")
     return top, bottom
 
@@ -631,8 +976,10 @@ def plot_stable_gait_search(
             ms=12,
             label="refined optima" if k == 0 else None,
         )
-    right.set_xlabel(names[i])
-    right.set_ylabel(names[j])
+    right.set_xlabel(param_label(search.model, names[i]))
+    right.set_ylabel(param_label(search.model, names[j]))
+    for a in (left, right):
+        _style(a)
     if (~ok).any() or search.best:
         _legend(right)
     _title(left, title, search.model, f"{search.samples.shape[0]} samples")

@@ -44,15 +44,11 @@ class _Placement3D:
             raise ValueError("traj: needs at least two samples")
         self.traj = traj
         self.model = model
-        t = traj.times
-        ends = float(t[0]) + np.cumsum(traj.periods) if len(traj.periods) else np.array([])
-        n = len(t)
-        self.step = np.zeros(n, dtype=int)
-        for i in range(n):
-            k = int(np.searchsorted(ends, t[i], side="right"))
-            if k > 0 and t[i] == ends[k - 1] and i + 1 < n and t[i + 1] == t[i]:
-                k -= 1
-            self.step[i] = k
+        from .plotting import _step_indices
+
+        # steps end at their heelstrikes; of the samples at a heelstrike only
+        # the first (before the impact) is the old step's (as in 2-D)
+        self.step = _step_indices(traj)
         steps = int(self.step.max()) + 1
         # where each step's stance disk centre starts, in the world
         self.offset = np.zeros((steps + 1, 3))
@@ -112,14 +108,17 @@ def _axes3d(ax: Any) -> Any:
     return ax
 
 
-def _title(traj: Trajectory) -> str:
-    m = traj.model
-    assert m is not None
-    p = m.params
-    return (
-        f"3-D walker: slope {p['slope']:.4g}, hip spacing {p['hip_spacing']:.3g}, "
-        f"foot radius {p['foot_radius']:.3g}"
-    )
+def _title(ax: Any, title: str | None, traj: Trajectory, what: str) -> None:
+    from .plotting import _title as title_2d
+
+    title_2d(ax, title, traj.model, what)
+
+
+def _units(traj: Trajectory) -> tuple[str, str]:
+    """(length, time) units of the trajectory's model, as figure text."""
+    from .plotting import unit_of
+
+    return unit_of(traj.model, "length"), unit_of(traj.model, "time")
 
 
 def _ground(ax: Any, place: _Placement3D, pts: np.ndarray) -> None:
@@ -130,22 +129,27 @@ def _ground(ax: Any, place: _Placement3D, pts: np.ndarray) -> None:
     gx, gy = np.meshgrid(xs, ys)
     ax.plot_surface(gx, gy, 0 * gx, color="0.85", alpha=0.4, linewidth=0)
     f = np.array(place.footprints)
-    ax.scatter(f[:, 0], f[:, 1], f[:, 2], color="k", marker="s", s=18, label="footprints")
+    ax.scatter(
+        f[:, 0], f[:, 1], f[:, 2], color="k", marker="s", s=18, label="footprints (contacts)"
+    )
 
 
-def _equal(ax: Any, pts: np.ndarray) -> None:
+def _equal(ax: Any, pts: np.ndarray, length: str = "l") -> None:
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     mid = (lo + hi) / 2
     half = max(float(np.max(hi - lo)) / 2, 0.3)
     ax.set_xlim(mid[0] - half, mid[0] + half)
     ax.set_ylim(mid[1] - half, mid[1] + half)
     ax.set_zlim(0, 2 * half)
-    ax.set_xlabel("x, downhill")
-    ax.set_ylabel("y, left")
-    ax.set_zlabel("z, slope normal")
+    ax.set_xlabel(f"x, downhill [{length}]", fontsize=9)
+    ax.set_ylabel(f"y, to the left [{length}]", fontsize=9)
+    ax.set_zlabel(f"z, slope normal [{length}]", fontsize=9)
+    ax.tick_params(labelsize=8)
 
 
-def _draw(ax: Any, s: dict[str, np.ndarray], shade: float) -> list[Any]:
+def _draw(ax: Any, s: dict[str, np.ndarray], shade: float, disks: float = 1.0) -> list[Any]:
+    """The legs (and, drawn with opacity ``disks``, their disk feet), the
+    axle and the hip of one sample."""
     import matplotlib
 
     maps = (matplotlib.colormaps["Blues"], matplotlib.colormaps["Oranges"])
@@ -155,9 +159,9 @@ def _draw(ax: Any, s: dict[str, np.ndarray], shade: float) -> list[Any]:
         color = maps[(role + swapped) % 2](shade)
         w = s[name]
         arts += ax.plot(w[:, 0], w[:, 1], w[:, 2], color=color, lw=2)
-        if name + " disk" in s:
+        if name + " disk" in s and disks > 0:
             d = s[name + " disk"]
-            arts += ax.plot(d[:, 0], d[:, 1], d[:, 2], color=color, lw=1)
+            arts += ax.plot(d[:, 0], d[:, 1], d[:, 2], color=color, lw=0.8, alpha=disks)
     a = s["axle"]
     arts += ax.plot(a[:, 0], a[:, 1], a[:, 2], color="0.3", lw=2)
     h = s["hip"]
@@ -170,8 +174,13 @@ def plot_strobe_3d(
 ) -> Any:
     """A strobe of the 3-D walker on the slope. The two legs have their own
     colours (blue: the first step's stance leg, orange: the other), shaded
-    from light (early) to dark (late). The plot also shows the disk feet, the
-    hip axle and the footprints. Returns the 3-D axes."""
+    from light (early) to dark (late). The disk feet are drawn faintly, the
+    footprints (where each step's stance disk touched down) as black squares;
+    the hip axle grey, the hip centre red. Axes in the model's length unit.
+    Returns the 3-D axes."""
+    import matplotlib
+    from matplotlib.lines import Line2D
+
     ax = _axes3d(ax)
     place = _Placement3D(traj)
     n = len(traj.times)
@@ -181,12 +190,27 @@ def plot_strobe_3d(
     for i in picks:
         s = place.skeleton(int(i))
         shade = 0.35 + 0.65 * (float(traj.times[i]) - t0) / ((t1 - t0) or 1.0)
-        _draw(ax, s, shade)
+        _draw(ax, s, shade, disks=0.25)
         pts += [s["stance"], s["swing"]]
     allp = np.vstack(pts)
+    length, time = _units(traj)
     _ground(ax, place, allp)
-    _equal(ax, allp)
-    ax.set_title(title or _title(traj) + f", t = {t0:.2f} to {t1:.2f}")
+    _equal(ax, allp, length)
+    maps = (matplotlib.colormaps["Blues"], matplotlib.colormaps["Oranges"])
+    key = [
+        Line2D([], [], color=maps[0](0.8), lw=2, label="leg 1 (stance first)"),
+        Line2D([], [], color=maps[1](0.8), lw=2, label="leg 2 (swing first)"),
+        Line2D([], [], color="0.3", lw=2, label="hip axle"),
+        Line2D([], [], ls="", marker="o", color="C3", ms=5, label="hip centre"),
+        Line2D([], [], ls="", marker="s", color="k", ms=5, label="footprints"),
+    ]
+    ax.legend(handles=key, loc="upper left", fontsize=8, framealpha=0.85)
+    _title(
+        ax,
+        title,
+        traj,
+        f"strobe, t = {t0:.2f} to {t1:.2f} {time} (light to dark)",
+    )
     return ax
 
 
@@ -195,17 +219,23 @@ def plot_angles_3d(traj: Trajectory, ax: Any = None, title: str | None = None) -
     model's units), with the heelstrikes marked."""
     import matplotlib.pyplot as plt
 
+    from .plotting import _legend, _mark_events, _named, _style, _time_label, state_quantity
+
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 3.5))
-    names = ("heading", "bank", "stance pitch", "swing pitch")
-    for j, name in enumerate(names):
-        ax.plot(traj.times, traj.states[:, j], label=name)
-    for t in np.cumsum(traj.periods):
-        ax.axvline(float(traj.times[0]) + t, color="0.7", lw=0.8, ls="--")
-    ax.set_xlabel("time (sqrt(leg length / g))")
-    ax.set_ylabel("angle (rad)")
-    ax.legend(loc="best", fontsize=8)
-    ax.set_title(title or _title(traj))
+    model = traj.model
+    if model is None:
+        raise ValueError("traj: needs the model that made it (Model.simulate sets it)")
+    names = model.internal_names
+    for a in model.angle_names():
+        what = state_quantity(model, a)[0]
+        ax.plot(traj.times, traj.states[:, names.index(a)], label=_named(what, a))
+    _mark_events(ax, traj)
+    ax.set_xlabel(_time_label(model))
+    ax.set_ylabel("angle [rad]")
+    _style(ax)
+    _legend(ax, loc="upper center", bbox_to_anchor=(0.5, -0.25), ncol=3)
+    _title(ax, title, traj, "heading, bank and pitches")
     return ax
 
 
@@ -231,17 +261,30 @@ def animate_3d(
     ax = fig.add_subplot(projection="3d")
     sk = [place.skeleton(i) for i in picks]
     allp = np.vstack([np.vstack([s["stance"], s["swing"]]) for s in sk])
+    length, time = _units(traj)
     _ground(ax, place, allp)
-    _equal(ax, allp)
-    ax.set_title(title or _title(traj))
+    _equal(ax, allp, length)
+    _title(ax, title, traj, "walking")
+    import matplotlib
+    from matplotlib.lines import Line2D
+
+    maps = (matplotlib.colormaps["Blues"], matplotlib.colormaps["Oranges"])
+    key = [
+        Line2D([], [], color=maps[0](0.8), lw=2, label="leg 1 (stance first)"),
+        Line2D([], [], color=maps[1](0.8), lw=2, label="leg 2 (swing first)"),
+        Line2D([], [], ls="", marker="s", color="k", ms=5, label="footprints"),
+    ]
+    ax.legend(handles=key, loc="upper left", fontsize=8, framealpha=0.85)
+    clock = ax.text2D(0.99, 0.97, "", transform=ax.transAxes, ha="right", va="top", fontsize=9)
     drawn: list[Any] = []
 
     def update(j: int) -> list[Any]:
         for a in drawn:
             a.remove()
         drawn.clear()
-        drawn.extend(_draw(ax, sk[j], 0.8))
-        return drawn
+        drawn.extend(_draw(ax, sk[j], 0.8, disks=0.6))
+        clock.set_text(f"t = {t[picks[j]]:.2f} {time}")
+        return [*drawn, clock]
 
     anim = animation.FuncAnimation(fig, update, frames=len(picks), interval=1000 / fps, blit=False)
     if path is not None:
