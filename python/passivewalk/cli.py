@@ -258,7 +258,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .plotting import animate, describe_model, plot_angles, plot_strobe
+    from .plotting import FIGURE_DPI, animate, describe_model, plot_angles, plot_strobe
 
     out = out_dir(args.out)
     model = model_from_args(args)
@@ -288,16 +288,22 @@ def cmd_demo(args: argparse.Namespace) -> int:
         fig, ax = plt.subplots(figsize=(7, 4))
         plot_angles(traj, ax=ax, title=f"{label}: {name} gait")
         fig.tight_layout()
-        fig.savefig(out / f"angles_{name}.png", dpi=110)
+        fig.savefig(out / f"angles_{name}.png", dpi=FIGURE_DPI)
         plt.close(fig)
         fig, ax = plt.subplots(figsize=(8, 3.5))
         plot_strobe(traj, ax=ax, frames=10, title=f"{label}: one step of the {name} gait")
         fig.tight_layout()
-        fig.savefig(out / f"strobe_{name}.png", dpi=110)
+        fig.savefig(out / f"strobe_{name}.png", dpi=FIGURE_DPI)
         plt.close(fig)
     first, g0 = rows[0]
     walk = model.simulate(g0.state, steps=3, dt=0.02 * _time_unit(model))
-    animate(walk, str(out / f"walk_{first}.gif"), fps=20, frames=40, title=f"{first} gait, 3 steps")
+    animate(
+        walk,
+        str(out / f"walk_{first}.gif"),
+        fps=20,
+        frames=40,
+        title=f"{label}: {first} gait, 3 steps",
+    )
     plt.close("all")
     print(f"plots written to {out.resolve()}/ (angles_*.png, strobe_*.png, walk_{first}.gif)")
     return 0
@@ -308,21 +314,23 @@ def _demo_3d(model: Any, rows: list[tuple[str, Gait]], out: Path) -> int:
     few steps, and an animation."""
     import matplotlib.pyplot as plt
 
-    from .plotting import animate, describe_model
+    from .plotting import FIGURE_DPI, animate, describe_model
     from .plotting3d import plot_angles_3d, plot_strobe_3d
 
     label = describe_model(model)
     first, g0 = rows[0]
     walk = model.simulate(g0.state, steps=3, dt=0.05)
     ax = plot_strobe_3d(walk, frames=9, title=f"{label}: {first} gait, 3 steps")
-    ax.figure.savefig(out / f"strobe3d_{first}.png", dpi=110)
+    ax.figure.savefig(out / f"strobe3d_{first}.png", dpi=FIGURE_DPI)
     plt.close(ax.figure)
     fig, ax = plt.subplots(figsize=(7, 3.5))
     plot_angles_3d(walk, ax=ax, title=f"{label}: heading, bank and pitches")
     fig.tight_layout()
-    fig.savefig(out / f"angles3d_{first}.png", dpi=110)
+    fig.savefig(out / f"angles3d_{first}.png", dpi=FIGURE_DPI)
     plt.close(fig)
-    animate(walk, str(out / f"walk3d_{first}.gif"), fps=10, frames=30)
+    animate(
+        walk, str(out / f"walk3d_{first}.gif"), fps=10, frames=30, title=f"{label}: {first} gait"
+    )
     plt.close("all")
     print(
         f"plots written to {out.resolve()}/ (strobe3d_{first}.png, angles3d_{first}.png, "

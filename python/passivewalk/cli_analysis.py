@@ -121,7 +121,7 @@ def _param(model: Any, param: str) -> str:
 
 
 def cmd_continue(args: argparse.Namespace) -> int:
-    from .plotting import describe_model, plot_branch
+    from .plotting import FIGURE_DPI, describe_model, plot_branch
 
     out = out_dir(args.out)
     model = model_from_args(args)
@@ -155,18 +155,20 @@ def cmd_continue(args: argparse.Namespace) -> int:
         del i
     plt = _figure()
     fig, ax = plt.subplots(figsize=(7, 4))
+    swept = np.concatenate([np.asarray(b.values, dtype=float) for b in branches])
+    span = [swept.min(), swept.max()] if swept.size else []
+    title = f"{describe_model(model, args.param, span)}: {name} gait family"
     for b in branches:
-        plot_branch(b, ax=ax)
-    ax.set_title(f"{describe_model(model)}: {name} gait family")
+        plot_branch(b, ax=ax, title=title)
     fig.tight_layout()
-    fig.savefig(out / "branch.png", dpi=110)
+    fig.savefig(out / "branch.png", dpi=FIGURE_DPI)
     plt.close(fig)
     print(f"wrote {out / 'branch.png'}, {out / 'branch.json'} and branch_period*.json")
     return 0
 
 
 def cmd_bifurcate(args: argparse.Namespace) -> int:
-    from .plotting import describe_model, plot_bifurcation_diagram
+    from .plotting import FIGURE_DPI, describe_model, plot_bifurcation_diagram
 
     out = out_dir(args.out)
     model = model_from_args(args)
@@ -196,18 +198,17 @@ def cmd_bifurcate(args: argparse.Namespace) -> int:
     d.save(out / "bifurcation.npz")
     plt = _figure()
     fig, ax = plt.subplots(figsize=(8, 4.5))
-    plot_bifurcation_diagram(
-        d, ax=ax, title=f"{describe_model(model)}: {model.state_names[0]} after heelstrike"
-    )
+    label = describe_model(model, args.param, values)
+    plot_bifurcation_diagram(d, ax=ax, title=f"{label}: {model.state_names[0]} after heelstrike")
     fig.tight_layout()
-    fig.savefig(out / "bifurcation.png", dpi=130)
+    fig.savefig(out / "bifurcation.png", dpi=FIGURE_DPI)
     plt.close(fig)
     print(f"wrote {out / 'bifurcation.png'} and {out / 'bifurcation.npz'}")
     return 0
 
 
 def cmd_basin(args: argparse.Namespace) -> int:
-    from .plotting import describe_model, plot_basin
+    from .plotting import FIGURE_DPI, describe_model, plot_basin
 
     out = out_dir(args.out)
     model = model_from_args(args)
@@ -245,7 +246,7 @@ def cmd_basin(args: argparse.Namespace) -> int:
     fig, ax = plt.subplots(figsize=(6, 5))
     plot_basin(b, ax=ax, title=f"{describe_model(model)}: basin of the {name} gait")
     fig.tight_layout()
-    fig.savefig(out / "basin.png", dpi=120)
+    fig.savefig(out / "basin.png", dpi=FIGURE_DPI)
     plt.close(fig)
     print(f"wrote {out / 'basin.png'} and {out / 'basin.npz'}")
     return 0
