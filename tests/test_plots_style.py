@@ -157,3 +157,36 @@ def test_one_title_size_everywhere():
     axes += [plotting.plot_strobe_3d(t3), plotting.plot_angles_3d(t3)]
     sizes = {ax.title.get_fontsize() for ax in axes}
     assert sizes == {plotting.TITLE_SIZE}
+
+
+def test_cli_figures_title_the_swept_range(tmp_path, monkeypatch, capsys):
+    from matplotlib.figure import Figure
+
+    from passivewalk import cli
+
+    titles: dict[str, str] = {}
+    save = Figure.savefig
+
+    def record(self, fname, *a, **kw):
+        titles[str(fname).rsplit("/", 1)[-1]] = self.axes[0].get_title()
+        return save(self, fname, *a, **kw)
+
+    monkeypatch.setattr(Figure, "savefig", record)
+    args = ["bifurcate", "--from", "0.013", "--to", "0.0195", "--values", "4"]
+    assert cli.main([*args, "--transient", "10", "--keep", "4", "--out", str(tmp_path)]) == 0
+    assert cli.main(["continue", "--stop", "0.0172", "--out", str(tmp_path)]) == 0
+    capsys.readouterr()
+    # the swept slope is a range, not the model's one value (0.009)
+    assert titles["bifurcation.png"].startswith("simplest walker, slope 0.013 to 0.0195")
+    assert "slope 0.009," not in titles["bifurcation.png"]
+    assert titles["branch.png"].startswith("simplest walker, slope 0.009 to 0.0172")
+
+
+def test_rimless_strobe_names_its_spokes():
+    w = pw.RimlessWheel(0.1)
+    traj = w.simulate(pw.find_gait(w).state, steps=2, dt=0.05)
+    ax = plotting.plot_strobe(traj, frames=6)
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == [
+        "stance spoke, odd steps",
+        "stance spoke, even steps",
+    ]

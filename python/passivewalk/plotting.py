@@ -479,11 +479,14 @@ def plot_strobe(
     length = _length_unit(place.model)
     ax.set_xlabel(f"x, horizontal [{length}]")
     ax.set_ylabel(f"y, vertical [{length}]")
+    names = _leg_names(place.model)
     key = [
-        Line2D([], [], color=maps[0](0.8), lw=2, label="leg 1 (stance first)"),
-        Line2D([], [], color=maps[1](0.8), lw=2, label="leg 2 (swing first)"),
+        Line2D([], [], color=maps[0](0.8), lw=2, label=names[0]),
+        Line2D([], [], color=maps[1](0.8), lw=2, label=names[1]),
     ]
     other = [Line2D([], [], color="k", lw=1, label="slope")]
+    if type(place.model).__name__ == "RimlessWheel":
+        other.append(Line2D([], [], color="0.5", lw=1.5, label="the other spokes"))
     if getattr(place.model, "skeleton_masses", None) is not None:
         other.insert(
             0, Line2D([], [], ls="", marker="o", color="0.4", ms=5, label=_hip_name(place.model))
@@ -500,6 +503,13 @@ def plot_strobe(
     ax.figure.colorbar(sm, ax=ax, label=_time_label(place.model), fraction=0.03, pad=0.02)
     _title(ax, title, place.model, "strobe")
     return ax
+
+
+def _leg_names(model: Any) -> tuple[str, str]:
+    """The legend entries of the two leg colours."""
+    if type(model).__name__ == "RimlessWheel":
+        return ("stance spoke, odd steps", "stance spoke, even steps")
+    return ("leg 1 (stance first)", "leg 2 (swing first)")
 
 
 def _hip_name(model: Any) -> str:
@@ -563,9 +573,10 @@ def animate(
     ax.set_xlabel(f"x, horizontal [{length}]")
     ax.set_ylabel(f"y, vertical [{length}]")
     _style(ax)
+    names = _leg_names(model)
     key = [
-        Line2D([], [], color=LEG_COLOURS[0], lw=2, label="leg 1 (stance first)"),
-        Line2D([], [], color=LEG_COLOURS[1], lw=2, label="leg 2 (swing first)"),
+        Line2D([], [], color=LEG_COLOURS[0], lw=2, label=names[0]),
+        Line2D([], [], color=LEG_COLOURS[1], lw=2, label=names[1]),
     ]
     if dot_artist is not None:
         key.append(Line2D([], [], ls="", marker="o", color="0.3", ms=6, label=_hip_name(model)))

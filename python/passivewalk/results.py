@@ -190,9 +190,10 @@ class HeelstrikeReport(Result):
 class Trajectory(Result):
     """Consecutive strides with the motion recorded, for plotting.
 
-    ``states[i]`` is the state at ``times[i]``; at each event two rows share
-    its time (just before, just after). ``section_states`` are the states
-    just after each heelstrike, starting with the initial state.
+    ``states[i]`` is the internal state (entries ``model.internal_names``) at
+    ``times[i]``; at each event several rows share its time: the first just
+    before it, the others just after. ``section_states`` are the states just
+    after each heelstrike, starting with the initial state.
     """
 
     times: FloatArray
