@@ -151,3 +151,14 @@ def test_units_name_torques_impulses_and_jacobians():
 def test_gait_scaling_repr_says_exponents():
     s = pw.gait_scaling(pw.Simplest(0.009), "long", np.geomspace(0.002, 0.008, 4))
     assert "exponents" in repr(s)
+
+
+def test_field_units_name_real_fields():
+    from passivewalk.io import FIELD_UNITS, _result_types
+
+    types = _result_types()
+    for kind, units in FIELD_UNITS.items():
+        names = {f.name for f in dataclasses.fields(types[kind])}
+        assert set(units) <= names, (kind, set(units) - names)
+    study = {"values", "periods", "states", "eigenvalues", "z1", "z2", "stability_ratio"}
+    assert study <= set(FIELD_UNITS["ParameterStudy"])

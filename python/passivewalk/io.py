@@ -244,8 +244,45 @@ FIELD_UNITS: dict[str, dict[str, str]] = {
         "power": "{energy}/{time}",
         "cost_of_transport": "1",
     },
-    "Crossover": {"slopes": "rad", "step_length": "{length}", "estimate": "rad", "computed": "rad"},
+    "Crossover": {
+        "slopes": "rad",
+        "step_length": "{length}",
+        "local_exponent": "1 (d log step length / d log slope)",
+        "linear_prefactor": "{length}/rad",
+        "cube_root_prefactor": "{length}/rad^(1/3)",
+        "estimate": "rad",
+        "computed": "rad",
+    },
+    "BoxCounting": {
+        "sizes": "the points' units",
+        "counts": "boxes",
+        "fit_range": "the points' units",
+        "dimension": "1",
+    },
+    "ControlledWalk": {"points": _POINTS, "states": _STATE, "inputs": "the control's unit"},
+    "ParameterStudy": {
+        "values": "the parameter's unit",
+        "periods": "{time}",
+        "states": _STATE,
+        "eigenvalues": "1 (complex, section eigenvalues per point)",
+        "z1": "1",
+        "z2": "1",
+        "stability_ratio": "1",
+    },
+    "StableGaitSearch": {
+        "lows": "the parameters' units",
+        "highs": "the parameters' units",
+        "samples": "the parameters' units",
+        "max_abs_eigenvalue": "1",
+        "eigenvalues": "1 (complex, section eigenvalues per sample)",
+        "states": _STATE,
+    },
+    "StabilityOptimum": {
+        "max_abs_eigenvalue": "1",
+        "gradient": "1 per the parameters' units",
+    },
 }
+FIELD_UNITS["BifurcationPoint"]["eigenvalues"] = "1 (complex, section eigenvalues)"
 
 
 def _units_for(kind: str, model: Model | None) -> dict[str, str]:
