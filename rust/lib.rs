@@ -5,6 +5,7 @@
 //! Plain Rust; the Python bindings live in `py/` behind the `python` feature.
 
 pub mod cancel;
+pub mod description;
 pub mod dual;
 pub mod error;
 pub mod hybrid;

@@ -1,5 +1,6 @@
 //! Walker models.
 
+pub mod described;
 pub mod planar;
 pub mod rimless;
 pub mod simplest;

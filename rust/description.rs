@@ -1,0 +1,554 @@
+//! A passive walker described as plain data, and its validation.
+//!
+//! A [`Description`] holds everything that makes a walker a hybrid system,
+//! with owned names so that it can come from a file or a program:
+//!
+//! - the **body tree**: rigid bodies ([`BodySpec`]) with mass, radius of
+//!   gyration, centre of mass and attached point masses, each (but the root)
+//!   hanging from a named parent by a planar revolute joint, possibly sprung
+//!   and damped. The root is the stance leg on the rolling base.
+//! - the **coordinates**: one per body, its absolute angle from the slope
+//!   normal, in body order; the state is (angles, rates).
+//! - **named points** ([`PointSpec`]) fixed on bodies (hip, foot centres).
+//! - **contacts** ([`ContactSpec`]): rolling arcs, a planar round foot of
+//!   radius R (R = 0: a point foot) centred at a named point of a body.
+//!   The [`Description::stance`] contact carries the root: its centre is the
+//!   root's origin and it rolls without slip on the slope.
+//! - **modes** ([`ModeSpec`]): phases of a step, each with the joints it
+//!   holds (none in this version: straight legs have one mode, "swing") and
+//!   its guards ([`GuardSpec`]) from a small closed set ([`GuardKind`]: a
+//!   contact's height above the slope, a point's height) with acceptance
+//!   conditions ([`Ahead`]) and an outcome ([`GuardOutcome`]: an impact that
+//!   ends the stride on the section, or a fall).
+//! - **impacts** ([`ImpactSpec`]): plastic, no-slip, no-bounce contact of a
+//!   contact with the slope; that contact becomes the new stance pivot,
+//!   the old one leaves; then the **leg swap**, a signed permutation of the
+//!   coordinates ([`Description::swap`]).
+//! - the **section** ([`SectionSpec`]): both feet on the ground; the
+//!   section contact's height constraint removes one coordinate.
+//!
+//! [`Description::validate`] checks it and names the offending field in the
+//! error (e.g. `bodies[1].parent`, `modes[0].guards[1].kind.point`); it never
+//! panics. [`crate::models::described::DescribedWalker`] runs it.
+
+use crate::error::CoreError;
+use crate::hybrid::{Direction, MAX_DIM};
+use crate::multibody::C3;
+use crate::multibody::tree::{MAX_BODIES, MAX_COORDS};
+
+/// A point mass rigidly attached to a body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointMass {
+    pub mass: f64,
+    /// Position in the body frame.
+    pub at: C3,
+}
+
+/// A planar revolute joint to the parent (axis: the plane's normal).
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointSpec {
+    /// Joint point in the parent frame.
+    pub origin: C3,
+    /// Torsional spring and damper on the joint angle (torque -k s - c s').
+    pub stiffness: f64,
+    pub damping: f64,
+}
+
+/// A rigid body. Local coordinates are (forward, 0, up along the body).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodySpec {
+    pub name: String,
+    /// None for the root (the first body), else a body listed before.
+    pub parent: Option<String>,
+    /// The joint to the parent (None for the root).
+    pub joint: Option<JointSpec>,
+    pub mass: f64,
+    /// Radius of gyration about the centre of mass.
+    pub gyration: f64,
+    /// Centre of mass in the body frame.
+    pub com: C3,
+    /// Point masses lumped into the body (a hip mass).
+    pub point_masses: Vec<PointMass>,
+}
+
+/// A named point fixed on a body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointSpec {
+    pub name: String,
+    pub body: String,
+    pub local: C3,
+}
+
+/// A rolling arc: a planar round foot of radius `radius` (0: a point foot)
+/// centred at the named point `centre`, fixed on `body`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactSpec {
+    pub name: String,
+    pub body: String,
+    pub centre: String,
+    pub radius: f64,
+}
+
+/// A joint held at a fixed angle in a mode (a knee at its stop).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeldJoint {
+    /// The body whose joint to its parent is held.
+    pub joint: String,
+    pub angle: f64,
+}
+
+/// What a guard measures (its zero is the event).
+#[derive(Clone, Debug, PartialEq)]
+pub enum GuardKind {
+    /// Height of a contact's lowest point above the slope (heelstrike).
+    ContactHeight { contact: String },
+    /// Height of a named point above the slope (a fall: the hip on the ground).
+    PointHeight { point: String },
+}
+
+/// An acceptance condition: `point` is ahead of `of` along the slope
+/// (downhill). Points are named points; a contact's centre is one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ahead {
+    pub point: String,
+    pub of: String,
+}
+
+/// What an accepted event does.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GuardOutcome {
+    /// Apply the named impact: the stride ends on the section.
+    Impact { impact: String },
+    /// The walker fell, for this reason.
+    Fall { reason: String },
+}
+
+/// A guard of a mode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GuardSpec {
+    /// The event's name (reported in a stride's events).
+    pub name: String,
+    pub kind: GuardKind,
+    pub direction: Direction,
+    /// All must hold at a root for it to count (else it is ignored, e.g. the
+    /// swing foot scuffing near mid-stance).
+    pub accept: Vec<Ahead>,
+    pub outcome: GuardOutcome,
+}
+
+/// A phase of a step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModeSpec {
+    pub name: String,
+    /// Joints held in this mode (none in this version).
+    pub held: Vec<HeldJoint>,
+    pub guards: Vec<GuardSpec>,
+}
+
+/// A plastic impact: `contact` hits the slope without slip or bounce and
+/// becomes the new stance pivot; the old stance contact leaves. Whatever the
+/// impact leaves free keeps its momentum (the whole walker's angular
+/// momentum about the new contact). Then, if `swap_legs`, the leg swap.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImpactSpec {
+    pub name: String,
+    pub contact: String,
+    pub swap_legs: bool,
+}
+
+/// One entry of the leg swap: the new coordinate is `sign` times the old
+/// coordinate of body `from` (angles and rates alike).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SwapEntry {
+    pub from: String,
+    pub sign: f64,
+}
+
+/// The Poincare section: `contact` on the ground (with the stance contact)
+/// determines the angle of body `removes`, which the section's independent
+/// coordinates leave out.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SectionSpec {
+    pub contact: String,
+    pub removes: String,
+}
+
+/// A passive walker as data (see the module doc).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Description {
+    pub name: String,
+    pub slope: f64,
+    pub gravity: f64,
+    /// Length scale: a stride without heelstrike within
+    /// 12 pi sqrt(leg_length / gravity) is a fall.
+    pub leg_length: f64,
+    pub bodies: Vec<BodySpec>,
+    pub points: Vec<PointSpec>,
+    pub contacts: Vec<ContactSpec>,
+    /// The contact the root rolls on.
+    pub stance: String,
+    pub modes: Vec<ModeSpec>,
+    /// The mode a stride starts in.
+    pub initial_mode: String,
+    pub impacts: Vec<ImpactSpec>,
+    /// The leg swap: one entry per coordinate (body order).
+    pub swap: Vec<SwapEntry>,
+    pub section: SectionSpec,
+}
+
+/// Most bodies a description may have: one coordinate per body, and the
+/// state (angles and rates) must fit the hybrid driver's [`MAX_DIM`].
+pub const MAX_DESCRIBED_BODIES: usize = {
+    let by_state = MAX_DIM / 2;
+    let by_tree = if MAX_BODIES < MAX_COORDS {
+        MAX_BODIES
+    } else {
+        MAX_COORDS
+    };
+    if by_state < by_tree {
+        by_state
+    } else {
+        by_tree
+    }
+};
+
+/// Indices of a description's names, resolved by [`Description::validate`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Resolved {
+    /// Parent body of each body (the root: itself).
+    pub parents: Vec<usize>,
+    /// Body of each named point.
+    pub point_bodies: Vec<usize>,
+    /// (body, centre point) of each contact.
+    pub contacts: Vec<(usize, usize)>,
+    pub stance: usize,
+    pub initial_mode: usize,
+    /// Swap: (old coordinate, sign) per new coordinate.
+    pub swap: Vec<(usize, f64)>,
+    /// Section: (contact, removed coordinate).
+    pub section: (usize, usize),
+}
+
+fn finite3(name: &str, v: &C3) -> Result<(), CoreError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(CoreError::invalid(
+            name,
+            format!("must be finite, got {v:?}"),
+        ))
+    }
+}
+
+fn unique<'a>(
+    field: &str,
+    names: impl Iterator<Item = &'a String>,
+) -> Result<Vec<&'a String>, CoreError> {
+    let mut seen: Vec<&String> = Vec::new();
+    for (i, n) in names.enumerate() {
+        if n.is_empty() {
+            return Err(CoreError::invalid(
+                format!("{field}[{i}].name"),
+                "must not be empty",
+            ));
+        }
+        if seen.contains(&n) {
+            return Err(CoreError::invalid(
+                format!("{field}[{i}].name"),
+                format!("{n:?} is used twice"),
+            ));
+        }
+        seen.push(n);
+    }
+    Ok(seen)
+}
+
+/// Index of `name` among `names`, or an error naming `field`.
+fn find(names: &[&String], name: &str, field: &str, what: &str) -> Result<usize, CoreError> {
+    names
+        .iter()
+        .position(|n| n.as_str() == name)
+        .ok_or_else(|| CoreError::invalid(field, format!("no {what} named {name:?}")))
+}
+
+impl Description {
+    /// Number of coordinates (one absolute angle per body).
+    pub fn ncoords(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// Check the description and resolve its names to indices. The error
+    /// names the field at fault.
+    pub fn validate(&self) -> Result<Resolved, CoreError> {
+        crate::error::slope(self.slope)?;
+        crate::error::positive("gravity", self.gravity)?;
+        crate::error::positive("leg_length", self.leg_length)?;
+        // capacity
+        let nb = self.bodies.len();
+        if nb < 2 {
+            return Err(CoreError::invalid(
+                "bodies",
+                format!("a walker needs at least 2 bodies (two legs), got {nb}"),
+            ));
+        }
+        if nb > MAX_DESCRIBED_BODIES {
+            return Err(CoreError::invalid(
+                "bodies",
+                format!(
+                    "at most {MAX_DESCRIBED_BODIES} bodies (one coordinate each; the state of \
+                     {} entries must fit MAX_DIM = {MAX_DIM}, the tree MAX_BODIES = {MAX_BODIES}), got {nb}",
+                    2 * nb
+                ),
+            ));
+        }
+        // bodies
+        let body_names = unique("bodies", self.bodies.iter().map(|b| &b.name))?;
+        let mut parents = Vec::with_capacity(nb);
+        let mut total_mass = 0.0;
+        for (i, b) in self.bodies.iter().enumerate() {
+            let f = |s: &str| format!("bodies[{i}].{s}");
+            crate::error::non_negative(&f("mass"), b.mass)?;
+            crate::error::non_negative(&f("gyration"), b.gyration)?;
+            finite3(&f("com"), &b.com)?;
+            total_mass += b.mass;
+            for (k, pm) in b.point_masses.iter().enumerate() {
+                crate::error::non_negative(&f(&format!("point_masses[{k}].mass")), pm.mass)?;
+                finite3(&f(&format!("point_masses[{k}].at")), &pm.at)?;
+                total_mass += pm.mass;
+            }
+            match (i, &b.parent, &b.joint) {
+                (0, None, None) => parents.push(0),
+                (0, Some(_), _) => {
+                    return Err(CoreError::invalid(
+                        f("parent"),
+                        "the first body is the root (the stance leg) and has no parent",
+                    ));
+                }
+                (0, None, Some(_)) => {
+                    return Err(CoreError::invalid(
+                        f("joint"),
+                        "the root rolls on the stance contact and has no joint",
+                    ));
+                }
+                (_, None, _) => {
+                    return Err(CoreError::invalid(
+                        f("parent"),
+                        "only the first body (the root) may have no parent",
+                    ));
+                }
+                (_, Some(_), None) => {
+                    return Err(CoreError::invalid(
+                        f("joint"),
+                        "a joint to the parent is needed",
+                    ));
+                }
+                (_, Some(p), Some(j)) => {
+                    let k = find(&body_names, p, &f("parent"), "body")?;
+                    if k >= i {
+                        return Err(CoreError::invalid(
+                            f("parent"),
+                            format!("{p:?} must be listed before {:?}", b.name),
+                        ));
+                    }
+                    finite3(&f("joint.origin"), &j.origin)?;
+                    crate::error::non_negative(&f("joint.stiffness"), j.stiffness)?;
+                    crate::error::non_negative(&f("joint.damping"), j.damping)?;
+                    parents.push(k);
+                }
+            }
+        }
+        if total_mass <= 0.0 {
+            return Err(CoreError::invalid("bodies", "the walker has no mass"));
+        }
+        // points
+        let point_names = unique("points", self.points.iter().map(|p| &p.name))?;
+        let mut point_bodies = Vec::with_capacity(self.points.len());
+        for (i, p) in self.points.iter().enumerate() {
+            point_bodies.push(find(
+                &body_names,
+                &p.body,
+                &format!("points[{i}].body"),
+                "body",
+            )?);
+            finite3(&format!("points[{i}].local"), &p.local)?;
+        }
+        // contacts
+        let contact_names = unique("contacts", self.contacts.iter().map(|c| &c.name))?;
+        let mut contacts = Vec::with_capacity(self.contacts.len());
+        for (i, c) in self.contacts.iter().enumerate() {
+            let body = find(&body_names, &c.body, &format!("contacts[{i}].body"), "body")?;
+            let centre = find(
+                &point_names,
+                &c.centre,
+                &format!("contacts[{i}].centre"),
+                "point",
+            )?;
+            if point_bodies[centre] != body {
+                return Err(CoreError::invalid(
+                    format!("contacts[{i}].centre"),
+                    format!("point {:?} is not on body {:?}", c.centre, c.body),
+                ));
+            }
+            crate::error::non_negative(&format!("contacts[{i}].radius"), c.radius)?;
+            contacts.push((body, centre));
+        }
+        let stance = find(&contact_names, &self.stance, "stance", "contact")?;
+        let (sb, sc) = contacts[stance];
+        if sb != 0 {
+            return Err(CoreError::invalid(
+                "stance",
+                format!(
+                    "contact {:?} must be on the root body {:?}",
+                    self.stance, self.bodies[0].name
+                ),
+            ));
+        }
+        if self.points[sc].local != [0.0; 3] {
+            return Err(CoreError::invalid(
+                "stance",
+                format!(
+                    "the centre of contact {:?} must be the root's origin (0, 0, 0)",
+                    self.stance
+                ),
+            ));
+        }
+        let stance_radius = self.contacts[stance].radius;
+        // impacts
+        let impact_names = unique("impacts", self.impacts.iter().map(|m| &m.name))?;
+        for (i, m) in self.impacts.iter().enumerate() {
+            let field = format!("impacts[{i}].contact");
+            let c = find(&contact_names, &m.contact, &field, "contact")?;
+            if c == stance {
+                return Err(CoreError::invalid(
+                    field,
+                    "the stance contact is already on the ground",
+                ));
+            }
+            if m.swap_legs && self.contacts[c].radius != stance_radius {
+                return Err(CoreError::invalid(
+                    field,
+                    format!(
+                        "radius {} differs from the stance contact's {stance_radius}: after the \
+                         leg swap it rolls as the stance foot",
+                        self.contacts[c].radius
+                    ),
+                ));
+            }
+        }
+        // modes
+        let mode_names = unique("modes", self.modes.iter().map(|m| &m.name))?;
+        if mode_names.is_empty() {
+            return Err(CoreError::invalid("modes", "at least one mode is needed"));
+        }
+        for (i, m) in self.modes.iter().enumerate() {
+            if !m.held.is_empty() {
+                return Err(CoreError::invalid(
+                    format!("modes[{i}].held"),
+                    "held joints (kneed walkers) are not supported yet: straight legs only",
+                ));
+            }
+            unique(
+                &format!("modes[{i}].guards"),
+                m.guards.iter().map(|g| &g.name),
+            )?;
+            for (j, g) in m.guards.iter().enumerate() {
+                let f = |s: &str| format!("modes[{i}].guards[{j}].{s}");
+                match &g.kind {
+                    GuardKind::ContactHeight { contact } => {
+                        find(&contact_names, contact, &f("kind.contact"), "contact")?;
+                    }
+                    GuardKind::PointHeight { point } => {
+                        find(&point_names, point, &f("kind.point"), "point")?;
+                    }
+                }
+                for (k, a) in g.accept.iter().enumerate() {
+                    find(
+                        &point_names,
+                        &a.point,
+                        &f(&format!("accept[{k}].point")),
+                        "point",
+                    )?;
+                    find(&point_names, &a.of, &f(&format!("accept[{k}].of")), "point")?;
+                }
+                match &g.outcome {
+                    GuardOutcome::Impact { impact } => {
+                        find(&impact_names, impact, &f("outcome.impact"), "impact")?;
+                    }
+                    GuardOutcome::Fall { reason } => {
+                        if reason.is_empty() {
+                            return Err(CoreError::invalid(
+                                f("outcome.reason"),
+                                "must not be empty",
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        let initial_mode = find(&mode_names, &self.initial_mode, "initial_mode", "mode")?;
+        // leg swap: a signed permutation of the coordinates
+        if self.swap.len() != nb {
+            return Err(CoreError::invalid(
+                "swap",
+                format!(
+                    "must have one entry per body ({nb}), got {}",
+                    self.swap.len()
+                ),
+            ));
+        }
+        let mut swap = Vec::with_capacity(nb);
+        for (i, e) in self.swap.iter().enumerate() {
+            let from = find(&body_names, &e.from, &format!("swap[{i}].from"), "body")?;
+            if swap.iter().any(|&(k, _)| k == from) {
+                return Err(CoreError::invalid(
+                    format!("swap[{i}].from"),
+                    format!(
+                        "{:?} is used twice (the swap must be a permutation)",
+                        e.from
+                    ),
+                ));
+            }
+            if e.sign != 1.0 && e.sign != -1.0 {
+                return Err(CoreError::invalid(
+                    format!("swap[{i}].sign"),
+                    format!("must be 1 or -1, got {}", e.sign),
+                ));
+            }
+            swap.push((from, e.sign));
+        }
+        // section
+        let sc = find(
+            &contact_names,
+            &self.section.contact,
+            "section.contact",
+            "contact",
+        )?;
+        if sc == stance {
+            return Err(CoreError::invalid(
+                "section.contact",
+                "the stance contact is always on the ground; name the other foot",
+            ));
+        }
+        let removes = find(
+            &body_names,
+            &self.section.removes,
+            "section.removes",
+            "body",
+        )?;
+        if removes == 0 {
+            return Err(CoreError::invalid(
+                "section.removes",
+                "the stance angle stays a section coordinate; name the swing body",
+            ));
+        }
+        Ok(Resolved {
+            parents,
+            point_bodies,
+            contacts,
+            stance,
+            initial_mode,
+            swap,
+            section: (sc, removes),
+        })
+    }
+}

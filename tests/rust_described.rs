@@ -1,0 +1,382 @@
+//! The walker built from a description against the hand-written planar
+//! walker: straight-legged walkers described as data must equal
+//! `PlanarWalker` in every part of the hybrid system and in whole strides.
+mod common;
+use _core::description::{Description, GuardKind};
+use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
+use _core::models::described::{DescribedWalker, straight_legged};
+use _core::models::planar::{PlanarParams, PlanarWalker, Segment};
+
+const MODE: usize = 0; // the described walker's one mode, "swing"
+const PLANAR_MODE: usize = _core::models::planar::LOCKED;
+const HEELSTRIKE: usize = 0;
+
+/// Worst absolute difference, printed for the report.
+fn worst(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+fn check(what: &str, a: &[f64], b: &[f64], tol: f64) {
+    let d = worst(a, b);
+    println!("{what}: worst difference {d:.3e}");
+    assert!(
+        d <= tol,
+        "{what}: {a:?} vs {b:?} (difference {d:e} > {tol:e})"
+    );
+}
+
+/// The walkers compared, each with a state near its gait (independent
+/// section coordinates: stance angle, both rates; just after heelstrike).
+fn walkers() -> Vec<(&'static str, PlanarParams, [f64; 3])> {
+    let deg = std::f64::consts::PI / 180.0;
+    let goswami = PlanarParams::compass_goswami(3.0 * deg);
+    let round = PlanarParams {
+        slope: 0.03,
+        gravity: 9.81,
+        hip_mass: 2.0,
+        thigh: Segment {
+            mass: 1.0,
+            gyration: 0.25,
+            length: 1.0,
+            com: 0.6,
+            com_offset: 0.01,
+        },
+        shank: None,
+        foot_radius: 0.3,
+        foot_offset: 0.02,
+        hip_stiffness: 0.8,
+        hip_damping: 0.05,
+        ..PlanarParams::compass_goswami(0.03)
+    };
+    let massless_hip = PlanarParams {
+        hip_mass: 0.0,
+        thigh: Segment {
+            mass: 1.0,
+            gyration: 0.2,
+            length: 1.0,
+            com: 0.5,
+            com_offset: 0.0,
+        },
+        foot_radius: 0.1,
+        ..PlanarParams::compass_goswami(0.02)
+    };
+    vec![
+        (
+            "compass_goswami",
+            goswami,
+            [0.21867 + 3.0 * deg, -1.09238, -0.37737],
+        ),
+        (
+            "round feet, offset, spring, damper",
+            round,
+            [0.286598, -1.163443, -0.852343],
+        ),
+        ("hip mass 0", massless_hip, [0.154177, -1.109720, -0.870088]),
+    ]
+}
+
+fn pair(p: &PlanarParams) -> (PlanarWalker, DescribedWalker) {
+    let w = PlanarWalker::new(p.clone()).unwrap();
+    let d = DescribedWalker::new(straight_legged(p).unwrap()).unwrap();
+    (w, d)
+}
+
+/// A section state of `w`: the swing angle from the section relation.
+fn on_section(w: &PlanarWalker, z: [f64; 3]) -> [f64; 4] {
+    let mut out = [0.0; 4];
+    w.lift(&z, &mut out);
+    out
+}
+
+/// Some states off the section (mid-swing, before heelstrike).
+fn states() -> Vec<[f64; 4]> {
+    vec![
+        [0.21, -0.15, -0.35, 0.6],
+        [-0.25, 0.3, -1.1, -0.2],
+        [0.05, 0.02, 0.3, -2.0],
+    ]
+}
+
+#[test]
+fn the_vector_field_and_its_jacobian_agree() {
+    for (name, p, _) in walkers() {
+        let (w, d) = pair(&p);
+        assert_eq!(d.dim(), 4);
+        for x in states() {
+            let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+            w.rhs(PLANAR_MODE, &x, &mut a);
+            d.rhs(MODE, &x, &mut b);
+            check(&format!("{name}: rhs"), &a, &b, 1e-13);
+            let (mut ja, mut jb) = ([0.0; 16], [0.0; 16]);
+            w.rhs_jacobian(PLANAR_MODE, &x, &mut ja);
+            d.rhs_jacobian(MODE, &x, &mut jb);
+            check(&format!("{name}: rhs jacobian"), &ja, &jb, 1e-12);
+            common::fd_check(|s, o| d.rhs(MODE, s, o), &jb, &x, 4, 1e-6);
+            // tangent along the columns of a 4 x 4 seed
+            let psi: Vec<f64> = (0..16).map(|k| 0.1 * k as f64 - 0.7).collect();
+            let (mut dx, mut dpsi) = ([0.0; 4], [0.0; 16]);
+            let (mut dx2, mut dpsi2) = ([0.0; 4], [0.0; 16]);
+            w.rhs_tangent(PLANAR_MODE, &x, &psi, 4, &mut dx, &mut dpsi);
+            d.rhs_tangent(MODE, &x, &psi, 4, &mut dx2, &mut dpsi2);
+            check(&format!("{name}: rhs tangent"), &dpsi, &dpsi2, 1e-12);
+        }
+    }
+}
+
+#[test]
+fn guards_agree() {
+    for (name, p, _) in walkers() {
+        let (w, d) = pair(&p);
+        let gw = w.guards(PLANAR_MODE);
+        let gd = d.guards(MODE);
+        assert_eq!(gw.len(), gd.len());
+        for (a, b) in gw.iter().zip(gd) {
+            assert_eq!(a.kind, b.kind);
+            assert_eq!(a.direction, b.direction);
+            assert_eq!(w.transition(PLANAR_MODE, a.id), d.transition(MODE, b.id));
+        }
+        let mut xs = states();
+        xs.push([-0.3, 0.28, -1.0, -0.3]);
+        xs.push([0.1, 0.1, -1.0, -0.3]);
+        for x in xs {
+            for (a, b) in gw.iter().zip(gd) {
+                let (va, vb) = (w.guard(PLANAR_MODE, a.id, &x), d.guard(MODE, b.id, &x));
+                check(&format!("{name}: guard {}", a.kind), &[va], &[vb], 1e-13);
+                let (mut ga, mut gb) = ([0.0; 4], [0.0; 4]);
+                w.guard_gradient(PLANAR_MODE, a.id, &x, &mut ga);
+                d.guard_gradient(MODE, b.id, &x, &mut gb);
+                check(
+                    &format!("{name}: guard gradient {}", a.kind),
+                    &ga,
+                    &gb,
+                    1e-13,
+                );
+                assert_eq!(
+                    w.guard_accepts(PLANAR_MODE, a.id, &x),
+                    d.guard_accepts(MODE, b.id, &x),
+                    "{name}: acceptance of {} at {x:?}",
+                    a.kind
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_impact_map_and_its_jacobian_agree() {
+    for (name, p, _) in walkers() {
+        let (w, d) = pair(&p);
+        // pre-impact states: past mid-stance, swing foot on the ground
+        for x in [[-0.25, 0.3, -1.1, -0.2], [-0.3, 0.31, -0.9, 0.4]] {
+            let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+            w.reset(PLANAR_MODE, HEELSTRIKE, &x, &mut a);
+            d.reset(MODE, HEELSTRIKE, &x, &mut b);
+            check(&format!("{name}: impact"), &a, &b, 1e-12);
+            let (mut ja, mut jb) = ([0.0; 16], [0.0; 16]);
+            w.reset_jacobian(PLANAR_MODE, HEELSTRIKE, &x, &mut ja);
+            d.reset_jacobian(MODE, HEELSTRIKE, &x, &mut jb);
+            check(&format!("{name}: impact jacobian"), &ja, &jb, 1e-12);
+        }
+    }
+}
+
+#[test]
+fn lift_and_project_agree() {
+    for (name, p, gait) in walkers() {
+        let (w, d) = pair(&p);
+        assert_eq!(d.section_dim(), w.section_dim());
+        for z in [gait, [0.3, -1.0, 0.2], [0.15, 0.4, -0.1]] {
+            let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+            w.lift(&z, &mut a);
+            d.lift(&z, &mut b);
+            check(&format!("{name}: lift"), &a, &b, 1e-12);
+            // the swing foot is on the ground
+            assert!(d.guard(MODE, HEELSTRIKE, &b).abs() < 1e-14);
+            let (mut la, mut lb) = ([0.0; 12], [0.0; 12]);
+            w.lift_jacobian(&z, &mut la);
+            d.lift_jacobian(&z, &mut lb);
+            check(&format!("{name}: lift jacobian"), &la, &lb, 1e-12);
+            let (mut pa, mut pb) = ([0.0; 3], [0.0; 3]);
+            w.project(&a, &mut pa);
+            d.project(&b, &mut pb);
+            check(&format!("{name}: project"), &pa, &pb, 1e-12);
+            let (mut qa, mut qb) = ([0.0; 12], [0.0; 12]);
+            w.project_jacobian(&a, &mut qa);
+            d.project_jacobian(&b, &mut qb);
+            check(&format!("{name}: project jacobian"), &qa, &qb, 0.0);
+        }
+    }
+}
+
+#[test]
+fn whole_strides_agree() {
+    let o = StrideOptions {
+        jacobian: true,
+        rtol: 1e-12,
+        atol: 1e-12,
+        ..Default::default()
+    };
+    for (name, p, gait) in walkers() {
+        let (w, d) = pair(&p);
+        let x0 = on_section(&w, gait);
+        let a = stride(&w, &x0, &o).unwrap();
+        let b = stride(&d, &x0, &o).unwrap();
+        assert_eq!(a.status, Status::Ok, "{name}: {:?}", a.status);
+        assert_eq!(b.status, Status::Ok, "{name}");
+        let ka: Vec<&str> = a.events.iter().map(|e| e.kind).collect();
+        let kb: Vec<&str> = b.events.iter().map(|e| e.kind).collect();
+        assert_eq!(ka, kb, "{name}");
+        check(&format!("{name}: stride state"), &a.state, &b.state, 1e-12);
+        check(&format!("{name}: period"), &[a.period], &[b.period], 1e-12);
+        check(
+            &format!("{name}: stride jacobian"),
+            a.jacobian.as_ref().unwrap(),
+            b.jacobian.as_ref().unwrap(),
+            1e-10,
+        );
+        check(
+            &format!("{name}: period gradient"),
+            a.period_gradient.as_ref().unwrap(),
+            b.period_gradient.as_ref().unwrap(),
+            1e-10,
+        );
+    }
+}
+
+#[test]
+fn energy_is_conserved_during_a_swing() {
+    // no damper: kinetic + potential + spring is constant along the swing
+    for (name, mut p, gait) in walkers() {
+        p.hip_damping = 0.0;
+        let (w, d) = pair(&p);
+        let x0 = on_section(&w, gait);
+        let o = StrideOptions {
+            rtol: 1e-13,
+            atol: 1e-13,
+            record: true,
+            ..Default::default()
+        };
+        let r = stride(&d, &x0, &o).unwrap();
+        assert_eq!(r.status, Status::Ok, "{name}");
+        let e0 = d.energy(MODE, &x0);
+        // every recorded state before the impact (the last is after it)
+        let rows = r.times.len();
+        let mut drift: f64 = 0.0;
+        for k in 0..rows - 1 {
+            let x = &r.states[4 * k..4 * k + 4];
+            drift = drift.max((d.energy(MODE, x) - e0).abs());
+        }
+        println!("{name}: energy drift during the swing {drift:.3e} (of {e0:.3})");
+        assert!(drift < 1e-10 * e0.abs().max(1.0), "{name}: drift {drift:e}");
+        // and exactly: dE/dt along the vector field is 0
+        for x in states() {
+            let mut f = [0.0; 4];
+            d.rhs(MODE, &x, &mut f);
+            let h = 1e-5;
+            let at = |s: f64| {
+                let y: Vec<f64> = x.iter().zip(&f).map(|(a, b)| a + s * b).collect();
+                d.energy(MODE, &y)
+            };
+            let rate = (at(h) - at(-h)) / (2.0 * h);
+            assert!(rate.abs() < 1e-8, "{name}: energy rate {rate:e}");
+        }
+    }
+}
+
+#[test]
+fn angular_momentum_about_the_new_contact_is_conserved_through_the_impact() {
+    for (name, p, _) in walkers() {
+        let (_, d) = pair(&p);
+        for x in [[-0.25, 0.3, -1.1, -0.2], [-0.3, 0.31, -0.9, 0.4]] {
+            let mut xp = [0.0; 4];
+            d.reset(MODE, HEELSTRIKE, &x, &mut xp);
+            // before: about the swing foot's contact point; after (legs
+            // swapped, the frame rolled on): about the stance contact point
+            let before = d.angular_momentum(&x, d.contact_point(&x, "swing foot").unwrap());
+            let after = d.angular_momentum(&xp, d.contact_point(&xp, "stance foot").unwrap());
+            let diff = (before - after).abs();
+            println!("{name}: angular momentum {before:.6} -> {after:.6}, difference {diff:.3e}");
+            assert!(diff < 1e-12 * before.abs().max(1.0), "{name}");
+            // the impact is dissipative
+            assert!(d.kinetic_energy(MODE, &xp) < d.kinetic_energy(MODE, &x));
+        }
+    }
+}
+
+#[test]
+fn a_bad_description_names_the_field() {
+    let good = straight_legged(&PlanarParams::compass_goswami(0.05)).unwrap();
+    assert!(DescribedWalker::new(good.clone()).is_ok());
+    let expect = |d: Description, field: &str| {
+        let e = DescribedWalker::new(d).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("{field}:")), "{field}: got {e}");
+    };
+    let mut d = good.clone();
+    d.bodies[1].mass = -1.0;
+    expect(d, "bodies[1].mass");
+    let mut d = good.clone();
+    d.bodies[1].parent = Some("pelvis".into());
+    expect(d, "bodies[1].parent");
+    let mut d = good.clone();
+    d.bodies[0].joint = d.bodies[1].joint.clone();
+    expect(d, "bodies[0].joint");
+    let mut d = good.clone();
+    d.contacts[1].radius = f64::NAN;
+    expect(d, "contacts[1].radius");
+    let mut d = good.clone();
+    d.contacts[1].centre = "hip".into();
+    expect(d, "contacts[1].centre");
+    let mut d = good.clone();
+    d.stance = "swing foot".into();
+    expect(d, "stance");
+    let mut d = good.clone();
+    d.modes[0].guards[1].kind = GuardKind::PointHeight {
+        point: "knee".into(),
+    };
+    expect(d, "modes[0].guards[1].kind.point");
+    let mut d = good.clone();
+    d.modes[0].guards[0].accept[1].of = "toe".into();
+    expect(d, "modes[0].guards[0].accept[1].of");
+    let mut d = good.clone();
+    d.impacts[0].contact = "stance foot".into();
+    expect(d, "impacts[0].contact");
+    let mut d = good.clone();
+    d.swap[1].from = "swing leg".into();
+    expect(d, "swap[1].from");
+    let mut d = good.clone();
+    d.swap[0].sign = 0.5;
+    expect(d, "swap[0].sign");
+    let mut d = good.clone();
+    d.section.removes = "stance leg".into();
+    expect(d, "section.removes");
+    let mut d = good.clone();
+    d.initial_mode = "double support".into();
+    expect(d, "initial_mode");
+    let mut d = good.clone();
+    d.slope = 2.0;
+    expect(d, "slope");
+    let mut d = good.clone();
+    d.modes[0].held.push(_core::description::HeldJoint {
+        joint: "swing leg".into(),
+        angle: 0.0,
+    });
+    expect(d, "modes[0].held");
+    // capacity: more bodies than the state can hold
+    let mut d = good.clone();
+    for k in 0..5 {
+        let mut b = d.bodies[1].clone();
+        b.name = format!("extra {k}");
+        d.bodies.push(b);
+    }
+    let e = DescribedWalker::new(d).unwrap_err().to_string();
+    assert!(e.starts_with("bodies:") && e.contains("at most"), "{e}");
+    // kneed walkers are not described yet
+    let e = straight_legged(&PlanarParams::mcgeer_kneed(0.0))
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("shank:"), "{e}");
+}
