@@ -380,3 +380,154 @@ fn a_bad_description_names_the_field() {
         .to_string();
     assert!(e.starts_with("shank:"), "{e}");
 }
+
+/// Walkers the hand-written models do not have: the straight-legged walker
+/// with a sprung torso on the stance leg's hip (3 bodies; the closed form
+/// still compiles) and with two arms hung from the torso's shoulder (5
+/// bodies, the most a description may have; the recursive passes).
+fn beyond_planar(arms: bool) -> DescribedWalker {
+    use _core::description::{BodySpec, JointSpec, PointSpec, SwapEntry};
+    let p = PlanarParams {
+        foot_radius: 0.2,
+        foot_offset: 0.01,
+        ..PlanarParams::compass_goswami(0.04)
+    };
+    let mut d = straight_legged(&p).unwrap();
+    let hip = d.points[1].local;
+    let body =
+        |name: &str, parent: &str, at: [f64; 3], k: f64, mass: f64, com: [f64; 3]| BodySpec {
+            name: name.into(),
+            parent: Some(parent.into()),
+            joint: Some(JointSpec {
+                origin: at,
+                stiffness: k,
+                damping: 0.0,
+            }),
+            mass,
+            gyration: 0.15,
+            com,
+            point_masses: Vec::new(),
+        };
+    d.bodies.push(body(
+        "torso",
+        "stance leg",
+        hip,
+        40.0,
+        3.0,
+        [0.02, 0.0, 0.3],
+    ));
+    d.points.push(PointSpec {
+        name: "shoulder".into(),
+        body: "torso".into(),
+        local: [0.0, 0.0, 0.5],
+    });
+    let keep = |name: &str| SwapEntry {
+        from: name.into(),
+        sign: 1.0,
+    };
+    d.swap.push(keep("torso"));
+    if arms {
+        for name in ["arm a", "arm b"] {
+            d.bodies.push(body(
+                name,
+                "torso",
+                [0.0, 0.0, 0.5],
+                2.0,
+                0.5,
+                [0.0, 0.0, -0.3],
+            ));
+        }
+        // the arms swing with the legs: they swap too
+        d.swap.push(keep("arm b"));
+        d.swap.push(keep("arm a"));
+    }
+    DescribedWalker::new(d).unwrap()
+}
+
+#[test]
+fn walkers_beyond_the_planar_walker_run_from_their_description() {
+    for arms in [false, true] {
+        let w = beyond_planar(arms);
+        let n = w.dim();
+        assert_eq!(w.has_closed_form(), !arms);
+        let mut x = vec![-0.25, 0.3, 0.05, 0.1, -0.2, -1.1, -0.2, 0.3, 0.5, -0.4];
+        x.truncate(n / 2);
+        x.extend_from_slice(&[-1.1, -0.2, 0.3, 0.5, -0.4][..n / 2]);
+        // recursive passes and closed form
+        let (a, b) = w.accelerations_both(&x);
+        if let Some(b) = b {
+            check(&format!("arms {arms}: closed form"), &a, &b, 1e-12);
+        }
+        // exact Jacobians against central differences
+        let mut j = vec![0.0; n * n];
+        w.rhs_jacobian(MODE, &x, &mut j);
+        common::fd_check(|s, o| w.rhs(MODE, s, o), &j, &x, n, 1e-6);
+        // the swing foot on the ground, then the impact
+        let mut z: Vec<f64> = x.clone();
+        z.remove(1);
+        let mut xs = vec![0.0; n];
+        w.lift(&z, &mut xs);
+        assert!(w.guard(MODE, HEELSTRIKE, &xs).abs() < 1e-14);
+        let mut zz = vec![0.0; n - 1];
+        w.project(&xs, &mut zz);
+        check(&format!("arms {arms}: project(lift)"), &zz, &z, 1e-15);
+        let mut lj = vec![0.0; n * (n - 1)];
+        w.lift_jacobian(&z, &mut lj);
+        let h = 1e-6;
+        for c in 0..n - 1 {
+            let (mut zp, mut zm) = (z.clone(), z.clone());
+            zp[c] += h;
+            zm[c] -= h;
+            let (mut xp, mut xm) = (vec![0.0; n], vec![0.0; n]);
+            w.lift(&zp, &mut xp);
+            w.lift(&zm, &mut xm);
+            for r in 0..n {
+                let fd = (xp[r] - xm[r]) / (2.0 * h);
+                assert!((fd - lj[r * (n - 1) + c]).abs() < 1e-7, "lift J[{r},{c}]");
+            }
+        }
+        let mut g = vec![0.0; n];
+        w.guard_gradient(MODE, HEELSTRIKE, &xs, &mut g);
+        common::fd_check(
+            |s, o| {
+                o.fill(0.0);
+                o[0] = w.guard(MODE, HEELSTRIKE, s);
+            },
+            &{
+                let mut m = vec![0.0; n * n];
+                m[..n].copy_from_slice(&g);
+                m
+            },
+            &xs,
+            n,
+            1e-7,
+        );
+        w.reset_jacobian(MODE, HEELSTRIKE, &xs, &mut j);
+        common::fd_check(|s, o| w.reset(MODE, HEELSTRIKE, s, o), &j, &xs, n, 1e-6);
+        let mut xp = vec![0.0; n];
+        w.reset(MODE, HEELSTRIKE, &xs, &mut xp);
+        let before = w.angular_momentum(&xs, w.contact_point(&xs, "swing foot").unwrap());
+        let after = w.angular_momentum(&xp, w.contact_point(&xp, "stance foot").unwrap());
+        println!("arms {arms}: angular momentum through the impact {before} -> {after}");
+        assert!((before - after).abs() < 1e-12 * before.abs().max(1.0));
+        // energy: dE/dt = 0 along the vector field (springs, no dampers)
+        let mut f = vec![0.0; n];
+        w.rhs(MODE, &x, &mut f);
+        let at = |s: f64| {
+            let y: Vec<f64> = x.iter().zip(&f).map(|(a, b)| a + s * b).collect();
+            w.energy(MODE, &y)
+        };
+        let rate = (at(1e-5) - at(-1e-5)) / 2e-5;
+        assert!(rate.abs() < 1e-7, "arms {arms}: energy rate {rate:e}");
+        // and a stride with its Jacobian runs (walking or falling)
+        let o = StrideOptions {
+            jacobian: true,
+            ..Default::default()
+        };
+        let r = stride(&w, &xs, &o).unwrap();
+        println!("arms {arms}: stride {:?} after {}", r.status, r.period);
+        if r.status == Status::Ok {
+            assert_eq!(r.jacobian.unwrap().len(), n * n);
+        }
+    }
+}

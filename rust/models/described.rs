@@ -330,12 +330,23 @@ impl DescribedWalker {
 
     /// Accelerations at state `x`; false if the mass matrix is singular.
     fn accelerations<T: Real + Send + Sync + 'static>(&self, x: &[T], qdd: &mut [T]) -> bool {
+        self.accelerations_by(self.closed.as_ref(), x, qdd)
+    }
+
+    /// Accelerations from the closed form `closed`, or (None) from the
+    /// recursive passes.
+    fn accelerations_by<T: Real + Send + Sync + 'static>(
+        &self,
+        closed: Option<&PlanarClosedForm>,
+        x: &[T],
+        qdd: &mut [T],
+    ) -> bool {
         let n = self.n;
         let zero = T::cst(0.0);
         let mut m = [zero; MAX_VARS * MAX_VARS];
         let mut h = [zero; MAX_VARS];
         let (q, qd) = (&x[..n], &x[n..2 * n]);
-        match &self.closed {
+        match closed {
             Some(cf) => match n {
                 2 => cf.equations_of_motion::<T, 2>(q, qd, self.g_vec, &mut m, &mut h),
                 3 => cf.equations_of_motion::<T, 3>(q, qd, self.g_vec, &mut m, &mut h),
@@ -360,6 +371,25 @@ impl DescribedWalker {
             3 => solve3(&m[..9], qdd),
             _ => solve(&mut m[..n * n], qdd, n, 1),
         }
+    }
+
+    /// Accelerations at state `x` by the recursive passes and from the
+    /// closed form (None if the description compiles to none), for the
+    /// agreement test.
+    pub fn accelerations_both(&self, x: &[f64]) -> (Vec<f64>, Option<Vec<f64>>) {
+        let n = self.n;
+        let mut a = vec![f64::NAN; n];
+        if !self.accelerations_by(None, x, &mut a) {
+            a.fill(f64::NAN);
+        }
+        let b = self.closed.as_ref().map(|cf| {
+            let mut b = vec![f64::NAN; n];
+            if !self.accelerations_by(Some(cf), x, &mut b) {
+                b.fill(f64::NAN);
+            }
+            b
+        });
+        (a, b)
     }
 
     fn rhs_generic<T: Real + Send + Sync + 'static>(&self, x: &[T], dx: &mut [T]) {
