@@ -516,6 +516,19 @@ impl Description {
             }
             swap.push((from, e.sign));
         }
+        // an impact that swaps the legs pivots on the body the swap makes the root
+        for (i, m) in self.impacts.iter().enumerate() {
+            let c = find(&contact_names, &m.contact, "impacts", "contact")?;
+            if m.swap_legs && contacts[c].0 != swap[0].0 {
+                return Err(CoreError::invalid(
+                    format!("impacts[{i}].contact"),
+                    format!(
+                        "{:?} is on {:?}, but the leg swap makes {:?} the new stance body",
+                        m.contact, self.contacts[c].body, self.swap[0].from
+                    ),
+                ));
+            }
+        }
         // section
         let sc = find(
             &contact_names,
@@ -539,6 +552,20 @@ impl Description {
             return Err(CoreError::invalid(
                 "section.removes",
                 "the stance angle stays a section coordinate; name the swing body",
+            ));
+        }
+        // the section contact must move with the removed angle
+        let mut b = contacts[sc].0;
+        while b != removes && b != 0 {
+            b = parents[b];
+        }
+        if b != removes {
+            return Err(CoreError::invalid(
+                "section.removes",
+                format!(
+                    "contact {:?} is not carried by body {:?}: its height does not fix that angle",
+                    self.section.contact, self.section.removes
+                ),
             ));
         }
         Ok(Resolved {

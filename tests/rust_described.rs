@@ -354,6 +354,26 @@ fn a_bad_description_names_the_field() {
     d.section.removes = "stance leg".into();
     expect(d, "section.removes");
     let mut d = good.clone();
+    d.section.contact = "stance foot".into();
+    expect(d, "section.contact");
+    let mut d = good.clone();
+    d.contacts.push(_core::description::ContactSpec {
+        name: "heel".into(),
+        body: "stance leg".into(),
+        centre: "hip".into(),
+        radius: 0.0,
+    });
+    d.section.contact = "heel".into();
+    let heel = d.clone();
+    expect(d, "section.removes");
+    let mut d = heel;
+    d.section.contact = "swing foot".into();
+    d.impacts[0].contact = "heel".into();
+    expect(d, "impacts[0].contact");
+    let mut d = good.clone();
+    d.contacts[0].radius = 0.1;
+    expect(d, "impacts[0].contact");
+    let mut d = good.clone();
     d.initial_mode = "double support".into();
     expect(d, "initial_mode");
     let mut d = good.clone();
