@@ -244,6 +244,30 @@ fn whole_strides_agree() {
             b.period_gradient.as_ref().unwrap(),
             1e-10,
         );
+        // and from the described walker's own lift (Newton on the swing
+        // foot's height) of the same section coordinates
+        let mut xd = [0.0; 4];
+        d.lift(&gait, &mut xd);
+        let c = stride(&d, &xd, &o).unwrap();
+        assert_eq!(c.status, Status::Ok, "{name}");
+        check(
+            &format!("{name}: stride from its own lift"),
+            &a.state,
+            &c.state,
+            1e-12,
+        );
+        check(
+            &format!("{name}: period from its own lift"),
+            &[a.period],
+            &[c.period],
+            1e-12,
+        );
+        check(
+            &format!("{name}: stride jacobian from its own lift"),
+            a.jacobian.as_ref().unwrap(),
+            c.jacobian.as_ref().unwrap(),
+            1e-10,
+        );
     }
 }
 
