@@ -106,6 +106,10 @@ pub trait HybridModel: Send + Sync {
     }
     /// Number of independent coordinates on the Poincare section.
     fn section_dim(&self) -> usize;
+    /// Number of modes (continuous phases); modes are `0..modes()`.
+    fn modes(&self) -> usize {
+        1
+    }
     /// Mode in which a stride starts from section state `x`.
     fn initial_mode(&self, _x: &[f64]) -> usize {
         0
@@ -186,6 +190,15 @@ fn identity(jac: &mut [f64], n: usize) {
     }
 }
 
+/// Most f64 entries a recorded trajectory may hold (rows of the state, its
+/// time and mode); [`simulate`] checks its bound before it starts.
+pub const MAX_SAMPLES: usize = crate::sweep::MAX_ENTRIES;
+
+/// The range the integration tolerances must lie in.
+pub const TOL_MIN: f64 = 1e-15;
+/// At 1e-2 the simplest walker's stable gait already scuffs (a "fell").
+pub const TOL_MAX: f64 = 1e-3;
+
 /// Options of one stride.
 #[derive(Clone, Copy, Debug)]
 pub struct StrideOptions {
@@ -223,11 +236,15 @@ impl StrideOptions {
                 ));
             }
         }
-        if self.rtol < 1e-15 {
-            return Err(CoreError::invalid(
-                "rtol",
-                format!("must be at least 1e-15, got {}", self.rtol),
-            ));
+        // tighter than double precision cannot be met; looser than 1e-3
+        // makes a stride (and so "stable" or "fell") meaningless
+        for (name, v) in [("rtol", self.rtol), ("atol", self.atol)] {
+            if !(TOL_MIN..=TOL_MAX).contains(&v) {
+                return Err(CoreError::invalid(
+                    name,
+                    format!("must be between {TOL_MIN:e} and {TOL_MAX:e}, got {v:e}"),
+                ));
+            }
         }
         if let Some(t) = self.t_max
             && !(t.is_finite() && t > 0.0)
@@ -471,6 +488,9 @@ pub fn stride_with(
         let event = loop {
             if crate::cancel::requested() {
                 return Err(CoreError::Cancelled);
+            }
+            if opts.record && out.times.len() > MAX_SAMPLES / (n + 2) {
+                return Err(walk::too_many_samples(out.times.len()));
             }
             stepper.step(&mut f)?;
             events::crossings(

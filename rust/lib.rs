@@ -11,6 +11,7 @@ pub mod hybrid;
 pub mod integrator;
 pub mod models;
 pub mod multibody;
+pub mod pool;
 pub mod sweep;
 pub mod tableau;
 pub mod trig;

@@ -91,6 +91,9 @@ pub fn chunk(
     let n = first.state_dim();
     let mut ws = Workspace::new(*first, opts);
     for (i, m) in models.iter().enumerate() {
+        if crate::cancel::requested() {
+            break;
+        }
         let start = match out.last() {
             Some(o) if o.fell_at.is_none() => o.last.clone(),
             _ => starts[i * n..(i + 1) * n].to_vec(),
@@ -98,6 +101,35 @@ pub fn chunk(
         out.push(orbit(&mut ws, *m, &start, transient, keep, opts));
     }
     out
+}
+
+/// Most f64 entries one result may hold (2 GiB).
+pub const MAX_ENTRIES: usize = 1 << 28;
+
+/// Check that a result of `dims` (multiplied) f64 entries fits in
+/// [`MAX_ENTRIES`], before anything is allocated; the error names `name`
+/// and the size it would need.
+pub fn check_size(name: &str, dims: &[usize]) -> Result<usize, CoreError> {
+    let shape = dims
+        .iter()
+        .map(|d| d.to_string())
+        .collect::<Vec<_>>()
+        .join(" x ");
+    let entries = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d));
+    match entries {
+        Some(e) if e <= MAX_ENTRIES => Ok(e),
+        _ => {
+            let bytes = dims.iter().map(|&d| d as f64).product::<f64>() * 8.0;
+            Err(CoreError::invalid(
+                name,
+                format!(
+                    "the result ({shape} numbers) would need {:.1} GB, more than the {} GB limit",
+                    bytes / 1e9,
+                    MAX_ENTRIES * 8 / 1_000_000_000
+                ),
+            ))
+        }
+    }
 }
 
 /// The whole sweep: chunks of `chunk_len` consecutive values run in parallel.
@@ -136,11 +168,15 @@ pub fn bifurcation_sweep(
     for row in starts.chunks(n) {
         check_state(*first, row, "x0")?;
     }
-    let chunks: Vec<Vec<Orbit>> = models
-        .par_chunks(chunk_len)
-        .zip(starts.par_chunks(chunk_len * n))
-        .map(|(c, s)| chunk(c, s, transient, keep, opts))
-        .collect();
+    check_size("keep", &[models.len(), keep, n])?;
+    let chunks: Vec<Vec<Orbit>> = crate::pool::install(|| {
+        models
+            .par_chunks(chunk_len)
+            .zip(starts.par_chunks(chunk_len * n))
+            .map(|(c, s)| chunk(c, s, transient, keep, opts))
+            .collect()
+    })
+    .map_err(CoreError::Numerical)?;
     if crate::cancel::requested() {
         return Err(CoreError::Cancelled);
     }
@@ -174,6 +210,22 @@ mod tests {
         for (p, q) in a.iter().zip(b.iter()) {
             for (x, y) in p.points.iter().zip(q.points.iter()) {
                 assert!((x - y).abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn a_result_too_big_is_refused_before_allocating() {
+        let m = RimlessWheel::new(0.05, 0.3).unwrap();
+        let refs: Vec<&dyn HybridModel> = vec![&m];
+        let opts = StrideOptions::default();
+        for keep in [1usize << 40, 1 << 62, usize::MAX] {
+            match bifurcation_sweep(&refs, &[0.3, -1.0], 0, keep, 1, &opts) {
+                Err(CoreError::InvalidArgument { name, reason }) => {
+                    assert_eq!(name, "keep");
+                    assert!(reason.contains("GB"), "{reason}");
+                }
+                other => panic!("{other:?}"),
             }
         }
     }

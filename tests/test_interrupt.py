@@ -27,6 +27,8 @@ CHILD = textwrap.dedent(
     signal.signal(signal.SIGINT, on_sigint)
     walker = pw.Simplest(slope=0.009)
     gait = pw.find_gait(walker, "long")
+    level = pw.Simplest(slope=0.0)
+    swinging = [0.0, 0.0, 0.5, 0.0]
     calls = {
         "strides": lambda: walker.strides(np.tile(gait.state, (400_000, 1))),
         "bifurcation_diagram": lambda: pw.bifurcation_diagram(
@@ -38,6 +40,12 @@ CHILD = textwrap.dedent(
         "continuation": lambda: pw.continuation(
             walker, gait, "slope", stop=1e-7, max_points=10**6, max_step=1e-7
         ),
+        # on level ground, upright and still, the swing leg swings for ever:
+        # a stride that lasts until t_max (calls with few strides once took
+        # a path that never looked at signals)
+        "simulate": lambda: level.simulate(swinging, steps=1, t_max=1e9, dt=1e3),
+        "strides_few_rows": lambda: level.strides([swinging] * 3, t_max=1e9),
+        "stride": lambda: level.stride(swinging, t_max=1e9),
     }
     print("started", flush=True)
     try:
@@ -51,7 +59,16 @@ CHILD = textwrap.dedent(
 
 
 @pytest.mark.parametrize(
-    "call", ["strides", "bifurcation_diagram", "poincare_section", "continuation"]
+    "call",
+    [
+        "strides",
+        "bifurcation_diagram",
+        "poincare_section",
+        "continuation",
+        "simulate",
+        "strides_few_rows",
+        "stride",
+    ],
 )
 def test_ctrl_c_stops_a_long_call_within_half_a_second(call):
     p = subprocess.Popen(
@@ -65,7 +82,12 @@ def test_ctrl_c_stops_a_long_call_within_half_a_second(call):
     assert line.strip() == "started", line + (p.stderr.read() if p.stderr else "")
     time.sleep(1.0)  # well inside the call (each takes tens of seconds)
     p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=30)
+    try:
+        out, err = p.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        p.communicate()
+        pytest.fail(f"{call} ignored Ctrl-C")
     assert p.returncode == 0, err
     words = out.split()
     assert words[0] == "interrupted", out + err

@@ -188,6 +188,7 @@ def bifurcation_diagram(
     if chunk_len is None:
         chunk_len = max(1, math.ceil(vals.size / DEFAULT_CHUNKS))
     chunk_len = v.positive_int(chunk_len, "chunk_len")
+    v.check_size("keep", vals.size, keep, model.dim)
     for p in vals:
         try:
             model_at(model, param, float(p))
@@ -276,6 +277,10 @@ class Basin(Result):
             f"converged={self.fraction('converged'):.3f}, fell={self.fraction('fell'):.3f}, "
             f"undecided={self.fraction('undecided'):.3f})"
         )
+
+
+#: Most strides a basin cell may take (its stride counts are int32).
+MAX_BASIN_STRIDES = 10**6
 
 
 def _basin_chunk(
@@ -368,18 +373,26 @@ def basin(
     if ranges is None or len(ranges) != 2:
         raise ValueError(f"ranges: must be two (low, high) pairs, got {ranges!r}")
     (xa, xb), (ya, yb) = finite_range(ranges[0], "ranges"), finite_range(ranges[1], "ranges")
-    if isinstance(resolution, (int, np.integer)) and not isinstance(resolution, bool):
+    if isinstance(resolution, (int, np.integer)) and not isinstance(resolution, (bool, np.bool_)):
         nx = ny = int(resolution)
     else:
         try:
-            nx, ny = (int(resolution[0]), int(resolution[1]))
-        except (TypeError, ValueError, IndexError):
+            pair = tuple(resolution)
+        except TypeError:
+            pair = ()
+        if len(pair) != 2 or not all(
+            isinstance(n, (int, np.integer)) and not isinstance(n, (bool, np.bool_)) for n in pair
+        ):
             raise ValueError(
-                f"resolution: must be an integer or a pair, got {resolution!r}"
-            ) from None
+                f"resolution: must be an integer or a pair of integers (nx, ny), got {resolution!r}"
+            )
+        nx, ny = int(pair[0]), int(pair[1])
     if nx < 1 or ny < 1:
         raise ValueError(f"resolution: the grid is empty ({nx} x {ny})")
+    v.check_size("resolution", ny, nx, model.dim)
     max_strides = v.positive_int(max_strides, "max_strides")
+    if max_strides > MAX_BASIN_STRIDES:
+        raise ValueError(f"max_strides: must be at most {MAX_BASIN_STRIDES}, got {max_strides}")
     tol = v.tolerance(tol, "tol")
     chunks = v.positive_int(chunks, "chunks")
     xs = np.linspace(xa, xb, nx)

@@ -57,6 +57,7 @@ def poincare_section(
     n = v.positive_int(n, "n")
     if isinstance(transient, bool) or not isinstance(transient, (int, np.integer)) or transient < 0:
         raise ValueError(f"transient: must be a non-negative integer, got {transient!r}")
+    v.check_size("n", n, model.dim)
     pts, fell, reasons = orbit_sweep(
         [model],
         x0[None, :],

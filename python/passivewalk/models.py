@@ -29,9 +29,14 @@ class Model:
     def params(self) -> dict[str, Any]:
         return dict(self._params)
 
+    #: Attributes ``__init__`` takes besides ``_params`` (kept by pickling).
+    _extras: tuple[str, ...] = ()
+
     def __reduce__(self) -> tuple[Any, ...]:
         # the engine does not pickle; rebuild the model from its parameters
-        return (_rebuild, (type(self), self.params))
+        # and every other argument __init__ took (reference gait, source)
+        extras = {k: getattr(self, k) for k in self._extras}
+        return (_rebuild, (type(self), self.params, extras))
 
     def to_toml(self) -> str:
         """This walker as a TOML model file; ``passivewalk.load_model`` reads it back."""
@@ -100,6 +105,8 @@ class Model:
         # (ValueError naming the argument). A float64 array and float
         # tolerances go straight to it; anything else is converted and
         # checked here first.
+        if type(jacobian) is not bool:
+            jacobian = v.boolean(jacobian, "jacobian")
         if not (type(x) is np.ndarray and type(rtol) is float and type(atol) is float):
             x = v.as_vector_unchecked(x, "x")
             rtol, atol = v.tolerance(rtol, "rtol"), v.tolerance(atol, "atol")
@@ -128,6 +135,8 @@ class Model:
         X = v.as_matrix(X, "X", self.dim)
         if threads is not None:
             threads = v.positive_int(threads, "threads")
+            if threads >= 2**32:  # the engine says how many it allows
+                raise ValueError(f"threads: far more than this machine's cores, got {threads}")
         r = self._engine.strides(
             X, v.tolerance(rtol, "rtol"), v.tolerance(atol, "atol"), t_max, method, threads
         )
@@ -148,6 +157,7 @@ class Model:
         ``dt`` when dt > 0, otherwise every accepted integrator step)."""
         x = v.as_vector(x, "x", self.dim)
         steps = v.positive_int(steps, "steps")
+        v.check_size("steps", steps, self.internal_dim + 2)
         w = self._engine.simulate(
             x,
             steps,
@@ -188,15 +198,15 @@ class Model:
     def energy(self, x: Any, mode: int = 0) -> float:
         """Total mechanical energy at state ``x`` (section or internal state),
         potential measured from the stance contact point."""
-        return float(self._engine.energy(self.internal_state(x), mode))
+        return float(self._engine.energy(self.internal_state(x), v.mode(mode)))
 
     def kinetic_energy(self, x: Any, mode: int = 0) -> float:
         """Kinetic energy at state ``x`` (section or internal state)."""
-        return float(self._engine.kinetic_energy(self.internal_state(x), mode))
+        return float(self._engine.kinetic_energy(self.internal_state(x), v.mode(mode)))
 
     def rhs(self, x: Any, mode: int = 0) -> FloatArray:
         """The vector field at internal state ``x`` in ``mode``."""
-        return np.asarray(self._engine.rhs(v.as_vector(x, "x", self.internal_dim), mode))
+        return np.asarray(self._engine.rhs(v.as_vector(x, "x", self.internal_dim), v.mode(mode)))
 
     def guess(self, gait: str = "long") -> FloatArray:
         raise NotImplementedError
@@ -226,8 +236,10 @@ class Model:
         return 0.0
 
 
-def _rebuild(cls: type[Model], params: dict[str, float]) -> Model:
-    return cls(**params)
+def _rebuild(
+    cls: type[Model], params: dict[str, Any], extras: dict[str, Any] | None = None
+) -> Model:
+    return cls(**params, **(extras or {}))
 
 
 class Simplest(Model):

@@ -44,7 +44,7 @@ class Segment:
 
     def __post_init__(self) -> None:
         for name in ("mass", "gyration", "length", "com", "com_offset"):
-            v.finite(getattr(self, name), name)
+            object.__setattr__(self, name, v.finite(getattr(self, name), name))
         v.non_negative(self.mass, "mass")
         v.non_negative(self.gyration, "gyration")
         v.positive(self.length, "length")
@@ -101,6 +101,7 @@ class Walker2D(Model):
     """
 
     _STATE_NAMES = ("q_stance", "q_swing", "rate_stance", "rate_swing")
+    _extras = ("reference_gait", "source")
     _SECTION_NAMES = ("q_stance", "rate_stance", "rate_swing")
 
     def __init__(
@@ -138,12 +139,16 @@ class Walker2D(Model):
             "gravity": v.positive(gravity, "gravity"),
             "hip_stiffness": v.non_negative(hip_stiffness, "hip_stiffness"),
             "hip_damping": v.non_negative(hip_damping, "hip_damping"),
-            "lock_knees": bool(lock_knees),
-            "release_swing_knee": bool(release_swing_knee),
+            "lock_knees": v.boolean(lock_knees, "lock_knees"),
+            "release_swing_knee": v.boolean(release_swing_knee, "release_swing_knee"),
         }
         self.reference_gait = (
-            None if reference_gait is None else tuple(float(x) for x in reference_gait)
+            None
+            if reference_gait is None
+            else tuple(v.finite(x, "reference_gait") for x in reference_gait)
         )
+        if not isinstance(source, str):
+            raise ValueError(f"source: must be a string, got {source!r}")
         self.source = source
         self._engine = _core.Engine.planar(
             s,
@@ -638,7 +643,7 @@ class Walker2D(Model):
     ) -> tuple[float, float, float, float]:
         """(swing foot height, swing foot ahead of the stance foot, stance knee
         locking torque, swing knee stop torque) at an internal state in ``mode``."""
-        return tuple(self._engine.monitors(self.internal_state(x), int(mode)))  # type: ignore[return-value]
+        return tuple(self._engine.monitors(self.internal_state(x), v.mode(mode)))  # type: ignore[return-value]
 
     def heelstrike_report(self, before_impact: Any) -> HeelstrikeReport:
         """Impulses and energies of the heelstrike from a pre-impact state."""

@@ -113,10 +113,10 @@ class Leg3D:
 
     def __post_init__(self) -> None:
         for name in ("mass", "length", "com", "com_forward", "com_outward"):
-            v.finite(getattr(self, name), name)
+            object.__setattr__(self, name, v.finite(getattr(self, name), name))
         v.non_negative(self.mass, "mass")
         v.positive(self.length, "length")
-        r = tuple(float(x) for x in self.radii)
+        r = tuple(v.finite(x, "radii") for x in self.radii)
         if len(r) != 3:
             raise ValueError(f"radii: must have 3 entries, got {len(r)}")
         for x in r:
@@ -216,6 +216,7 @@ class Walker3D(Model):
     """
 
     state_names = STATE_NAMES
+    _extras = ("reference_gait", "source")
     section_names = tuple(n for n in STATE_NAMES if n != "pitch_swing")
 
     def __init__(
@@ -248,8 +249,12 @@ class Walker3D(Model):
             "gravity": v.positive(gravity, "gravity"),
         }
         self.reference_gait = (
-            None if reference_gait is None else tuple(float(x) for x in reference_gait)
+            None
+            if reference_gait is None
+            else tuple(v.finite(x, "reference_gait") for x in reference_gait)
         )
+        if not isinstance(source, str):
+            raise ValueError(f"source: must be a string, got {source!r}")
         self.source = source
         inertia = leg.inertia_matrix().reshape(-1)
         self._engine = _core.Engine.walker3d(

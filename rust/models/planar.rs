@@ -991,6 +991,9 @@ impl HybridModel for PlanarWalker {
             jac[i * n + j] = 1.0;
         }
     }
+    fn modes(&self) -> usize {
+        3
+    }
     fn initial_mode(&self, x: &[f64]) -> usize {
         if !self.kneed || self.p.lock_knees {
             return LOCKED;

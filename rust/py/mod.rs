@@ -39,28 +39,38 @@ fn to_py(e: CoreError) -> PyErr {
 /// KeyboardInterrupt), the engine is asked to stop ([`crate::cancel`]),
 /// the worker is waited for (it stops within one integrator step) and the
 /// handler's exception is raised. Panics become EngineError.
-/// `quick` work (a few strides) runs on this thread with the GIL released,
-/// saving the thread start.
+/// `quick` work (one stride bounded by the model's own t_max) runs on this
+/// thread with the GIL released, saving the thread start.
 pub(crate) fn cancellable<T: Send>(
     py: Python<'_>,
     quick: bool,
     work: impl FnOnce() -> Result<T, CoreError> + Send,
 ) -> PyResult<T> {
-    use std::time::{Duration, Instant};
+    use std::sync::{Condvar, Mutex};
+    use std::time::Duration;
     if quick {
         return py.detach(|| shielded(work));
     }
+    let done = (Mutex::new(false), Condvar::new());
+    let sig = &done;
     std::thread::scope(|scope| {
-        let handle = scope.spawn(|| shielded(work));
+        let handle = scope.spawn(move || {
+            let r = shielded(work);
+            *sig.0.lock().unwrap_or_else(|e| e.into_inner()) = true;
+            sig.1.notify_all();
+            r
+        });
         loop {
+            // wakes as soon as the worker is done
             let finished = py.detach(|| {
-                let t0 = Instant::now();
-                while !handle.is_finished() && t0.elapsed() < Duration::from_millis(50) {
-                    std::thread::sleep(Duration::from_millis(1));
-                }
-                handle.is_finished()
+                let g = sig.0.lock().unwrap_or_else(|e| e.into_inner());
+                let (g, _) = sig
+                    .1
+                    .wait_timeout_while(g, Duration::from_millis(50), |d| !*d)
+                    .unwrap_or_else(|e| e.into_inner());
+                *g
             });
-            if finished {
+            if finished || handle.is_finished() {
                 break;
             }
             if let Err(e) = py.check_signals() {
@@ -195,6 +205,19 @@ fn segment(t: (f64, f64, f64, f64, f64)) -> Segment {
 }
 
 impl Engine {
+    /// A checked mode of this model.
+    fn mode(&self, mode: usize) -> PyResult<usize> {
+        let m = self.model().modes();
+        if mode >= m {
+            return Err(PyValueError::new_err(format!(
+                "mode: must be an integer in 0..{} for the {} model, got {mode}",
+                m - 1,
+                self.name
+            )));
+        }
+        Ok(mode)
+    }
+
     /// The model as a hybrid system.
     pub(crate) fn model(&self) -> &dyn HybridModel {
         match &self.family {
@@ -464,6 +487,7 @@ impl Engine {
         x: PyReadonlyArray1<'_, f64>,
         mode: usize,
     ) -> PyResult<(f64, f64, f64, f64)> {
+        let mode = self.mode(mode)?;
         let (w, x) = self.planar_state(&x)?;
         let (_, c1, c2) = w.points(x);
         let height = w.guard(mode, crate::models::planar::HEELSTRIKE, x);
@@ -544,7 +568,9 @@ impl Engine {
         // any float64 1-D array, contiguous or not
         let x0 = x.as_array().to_vec();
         let model = self.model();
-        let r = py.detach(|| shielded(|| hybrid::stride(model, &x0, &opts)))?;
+        // a stride stops at the model's t_max; a longer one answers Ctrl-C
+        let quick = t_max.is_none_or(|t| t <= model.default_t_max());
+        let r = cancellable(py, quick, || hybrid::stride(model, &x0, &opts))?;
         let n = model.state_dim();
         let jacobian = match r.jacobian {
             Some(j) => Some(
@@ -601,22 +627,15 @@ impl Engine {
             .as_slice()
             .map_err(|_| PyValueError::new_err("X: must be a C-contiguous float64 array"))?
             .to_vec();
-        if let Some(t) = threads
-            && t == 0
-        {
-            return Err(PyValueError::new_err("threads: must be at least 1"));
-        }
+        let pool = match threads {
+            Some(t) => Some(crate::pool::sized(t).map_err(to_py)?),
+            None => None,
+        };
         let model = self.model();
-        let results = cancellable(py, rows < 64, || {
+        let results = cancellable(py, false, || {
             let run = || hybrid::strides(model, &flat, &opts);
-            match threads {
-                Some(t) => {
-                    let pool = rayon::ThreadPoolBuilder::new()
-                        .num_threads(t)
-                        .build()
-                        .map_err(|e| CoreError::Numerical(e.to_string()))?;
-                    pool.install(run)
-                }
+            match &pool {
+                Some(p) => p.install(run),
                 None => run(),
             }
         })?;
@@ -671,9 +690,7 @@ impl Engine {
         let opts = options(rtol, atol, t_max, method, false, dt)?;
         let x0 = vector(&x, "x")?.to_vec();
         let model = self.model();
-        let w = cancellable(py, steps < 20, || {
-            hybrid::simulate(model, &x0, steps, &opts)
-        })?;
+        let w = cancellable(py, false, || hybrid::simulate(model, &x0, steps, &opts))?;
         let n = model.dim();
         let m = w.times.len();
         let ns = model.state_dim();
@@ -779,6 +796,7 @@ impl Engine {
         x: PyReadonlyArray1<'py, f64>,
         mode: usize,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        let mode = self.mode(mode)?;
         let x = state(&x, self.model().dim(), "x")?;
         let mut dx = vec![0.0; self.model().dim()];
         self.model().rhs(mode, x, &mut dx);
@@ -788,6 +806,7 @@ impl Engine {
     /// Total mechanical energy at `x`.
     #[pyo3(signature = (x, mode=0))]
     fn energy(&self, x: PyReadonlyArray1<'_, f64>, mode: usize) -> PyResult<f64> {
+        let mode = self.mode(mode)?;
         let x = state(&x, self.model().dim(), "x")?;
         Ok(self.model().energy(mode, x))
     }
@@ -795,6 +814,7 @@ impl Engine {
     /// Kinetic energy at `x`.
     #[pyo3(signature = (x, mode=0))]
     fn kinetic_energy(&self, x: PyReadonlyArray1<'_, f64>, mode: usize) -> PyResult<f64> {
+        let mode = self.mode(mode)?;
         let x = state(&x, self.model().dim(), "x")?;
         Ok(self.model().kinetic_energy(mode, x))
     }
