@@ -25,12 +25,18 @@ means.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import html
 import json
 import math
+import os
+import tempfile
+import zipfile
+import zlib
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 
@@ -101,10 +107,21 @@ def model_from_dict(d: Any) -> Model:
     if not isinstance(d, dict) or "kind" not in d:
         raise ValueError("model: a model description needs a 'kind'")
     kind = d["kind"]
-    cls = MODEL_KINDS.get(kind)
+    cls = MODEL_KINDS.get(kind) if isinstance(kind, str) else None
     if cls is None:
         raise ValueError(f"model: unknown kind {kind!r}; known: {sorted(MODEL_KINDS)}")
-    params = dict(d.get("params", {}))
+    if not isinstance(d.get("params"), dict):
+        raise ValueError(f"model: a {kind} description needs its parameters (params)")
+    if "source" in d and not isinstance(d["source"], str):
+        raise ValueError(f"model: source: must be a string, got {d['source']!r}")
+    try:
+        return _model_from_dict(cls, kind, d)
+    except (TypeError, KeyError, AttributeError, IndexError, OverflowError) as exc:
+        raise ValueError(f"model: bad description of a {kind}: {exc}") from None
+
+
+def _model_from_dict(cls: type[Model], kind: str, d: dict[str, Any]) -> Model:
+    params = dict(d["params"])
     if cls is Walker2D:
         for seg in ("thigh", "shank"):
             if isinstance(params.get(seg), dict):
@@ -127,7 +144,9 @@ def model_from_dict(d: Any) -> Model:
         if "reference_gait" in d:
             params["reference_gait"] = tuple(float(x) for x in d["reference_gait"])
         if "source" in d:
-            params["source"] = str(d["source"])
+            if not isinstance(d["source"], str):
+                raise ValueError(f"source: must be a string, got {d['source']!r}")
+            params["source"] = d["source"]
     try:
         return cls(**params)
     except TypeError as exc:
@@ -347,50 +366,119 @@ def _tuplify(x: Any) -> Any:
     return tuple(_tuplify(i) for i in x) if isinstance(x, list) else x
 
 
-def _decode(obj: Any, arrays: Any, types: dict[str, type]) -> Any:
+_DTYPE_KINDS = "biufc"
+
+
+def _decode(obj: Any, arrays: Any, types: dict[str, type], where: str = "data") -> Any:
     if isinstance(obj, list):
         # inside lists (tuples of numbers) null stands for NaN
-        return [math.nan if x is None else _decode(x, arrays, types) for x in obj]
+        return [
+            math.nan if x is None else _decode(x, arrays, types, f"{where}.{i}")
+            for i, x in enumerate(obj)
+        ]
     if not isinstance(obj, dict):
         return obj
     if "__model__" in obj:
-        return model_from_dict(obj["__model__"])
+        try:
+            return model_from_dict(obj["__model__"])
+        except ValueError as exc:
+            raise _Malformed(where, str(exc)) from None
     if "__type__" in obj:
-        cls = types.get(obj["__type__"])
+        cls = types.get(obj["__type__"]) if isinstance(obj["__type__"], str) else None
         if cls is None:
-            raise ValueError(f"path: unknown result type {obj['__type__']!r}")
+            raise _Malformed(where, f"unknown result type {obj['__type__']!r}")
         kw = {}
         for f in dataclasses.fields(cls):
             if f.name not in obj:
+                required = (
+                    f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+                )
+                if required and f.init:
+                    raise _Malformed(f.name, f"missing (a {cls.__name__} needs it)")
                 continue
-            val = _decode(obj[f.name], arrays, types)
+            val = _decode(obj[f.name], arrays, types, f.name)
             ann = str(f.type)
             if ann.startswith("tuple") and isinstance(val, list):
                 val = _tuplify(val)
             elif ann.startswith("float") and (val is None or isinstance(val, str)):
-                val = _unfloat(val)  # NaN was saved as null, infinities as strings
+                try:
+                    val = _unfloat(val)  # NaN was saved as null, infinities as strings
+                except ValueError:
+                    raise _Malformed(f.name, f"must be a number, got {val!r}") from None
+            _check_field(f, val)
             kw[f.name] = val
-        return cls(**kw)
+        try:
+            return cls(**kw)
+        except (TypeError, ValueError) as exc:
+            raise _Malformed(where, f"cannot rebuild a {cls.__name__} ({exc})") from None
     if "dtype" in obj and "shape" in obj:
+        return _decode_array(obj, arrays, where)
+    if set(obj) == {"real", "imag"}:
+        try:
+            return complex(_unfloat(obj["real"]), _unfloat(obj["imag"]))
+        except (TypeError, ValueError):
+            raise _Malformed(where, f"must be a complex number, got {obj!r}") from None
+    return {k: _decode(val, arrays, types, f"{where}.{k}") for k, val in obj.items()}
+
+
+def _check_field(f: dataclasses.Field, val: Any) -> None:  # type: ignore[type-arg]
+    """A decoded value of the plain type its field's annotation names."""
+    ann = str(f.type).replace(" ", "")
+    plain = {"float": (int, float), "int": (int,), "bool": (bool,), "str": (str,)}
+    if ann in plain:
+        ok = isinstance(val, plain[ann]) and (ann == "bool" or not isinstance(val, bool))
+        if not ok:
+            raise _Malformed(f.name, f"must be a {ann}, got {val!r}")
+    elif ann.startswith(("np.ndarray", "FloatArray", "NDArray")) and not isinstance(
+        val, np.ndarray
+    ):
+        raise _Malformed(f.name, f"must be an array, got {type(val).__name__}")
+
+
+def _decode_array(obj: dict[str, Any], arrays: Any, where: str) -> np.ndarray:
+    """An array from its description, its dtype and shape checked."""
+    try:
         dtype = np.dtype(obj["dtype"])
-        shape = tuple(obj["shape"])
-        if "npz" in obj:
-            if arrays is None:
-                raise ValueError(f"path: the array {obj['npz']!r} is missing (not an NPZ file)")
-            k = obj["npz"]
-            if dtype.kind == "c":
-                return (arrays[k + ".real"] + 1j * arrays[k + ".imag"]).astype(dtype)
-            return np.asarray(arrays[k], dtype=dtype)
+    except (TypeError, ValueError):
+        raise _Malformed(where, f"unknown dtype {obj['dtype']!r}") from None
+    if dtype.kind not in _DTYPE_KINDS:
+        raise _Malformed(where, f"dtype must be a number type, got {dtype}")
+    shape = obj["shape"]
+    if not (
+        isinstance(shape, list)
+        and all(type(n) is int and 0 <= n for n in shape)
+        and len(shape) <= 8
+    ):
+        raise _Malformed(where, f"shape must be a list of sizes, got {shape!r}")
+    shape_t = tuple(shape)
+    if "npz" in obj:
+        if arrays is None:
+            raise _Malformed(where, f"the array {obj['npz']!r} is missing (not an NPZ file)")
+        k = obj["npz"]
+        parts = [k + ".real", k + ".imag"] if dtype.kind == "c" else [k]
+        for part in parts:
+            if not isinstance(part, str) or part not in arrays:
+                raise _Malformed(where, f"the array entry {part!r} is missing")
+            a = arrays[part]
+            if a.dtype.kind not in _DTYPE_KINDS or a.shape != shape_t:
+                raise _Malformed(
+                    where, f"entry {part!r} is {a.dtype} {a.shape}, described as {dtype} {shape_t}"
+                )
+        if dtype.kind == "c":
+            return (arrays[k + ".real"] + 1j * arrays[k + ".imag"]).astype(dtype)
+        return np.asarray(arrays[k], dtype=dtype)
+    try:
         if dtype.kind == "c":
             re = np.array(_nan(obj["real"]), dtype=float)
             im = np.array(_nan(obj["imag"]), dtype=float)
-            return (re + 1j * im).astype(dtype).reshape(shape)
+            return (re + 1j * im).astype(dtype).reshape(shape_t)
         if dtype.kind == "f":
-            return np.array(_nan(obj["data"]), dtype=dtype).reshape(shape)
-        return np.array(obj["data"], dtype=dtype).reshape(shape)
-    if set(obj) == {"real", "imag"}:
-        return complex(_unfloat(obj["real"]), _unfloat(obj["imag"]))
-    return {k: _decode(val, arrays, types) for k, val in obj.items()}
+            return np.array(_nan(obj["data"]), dtype=dtype).reshape(shape_t)
+        return np.array(obj["data"], dtype=dtype).reshape(shape_t)
+    except (KeyError, TypeError, ValueError, OverflowError) as exc:
+        raise _Malformed(
+            where, f"does not hold a {dtype} array of shape {shape_t} ({exc})"
+        ) from None
 
 
 def _nan(x: Any) -> Any:
@@ -451,52 +539,167 @@ def save(obj: Any, path: Any) -> Path:
         raise ValueError(f"path: must end in .json or .npz, got {str(path)!r}")
     if suffix == ".json":
         doc = describe(obj)
-        text = json.dumps(doc, indent=1, allow_nan=False)
-        try:
-            p.write_text(text + "\n", encoding="utf-8")
-        except OSError as exc:
-            raise ValueError(f"path: cannot write {str(path)!r} ({exc.strerror})") from None
+        text = json.dumps(doc, indent=1, allow_nan=False) + "\n"
+        _write_atomically(p, lambda fh: fh.write(text.encode("utf-8")))
         return p
     arrays: dict[str, np.ndarray] = {}
     doc = describe(obj, arrays)
     meta = json.dumps(doc, allow_nan=False)
-    try:
-        with p.open("wb") as fh:
-            np.savez_compressed(fh, __meta__=np.array(meta), **arrays)  # type: ignore[arg-type]
-    except OSError as exc:
-        raise ValueError(f"path: cannot write {str(path)!r} ({exc.strerror})") from None
+    _write_atomically(
+        p,
+        lambda fh: np.savez_compressed(fh, __meta__=np.array(meta), **arrays),  # type: ignore[arg-type]
+    )
     return p
 
 
-def read_description(path: Any) -> dict[str, Any]:
-    """The JSON description in a saved result (for NPZ, without the arrays)."""
-    p = Path(path)
-    if p.suffix.lower() == ".npz":
-        with np.load(p, allow_pickle=False) as f:
-            return dict(json.loads(str(f["__meta__"])))
-    return dict(json.loads(p.read_text(encoding="utf-8")))
+def _write_atomically(p: Path, write: Callable[[IO[bytes]], Any]) -> None:
+    """Write ``p`` through ``write`` into a temporary file beside it, then
+    rename it over ``p`` (os.replace): an interrupted or failed save leaves
+    the old file as it was."""
+    directory = p.parent if str(p.parent) else Path(".")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".part", dir=directory)
+    except OSError as exc:
+        raise ValueError(f"path: cannot write {str(p)!r} ({exc.strerror})") from None
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            write(fh)
+            fh.flush()
+            os.fsync(fh.fileno())
+        if p.exists():
+            # keep the old file's permissions (mkstemp makes it 0600)
+            os.chmod(tmp, p.stat().st_mode & 0o7777)
+        else:
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, p)
+    except BaseException as exc:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise ValueError(f"path: cannot write {str(p)!r} ({exc.strerror})") from None
+        raise
 
 
-def load(path: Any) -> Any:
-    """Read a result written by ``.save(path)``: the same type, with its
-    model rebuilt from the saved parameters."""
-    p = Path(path)
+class _Malformed(Exception):
+    """A malformed field while decoding (becomes the ValueError naming the file)."""
+
+    def __init__(self, field: str, why: str) -> None:
+        super().__init__(f"{field}: {why}")
+
+
+def _read(p: Path, path: Any) -> tuple[dict[str, Any], dict[str, np.ndarray] | None]:
+    """The description and (NPZ) the arrays of a saved result; ValueError
+    naming the file for anything that is not one. Never unpickles."""
+    where = f"path: {str(path)!r}"
     if not p.is_file():
         raise ValueError(f"path: no such file {str(path)!r}")
-    types = _result_types()
     try:
         if p.suffix.lower() == ".npz":
             with np.load(p, allow_pickle=False) as f:
+                if "__meta__" not in f.files:
+                    raise ValueError("the entry __meta__ is missing")
                 doc = json.loads(str(f["__meta__"]))
                 arrays = {k: f[k] for k in f.files if k != "__meta__"}
         else:
             doc = json.loads(p.read_text(encoding="utf-8"))
             arrays = None
-    except (OSError, ValueError, KeyError) as exc:
-        raise ValueError(f"path: {str(path)!r} is not a saved passivewalk result ({exc})") from None
+    except (
+        OSError,
+        ValueError,
+        KeyError,
+        TypeError,
+        EOFError,
+        RecursionError,
+        zipfile.BadZipFile,
+        zlib.error,
+    ) as exc:
+        msg = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+        raise ValueError(f"{where} is not a saved passivewalk result ({msg})") from None
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
-        raise ValueError(f"path: {str(path)!r} is not a saved passivewalk result")
-    return _decode(doc["data"], arrays, types)
+        raise ValueError(f"{where} is not a saved passivewalk result")
+    version = doc.get("format_version")
+    if type(version) is not int:
+        raise ValueError(f"{where}: format_version: must be an integer, got {version!r}")
+    if version != FORMAT_VERSION:
+        newer = " (written by a newer passivewalk)" if version > FORMAT_VERSION else ""
+        raise ValueError(
+            f"{where}: format_version: this passivewalk reads version {FORMAT_VERSION}, "
+            f"the file is version {version}{newer}"
+        )
+    for key in ("type", "data"):
+        if key not in doc:
+            raise ValueError(f"{where}: {key}: missing")
+    return doc, arrays
+
+
+def read_description(path: Any) -> dict[str, Any]:
+    """The JSON description in a saved result (for NPZ, without the arrays)."""
+    doc, _ = _read(Path(path), path)
+    return doc
+
+
+def load(path: Any) -> Any:
+    """Read a result written by ``.save(path)``: the same type, with its
+    model rebuilt from the saved parameters.
+
+    Anything malformed (not a result, another format version, a missing or
+    mistyped field, an array of the wrong shape or dtype) raises ValueError
+    naming the file and the field. Nothing is unpickled or evaluated.
+    """
+    p = Path(path)
+    doc, arrays = _read(p, path)
+    types = _result_types()
+    try:
+        obj = _decode(doc["data"], arrays, types, "data")
+        if type(obj).__name__ != doc["type"]:
+            raise _Malformed("type", f"says {doc['type']!r}, the data is a {type(obj).__name__}")
+        _check_shapes(obj)
+    except _Malformed as exc:
+        raise ValueError(f"path: {str(path)!r}: {exc}") from None
+    except RecursionError:
+        raise ValueError(f"path: {str(path)!r}: data: nested too deeply") from None
+    except (ValueError, TypeError, KeyError, IndexError, AttributeError, OverflowError) as exc:
+        raise ValueError(f"path: {str(path)!r}: malformed ({exc})") from None
+    return obj
+
+
+#: fields whose last axis is a section state, an independent section
+#: coordinate vector, an internal state
+_SECTION_FIELDS = {
+    "state",
+    "states",
+    "cycle_states",
+    "section_states",
+    "before_impact",
+    "points",
+}
+
+
+def _check_shapes(obj: Any) -> None:
+    """Every state-valued array of ``obj`` has the size its model says."""
+    model = _find_model(obj)
+    if model is None or not dataclasses.is_dataclass(obj):
+        return
+    kind = type(obj).__name__
+    units = FIELD_UNITS.get(kind, {})
+    for f in dataclasses.fields(obj):
+        val = getattr(obj, f.name)
+        if not isinstance(val, np.ndarray) or f.name not in units:
+            continue
+        if units[f.name] == _STATE:
+            n = model.dim
+        elif units[f.name] == _POINTS:
+            n = model.section_dim
+        elif kind == "Trajectory" and f.name == "states":
+            n = model.internal_dim
+        else:
+            continue
+        if val.ndim == 0 or (val.size and val.shape[-1] != n):
+            raise _Malformed(
+                f.name, f"must have {n} entries per state for this model, got shape {val.shape}"
+            )
 
 
 # ----- tables and summaries ------------------------------------------------------

@@ -30,7 +30,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from .io import model_from_dict, model_to_dict, model_units
+from .io import MODEL_KINDS, model_from_dict, model_to_dict, model_units
 from .models import Model
 
 if sys.version_info >= (3, 11):
@@ -162,7 +162,17 @@ def model_from_toml(text: str, where: str = "model file") -> Model:
         raise ValueError(
             f'{where}: needs kind = "Simplest", "RimlessWheel", "Walker2D" or "Walker3D"'
         )
-    d: dict[str, Any] = {"kind": doc["kind"], "params": dict(doc.get("params", {}))}
+    if (
+        isinstance(doc["kind"], str)
+        and doc["kind"] in MODEL_KINDS
+        and not isinstance(doc.get("params"), dict)
+    ):
+        raise ValueError(
+            f"{where}: needs a [params] table (the model's parameters; "
+            "an empty one means the defaults)"
+        )
+    params = doc.get("params")
+    d: dict[str, Any] = {"kind": doc["kind"], "params": params}
     if "source" in doc:
         d["source"] = doc["source"]
     gait = doc.get("gait", {})
