@@ -91,6 +91,24 @@ def non_negative_int(text: str) -> int:
     return _int_at_least(text, 0, "non-negative")
 
 
+def positive_float(text: str) -> float:
+    x = finite_float(text)
+    if x <= 0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
+    return x
+
+
+def check_size(option: str, *dims: int) -> None:
+    """A one-line error naming ``option`` when a result of ``dims`` entries
+    would not fit in memory (checked before anything is computed)."""
+    from ._validate import check_size as size
+
+    try:
+        size(option, *dims)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+
+
 def finite_float(text: str) -> float:
     try:
         x = float(text)
@@ -115,6 +133,13 @@ def model_from_args(args: argparse.Namespace) -> Model:
             model = load_model(name)
             if slope is not None:
                 model = model.replace(slope=slope)
+            half = getattr(args, "half_angle", None)
+            if half is not None:
+                if not isinstance(model, RimlessWheel):
+                    raise CliError(
+                        f"--half-angle: applies to the rimless wheel only, not {model!r}"
+                    )
+                model = model.replace(half_angle=half)
             return model
         make = MODEL_NAMES.get(name)
         if make is None:
@@ -126,13 +151,20 @@ def model_from_args(args: argparse.Namespace) -> Model:
             kw["slope"] = slope
         elif name == "simplest":
             kw["slope"] = 0.009
+        half = getattr(args, "half_angle", None)
         if name == "rimless":
-            kw["half_angle"] = getattr(args, "half_angle", math.pi / 8)
+            kw["half_angle"] = math.pi / 8 if half is None else half
+        elif half is not None:
+            raise CliError(f"--half-angle: applies to the rimless wheel only, not to {name!r}")
         return make(**kw)
     except CliError:
         raise
-    except ValueError as exc:
-        raise CliError(f"--model: {exc}") from None
+    except (ValueError, TypeError) as exc:
+        text = str(exc)
+        for param, option in (("slope: ", "--slope: "), ("half_angle: ", "--half-angle: ")):
+            if text.startswith(param) and getattr(args, param[:-2], None) is not None:
+                raise CliError(option + text[len(param) :]) from None
+        raise CliError(f"--model: {text}") from None
 
 
 def guesses(model: Model) -> list[str]:
@@ -192,8 +224,8 @@ def add_model_options(p: argparse.ArgumentParser, slope_help: str | None = None)
     p.add_argument(
         "--half-angle",
         type=finite_float,
-        default=math.pi / 8,
-        help="rimless wheel: spoke half-angle in radians",
+        default=None,
+        help="rimless wheel only: spoke half-angle in radians (default: pi/8)",
     )
 
 

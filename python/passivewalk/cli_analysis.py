@@ -4,24 +4,28 @@ Each writes a PNG plot and a machine-readable file (JSON or NPZ)."""
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 import time
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
 
 from ._common import check_param
-from .analysis import basin, bifurcation_diagram
+from .analysis import MAX_BASIN_STRIDES, basin, bifurcation_diagram
 from .cli import (
     CliError,
     add_model_options,
     add_version,
     check_guess,
+    check_size,
     finite_float,
     model_from_args,
     non_negative_int,
     out_dir,
+    positive_float,
     positive_int,
 )
 from .continuation import Branch, continuation
@@ -47,6 +51,21 @@ class ProgressBar:
         end = "\n" if done >= total else ""
         print(f"\r{self.label} [{bar}] {100 * f:5.1f}%  {dt:6.1f} s", end=end, file=sys.stderr)
         sys.stderr.flush()
+
+
+@contextlib.contextmanager
+def _options_named(options: dict[str, str]) -> Iterator[None]:
+    """Turn an analysis' ``ValueError("keep: ...")`` into the one-line error
+    naming the command-line option (``--keep: ...``)."""
+    try:
+        yield
+    except CliError:
+        raise
+    except ValueError as exc:
+        name, sep, rest = str(exc).partition(": ")
+        if sep and name in options:
+            raise CliError(f"{options[name]}: {rest}") from None
+        raise
 
 
 def _executor(args: argparse.Namespace) -> Any:
@@ -133,7 +152,8 @@ def cmd_continue(args: argparse.Namespace) -> int:
             raise CliError("--stop: give the parameter value to continue to")
         stop = 0.0165
     print(f"continuing the {name} gait in {args.param} to {stop}", file=sys.stderr)
-    branches = [continuation(model, gait, args.param, stop=stop, step=args.step, progress=True)]
+    with _options_named({"step": "--step", "stop": "--stop", "param": "--param"}):
+        branches = [continuation(model, gait, args.param, stop=stop, step=args.step, progress=True)]
     for _ in range(args.switch):
         b = branches[-1]
         if not b.period_doublings:
@@ -173,19 +193,22 @@ def cmd_bifurcate(args: argparse.Namespace) -> int:
     _param(model, args.param)
     if args.hi <= args.lo:
         raise CliError(f"--to: must exceed --from ({args.lo} >= {args.hi})")
+    check_size("--keep", args.keep, model.dim)
+    check_size("--values", args.values, args.keep, model.dim)
     values = np.linspace(args.lo, args.hi, args.values)
     ex = _executor(args)
     t0 = time.perf_counter()
     try:
-        d = bifurcation_diagram(
-            model,
-            args.param,
-            values,
-            transient=args.transient,
-            keep=args.keep,
-            executor=ex,
-            progress=True,
-        )
+        with _options_named({"values": "--values", "keep": "--keep", "transient": "--transient"}):
+            d = bifurcation_diagram(
+                model,
+                args.param,
+                values,
+                transient=args.transient,
+                keep=args.keep,
+                executor=ex,
+                progress=True,
+            )
     finally:
         _close(ex)
     dt = time.perf_counter() - t0
@@ -211,6 +234,9 @@ def cmd_basin(args: argparse.Namespace) -> int:
 
     out = out_dir(args.out)
     model = model_from_args(args)
+    check_size("--resolution", args.resolution, args.resolution, model.dim)
+    if args.strides > MAX_BASIN_STRIDES:
+        raise CliError(f"--strides: must be at most {MAX_BASIN_STRIDES}, got {args.strides}")
     name, gait = _gait(model, args.gait)
     z = model.project(gait.state)
     if len(z) < 2:
@@ -227,16 +253,23 @@ def cmd_basin(args: argparse.Namespace) -> int:
     ex = _executor(args)
     t0 = time.perf_counter()
     try:
-        b = basin(
-            model,
-            gait,
-            (0, 1),
-            (tuple(xr), tuple(yr)),
-            args.resolution,
-            args.strides,
-            executor=ex,
-            progress=True,
-        )
+        with _options_named(
+            {
+                "ranges": "--x-range/--y-range",
+                "resolution": "--resolution",
+                "max_strides": "--strides",
+            }
+        ):
+            b = basin(
+                model,
+                gait,
+                (0, 1),
+                (tuple(xr), tuple(yr)),
+                args.resolution,
+                args.strides,
+                executor=ex,
+                progress=True,
+            )
     finally:
         _close(ex)
     print(f"{b!r} in {time.perf_counter() - t0:.2f} s")
@@ -255,7 +288,7 @@ def _dask_options(p: Any) -> None:
     p.add_argument("--dask", default=None, help="dask scheduler address, e.g. tcp://host:8786")
     p.add_argument(
         "--dask-timeout",
-        type=finite_float,
+        type=positive_float,
         default=10.0,
         help="seconds to wait for the dask scheduler",
     )
