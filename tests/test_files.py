@@ -6,6 +6,7 @@ the field. Nothing is ever unpickled or evaluated."""
 from __future__ import annotations
 
 import json
+import os
 import pickle
 import signal
 import subprocess
@@ -46,21 +47,28 @@ def test_an_interrupted_save_leaves_the_old_file_and_no_litter(gait, tmp_path, m
         gait.save(p)
         before = p.read_bytes()
 
-        def interrupted(fh, *a, **kw):
+        def half_then_interrupt(fh, *a, **kw):
             fh.write(b"PK\x03\x04 half a file")
             raise KeyboardInterrupt
 
-        monkeypatch.setattr(np, "savez_compressed", interrupted)
-        monkeypatch.setattr(
-            json, "dumps", lambda *a, **kw: (_ for _ in ()).throw(KeyboardInterrupt)
-        )
+        def half_text_then_interrupt(self, text, *a, **kw):
+            with open(self, "w") as fh:
+                fh.write(text[:10])
+            raise KeyboardInterrupt
+
+        def interrupt(*a, **kw):
+            raise KeyboardInterrupt
+
+        # interrupted while the file is being written, whichever way it is
+        monkeypatch.setattr(np, "savez_compressed", half_then_interrupt)
+        monkeypatch.setattr(type(p), "write_text", half_text_then_interrupt)
+        monkeypatch.setattr(os, "fsync", interrupt)
         with pytest.raises(KeyboardInterrupt):
             gait.save(p)
         monkeypatch.undo()
         assert p.read_bytes() == before
-        assert sorted(x.name for x in tmp_path.iterdir()) == sorted(
-            n for n in ("g.npz", "g.json") if (tmp_path / n).exists()
-        )
+        left = sorted(x.name for x in tmp_path.iterdir())
+        assert left == sorted(n for n in ("g.npz", "g.json") if (tmp_path / n).exists())
         assert pw.load(p).state.tolist() == gait.state.tolist()
 
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 import pytest
 
 hypothesis = pytest.importorskip("hypothesis")
@@ -211,8 +210,3 @@ def test_cli_slope(value, capsys, tmp_path):
 def test_cli_dask_timeout(value, capsys, tmp_path):
     argv = ["basin", "--dask-timeout", value, "--out", str(tmp_path)]
     _cli_refuses(argv, "--dask-timeout", capsys)
-
-
-def test_the_strategies_do_produce_bad_values():
-    # a guard on the guards: every example above is refused, not one accepted
-    assert not np.isfinite(math.nan)
