@@ -180,3 +180,10 @@ def test_the_engine_refuses_an_unknown_mode_itself(walker, gait):
     x = walker.internal_state(gait.state)
     with pytest.raises(ValueError, match=r"^mode: "):
         walker._engine.energy(x, 5)
+
+
+@pytest.mark.parametrize("bad", [True, "10", 1j, -1.0, 0.0, float("nan"), float("inf")])
+def test_t_max_must_be_a_positive_number(walker, gait, bad):
+    for call in (walker.stride, walker.simulate, lambda x, **kw: walker.strides(x[None, :], **kw)):
+        with pytest.raises(ValueError, match=r"^t_max: "):
+            call(gait.state, t_max=bad)

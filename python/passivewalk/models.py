@@ -107,6 +107,8 @@ class Model:
         # checked here first.
         if type(jacobian) is not bool:
             jacobian = v.boolean(jacobian, "jacobian")
+        if t_max is not None and type(t_max) is not float:
+            t_max = v.positive(t_max, "t_max")
         if not (type(x) is np.ndarray and type(rtol) is float and type(atol) is float):
             x = v.as_vector_unchecked(x, "x")
             rtol, atol = v.tolerance(rtol, "rtol"), v.tolerance(atol, "atol")
@@ -138,7 +140,12 @@ class Model:
             if threads >= 2**32:  # the engine says how many it allows
                 raise ValueError(f"threads: far more than this machine's cores, got {threads}")
         r = self._engine.strides(
-            X, v.tolerance(rtol, "rtol"), v.tolerance(atol, "atol"), t_max, method, threads
+            X,
+            v.tolerance(rtol, "rtol"),
+            v.tolerance(atol, "atol"),
+            None if t_max is None else v.positive(t_max, "t_max"),
+            method,
+            threads,
         )
         return Strides(states=r.states, periods=r.periods, codes=r.codes, reasons=tuple(r.reasons))
 
@@ -163,7 +170,7 @@ class Model:
             steps,
             v.tolerance(rtol, "rtol"),
             v.tolerance(atol, "atol"),
-            t_max,
+            None if t_max is None else v.positive(t_max, "t_max"),
             method,
             v.non_negative(dt, "dt"),
         )
