@@ -123,9 +123,9 @@ pub fn check_size(name: &str, dims: &[usize]) -> Result<usize, CoreError> {
             Err(CoreError::invalid(
                 name,
                 format!(
-                    "the result ({shape} numbers) would need {:.1} GB, more than the {} GB limit",
+                    "the result ({shape} numbers) would need {:.3e} GB, more than the {:.3} GB limit",
                     bytes / 1e9,
-                    MAX_ENTRIES * 8 / 1_000_000_000
+                    MAX_ENTRIES as f64 * 8.0 / 1e9
                 ),
             ))
         }

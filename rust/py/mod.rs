@@ -209,9 +209,13 @@ impl Engine {
     fn mode(&self, mode: usize) -> PyResult<usize> {
         let m = self.model().modes();
         if mode >= m {
+            let allowed = if m == 1 {
+                "0".to_string()
+            } else {
+                format!("one of 0..={}", m - 1)
+            };
             return Err(PyValueError::new_err(format!(
-                "mode: must be an integer in 0..{} for the {} model, got {mode}",
-                m - 1,
+                "mode: must be {allowed} for the {} model, got {mode}",
                 self.name
             )));
         }
