@@ -4,24 +4,28 @@ Each writes a PNG plot and a machine-readable file (JSON or NPZ)."""
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 import time
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
 
 from ._common import GAIT_RANGES, check_param, param_value
-from .analysis import basin, bifurcation_diagram
+from .analysis import MAX_BASIN_STRIDES, basin, bifurcation_diagram
 from .cli import (
     CliError,
     add_model_options,
     add_start_options,
     add_version,
+    check_size,
     finite_float,
     model_from_args,
     non_negative_int,
     out_dir,
+    positive_float,
     positive_int,
     start_of,
 )
@@ -48,6 +52,21 @@ class ProgressBar:
         end = "\n" if done >= total else ""
         print(f"\r{self.label} [{bar}] {100 * f:5.1f}%  {dt:6.1f} s", end=end, file=sys.stderr)
         sys.stderr.flush()
+
+
+@contextlib.contextmanager
+def _options_named(options: dict[str, str]) -> Iterator[None]:
+    """Turn an analysis' ``ValueError("keep: ...")`` into the one-line error
+    naming the command-line option (``--keep: ...``)."""
+    try:
+        yield
+    except CliError:
+        raise
+    except ValueError as exc:
+        name, sep, rest = str(exc).partition(": ")
+        if sep and name in options:
+            raise CliError(f"{options[name]}: {rest}") from None
+        raise
 
 
 def _executor(args: argparse.Namespace) -> Any:
@@ -152,7 +171,8 @@ def cmd_continue(args: argparse.Namespace) -> int:
             if stop == param_value(model, args.param):
                 raise CliError(f"--stop: give the value of {args.param} to continue to")
     print(f"continuing the {name} gait in {args.param} to {stop}", file=sys.stderr)
-    branches = [continuation(model, gait, args.param, stop=stop, step=args.step, progress=True)]
+    with _options_named({"step": "--step", "stop": "--stop", "param": "--param"}):
+        branches = [continuation(model, gait, args.param, stop=stop, step=args.step, progress=True)]
     for _ in range(args.switch):
         b = branches[-1]
         if not b.period_doublings:
@@ -200,6 +220,8 @@ def cmd_bifurcate(args: argparse.Namespace) -> int:
     hi = args.hi if args.hi is not None else hi
     if hi <= lo:
         raise CliError(f"--to: must exceed --from ({lo} >= {hi})")
+    check_size("--keep", args.keep, model.dim)
+    check_size("--values", args.values, args.keep, model.dim)
     values = np.linspace(lo, hi, args.values)
     x0 = None
     if args.state or args.gait:
@@ -207,23 +229,19 @@ def cmd_bifurcate(args: argparse.Namespace) -> int:
     ex = _executor(args)
     t0 = time.perf_counter()
     try:
-        d = bifurcation_diagram(
-            model,
-            args.param,
-            values,
-            transient=args.transient,
-            keep=args.keep,
-            x0=x0,
-            executor=ex,
-            progress=True,
-        )
-    except ValueError as exc:
-        text = str(exc)
-        if text.startswith("x0:"):
-            raise CliError(
-                f"--state: {text[3:].strip()}".replace("give x0", "give --state")
-            ) from None
-        raise
+        with _options_named(
+            {"values": "--values", "keep": "--keep", "transient": "--transient", "x0": "--state"}
+        ):
+            d = bifurcation_diagram(
+                model,
+                args.param,
+                values,
+                transient=args.transient,
+                keep=args.keep,
+                x0=x0,
+                executor=ex,
+                progress=True,
+            )
     finally:
         _close(ex)
     dt = time.perf_counter() - t0
@@ -248,6 +266,9 @@ def cmd_basin(args: argparse.Namespace) -> int:
 
     out = out_dir(args.out)
     model = model_from_args(args)
+    check_size("--resolution", args.resolution, args.resolution, model.dim)
+    if args.strides > MAX_BASIN_STRIDES:
+        raise CliError(f"--strides: must be at most {MAX_BASIN_STRIDES}, got {args.strides}")
     name, gait = _gait(model, args)
     z = model.project(gait.state)
     if len(z) < 2:
@@ -264,16 +285,23 @@ def cmd_basin(args: argparse.Namespace) -> int:
     ex = _executor(args)
     t0 = time.perf_counter()
     try:
-        b = basin(
-            model,
-            gait,
-            (0, 1),
-            (tuple(xr), tuple(yr)),
-            args.resolution,
-            args.strides,
-            executor=ex,
-            progress=True,
-        )
+        with _options_named(
+            {
+                "ranges": "--x-range/--y-range",
+                "resolution": "--resolution",
+                "max_strides": "--strides",
+            }
+        ):
+            b = basin(
+                model,
+                gait,
+                (0, 1),
+                (tuple(xr), tuple(yr)),
+                args.resolution,
+                args.strides,
+                executor=ex,
+                progress=True,
+            )
     finally:
         _close(ex)
     print(f"{b!r} in {time.perf_counter() - t0:.2f} s")
@@ -292,7 +320,7 @@ def _dask_options(p: Any) -> None:
     p.add_argument("--dask", default=None, help="dask scheduler address, e.g. tcp://host:8786")
     p.add_argument(
         "--dask-timeout",
-        type=finite_float,
+        type=positive_float,
         default=10.0,
         help="seconds to wait for the dask scheduler",
     )
