@@ -151,7 +151,7 @@ def test_continuation_reports_progress_to_the_stop():
     b = pw.continuation(
         w, pw.find_gait(w), "slope", stop=0.012, progress=lambda a, n: seen.append((a, n))
     )
-    assert seen[-1] == (1000, 1000) and len(seen) == len(b)
+    assert seen[-1] == (100, 100) and len(seen) == len(b)
     assert [a for a, _ in seen] == sorted(a for a, _ in seen)
     steps = []
     pw.gait_scaling(w, "long", np.geomspace(1e-5, 1e-4, 3), progress=lambda a, n: steps.append(a))

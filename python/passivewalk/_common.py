@@ -80,9 +80,13 @@ GAIT_RANGES: dict[tuple[str, str], tuple[float, float]] = {
 }
 
 
-def warn_outside_gaits(model: Model, param: str, values: Sequence[float], what: str) -> None:
+def warn_outside_gaits(
+    model: Model, param: str, values: Sequence[float], what: str, follows_unstable: bool = False
+) -> None:
     """A UserWarning when ``values`` go far (by more than the range's width)
-    outside the range where the model is known to have gaits."""
+    outside the range where the model is known to walk. A sweep iterating
+    the stride map (an attractor) expects falls there; a continuation
+    (``follows_unstable``) may follow unstable gaits there, or end early."""
     rng = GAIT_RANGES.get((type(model).__name__, param))
     if rng is None:
         return
@@ -90,10 +94,14 @@ def warn_outside_gaits(model: Model, param: str, values: Sequence[float], what: 
     width = hi - lo
     bad = [x for x in values if x <= lo or x > hi + width]
     if bad:
+        then = (
+            "the branch may go on through unstable gaits, or end early"
+            if follows_unstable
+            else "expect falls"
+        )
         warnings.warn(
             f"{what}: {param} = {bad[0]:.6g} is far outside the range where "
-            f"{type(model).__name__} has gaits ({param} in ({lo:g}, {hi:g})); "
-            "expect falls or an early end",
+            f"{type(model).__name__} walks ({param} in ({lo:g}, {hi:g})); {then}",
             UserWarning,
             stacklevel=3,
         )

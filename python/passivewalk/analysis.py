@@ -5,6 +5,7 @@ any ``concurrent.futures.Executor`` or a ``dask.distributed.Client``."""
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -272,10 +273,15 @@ class Basin(Result):
         return float(np.mean(self.codes == code))
 
     def __repr__(self) -> str:
+        unstable = (
+            ""
+            if self.gait.stable
+            else f", gait unstable (max|lambda| {self.gait.max_abs_eigenvalue:.4g})"
+        )
         return (
             f"Basin({self.axes[0]} x {self.axes[1]}, grid={self.codes.shape[1]}x{self.codes.shape[0]}, "
             f"converged={self.fraction('converged'):.3f}, fell={self.fraction('fell'):.3f}, "
-            f"undecided={self.fraction('undecided'):.3f})"
+            f"undecided={self.fraction('undecided'):.3f}{unstable})"
         )
 
 
@@ -364,8 +370,15 @@ def basin(
     in the Rust core; with ``executor`` the grid rows run in ``chunks``
     pieces on its workers, with identical results. ``progress``: as for
     ``bifurcation_diagram``, in grid cells."""
-    progress = resolve_progress(progress, "basin")
+    progress = resolve_progress(progress, "basin", unit="cells")
     check_gait(model, gait)
+    if not gait.stable:
+        warnings.warn(
+            f"gait: the gait is unstable (max |lambda| = {gait.max_abs_eigenvalue:.4g}): "
+            "no cell converges to it, so its basin is empty; cells fall or stay undecided",
+            UserWarning,
+            stacklevel=2,
+        )
     if len(axes) != 2:
         raise ValueError(f"axes: must name two section coordinates, got {axes!r}")
     ia, ib = _axis(model, axes[0]), _axis(model, axes[1])

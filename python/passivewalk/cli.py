@@ -62,11 +62,22 @@ class CliError(ValueError):
     """A bad command-line value: printed as one line naming the option."""
 
 
+class _DefaultsOnce(argparse.ArgumentDefaultsHelpFormatter):
+    """Each option's default in its help, once: not when the help already
+    says it (``default: ...``) or the default is None (nothing given)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = action.help or ""
+        if "default" in text or action.default is None:
+            return text
+        return super()._get_help_string(action)
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors (no usage dump) and defaults in the help."""
 
     def __init__(self, *a: Any, **kw: Any) -> None:
-        kw.setdefault("formatter_class", argparse.ArgumentDefaultsHelpFormatter)
+        kw.setdefault("formatter_class", _DefaultsOnce)
         super().__init__(*a, **kw)
 
     def error(self, message: str) -> NoReturn:

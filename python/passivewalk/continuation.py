@@ -357,21 +357,22 @@ def continuation(
     eigenvalues and stability; folds and period doublings located on the
     branch by regula falsi on det(J - I) and det(J + I).
 
-    ``progress``: True for a progress bar, or a callable ``progress(done,
-    total)`` called at each branch point with the distance covered toward
-    ``stop`` in thousandths (see ``passivewalk.progress``).
+    ``progress``: None (a bar on a terminal for calls over two seconds),
+    False, True for a progress bar, or a callable ``progress(done, total)``
+    called at each branch point with the percentage of the way to ``stop``
+    covered (total 100; see ``passivewalk.progress``).
     """
-    report = resolve_progress(progress, f"continuation in {param}")
     param = check_param(model, param)
     if stop is None:
         stop = default_stop(model, param)
     stop = v.finite(stop, "stop")
+    report = resolve_progress(progress, f"continuation in {param} to {stop:.6g}", unit="%")
     step = v.positive(step, "step")
     max_step = v.positive(max_step, "max_step") if max_step is not None else 5 * step
     min_step = v.positive(min_step, "min_step")
     max_points = v.positive_int(max_points, "max_points")
     tol = v.tolerance(tol, "tol")
-    warn_outside_gaits(model, param, [stop], "stop")
+    warn_outside_gaits(model, param, [stop], "stop", follows_unstable=True)
     p0 = float(param_value(model, param)) if _start_value is None else float(_start_value)
     start_model = model_at(model, param, p0)
     check_gait(start_model, gait)
@@ -429,13 +430,13 @@ def continuation(
                     store.append(_point(base, param, kind, loc, len(points) - 1))
         points.append(b)
         if report is not None and stop != p0:
-            report(int(min(1.0, max(0.0, (u[-1] - p0) / (stop - p0))) * 1000), 1000)
+            report(int(100 * min(1.0, max(0.0, (u[-1] - p0) / (stop - p0)))), 100)
         if its <= 3:
             h = min(h * 1.5, max_step)
         elif its >= 6:
             h = max(h / 2, min_step)
     if report is not None:
-        report(1000, 1000)
+        report(100, 100)
     us = np.array([pt.u for pt in points])
     states = np.array([model_at(base, param, float(uu[-1])).lift(uu[:-1]) for uu in us])
     eig = np.array([sort_eigenvalues(np.linalg.eigvals(pt.jz)) for pt in points])

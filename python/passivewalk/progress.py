@@ -2,10 +2,13 @@
 
 Every long call takes ``progress=``:
 
-- ``None`` or ``False`` (the default): silent;
+- ``None`` (the default): a tqdm bar on stderr when stderr is a terminal,
+  shown only once the call has run for ``AUTO_DELAY`` seconds; silent when
+  stderr is not a terminal (a log file, a batch job, a test);
+- ``False``: silent;
 - ``True``: a tqdm bar on stderr when stderr is a terminal, otherwise (a log
   file, a batch job, a notebook's captured stream) one plain line per update,
-  ``label: done/total (pct%) elapsed s``;
+  ``label: done/total unit (pct%) elapsed s``;
 - a callable ``progress(done, total)``: called after each group of work with
   the number of items done (parameter values, grid cells) and the total, and
   once more with ``done == total`` at the end. Use it to drive your own bar
@@ -21,15 +24,19 @@ from typing import Any
 
 Progress = Callable[[int, int], None]
 
+#: seconds a call runs before the default (``progress=None``) bar appears
+AUTO_DELAY = 2.0
+
 
 class LineProgress:
     """One plain line per update on a stream (stderr by default), at most one
     per ``every`` percent, plus the last."""
 
-    def __init__(self, label: str, stream: Any = None, every: float = 5.0) -> None:
+    def __init__(self, label: str, stream: Any = None, every: float = 5.0, unit: str = "") -> None:
         self.label = label
         self.stream = stream
         self.every = every
+        self.unit = unit
         self.t0 = time.perf_counter()
         self._last = -1.0
 
@@ -37,29 +44,51 @@ class LineProgress:
         pct = 100.0 * done / total if total else 100.0
         if pct < 100.0 and pct - self._last < self.every:
             return
+        if pct >= 100.0 and self._last >= 100.0:
+            return  # the end, once
         self._last = pct
         dt = time.perf_counter() - self.t0
         stream = self.stream if self.stream is not None else sys.stderr
-        print(f"{self.label}: {done}/{total} ({pct:.1f}%) {dt:.1f} s", file=stream, flush=True)
+        unit = f" {self.unit}" if self.unit else ""
+        print(
+            f"{self.label}: {done}/{total}{unit} ({pct:.1f}%) {dt:.1f} s", file=stream, flush=True
+        )
 
 
 class TqdmProgress:
     """A tqdm bar fed by ``(done, total)`` updates; closes itself at the end."""
 
-    def __init__(self, label: str) -> None:
+    def __init__(self, label: str, delay: float = 0.0, unit: str = "it") -> None:
         self.label = label
+        self.delay = delay
+        self.unit = unit
+        self.t0 = time.perf_counter()
         self._bar: Any = None
         self._done = 0
+        self._closed = False
 
     def __call__(self, done: int, total: int) -> None:
+        if self._closed:
+            return
         if self._bar is None:
             from tqdm.auto import tqdm
 
-            self._bar = tqdm(total=total, desc=self.label, file=sys.stderr, leave=True)
+            # the bar's clock starts with the call, not with its first update
+            wait = max(0.0, self.delay - (time.perf_counter() - self.t0))
+            self._bar = tqdm(
+                total=total,
+                desc=self.label,
+                file=sys.stderr,
+                leave=True,
+                delay=wait,
+                unit=self.unit,
+            )
+            self._bar.start_t = self.t0
         self._bar.update(done - self._done)
         self._done = done
         if done >= total:
             self._bar.close()
+            self._closed = True
 
 
 def _tty() -> bool:
@@ -69,18 +98,27 @@ def _tty() -> bool:
         return False
 
 
-def resolve(progress: Any, label: str) -> Progress | None:
-    """The reporter for a ``progress=`` argument (see the module docstring)."""
-    if progress is None or progress is False:
+def _has_tqdm() -> bool:
+    try:
+        import tqdm  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def resolve(progress: Any, label: str, unit: str = "") -> Progress | None:
+    """The reporter for a ``progress=`` argument (see the module docstring);
+    ``unit`` names what ``done`` and ``total`` count."""
+    if progress is False:
+        return None
+    if progress is None:
+        if _tty() and _has_tqdm():
+            return TqdmProgress(label, delay=AUTO_DELAY, unit=unit or "it")
         return None
     if progress is True:
-        if _tty():
-            try:
-                import tqdm  # noqa: F401
-            except ImportError:
-                return LineProgress(label)
-            return TqdmProgress(label)
-        return LineProgress(label)
+        if _tty() and _has_tqdm():
+            return TqdmProgress(label, unit=unit or "it")
+        return LineProgress(label, unit=unit)
     if callable(progress):
         return progress  # type: ignore[no-any-return]
     raise ValueError(
