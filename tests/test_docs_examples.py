@@ -78,3 +78,14 @@ def test_example_runs(where, info, code, tmp_path, monkeypatch, request):
         exec(compile(code, where.split(":")[0], "exec"), {"__name__": "__docs_example__"})
     finally:
         plt.close("all")
+
+
+def test_the_api_reference_covers_every_public_name() -> None:
+    import passivewalk as pw
+
+    api = (ROOT / "docs" / "api.md").read_text(encoding="utf-8")
+    documented = set(re.findall(r"^::: passivewalk\.([\w.]+)", api, re.M))
+    missing = [n for n in pw.__all__ if n not in documented]
+    assert not missing, f"docs/api.md lacks {missing}"
+    for module in ("plotting", "plotting3d", "design", "homotopy.gait_state"):
+        assert module in documented, module
