@@ -123,7 +123,7 @@ def test_analyses_on_a_planar_preset(tmp_path, capsys):
         + ["--out", str(tmp_path)],
         capsys,
     )
-    assert code == 0 and "basin: 49/49 (100.0%)" in err
+    assert code == 0 and "basin: 49/49 cells (100.0%)" in err
     basin = pw.load(tmp_path / "basin.npz")
     assert basin.codes.shape == (7, 7) and (basin.codes == 1).any()
 

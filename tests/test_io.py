@@ -77,7 +77,7 @@ def test_planar_preset_round_trips_with_segments_units_and_reference_gait(tmp_pa
         assert_fixed_point(h.model, h)
     doc = strict_json(tmp_path / "compass.json")
     assert doc["model"]["units"]["system"] == "SI" and doc["units"]["period"] == "s"
-    assert doc["model"]["params"]["thigh"]["mass"] == 5.0
+    assert doc["model"]["params"]["leg"]["mass"] == 5.0  # a straight walker: one leg
 
 
 def test_branch_with_bifurcation_points_round_trips(long_gait, tmp_path):

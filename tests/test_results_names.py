@@ -3,6 +3,7 @@ model's state layout, ``==`` on models and results, characteristics
 consistent with their flags, units of every field."""
 
 import dataclasses
+import json
 import math
 
 import numpy as np
@@ -162,3 +163,33 @@ def test_field_units_name_real_fields():
         assert set(units) <= names, (kind, set(units) - names)
     study = {"values", "periods", "states", "eigenvalues", "z1", "z2", "stability_ratio"}
     assert study <= set(FIELD_UNITS["ParameterStudy"])
+
+
+def test_straight_walkers_are_saved_with_a_leg_and_no_knee_fields(tmp_path):
+    w = pw.Walker2D.compass_goswami()
+    text = w.to_toml()
+    assert "[params.leg]" in text and "thigh" not in text and "knee" not in text
+    path = tmp_path / "compass.toml"
+    path.write_text(text)
+    assert pw.load_model(path) == w
+    kneed = pw.Walker2D.mcgeer_kneed()
+    assert "[params.thigh]" in kneed.to_toml() and "[params.shank]" in kneed.to_toml()
+    # a leg and a thigh at once is refused, naming the field
+    bad = text.replace("[params.leg]", "[params.thigh]\nmass = 1.0\n[params.leg]")
+    path.write_text(bad)
+    with pytest.raises(ValueError, match="leg"):
+        pw.load_model(path)
+
+
+def test_gait_json_on_the_command_line_is_self_describing(capsys):
+    from passivewalk import cli
+
+    assert cli.main(["gait", "--model", "compass", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    saved = describe(pw.find_gait(pw.Walker2D.compass_goswami()))
+    for key in ("format", "format_version", "passivewalk_version"):
+        assert doc[key] == saved[key]
+    assert doc["model"] == saved["model"]  # kind, parameters, units, state names
+    assert doc["units"] == saved["units"]
+    (g,) = doc["gaits"].values()
+    assert g["tolerances"] == {"rtol": 1e-12, "atol": 1e-12, "tol": 1e-11}

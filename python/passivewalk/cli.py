@@ -363,9 +363,14 @@ def cmd_gait(args: argparse.Namespace) -> int:
             print(f"passivewalk: {name}: {exc}", file=sys.stderr)
             return 1
     if args.json:
-        from .io import json_safe
+        from .io import gait_units, header, json_safe
 
-        doc = {"model": repr(model), "gaits": {n: g.as_dict() for n, g in rows}}
+        # self-describing, as Gait.save's JSON: format, versions, the model with
+        # its units and state names, the fields' units, each gait's tolerances
+        doc = header(model)
+        doc["type"] = "gait table"
+        doc["units"] = gait_units(model)
+        doc["gaits"] = {n: dict(g.as_dict(), tolerances=g.tolerances) for n, g in rows}
         print(json.dumps(json_safe(doc), indent=2, allow_nan=False))
     else:
         print(repr(model))

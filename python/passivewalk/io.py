@@ -93,6 +93,16 @@ def model_to_dict(model: Model) -> dict[str, Any]:
             params[k] = int(val)
         else:
             params[k] = float(val)
+    if isinstance(model, Walker2D) and model.params["shank"] is None:
+        # a straight walker: one segment, the leg; no knee settings unless set
+        params["leg"] = params.pop("thigh")
+        for k, default in (
+            ("knee_stop", 0.0),
+            ("lock_knees", False),
+            ("release_swing_knee", False),
+        ):
+            if params.get(k) == default:
+                params.pop(k, None)
     d: dict[str, Any] = {"kind": kind, "params": params}
     if isinstance(model, (Walker2D, Walker3D)):
         if model.reference_gait is not None:
@@ -122,13 +132,21 @@ def model_from_dict(d: Any) -> Model:
 
 def _model_from_dict(cls: type[Model], kind: str, d: dict[str, Any]) -> Model:
     params = dict(d["params"])
+    given_leg = cls is Walker2D and "leg" in params
+    if given_leg:
+        # a straight walker's one segment
+        if "thigh" in params or "shank" in params:
+            raise ValueError("leg: a straight walker has a leg, not a thigh or shank too")
+        params["thigh"] = params.pop("leg")
+        params["shank"] = None
     if cls is Walker2D:
         for seg in ("thigh", "shank"):
             if isinstance(params.get(seg), dict):
                 try:
                     params[seg] = Segment(**params[seg])
                 except TypeError as exc:
-                    raise ValueError(f"{seg}: {exc}") from None
+                    name = "leg" if given_leg else seg
+                    raise ValueError(f"{name}: {exc}") from None
         params.setdefault("shank", None)
     if cls is Walker3D and isinstance(params.get("leg"), dict):
         leg = dict(params["leg"])
@@ -584,6 +602,23 @@ def _tolerances(obj: Any) -> dict[str, Any]:
         return {k: opts[k] for k in ("rtol", "atol", "tol") if k in opts}
     out = {k: getattr(obj, k) for k in ("rtol", "atol") if isinstance(getattr(obj, k, None), float)}
     return out
+
+
+def header(model: Model | None) -> dict[str, Any]:
+    """What every self-describing document starts with: the format, its
+    version, the package's version and the model (kind, parameters, units,
+    state names)."""
+    return {
+        "format": FORMAT,
+        "format_version": FORMAT_VERSION,
+        "passivewalk_version": __version__,
+        "model": _describe_model(model) if model is not None else None,
+    }
+
+
+def gait_units(model: Model | None) -> dict[str, str]:
+    """The units of a Gait's fields (as ``save`` writes them)."""
+    return _units_for("Gait", model)
 
 
 def describe(obj: Any, arrays: dict[str, np.ndarray] | None = None) -> dict[str, Any]:

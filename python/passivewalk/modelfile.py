@@ -14,8 +14,9 @@ units in comments, and optionally a gait guess::
     hip_stiffness = 0.0 # M g l / rad
 
 A planar walker's segments are sub-tables ``[params.thigh]`` and
-``[params.shank]`` (``mass``, ``gyration``, ``length``, ``com``,
-``com_offset``); ``[gait] guess = [...]`` is a section state that
+``[params.shank]`` for a kneed walker, ``[params.leg]`` for a straight one
+(``mass``, ``gyration``, ``length``, ``com``, ``com_offset``; a straight
+walker has no knee settings); ``[gait] guess = [...]`` is a section state that
 ``find_gait(model, "reference")`` starts from. ``load_model(path)`` reads a
 file, ``model.to_toml()`` writes one; the two round-trip every model and
 preset. Reading uses ``tomllib`` (``tomli`` on Python 3.10); writing is
