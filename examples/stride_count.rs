@@ -1,0 +1,89 @@
+//! A fixed number of strides of the 3-D walker (McGeer's leg, as in
+//! `benches/stride.rs`), plain or with the Jacobian, for instruction counts:
+//! `valgrind --tool=callgrind target/release/examples/stride_count jac 20`
+//! (`plain`, `jac`; `rhs` and `rhsjac` time the vector field and its
+//! Jacobian alone).
+use _core::hybrid::{HybridModel, StrideOptions, stride};
+use _core::models::walker3d::{Leg3D, Walker3D, Walker3DParams};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let jacobian = args.get(1).map(|s| s == "jac").unwrap_or(false);
+    let count: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(10);
+    let inertia = [
+        [
+            0.1068592215389816,
+            -0.0008415325749335197,
+            0.005270165370754768,
+        ],
+        [
+            -0.0008415325749335197,
+            0.10450404546615612,
+            0.016027988527007965,
+        ],
+        [
+            0.005270165370754768,
+            0.016027988527007965,
+            0.0062663867261956024,
+        ],
+    ];
+    let w = Walker3D::new(Walker3DParams {
+        slope: 0.032,
+        gravity: 1.0,
+        leg: Leg3D {
+            mass: 1.0,
+            length: 1.0,
+            com: 0.38,
+            com_forward: -0.004,
+            com_outward: 0.015,
+            inertia,
+        },
+        hip_mass: 0.0,
+        hip_spacing: 0.15,
+        foot_radius: 0.3,
+        hip_stiffness: 0.0,
+        hip_damping: 0.0,
+        steering_damping: 0.0,
+    })
+    .unwrap();
+    let gait = [
+        -0.413891662621,
+        0.022890464647,
+        0.287940212706,
+        -0.270127802557,
+        0.032367166639,
+        0.060149256811,
+        -0.359624542101,
+        -0.252062341412,
+    ];
+    let x10 = [
+        gait[0], gait[1], gait[2], gait[3], gait[4], gait[5], gait[6], gait[7], 0.0, 0.0,
+    ];
+    // the vector field alone, or its Jacobian, `count` times
+    if let Some(what @ ("rhs" | "rhsjac")) = args.get(1).map(|s| s.as_str()) {
+        let mut out = [0.0; 100];
+        let mut acc = 0.0;
+        for _ in 0..count {
+            if what == "rhs" {
+                w.rhs(0, std::hint::black_box(&x10), &mut out[..10]);
+            } else {
+                w.rhs_jacobian(0, std::hint::black_box(&x10), &mut out);
+            }
+            acc += out[5];
+        }
+        println!("{count} x {what}: {acc}");
+        return;
+    }
+    let opts = StrideOptions {
+        jacobian,
+        ..StrideOptions::default()
+    };
+    let mut nfev = 0;
+    let mut acc = 0.0;
+    for _ in 0..count {
+        let o = stride(&w, std::hint::black_box(&gait), &opts).unwrap();
+        nfev += o.rhs_evaluations;
+        acc += o.state[0];
+    }
+    println!("{count} strides (jacobian: {jacobian}): {nfev} rhs evaluations, {acc}");
+}
