@@ -335,6 +335,62 @@ pub fn solve_spd<T: Real, const N: usize>(a: &mut [T], b: &mut [T]) -> bool {
     true
 }
 
+/// Factor the symmetric positive definite N x N matrix A (row-major, plain
+/// numbers) in place as [`solve_spd`] does: L below the diagonal, D on it.
+/// False when a pivot is not positive.
+#[inline(always)]
+pub fn factor_spd<const N: usize>(a: &mut [f64]) -> bool {
+    for j in 0..N {
+        let mut d = a[j * N + j];
+        for k in 0..j {
+            d -= a[j * N + k] * a[j * N + k] * a[k * N + k];
+        }
+        if d.is_nan() || d <= 0.0 || !d.is_finite() {
+            return false;
+        }
+        a[j * N + j] = d;
+        for i in j + 1..N {
+            let mut v = a[i * N + j];
+            for k in 0..j {
+                v -= a[i * N + k] * a[j * N + k] * a[k * N + k];
+            }
+            a[i * N + j] = v / d;
+        }
+    }
+    true
+}
+
+/// Solve A X = B in place for the L columns of B (N rows of L lanes) with
+/// A factored by [`factor_spd`]: the same substitutions as [`solve_spd`],
+/// lane by lane.
+#[inline(always)]
+pub fn substitute_spd<const N: usize, const L: usize>(a: &[f64], b: &mut [[f64; L]; N]) {
+    for i in 0..N {
+        for k in 0..i {
+            let l = a[i * N + k];
+            let bk = b[k];
+            for (x, y) in b[i].iter_mut().zip(bk) {
+                *x -= l * y;
+            }
+        }
+    }
+    for i in 0..N {
+        let d = a[i * N + i];
+        for x in b[i].iter_mut() {
+            *x /= d;
+        }
+    }
+    for i in (0..N).rev() {
+        for k in i + 1..N {
+            let l = a[k * N + i];
+            let bk = b[k];
+            for (x, y) in b[i].iter_mut().zip(bk) {
+                *x -= l * y;
+            }
+        }
+    }
+}
+
 /// Solve A X = B in place by Gaussian elimination with partial pivoting
 /// (A: n x n row-major, B: n x m row-major). Returns false when A is singular.
 pub fn solve<T: Real>(a: &mut [T], b: &mut [T], n: usize, m: usize) -> bool {

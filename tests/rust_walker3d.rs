@@ -314,3 +314,50 @@ fn banked_form_equals_the_recursive_passes() {
         }
     }
 }
+
+/// The variational right-hand side with the accelerations held (the
+/// residual M a + h on dual numbers, M factored once in plain numbers, the
+/// model's `rhs_tangent`) equals the one dual-number pass through the whole
+/// vector field, solve included (`rhs_tangent_duals`), to 1e-12: walkers
+/// with and without hip spacing, springs and dampers, at states including a
+/// symmetric one (hip spacing 0, no heading, bank or lateral rates), where
+/// lateral terms vanish but their derivatives do not.
+#[test]
+fn held_accelerations_tangent_equals_the_full_dual_pass() {
+    let walkers = [
+        walker(0.0, 0.0, 0.0, 0.0, 0.0),
+        walker(0.15, 0.02, 0.0, 0.0, 0.0),
+        walker(-0.1, -0.03, 0.4, 0.1, 0.2),
+    ];
+    let states: [[f64; 10]; 4] = [
+        [0.0, 0.0, 0.2, -0.2, 0.0, 0.0, -0.3, -0.4, 0.0, 0.0],
+        [0.1, -0.05, 0.21, -0.15, 0.3, -0.2, -0.32, -0.35, 0.4, -0.1],
+        [-0.7, 0.4, -0.3, 0.45, -1.1, 0.9, 1.2, -0.7, 1.0, 2.0],
+        [2.0, -0.6, 0.9, -1.1, 0.5, 1.5, -2.0, 3.0, -0.3, 0.2],
+    ];
+    // sensitivities: the identity on the section state, and a dense matrix
+    let mut eye = vec![0.0; 80];
+    for i in 0..8 {
+        eye[i * 8 + i] = 1.0;
+    }
+    let dense: Vec<f64> = (0..80)
+        .map(|k| ((k * 37 % 23) as f64 - 11.0) / 7.0 + if k % 9 == 0 { 1.0 } else { 0.0 })
+        .collect();
+    let mut worst: f64 = 0.0;
+    for w in &walkers {
+        for x in &states {
+            for psi in [&eye, &dense] {
+                let (mut dx1, mut dp1) = (vec![0.0; 10], vec![0.0; 80]);
+                let (mut dx2, mut dp2) = (vec![0.0; 10], vec![0.0; 80]);
+                w.rhs_tangent(SWING, x, psi, 8, &mut dx1, &mut dp1);
+                w.rhs_tangent_duals(x, psi, &mut dx2, &mut dp2);
+                for (a, b) in dx1.iter().chain(&dp1).zip(dx2.iter().chain(&dp2)) {
+                    let d = (a - b).abs() / (1.0 + b.abs());
+                    worst = worst.max(d);
+                    assert!(d < 1e-12, "{a} vs {b} at {x:?}");
+                }
+            }
+        }
+    }
+    eprintln!("held accelerations vs full dual pass: worst relative difference {worst:e}");
+}

@@ -28,7 +28,7 @@
 
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
-use crate::dual::{Dual, Real, solve_spd, solve3, tangent};
+use crate::dual::{Dual, Real, factor_spd, solve_spd, solve3, substitute_spd, tangent};
 use crate::error::{CoreError, finite, non_negative, positive, slope as check_slope};
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
 use crate::multibody::banked_form::BankedForm;
@@ -381,6 +381,61 @@ impl Walker3D {
         (whole, sw[0] * axis[0] + sw[1] * axis[1] + sw[2] * axis[2])
     }
 
+    /// The vector field and its derivative along the 8 columns of `psi`
+    /// (10 x 8) from one dual-number pass through the whole field, solve
+    /// included: the reference for [`HybridModel::rhs_tangent`], which
+    /// computes the same derivatives as `tangent_held`.
+    pub fn rhs_tangent_duals(&self, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
+        tangent::<8>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(xd, o));
+    }
+
+    /// The vector field and its derivative along the 8 columns of `psi`
+    /// (10 x 8) with the accelerations held: a = q'' from the plain M and h
+    /// (M factored once), then one dual pass of the residual M a + h with a
+    /// fixed, seeded by `psi`: d a = -M^-1 d(M a + h), the 8 lanes solved
+    /// with the plain factorisation. The positions' rates are the speeds,
+    /// whose derivatives are psi's speed rows.
+    fn tangent_held(&self, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
+        let mut m = [0.0; 16];
+        let mut h = [0.0; 4];
+        let v = self
+            .form
+            .equations(&x[..4], &x[4..8], &self.gravity, &mut m, &mut h);
+        let mut a = [[-h[0]], [-h[1]], [-h[2]], [-h[3]]];
+        let ok = factor_spd::<4>(&mut m);
+        if ok {
+            substitute_spd::<4, 1>(&m, &mut a);
+        }
+        let acc = [a[0][0], a[1][0], a[2][0], a[3][0]];
+        let mut xd = [Dual::<8>::constant(0.0); 8];
+        for i in 0..8 {
+            xd[i].v = x[i];
+            xd[i].d.copy_from_slice(&psi[i * 8..(i + 1) * 8]);
+        }
+        let (r, vd) = self.form.residual(&xd[..4], &xd[4..8], &acc, &self.gravity);
+        let mut da = [[0.0; 8]; 4];
+        for i in 0..4 {
+            for (o, d) in da[i].iter_mut().zip(r[i].d) {
+                *o = -d;
+            }
+        }
+        if ok {
+            substitute_spd::<4, 8>(&m, &mut da);
+        } else {
+            da = [[f64::NAN; 8]; 4];
+        }
+        dx[..4].copy_from_slice(&x[4..8]);
+        dpsi[..32].copy_from_slice(&psi[32..64]);
+        for i in 0..4 {
+            dx[4 + i] = if ok { acc[i] } else { f64::NAN };
+            dpsi[(4 + i) * 8..(5 + i) * 8].copy_from_slice(&da[i]);
+        }
+        dx[8] = v[0];
+        dx[9] = v[1];
+        dpsi[64..72].copy_from_slice(&vd[0].d);
+        dpsi[72..80].copy_from_slice(&vd[1].d);
+    }
+
     fn jacobian_of<const N: usize>(
         &self,
         x: &[f64],
@@ -489,8 +544,20 @@ impl HybridModel for Walker3D {
         self.rhs_generic(x, dx);
     }
     fn rhs_jacobian(&self, _mode: usize, x: &[f64], jac: &mut [f64]) {
-        // nothing depends on the centre's position: 8 seeded inputs
-        self.jacobian_of::<8>(x, 8, jac, |xd, o| self.rhs_generic(xd, o));
+        // nothing depends on the centre's position: the tangent along the
+        // first 8 unit vectors, the last two columns zero
+        let mut eye = [0.0; 80];
+        for i in 0..8 {
+            eye[i * 8 + i] = 1.0;
+        }
+        let mut dx = [0.0; 10];
+        let mut d = [0.0; 80];
+        self.tangent_held(x, &eye, &mut dx, &mut d);
+        for i in 0..10 {
+            jac[i * 10..i * 10 + 8].copy_from_slice(&d[i * 8..(i + 1) * 8]);
+            jac[i * 10 + 8] = 0.0;
+            jac[i * 10 + 9] = 0.0;
+        }
     }
     fn rhs_tangent(
         &self,
@@ -507,7 +574,7 @@ impl HybridModel for Walker3D {
             crate::hybrid::tangent_from_jacobian(self, mode, x, psi, m, dx, dpsi);
             return;
         }
-        tangent::<8>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(xd, o));
+        self.tangent_held(x, psi, dx, dpsi);
     }
     fn guards(&self, _mode: usize) -> &'static [Guard] {
         &GUARDS

@@ -76,6 +76,28 @@ pub struct BankedForm {
 
 type V<T> = [T; 3];
 
+/// `[e(0), e(1), e(2)]` for an expression `e` of index `i`, written out: a
+/// closure returning a dual number (`std::array::from_fn`) is not always
+/// inlined, and its calls copy the result through memory.
+macro_rules! vec3 {
+    (|$i:ident| $e:expr) => {
+        [
+            {
+                let $i = 0;
+                $e
+            },
+            {
+                let $i = 1;
+                $e
+            },
+            {
+                let $i = 2;
+                $e
+            },
+        ]
+    };
+}
+
 #[inline(always)]
 fn cross<T: Real>(a: &V<T>, b: &V<T>) -> V<T> {
     [
@@ -95,6 +117,12 @@ fn add<T: Real>(a: &V<T>, b: &V<T>) -> V<T> {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
+/// (0, sin phi, cos phi) x r, (sf, cf) = sin_cos(phi).
+#[inline(always)]
+fn heading_cross<T: Real>(sf: T, cf: T, r: &V<T>) -> V<T> {
+    [sf * r[2] - cf * r[1], cf * r[0], -(sf * r[0])]
+}
+
 /// Ry(-theta) v with (s, c) = sin_cos(theta): a body vector in B.
 #[inline(always)]
 fn to_banked<T: Real>(s: T, c: T, v: &C3) -> V<T> {
@@ -109,7 +137,7 @@ fn to_body<T: Real>(s: T, c: T, v: &V<T>) -> V<T> {
 
 #[inline(always)]
 fn times<T: Real>(i: &[C3; 3], v: &V<T>) -> V<T> {
-    std::array::from_fn(|r| v[0] * i[r][0] + v[1] * i[r][1] + v[2] * i[r][2])
+    vec3!(|r| v[0] * i[r][0] + v[1] * i[r][1] + v[2] * i[r][2])
 }
 
 /// a + alpha x r + w x (w x r), |w|^2 = ww
@@ -118,7 +146,7 @@ fn carried<T: Real>(a: &V<T>, alpha: &V<T>, w: &V<T>, ww: T, r: &V<T>) -> V<T> {
     // w x (w x r) = w (w . r) - r |w|^2
     let wr = dot(w, r);
     let ar = cross(alpha, r);
-    std::array::from_fn(|i| a[i] + ar[i] + w[i] * wr - r[i] * ww)
+    vec3!(|i| a[i] + ar[i] + w[i] * wr - r[i] * ww)
 }
 
 /// One body's rotation terms, in its frame (pitch (s, c) = sin_cos(theta)
@@ -145,7 +173,7 @@ fn rotation_rows<T: Real>(
     let bank_dot = |v: &V<T>| b0 * v[0] + b2 * v[2];
     let y = [T::cst(i[0][1]), T::cst(i[1][1]), T::cst(i[2][1])]; // I e_y
     let lh = times(i, &hb);
-    let lb: V<T> = std::array::from_fn(|r| b0 * i[r][0] + b2 * i[r][2]);
+    let lb: V<T> = vec3!(|r| b0 * i[r][0] + b2 * i[r][2]);
     let rows = [
         dot(&hb, &lh),
         dot(&hb, &lb),
@@ -155,6 +183,60 @@ fn rotation_rows<T: Real>(
         T::cst(i[1][1]),
     ];
     (rows, [dot(&hb, &n), bank_dot(&n), -n[1]])
+}
+
+/// What [`BankedForm::kinematics`] computes, in B: trig of the bank and the
+/// pitches, the bodies' partial velocities v1 (heading, bank, stance pitch)
+/// and v2 (the four speeds), angular velocities, the angular and centre of
+/// mass accelerations at u' = 0, gravity, and the disk centre's ground
+/// velocity.
+struct Kinematics<T> {
+    sf: T,
+    cf: T,
+    s1: T,
+    c1: T,
+    s2: T,
+    c2: T,
+    v1: [V<T>; 3],
+    v2: [V<T>; 4],
+    om1: V<T>,
+    om2: V<T>,
+    al1: V<T>,
+    al2: V<T>,
+    a1: V<T>,
+    a2: V<T>,
+    gbk: V<T>,
+    ground_velocity: [T; 2],
+}
+
+/// One body's rotation terms W_k . (I alpha + w x I w) for (heading, bank,
+/// pitch), in its frame (as [`rotation_rows`]), with the accelerations
+/// `acc` (heading'', bank'', the body's pitch'') added to alpha: the
+/// rotation part of M q'' + h.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn rotation_torques<T: Real>(
+    s: T,
+    c: T,
+    sf: T,
+    cf: T,
+    i: &[C3; 3],
+    om: &V<T>,
+    al: &V<T>,
+    acc: [f64; 3],
+) -> [T; 3] {
+    let omb = to_body(s, c, om);
+    let alb = to_body(s, c, al);
+    let hb = [s * cf, sf, c * cf];
+    let (b0, b2) = (c, -s);
+    // alpha + heading'' W_heading + bank'' W_bank + pitch'' (-e_y)
+    let alf = [
+        alb[0] + hb[0] * acc[0] + b0 * acc[1],
+        alb[1] + hb[1] * acc[0] - acc[2],
+        alb[2] + hb[2] * acc[0] + b2 * acc[1],
+    ];
+    let n = add(&times(i, &alf), &cross(&omb, &times(i, &omb)));
+    [dot(&hb, &n), b0 * n[0] + b2 * n[2], -n[1]]
 }
 
 impl BankedForm {
@@ -233,18 +315,11 @@ impl BankedForm {
         cf * self.radius + sf * v[1] + cf * v[2]
     }
 
-    /// M (4 x 4, row-major) and h with M q'' + h = 0 at coordinates `q`,
-    /// rates `u`, under ground-frame gravity `g`; returns the disk centre's
-    /// ground velocity (x, y).
+    /// The kinematics both [`Self::equations`] and [`Self::residual`] start
+    /// from: trig, partial velocities, velocities, the accelerations at
+    /// u' = 0 and gravity, all in B.
     #[inline(always)]
-    pub fn equations<T: Real>(
-        &self,
-        q: &[T],
-        u: &[T],
-        g: &C3,
-        m: &mut [T; 16],
-        h: &mut [T; 4],
-    ) -> [T; 2] {
+    fn kinematics<T: Real>(&self, q: &[T], u: &[T], g: &C3) -> Kinematics<T> {
         let zero = T::cst(0.0);
         let rr = self.radius;
         let (sp, cp) = q[0].sin_cos();
@@ -259,7 +334,7 @@ impl BankedForm {
         // Partial angular velocities in B, per speed: heading (0, sin phi,
         // cos phi), bank e_x, a pitch -e_y; the swing leg's pitch is
         // k2 q2 + k3 q3. Their cross products with a vector r:
-        let heading_x = |r: &V<T>| [sf * r[2] - cf * r[1], cf * r[0], -(sf * r[0])];
+        let heading_x = |r: &V<T>| heading_cross(sf, cf, r);
         let bank_x = |r: &V<T>| [zero, -r[2], r[1]];
         let pitch_x = |r: &V<T>| [-r[2], zero, r[0]];
         // body-fixed vectors in B: the stance centre of mass and hinge from
@@ -319,25 +394,173 @@ impl BankedForm {
         let gb = cp * g[1] - sp * g[0];
         let gz = T::cst(g[2]);
         let gbk = [ga, cf * gb + sf * gz, cf * gz - sf * gb];
+        // the disk centre's ground velocity: Rz(psi) Rx(phi) v_C
+        let vx = (wb[1] - t1d) * rr;
+        let vy = -fd * rr * cf;
+        Kinematics {
+            sf,
+            cf,
+            s1,
+            c1,
+            s2,
+            c2,
+            v1,
+            v2,
+            om1,
+            om2,
+            al1,
+            al2,
+            a1,
+            a2,
+            gbk,
+            ground_velocity: [cp * vx - sp * vy, sp * vx + cp * vy],
+        }
+    }
+
+    /// M q'' + h at coordinates `q`, rates `u` and the given accelerations
+    /// `acc` = q'' (plain numbers), under ground-frame gravity `g`, without
+    /// forming M: the accelerations' terms join the bodies' accelerations
+    /// (inverse dynamics in Kane's form). Returns it and the disk centre's
+    /// ground velocity (x, y). Its derivative at the solution of
+    /// M q'' + h = 0 gives the accelerations' derivative,
+    /// d q'' = -M^-1 d(M q'' + h) with q'' held: on dual numbers this costs
+    /// h's pass and a few products, and M's factorisation stays plain.
+    #[inline(always)]
+    pub fn residual<T: Real>(&self, q: &[T], u: &[T], acc: &[f64; 4], g: &C3) -> ([T; 4], [T; 2]) {
+        let kin = self.kinematics(q, u, g);
+        let (v1, v2) = (&kin.v1, &kin.v2);
+        let (k2, k3) = (self.kappa[2], self.kappa[3]);
         let (m1, m2) = (self.root.mass, self.hinged.mass);
-        let f1: V<T> = std::array::from_fn(|i| (a1[i] - gbk[i]) * m1);
-        let f2: V<T> = std::array::from_fn(|i| (a2[i] - gbk[i]) * m2);
+        let a1: V<T> =
+            vec3!(|i| kin.a1[i] + v1[0][i] * acc[0] + v1[1][i] * acc[1] + v1[2][i] * acc[2]);
+        let a2: V<T> = vec3!(|i| kin.a2[i]
+            + v2[0][i] * acc[0]
+            + v2[1][i] * acc[1]
+            + v2[2][i] * acc[2]
+            + v2[3][i] * acc[3]);
+        let f1: V<T> = vec3!(|i| (a1[i] - kin.gbk[i]) * m1);
+        let f2: V<T> = vec3!(|i| (a2[i] - kin.gbk[i]) * m2);
+        let (i1, i2) = (&self.root.inertia, &self.hinged.inertia);
+        let (sf, cf) = (kin.sf, kin.cf);
+        let hn1 = rotation_torques(
+            kin.s1,
+            kin.c1,
+            sf,
+            cf,
+            i1,
+            &kin.om1,
+            &kin.al1,
+            [acc[0], acc[1], acc[2]],
+        );
+        let hn2 = rotation_torques(
+            kin.s2,
+            kin.c2,
+            sf,
+            cf,
+            i2,
+            &kin.om2,
+            &kin.al2,
+            [acc[0], acc[1], k2 * acc[2] + k3 * acc[3]],
+        );
+        let mut r = [T::cst(0.0); 4];
+        self.assemble_h(&kin, &f1, &f2, &hn1, &hn2, q, u, &mut r);
+        (r, kin.ground_velocity)
+    }
+
+    /// The springs' and dampers' generalized forces, added to `h`.
+    #[inline(always)]
+    fn add_springs<T: Real>(&self, q: &[T], u: &[T], h: &mut [T; 4]) {
+        if self.steering_damping != 0.0 {
+            h[0] = h[0] + u[0] * self.steering_damping;
+        }
+        if self.stiffness != 0.0 || self.damping != 0.0 {
+            let mut s = T::cst(self.joint0);
+            let mut sd = T::cst(0.0);
+            for k in 0..4 {
+                if self.joint[k] != 0.0 {
+                    s = s + q[k] * self.joint[k];
+                    sd = sd + u[k] * self.joint[k];
+                }
+            }
+            let tau = s * self.stiffness + sd * self.damping;
+            for k in 0..4 {
+                if self.joint[k] != 0.0 {
+                    h[k] = h[k] + tau * self.joint[k];
+                }
+            }
+        }
+    }
+
+    /// h from the bodies' translational terms f_i = m_i (a_i - g) and their
+    /// rotation terms hn_i (heading, bank, pitch), plus the springs.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn assemble_h<T: Real>(
+        &self,
+        kin: &Kinematics<T>,
+        f1: &V<T>,
+        f2: &V<T>,
+        hn1: &[T; 3],
+        hn2: &[T; 3],
+        q: &[T],
+        u: &[T],
+        h: &mut [T; 4],
+    ) {
+        let (v1, v2) = (&kin.v1, &kin.v2);
+        let (k2, k3) = (self.kappa[2], self.kappa[3]);
+        for k in 0..3 {
+            h[k] = dot(&v1[k], f1) + hn1[k];
+        }
+        h[0] = h[0] + dot(&v2[0], f2) + hn2[0];
+        h[1] = h[1] + dot(&v2[1], f2) + hn2[1];
+        h[2] = h[2] + dot(&v2[2], f2) + hn2[2] * k2;
+        h[3] = dot(&v2[3], f2) + hn2[2] * k3;
+        self.add_springs(q, u, h);
+    }
+
+    /// M (4 x 4, row-major) and h with M q'' + h = 0 at coordinates `q`,
+    /// rates `u`, under ground-frame gravity `g`; returns the disk centre's
+    /// ground velocity (x, y).
+    #[inline(always)]
+    pub fn equations<T: Real>(
+        &self,
+        q: &[T],
+        u: &[T],
+        g: &C3,
+        m: &mut [T; 16],
+        h: &mut [T; 4],
+    ) -> [T; 2] {
+        let kin = self.kinematics(q, u, g);
+        let Kinematics {
+            sf,
+            cf,
+            s1,
+            c1,
+            s2,
+            c2,
+            ref v1,
+            ref v2,
+            ref om1,
+            ref om2,
+            ref al1,
+            ref al2,
+            ref a1,
+            ref a2,
+            ref gbk,
+            ..
+        } = kin;
+        let (k2, k3) = (self.kappa[2], self.kappa[3]);
+        let (m1, m2) = (self.root.mass, self.hinged.mass);
+        let f1: V<T> = vec3!(|i| (a1[i] - gbk[i]) * m1);
+        let f2: V<T> = vec3!(|i| (a2[i] - gbk[i]) * m2);
 
         // rotation, in the bodies' frames (a pitch turns about y, so -e_y is
         // the pitches' partial angular velocity there too)
         let (i1, i2) = (&self.root.inertia, &self.hinged.inertia);
-        let (rot1, hn1) = rotation_rows(s1, c1, sf, cf, i1, &om1, &al1);
-        let (rot2, hn2) = rotation_rows(s2, c2, sf, cf, i2, &om2, &al2);
+        let (rot1, hn1) = rotation_rows(s1, c1, sf, cf, i1, om1, al1);
+        let (rot2, hn2) = rotation_rows(s2, c2, sf, cf, i2, om2, al2);
         let kk = [k2, k3];
-
-        // h
-        for k in 0..3 {
-            h[k] = dot(&v1[k], &f1) + hn1[k];
-        }
-        h[0] = h[0] + dot(&v2[0], &f2) + hn2[0];
-        h[1] = h[1] + dot(&v2[1], &f2) + hn2[1];
-        h[2] = h[2] + dot(&v2[2], &f2) + hn2[2] * k2;
-        h[3] = dot(&v2[3], &f2) + hn2[2] * k3;
+        self.assemble_h(&kin, &f1, &f2, &hn1, &hn2, q, u, h);
 
         // M: translation, then rotation
         for k in 0..4 {
@@ -376,30 +599,6 @@ impl BankedForm {
             }
         }
 
-        // springs and dampers
-        if self.steering_damping != 0.0 {
-            h[0] = h[0] + pd * self.steering_damping;
-        }
-        if self.stiffness != 0.0 || self.damping != 0.0 {
-            let mut s = T::cst(self.joint0);
-            let mut sd = zero;
-            for k in 0..4 {
-                if self.joint[k] != 0.0 {
-                    s = s + q[k] * self.joint[k];
-                    sd = sd + u[k] * self.joint[k];
-                }
-            }
-            let tau = s * self.stiffness + sd * self.damping;
-            for k in 0..4 {
-                if self.joint[k] != 0.0 {
-                    h[k] = h[k] + tau * self.joint[k];
-                }
-            }
-        }
-
-        // the disk centre's ground velocity: Rz(psi) Rx(phi) v_C
-        let vx = (wb[1] - t1d) * rr;
-        let vy = -fd * rr * cf;
-        [cp * vx - sp * vy, sp * vx + cp * vy]
+        kin.ground_velocity
     }
 }
