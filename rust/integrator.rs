@@ -79,15 +79,54 @@ fn combine(out: &mut [f64], base: &[f64], scale: f64, coeffs: &[f64], k: &[f64],
         6 => combine_fixed::<6>(out, base, scale, coeffs, k),
         8 => combine_fixed::<8>(out, base, scale, coeffs, k),
         10 => combine_fixed::<10>(out, base, scale, coeffs, k),
-        _ => {
-            out.copy_from_slice(base);
-            for (j, &a) in coeffs.iter().enumerate() {
-                if a != 0.0 {
-                    let c = scale * a;
-                    for (o, kv) in out.iter_mut().zip(&k[j * n..(j + 1) * n]) {
-                        *o += c * kv;
-                    }
+        _ => combine_chunked(out, Some(base), scale, coeffs, k, n),
+    }
+}
+
+/// `combine` for any size (an augmented state: the state and its
+/// sensitivities), `CHUNK` components at a time with their sums held in
+/// registers rather than stored back after every stage: per component the
+/// same operations in the same order as a pass over all components per
+/// stage (out = base, then out += (scale a_j) k_j), so the same result.
+/// No base: zeros.
+#[inline(never)]
+fn combine_chunked(
+    out: &mut [f64],
+    base: Option<&[f64]>,
+    scale: f64,
+    coeffs: &[f64],
+    k: &[f64],
+    n: usize,
+) {
+    const CHUNK: usize = 16;
+    let full = n - n % CHUNK;
+    for c0 in (0..full).step_by(CHUNK) {
+        let mut acc = [0.0; CHUNK];
+        if let Some(b) = base {
+            acc = b[c0..c0 + CHUNK].try_into().unwrap();
+        }
+        for (&a, krow) in coeffs.iter().zip(k.chunks_exact(n)) {
+            if a != 0.0 {
+                let c = scale * a;
+                let row: &[f64; CHUNK] = krow[c0..c0 + CHUNK].try_into().unwrap();
+                for i in 0..CHUNK {
+                    acc[i] += c * row[i];
                 }
+            }
+        }
+        let o: &mut [f64; CHUNK] = (&mut out[c0..c0 + CHUNK]).try_into().unwrap();
+        *o = acc;
+    }
+    let rest = &mut out[full..n];
+    match base {
+        Some(b) => rest.copy_from_slice(&b[full..n]),
+        None => rest.fill(0.0),
+    }
+    for (j, &a) in coeffs.iter().enumerate() {
+        if a != 0.0 {
+            let c = scale * a;
+            for (o, kv) in rest.iter_mut().zip(&k[j * n + full..(j + 1) * n]) {
+                *o += c * kv;
             }
         }
     }
@@ -123,14 +162,8 @@ fn weighted(out: &mut [f64], coeffs: &[f64], k: &[f64], n: usize) {
         combine(out, &ZEROS[..n], 1.0, coeffs, k, n);
         return;
     }
-    out.fill(0.0);
-    for (j, &a) in coeffs.iter().enumerate() {
-        if a != 0.0 {
-            for (o, kv) in out.iter_mut().zip(&k[j * n..(j + 1) * n]) {
-                *o += a * kv;
-            }
-        }
-    }
+    // scale 1: (1 a) k_j = a k_j exactly
+    combine_chunked(out, None, 1.0, coeffs, k, n);
 }
 
 const ZEROS: [f64; 10] = [0.0; 10];
@@ -517,6 +550,36 @@ pub fn bracketed_root<G: FnMut(f64) -> f64>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The chunked combination of an augmented state's stages equals one
+    /// pass per stage over all components, bit for bit (sizes with and
+    /// without a remainder, zero coefficients skipped).
+    #[test]
+    fn chunked_combination_is_the_plain_one() {
+        for n in [11, 16, 37, 90] {
+            let coeffs = [0.3, 0.0, -1.7, 2.0 / 3.0, 1e-3];
+            let k: Vec<f64> = (0..coeffs.len() * n)
+                .map(|i| ((i * 7919 % 101) as f64 - 50.0) / 13.0)
+                .collect();
+            let base: Vec<f64> = (0..n).map(|i| i as f64 / 3.0 - 2.0).collect();
+            let h = 0.0137;
+            let mut plain = base.clone();
+            let mut zero = vec![0.0; n];
+            for (j, &a) in coeffs.iter().enumerate() {
+                if a != 0.0 {
+                    for i in 0..n {
+                        plain[i] += (h * a) * k[j * n + i];
+                        zero[i] += a * k[j * n + i];
+                    }
+                }
+            }
+            let mut out = vec![0.0; n];
+            combine(&mut out, &base, h, &coeffs, &k, n);
+            assert_eq!(out, plain);
+            weighted(&mut out, &coeffs, &k, n);
+            assert_eq!(out, zero);
+        }
+    }
 
     fn integrate(method: Method, tol: f64, t_end: f64) -> (Vec<f64>, usize) {
         // harmonic oscillator y'' = -y
