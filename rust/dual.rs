@@ -28,6 +28,9 @@ pub trait Real:
     fn sin_cos(self) -> (Self, Self) {
         (self.sin(), self.cos())
     }
+    /// (sin, cos) of the number when the sine `s` and cosine `c` of its
+    /// value are known (computed once for several passes).
+    fn sin_cos_known(self, s: f64, c: f64) -> (Self, Self);
     fn sqrt(self) -> Self;
     /// True when the number is exactly zero: its value and, for a dual
     /// number, every derivative part. Code that skips work on a zero (a
@@ -57,6 +60,10 @@ impl Real for f64 {
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         crate::trig::sin_cos(self)
+    }
+    #[inline(always)]
+    fn sin_cos_known(self, s: f64, c: f64) -> (Self, Self) {
+        (s, c)
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
@@ -240,6 +247,10 @@ impl<const N: usize> Real for Dual<N> {
     }
     fn sin_cos(self) -> (Self, Self) {
         let (s, c) = crate::trig::sin_cos(self.v);
+        (self.chain(s, c), self.chain(c, -s))
+    }
+    #[inline(always)]
+    fn sin_cos_known(self, s: f64, c: f64) -> (Self, Self) {
         (self.chain(s, c), self.chain(c, -s))
     }
     fn sqrt(self) -> Self {

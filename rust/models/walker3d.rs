@@ -398,9 +398,15 @@ impl Walker3D {
     fn tangent_held(&self, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
         let mut m = [0.0; 16];
         let mut h = [0.0; 4];
-        let v = self
-            .form
-            .equations(&x[..4], &x[4..8], &self.gravity, &mut m, &mut h);
+        let trig = self.form.trig(&x[..4]);
+        let v = self.form.equations_with(
+            &x[..4],
+            &x[4..8],
+            &self.gravity,
+            Some(&trig),
+            &mut m,
+            &mut h,
+        );
         let mut a = [[-h[0]], [-h[1]], [-h[2]], [-h[3]]];
         let ok = factor_spd::<4>(&mut m);
         if ok {
@@ -412,7 +418,9 @@ impl Walker3D {
             xd[i].v = x[i];
             xd[i].d.copy_from_slice(&psi[i * 8..(i + 1) * 8]);
         }
-        let (r, vd) = self.form.residual(&xd[..4], &xd[4..8], &acc, &self.gravity);
+        let (r, vd) = self
+            .form
+            .residual(&xd[..4], &xd[4..8], &acc, &self.gravity, &trig);
         let mut da = [[0.0; 8]; 4];
         for i in 0..4 {
             for (o, d) in da[i].iter_mut().zip(r[i].d) {

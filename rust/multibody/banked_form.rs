@@ -185,6 +185,18 @@ fn rotation_rows<T: Real>(
     (rows, [dot(&hb, &n), bank_dot(&n), -n[1]])
 }
 
+/// The sines and cosines [s, c] of heading, bank, stance and swing pitch.
+pub type Trig = [[f64; 2]; 4];
+
+/// x.sin_cos(), from `trig[k]` when given (the plain values, computed once).
+#[inline(always)]
+fn sin_cos_of<T: Real>(x: T, trig: Option<&Trig>, k: usize) -> (T, T) {
+    match trig {
+        Some(t) => x.sin_cos_known(t[k][0], t[k][1]),
+        None => x.sin_cos(),
+    }
+}
+
 /// What [`BankedForm::kinematics`] computes, in B: trig of the bank and the
 /// pitches, the bodies' partial velocities v1 (heading, bank, stance pitch)
 /// and v2 (the four speeds), angular velocities, the angular and centre of
@@ -315,20 +327,33 @@ impl BankedForm {
         cf * self.radius + sf * v[1] + cf * v[2]
     }
 
+    /// The sines and cosines of heading, bank and the two pitches at
+    /// coordinates `q`, computed once for [`Self::equations_with`] and
+    /// [`Self::residual`].
+    #[inline(always)]
+    pub fn trig(&self, q: &[f64]) -> Trig {
+        let th2 = q[2] * self.kappa[2] + q[3] * self.kappa[3] + self.kappa0;
+        let sc = |x: f64| {
+            let (s, c) = Real::sin_cos(x);
+            [s, c]
+        };
+        [sc(q[0]), sc(q[1]), sc(q[2]), sc(th2)]
+    }
+
     /// The kinematics both [`Self::equations`] and [`Self::residual`] start
     /// from: trig, partial velocities, velocities, the accelerations at
     /// u' = 0 and gravity, all in B.
     #[inline(always)]
-    fn kinematics<T: Real>(&self, q: &[T], u: &[T], g: &C3) -> Kinematics<T> {
+    fn kinematics<T: Real>(&self, q: &[T], u: &[T], g: &C3, trig: Option<&Trig>) -> Kinematics<T> {
         let zero = T::cst(0.0);
         let rr = self.radius;
-        let (sp, cp) = q[0].sin_cos();
-        let (sf, cf) = q[1].sin_cos();
-        let (s1, c1) = q[2].sin_cos();
+        let (sp, cp) = sin_cos_of(q[0], trig, 0);
+        let (sf, cf) = sin_cos_of(q[1], trig, 1);
+        let (s1, c1) = sin_cos_of(q[2], trig, 2);
         let (k2, k3) = (self.kappa[2], self.kappa[3]);
         let th2 = q[2] * k2 + q[3] * k3 + self.kappa0;
         let th2d = u[2] * k2 + u[3] * k3;
-        let (s2, c2) = th2.sin_cos();
+        let (s2, c2) = sin_cos_of(th2, trig, 3);
         let (pd, fd, t1d) = (u[0], u[1], u[2]);
 
         // Partial angular velocities in B, per speed: heading (0, sin phi,
@@ -425,9 +450,17 @@ impl BankedForm {
     /// M q'' + h = 0 gives the accelerations' derivative,
     /// d q'' = -M^-1 d(M q'' + h) with q'' held: on dual numbers this costs
     /// h's pass and a few products, and M's factorisation stays plain.
+    /// `trig`: [`Self::trig`] at q's values.
     #[inline(always)]
-    pub fn residual<T: Real>(&self, q: &[T], u: &[T], acc: &[f64; 4], g: &C3) -> ([T; 4], [T; 2]) {
-        let kin = self.kinematics(q, u, g);
+    pub fn residual<T: Real>(
+        &self,
+        q: &[T],
+        u: &[T],
+        acc: &[f64; 4],
+        g: &C3,
+        trig: &Trig,
+    ) -> ([T; 4], [T; 2]) {
+        let kin = self.kinematics(q, u, g, Some(trig));
         let (v1, v2) = (&kin.v1, &kin.v2);
         let (k2, k3) = (self.kappa[2], self.kappa[3]);
         let (m1, m2) = (self.root.mass, self.hinged.mass);
@@ -530,7 +563,22 @@ impl BankedForm {
         m: &mut [T; 16],
         h: &mut [T; 4],
     ) -> [T; 2] {
-        let kin = self.kinematics(q, u, g);
+        self.equations_with(q, u, g, None, m, h)
+    }
+
+    /// [`Self::equations`] with the sines and cosines `trig` of q's values
+    /// ([`Self::trig`]) when known.
+    #[inline(always)]
+    pub fn equations_with<T: Real>(
+        &self,
+        q: &[T],
+        u: &[T],
+        g: &C3,
+        trig: Option<&Trig>,
+        m: &mut [T; 16],
+        h: &mut [T; 4],
+    ) -> [T; 2] {
+        let kin = self.kinematics(q, u, g, trig);
         let Kinematics {
             sf,
             cf,
