@@ -389,12 +389,37 @@ impl Walker3D {
         tangent::<8>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(xd, o));
     }
 
+    /// [`Self::tangent_held`], compiled for AVX where the processor has it:
+    /// a Dual<8> operation is then two 4-wide instructions instead of four
+    /// 2-wide ones, and the pass's code (straight-line, tens of kilobytes)
+    /// half the size. The same operations (no fused multiply-add), so the
+    /// same result.
+    #[inline(always)]
+    fn tangent_held_dispatch(&self, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx") {
+                // SAFETY: the processor has AVX (checked just above)
+                unsafe { self.tangent_held_avx(x, psi, dx, dpsi) };
+                return;
+            }
+        }
+        self.tangent_held(x, psi, dx, dpsi);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn tangent_held_avx(&self, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
+        self.tangent_held(x, psi, dx, dpsi);
+    }
+
     /// The vector field and its derivative along the 8 columns of `psi`
     /// (10 x 8) with the accelerations held: a = q'' from the plain M and h
     /// (M factored once), then one dual pass of the residual M a + h with a
     /// fixed, seeded by `psi`: d a = -M^-1 d(M a + h), the 8 lanes solved
     /// with the plain factorisation. The positions' rates are the speeds,
     /// whose derivatives are psi's speed rows.
+    #[inline(always)]
     fn tangent_held(&self, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
         let mut m = [0.0; 16];
         let mut h = [0.0; 4];
@@ -560,7 +585,7 @@ impl HybridModel for Walker3D {
         }
         let mut dx = [0.0; 10];
         let mut d = [0.0; 80];
-        self.tangent_held(x, &eye, &mut dx, &mut d);
+        self.tangent_held_dispatch(x, &eye, &mut dx, &mut d);
         for i in 0..10 {
             jac[i * 10..i * 10 + 8].copy_from_slice(&d[i * 8..(i + 1) * 8]);
             jac[i * 10 + 8] = 0.0;
@@ -582,7 +607,7 @@ impl HybridModel for Walker3D {
             crate::hybrid::tangent_from_jacobian(self, mode, x, psi, m, dx, dpsi);
             return;
         }
-        self.tangent_held(x, psi, dx, dpsi);
+        self.tangent_held_dispatch(x, psi, dx, dpsi);
     }
     fn guards(&self, _mode: usize) -> &'static [Guard] {
         &GUARDS
