@@ -2,7 +2,7 @@
 //! `benches/stride.rs`), plain or with the Jacobian, for instruction counts:
 //! `valgrind --tool=callgrind target/release/examples/stride_count jac 20`
 //! (`plain`, `jac`; `rhs` and `rhsjac` time the vector field and its
-//! Jacobian alone).
+//! Jacobian alone; `time` prints the wall times and their ratio).
 use _core::hybrid::{HybridModel, StrideOptions, stride};
 use _core::models::walker3d::{Leg3D, Walker3D, Walker3DParams};
 
@@ -72,6 +72,34 @@ fn main() {
             acc += out[5];
         }
         println!("{count} x {what}: {acc}");
+        return;
+    }
+    // wall time: rounds alternating plain strides and strides with the
+    // Jacobian, the fastest round of each
+    if args.get(1).map(|s| s == "time").unwrap_or(false) {
+        let plain = StrideOptions::default();
+        let jac = StrideOptions {
+            jacobian: true,
+            ..plain
+        };
+        let round = |o: &StrideOptions, n: usize| {
+            let t = std::time::Instant::now();
+            for _ in 0..n {
+                std::hint::black_box(stride(&w, std::hint::black_box(&gait), o).unwrap());
+            }
+            t.elapsed().as_secs_f64() / n as f64
+        };
+        let (mut tp, mut tj) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..count {
+            tp = tp.min(round(&plain, 300));
+            tj = tj.min(round(&jac, 50));
+        }
+        println!(
+            "plain {:.1} us, with jacobian {:.1} us, ratio {:.2} (fastest of {count} rounds)",
+            tp * 1e6,
+            tj * 1e6,
+            tj / tp
+        );
         return;
     }
     let opts = StrideOptions {
