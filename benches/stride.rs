@@ -1,4 +1,6 @@
-//! Stride-map throughput: `cargo bench --bench stride`.
+//! Stride-map throughput: `cargo bench --features bench --bench stride`.
+//! Each walker's group times the plain stride and the stride with its
+//! Jacobian side by side, and prints their ratio (`ratio`).
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
@@ -38,9 +40,11 @@ fn simplest(c: &mut Criterion) {
 }
 
 /// A plain stride and one with its Jacobian, from `gait`, in group `g`
-/// (10 samples each: a stride is tens of microseconds to a millisecond).
+/// (10 samples each: a stride is tens of microseconds to a millisecond),
+/// and their ratio printed (see [`ratio`]) when the group is selected.
 fn stride_pair(
     g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
     model: &dyn HybridModel,
     gait: &[f64],
 ) {
@@ -56,6 +60,51 @@ fn stride_pair(
     g.bench_function("stride with jacobian", |b| {
         b.iter(|| stride(model, black_box(gait), &jac).unwrap())
     });
+    if selected(name) {
+        ratio(name, model, gait);
+    }
+}
+
+/// Whether the command line's filters (`cargo bench ... -- <filter>`) may
+/// select group `name`: no filter, or one that is part of the name.
+fn selected(name: &str) -> bool {
+    let filters: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    filters.is_empty() || filters.iter().any(|f| name.contains(f.as_str()))
+}
+
+/// The cost of the stride with its Jacobian over the plain stride, printed:
+/// rounds of `count` strides of each, alternating (the machine's load moves
+/// both alike), the fastest round of each.
+fn ratio(name: &str, model: &dyn HybridModel, gait: &[f64]) {
+    use std::time::Instant;
+    let opts = StrideOptions::default();
+    let jac = StrideOptions {
+        jacobian: true,
+        ..opts
+    };
+    let time = |o: &StrideOptions, count: usize| {
+        let t = Instant::now();
+        for _ in 0..count {
+            black_box(stride(model, black_box(gait), o).unwrap());
+        }
+        t.elapsed().as_secs_f64() / count as f64
+    };
+    // about 20 ms a round
+    let count = ((0.02 / time(&opts, 20)) as usize).clamp(10, 10_000);
+    let (mut plain, mut with) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..7 {
+        plain = plain.min(time(&opts, count));
+        with = with.min(time(&jac, count.div_ceil(6)));
+    }
+    println!(
+        "{name}: stride {:.1} us, with jacobian {:.1} us: ratio {:.2} (fastest of 7 rounds)",
+        plain * 1e6,
+        with * 1e6,
+        with / plain
+    );
 }
 
 fn compass(c: &mut Criterion) {
@@ -68,13 +117,14 @@ fn compass(c: &mut Criterion) {
         -1.09238,
         -0.37737,
     ];
-    let mut g = c.benchmark_group("compass");
+    const NAME: &str = "compass";
+    let mut g = c.benchmark_group(NAME);
     g.sample_size(20);
     let mut dx = [0.0; 4];
     g.bench_function("rhs (closed form)", |b| {
         b.iter(|| w.rhs(FREE, black_box(&gait), &mut dx))
     });
-    stride_pair(&mut g, &w, &gait);
+    stride_pair(&mut g, NAME, &w, &gait);
     g.finish();
 }
 
@@ -82,7 +132,8 @@ fn mcgeer_kneed(c: &mut Criterion) {
     let w = PlanarWalker::new(PlanarParams::mcgeer_kneed(0.04)).unwrap();
     let gait = [0.311762341, -0.411679133, -0.367128844, -0.174536353];
     let x6 = [0.21, -0.15, -0.32, -0.35, 0.6, -0.1];
-    let mut g = c.benchmark_group("mcgeer_kneed");
+    const NAME: &str = "mcgeer_kneed";
+    let mut g = c.benchmark_group(NAME);
     g.sample_size(20);
     let mut dx = [0.0; 6];
     g.bench_function("rhs (knee free, closed form)", |b| {
@@ -92,7 +143,7 @@ fn mcgeer_kneed(c: &mut Criterion) {
     g.bench_function("rhs jacobian (dual numbers)", |b| {
         b.iter(|| w.rhs_jacobian(FREE, black_box(&x6), &mut jac))
     });
-    stride_pair(&mut g, &w, &gait);
+    stride_pair(&mut g, NAME, &w, &gait);
     g.finish();
 }
 
@@ -149,7 +200,8 @@ fn mcgeer_3d(c: &mut Criterion) {
     let x10 = [
         gait[0], gait[1], gait[2], gait[3], gait[4], gait[5], gait[6], gait[7], 0.0, 0.0,
     ];
-    let mut g = c.benchmark_group("mcgeer_3d");
+    const NAME: &str = "mcgeer_3d";
+    let mut g = c.benchmark_group(NAME);
     g.sample_size(20);
     let mut dx = [0.0; 10];
     g.bench_function("rhs (rolling disk, banked form)", |b| {
@@ -159,7 +211,7 @@ fn mcgeer_3d(c: &mut Criterion) {
     g.bench_function("rhs jacobian (dual numbers)", |b| {
         b.iter(|| w.rhs_jacobian(0, black_box(&x10), &mut j))
     });
-    stride_pair(&mut g, &w, &gait);
+    stride_pair(&mut g, NAME, &w, &gait);
     g.finish();
 }
 
