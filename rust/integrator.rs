@@ -79,8 +79,43 @@ fn combine(out: &mut [f64], base: &[f64], scale: f64, coeffs: &[f64], k: &[f64],
         6 => combine_fixed::<6>(out, base, scale, coeffs, k),
         8 => combine_fixed::<8>(out, base, scale, coeffs, k),
         10 => combine_fixed::<10>(out, base, scale, coeffs, k),
-        _ => combine_chunked(out, Some(base), scale, coeffs, k, n),
+        _ => combine_wide(out, Some(base), scale, coeffs, k, n),
     }
+}
+
+/// [`combine_chunked`], compiled for AVX where the processor has it (the
+/// same operations, no fused multiply-add: the same result).
+#[inline(never)]
+fn combine_wide(
+    out: &mut [f64],
+    base: Option<&[f64]>,
+    scale: f64,
+    coeffs: &[f64],
+    k: &[f64],
+    n: usize,
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the processor has AVX (checked just above)
+            unsafe { combine_avx(out, base, scale, coeffs, k, n) };
+            return;
+        }
+    }
+    combine_chunked(out, base, scale, coeffs, k, n);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn combine_avx(
+    out: &mut [f64],
+    base: Option<&[f64]>,
+    scale: f64,
+    coeffs: &[f64],
+    k: &[f64],
+    n: usize,
+) {
+    combine_chunked(out, base, scale, coeffs, k, n);
 }
 
 /// `combine` for any size (an augmented state: the state and its
@@ -89,7 +124,7 @@ fn combine(out: &mut [f64], base: &[f64], scale: f64, coeffs: &[f64], k: &[f64],
 /// same operations in the same order as a pass over all components per
 /// stage (out = base, then out += (scale a_j) k_j), so the same result.
 /// No base: zeros.
-#[inline(never)]
+#[inline(always)]
 fn combine_chunked(
     out: &mut [f64],
     base: Option<&[f64]>,
@@ -163,7 +198,7 @@ fn weighted(out: &mut [f64], coeffs: &[f64], k: &[f64], n: usize) {
         return;
     }
     // scale 1: (1 a) k_j = a k_j exactly
-    combine_chunked(out, None, 1.0, coeffs, k, n);
+    combine_wide(out, None, 1.0, coeffs, k, n);
 }
 
 const ZEROS: [f64; 10] = [0.0; 10];
