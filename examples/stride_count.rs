@@ -2,8 +2,11 @@
 //! `benches/stride.rs`), plain or with the Jacobian, for instruction counts:
 //! `valgrind --tool=callgrind target/release/examples/stride_count jac 20`
 //! (`plain`, `jac`; `rhs` and `rhsjac` time the vector field and its
-//! Jacobian alone; `time` prints the wall times and their ratio).
+//! Jacobian alone; `time` prints the wall times and their ratio). A third
+//! argument `compass` or `kneed` strides the planar walkers of the benchmark
+//! instead (plain, jac, time).
 use _core::hybrid::{HybridModel, StrideOptions, stride};
+use _core::models::planar::{PlanarParams, PlanarWalker};
 use _core::models::walker3d::{Leg3D, Walker3D, Walker3DParams};
 
 fn main() {
@@ -56,6 +59,23 @@ fn main() {
         -0.359624542101,
         -0.252062341412,
     ];
+    let deg = std::f64::consts::PI / 180.0;
+    let (model, start): (Box<dyn HybridModel>, Vec<f64>) = match args.get(3).map(|s| s.as_str()) {
+        Some("compass") => (
+            Box::new(PlanarWalker::new(PlanarParams::compass_goswami(3.0 * deg)).unwrap()),
+            vec![
+                0.21867 + 3.0 * deg,
+                -0.32339 + 3.0 * deg,
+                -1.09238,
+                -0.37737,
+            ],
+        ),
+        Some("kneed") => (
+            Box::new(PlanarWalker::new(PlanarParams::mcgeer_kneed(0.04)).unwrap()),
+            vec![0.311762341, -0.411679133, -0.367128844, -0.174536353],
+        ),
+        _ => (Box::new(w.clone()), gait.to_vec()),
+    };
     let x10 = [
         gait[0], gait[1], gait[2], gait[3], gait[4], gait[5], gait[6], gait[7], 0.0, 0.0,
     ];
@@ -85,7 +105,7 @@ fn main() {
         let round = |o: &StrideOptions, n: usize| {
             let t = std::time::Instant::now();
             for _ in 0..n {
-                std::hint::black_box(stride(&w, std::hint::black_box(&gait), o).unwrap());
+                std::hint::black_box(stride(&*model, std::hint::black_box(&start), o).unwrap());
             }
             t.elapsed().as_secs_f64() / n as f64
         };
@@ -109,7 +129,7 @@ fn main() {
     let mut nfev = 0;
     let mut acc = 0.0;
     for _ in 0..count {
-        let o = stride(&w, std::hint::black_box(&gait), &opts).unwrap();
+        let o = stride(&*model, std::hint::black_box(&start), &opts).unwrap();
         nfev += o.rhs_evaluations;
         acc += o.state[0];
     }
