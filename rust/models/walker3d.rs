@@ -653,9 +653,17 @@ impl HybridModel for Walker3D {
     }
     fn reset_jacobian(&self, _mode: usize, id: usize, x: &[f64], jac: &mut [f64]) {
         match id {
-            HEELSTRIKE => self.jacobian_of::<10>(x, 10, jac, |xd, o| {
-                self.heelstrike_generic(xd, o);
-            }),
+            HEELSTRIKE => {
+                // the disk centre's position (x[8], x[9]) only translates the
+                // walker: the impact does not see it, and the new centre's
+                // position moves with it, mirrored (out[8] = x[8] + ...,
+                // out[9] = -x[9] - ...). Dual numbers on the other 8 inputs.
+                self.jacobian_of::<8>(x, 8, jac, |xd, o| {
+                    self.heelstrike_generic(xd, o);
+                });
+                jac[8 * 10 + 8] = 1.0;
+                jac[9 * 10 + 9] = -1.0;
+            }
             _ => {
                 jac.fill(0.0);
                 for i in 0..10 {
