@@ -351,6 +351,12 @@ fn held_accelerations_tangent_equals_the_full_dual_pass() {
                 let (mut dx2, mut dp2) = (vec![0.0; 10], vec![0.0; 80]);
                 w.rhs_tangent(SWING, x, psi, 8, &mut dx1, &mut dp1);
                 w.rhs_tangent_duals(x, psi, &mut dx2, &mut dp2);
+                // the AVX build of the pass (where the processor has it) and
+                // the portable one: the same operations, the same bits
+                let (mut dx3, mut dp3) = (vec![0.0; 10], vec![0.0; 80]);
+                w.rhs_tangent_portable(x, psi, &mut dx3, &mut dp3);
+                assert_eq!(dx1, dx3);
+                assert_eq!(dp1, dp3);
                 for (a, b) in dx1.iter().chain(&dp1).zip(dx2.iter().chain(&dp2)) {
                     let d = (a - b).abs() / (1.0 + b.abs());
                     worst = worst.max(d);

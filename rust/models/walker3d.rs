@@ -407,6 +407,13 @@ impl Walker3D {
         self.tangent_held(x, psi, dx, dpsi);
     }
 
+    /// The held-accelerations tangent as compiled for any processor (no AVX
+    /// dispatch), for tests: it must equal `rhs_tangent` bit for bit.
+    #[doc(hidden)]
+    pub fn rhs_tangent_portable(&self, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
+        self.tangent_held(x, psi, dx, dpsi);
+    }
+
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     fn tangent_held_avx(&self, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
