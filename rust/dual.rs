@@ -28,6 +28,9 @@ pub trait Real:
     fn sin_cos(self) -> (Self, Self) {
         (self.sin(), self.cos())
     }
+    /// (sin, cos) of the number when the sine `s` and cosine `c` of its
+    /// value are known (computed once for several passes).
+    fn sin_cos_known(self, s: f64, c: f64) -> (Self, Self);
     fn sqrt(self) -> Self;
     /// True when the number is exactly zero: its value and, for a dual
     /// number, every derivative part. Code that skips work on a zero (a
@@ -57,6 +60,10 @@ impl Real for f64 {
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         crate::trig::sin_cos(self)
+    }
+    #[inline(always)]
+    fn sin_cos_known(self, s: f64, c: f64) -> (Self, Self) {
+        (s, c)
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
@@ -242,6 +249,10 @@ impl<const N: usize> Real for Dual<N> {
         let (s, c) = crate::trig::sin_cos(self.v);
         (self.chain(s, c), self.chain(c, -s))
     }
+    #[inline(always)]
+    fn sin_cos_known(self, s: f64, c: f64) -> (Self, Self) {
+        (self.chain(s, c), self.chain(c, -s))
+    }
     fn sqrt(self) -> Self {
         let r = self.v.sqrt();
         self.chain(r, 0.5 / r)
@@ -333,6 +344,62 @@ pub fn solve_spd<T: Real, const N: usize>(a: &mut [T], b: &mut [T]) -> bool {
         b[i] = v;
     }
     true
+}
+
+/// Factor the symmetric positive definite N x N matrix A (row-major, plain
+/// numbers) in place as [`solve_spd`] does: L below the diagonal, D on it.
+/// False when a pivot is not positive.
+#[inline(always)]
+pub fn factor_spd<const N: usize>(a: &mut [f64]) -> bool {
+    for j in 0..N {
+        let mut d = a[j * N + j];
+        for k in 0..j {
+            d -= a[j * N + k] * a[j * N + k] * a[k * N + k];
+        }
+        if d.is_nan() || d <= 0.0 || !d.is_finite() {
+            return false;
+        }
+        a[j * N + j] = d;
+        for i in j + 1..N {
+            let mut v = a[i * N + j];
+            for k in 0..j {
+                v -= a[i * N + k] * a[j * N + k] * a[k * N + k];
+            }
+            a[i * N + j] = v / d;
+        }
+    }
+    true
+}
+
+/// Solve A X = B in place for the L columns of B (N rows of L lanes) with
+/// A factored by [`factor_spd`]: the same substitutions as [`solve_spd`],
+/// lane by lane.
+#[inline(always)]
+pub fn substitute_spd<const N: usize, const L: usize>(a: &[f64], b: &mut [[f64; L]; N]) {
+    for i in 0..N {
+        for k in 0..i {
+            let l = a[i * N + k];
+            let bk = b[k];
+            for (x, y) in b[i].iter_mut().zip(bk) {
+                *x -= l * y;
+            }
+        }
+    }
+    for i in 0..N {
+        let d = a[i * N + i];
+        for x in b[i].iter_mut() {
+            *x /= d;
+        }
+    }
+    for i in (0..N).rev() {
+        for k in i + 1..N {
+            let l = a[k * N + i];
+            let bk = b[k];
+            for (x, y) in b[i].iter_mut().zip(bk) {
+                *x -= l * y;
+            }
+        }
+    }
 }
 
 /// Solve A X = B in place by Gaussian elimination with partial pivoting
