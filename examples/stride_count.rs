@@ -7,58 +7,14 @@
 //! instead (plain, jac, time).
 use _core::hybrid::{HybridModel, StrideOptions, stride};
 use _core::models::planar::{PlanarParams, PlanarWalker};
-use _core::models::walker3d::{Leg3D, Walker3D, Walker3DParams};
+use _core::models::walker3d::{MCGEER_GAIT, Walker3D, Walker3DParams};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let jacobian = args.get(1).map(|s| s == "jac").unwrap_or(false);
     let count: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(10);
-    let inertia = [
-        [
-            0.1068592215389816,
-            -0.0008415325749335197,
-            0.005270165370754768,
-        ],
-        [
-            -0.0008415325749335197,
-            0.10450404546615612,
-            0.016027988527007965,
-        ],
-        [
-            0.005270165370754768,
-            0.016027988527007965,
-            0.0062663867261956024,
-        ],
-    ];
-    let w = Walker3D::new(Walker3DParams {
-        slope: 0.032,
-        gravity: 1.0,
-        leg: Leg3D {
-            mass: 1.0,
-            length: 1.0,
-            com: 0.38,
-            com_forward: -0.004,
-            com_outward: 0.015,
-            inertia,
-        },
-        hip_mass: 0.0,
-        hip_spacing: 0.15,
-        foot_radius: 0.3,
-        hip_stiffness: 0.0,
-        hip_damping: 0.0,
-        steering_damping: 0.0,
-    })
-    .unwrap();
-    let gait = [
-        -0.413891662621,
-        0.022890464647,
-        0.287940212706,
-        -0.270127802557,
-        0.032367166639,
-        0.060149256811,
-        -0.359624542101,
-        -0.252062341412,
-    ];
+    let w = Walker3D::new(Walker3DParams::mcgeer()).unwrap();
+    let gait = MCGEER_GAIT;
     let deg = std::f64::consts::PI / 180.0;
     let (model, start): (Box<dyn HybridModel>, Vec<f64>) = match args.get(3).map(|s| s.as_str()) {
         Some("compass") => (

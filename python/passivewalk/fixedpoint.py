@@ -95,33 +95,25 @@ class StrideMapZ(SectionMap):
         if use_var:
             assert jx is not None
             return z1, self.model.project_jacobian(x1) @ jx @ self.model.lift_jacobian(z)
-        k = z.shape[0]
-        jz = np.empty((k, k))
-        for i in range(k):
-            h = self.fd_step * max(1.0, abs(z[i]))
-            zp, zm = z.copy(), z.copy()
-            zp[i] += h
-            zm[i] -= h
-            fp, _ = self.section(zp, False)
-            fm, _ = self.section(zm, False)
-            jz[:, i] = (fp - fm) / (2 * h)
-        return z1, jz
+        return z1, self._differences(lambda y: self.section(y, False)[0], z)
 
     def full_jacobian(self, x0: FloatArray) -> FloatArray:
         if self.method == "variational":
             _, _, j = self.run(x0, True)
             assert j is not None
             return j
-        n = x0.shape[0]
+        return self._differences(lambda y: self.run(y, False)[0], x0)
+
+    def _differences(self, f: Any, x: FloatArray) -> FloatArray:
+        """df/dx by central differences of step ``fd_step`` (relative above 1)."""
+        n = x.shape[0]
         j = np.empty((n, n))
         for i in range(n):
-            h = self.fd_step * max(1.0, abs(x0[i]))
-            xp, xm = x0.copy(), x0.copy()
+            h = self.fd_step * max(1.0, abs(x[i]))
+            xp, xm = x.copy(), x.copy()
             xp[i] += h
             xm[i] -= h
-            fp, _, _ = self.run(xp, False)
-            fm, _, _ = self.run(xm, False)
-            j[:, i] = (fp - fm) / (2 * h)
+            j[:, i] = (f(xp) - f(xm)) / (2 * h)
         return j
 
     def floor(self, z: FloatArray) -> float:

@@ -94,6 +94,64 @@ pub struct Walker3DParams {
     pub steering_damping: f64,
 }
 
+impl Walker3DParams {
+    /// McGeer's 3-D walker as `Walker3D.mcgeer()` builds it: the thesis's
+    /// fig. 5.10 leg (its inertia from the figure's d and alpha parameters,
+    /// as the Python preset computes it), hip spacing 0.15, feet of radius
+    /// 0.3, slope 0.032, nondimensional (leg length = g = 1). For Rust users,
+    /// the benchmarks and the instruction-count example.
+    pub fn mcgeer() -> Self {
+        let inertia = [
+            [
+                0.1068592215389816,
+                -0.0008415325749335197,
+                0.005270165370754768,
+            ],
+            [
+                -0.0008415325749335197,
+                0.10450404546615612,
+                0.016027988527007965,
+            ],
+            [
+                0.005270165370754768,
+                0.016027988527007965,
+                0.0062663867261956024,
+            ],
+        ];
+        Walker3DParams {
+            slope: 0.032,
+            gravity: 1.0,
+            leg: Leg3D {
+                mass: 1.0,
+                length: 1.0,
+                com: 0.38,
+                com_forward: -0.004,
+                com_outward: 0.015,
+                inertia,
+            },
+            hip_mass: 0.0,
+            hip_spacing: 0.15,
+            foot_radius: 0.3,
+            hip_stiffness: 0.0,
+            hip_damping: 0.0,
+            steering_damping: 0.0,
+        }
+    }
+}
+
+/// The gait of [`Walker3DParams::mcgeer`] (section state: heading, bank,
+/// stance and swing pitch, their rates), `Walker3D.mcgeer()`'s reference gait.
+pub const MCGEER_GAIT: [f64; 8] = [
+    -0.413891662621,
+    0.022890464647,
+    0.287940212706,
+    -0.270127802557,
+    0.032367166639,
+    0.060149256811,
+    -0.359624542101,
+    -0.252062341412,
+];
+
 /// What a heelstrike did.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct ImpactReport3D {
