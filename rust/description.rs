@@ -15,17 +15,22 @@
 //!   The [`Description::stance`] contact carries the root: its centre is the
 //!   root's origin and it rolls without slip on the slope.
 //! - **modes** ([`ModeSpec`]): phases of a step, each with the joints it
-//!   holds (none in this version: straight legs have one mode, "swing") and
-//!   its guards ([`GuardSpec`]) from a small closed set ([`GuardKind`]: a
-//!   contact's height above the slope, a point's height) with acceptance
-//!   conditions ([`Ahead`]) and an outcome ([`GuardOutcome`]: an impact that
-//!   ends the stride on the section, or a fall).
+//!   holds at fixed relative angles ([`HeldJoint`]: knees at their stops;
+//!   straight legs have one mode, "swing", holding none) and its guards
+//!   ([`GuardSpec`]) from a small closed set ([`GuardKind`]: a contact's
+//!   height above the slope, a point's height, a joint at its stop, the sign
+//!   of the torque holding a joint) with acceptance conditions ([`Ahead`])
+//!   and an outcome ([`GuardOutcome`]: an impact that ends the stride on the
+//!   section, going on in another mode, possibly after a plastic joint lock
+//!   (kneestrike), or a fall).
 //! - **impacts** ([`ImpactSpec`]): plastic, no-slip, no-bounce contact of a
 //!   contact with the slope; that contact becomes the new stance pivot,
-//!   the old one leaves; then the **leg swap**, a signed permutation of the
+//!   the old one leaves; joints listed as held keep zero relative rate
+//!   through it (both knees); then the **leg swap**, a signed permutation of the
 //!   coordinates ([`Description::swap`]).
 //! - the **section** ([`SectionSpec`]): both feet on the ground; the
-//!   section contact's height constraint removes one coordinate.
+//!   section contact's height constraint removes one coordinate, and the
+//!   joints held in the initial mode their angles and rates.
 //!
 //! [`Description::validate`] checks it and names the offending field in the
 //! error (e.g. `bodies[1].parent`, `modes[0].guards[1].kind.point`); it never
@@ -104,6 +109,15 @@ pub enum GuardKind {
     ContactHeight { contact: String },
     /// Height of a named point above the slope (a fall: the hip on the ground).
     PointHeight { point: String },
+    /// A joint's relative angle (the body's angle minus its parent's) minus
+    /// `stop`: zero when the joint reaches its stop (kneestrike).
+    JointAtStop { joint: String, stop: f64 },
+    /// `sign` times the constraint torque (on the child body) that holds a
+    /// joint held in this mode, from the backward Newton-Euler pass (the
+    /// joint's spring and damper taken out). With `sign` -1 for a stop that
+    /// bounds the joint's angle from above, it is positive while the stop
+    /// pushes; its zero is the knee unlocking.
+    HoldingTorque { joint: String, sign: f64 },
 }
 
 /// An acceptance condition: `point` is ahead of `of` along the slope
@@ -121,6 +135,10 @@ pub enum GuardOutcome {
     Impact { impact: String },
     /// The walker fell, for this reason.
     Fall { reason: String },
+    /// The step goes on in `mode`; if `lock` names a joint, it first locks
+    /// plastically at its current angle (kneestrike: its relative rate stops,
+    /// the joint's impulse the only one; `mode` must hold it).
+    Continue { mode: String, lock: Option<String> },
 }
 
 /// A guard of a mode.
@@ -136,11 +154,18 @@ pub struct GuardSpec {
     pub outcome: GuardOutcome,
 }
 
-/// A phase of a step.
+/// A phase of a step. A stride starts in [`Description::initial_mode`], or
+/// where a guard of it that continues in another mode without a lock is
+/// already past its zero at the start (at or below zero for a falling
+/// guard, at or above for a rising one) and accepted: in that mode (the
+/// knee already unlocking).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModeSpec {
     pub name: String,
-    /// Joints held in this mode (none in this version).
+    /// Joints held in this mode: each joint's relative angle (the body's
+    /// angle minus its parent's) stays at `angle` through the coordinate
+    /// map; the state still keeps every angle and rate (a held body's rate
+    /// is its parent's). The root has no joint and cannot be held.
     pub held: Vec<HeldJoint>,
     pub guards: Vec<GuardSpec>,
 }
@@ -154,6 +179,9 @@ pub struct ImpactSpec {
     pub name: String,
     pub contact: String,
     pub swap_legs: bool,
+    /// Joints (by body) held through the impact: their relative rate stays
+    /// zero (a kneed walker's heelstrike holds both knees).
+    pub held: Vec<String>,
 }
 
 /// One entry of the leg swap: the new coordinate is `sign` times the old
@@ -413,6 +441,17 @@ impl Description {
             ));
         }
         let stance_radius = self.contacts[stance].radius;
+        let held_in = |m: &ModeSpec, joint: &str| m.held.iter().any(|h| h.joint == joint);
+        let joint_body = |name: &str, field: &str| -> Result<usize, CoreError> {
+            let b = find(&body_names, name, field, "body")?;
+            if b == 0 {
+                return Err(CoreError::invalid(
+                    field,
+                    format!("{name:?} is the root: it has no joint"),
+                ));
+            }
+            Ok(b)
+        };
         // impacts
         let impact_names = unique("impacts", self.impacts.iter().map(|m| &m.name))?;
         for (i, m) in self.impacts.iter().enumerate() {
@@ -423,6 +462,15 @@ impl Description {
                     field,
                     "the stance contact is already on the ground",
                 ));
+            }
+            for (k, h) in m.held.iter().enumerate() {
+                joint_body(h, &format!("impacts[{i}].held[{k}]"))?;
+                if m.held[..k].contains(h) {
+                    return Err(CoreError::invalid(
+                        format!("impacts[{i}].held[{k}]"),
+                        format!("{h:?} is held twice"),
+                    ));
+                }
             }
             if m.swap_legs && self.contacts[c].radius != stance_radius {
                 return Err(CoreError::invalid(
@@ -441,11 +489,16 @@ impl Description {
             return Err(CoreError::invalid("modes", "at least one mode is needed"));
         }
         for (i, m) in self.modes.iter().enumerate() {
-            if !m.held.is_empty() {
-                return Err(CoreError::invalid(
-                    format!("modes[{i}].held"),
-                    "held joints (kneed walkers) are not supported yet: straight legs only",
-                ));
+            for (k, h) in m.held.iter().enumerate() {
+                let f = format!("modes[{i}].held[{k}]");
+                joint_body(&h.joint, &format!("{f}.joint"))?;
+                if m.held[..k].iter().any(|o| o.joint == h.joint) {
+                    return Err(CoreError::invalid(
+                        format!("{f}.joint"),
+                        format!("{:?} is held twice", h.joint),
+                    ));
+                }
+                crate::error::finite(&format!("{f}.angle"), h.angle)?;
             }
             unique(
                 &format!("modes[{i}].guards"),
@@ -459,6 +512,31 @@ impl Description {
                     }
                     GuardKind::PointHeight { point } => {
                         find(&point_names, point, &f("kind.point"), "point")?;
+                    }
+                    GuardKind::JointAtStop { joint, stop } => {
+                        joint_body(joint, &f("kind.joint"))?;
+                        if held_in(m, joint) {
+                            return Err(CoreError::invalid(
+                                f("kind.joint"),
+                                format!("{joint:?} is held in this mode: it cannot reach a stop"),
+                            ));
+                        }
+                        crate::error::finite(&f("kind.stop"), *stop)?;
+                    }
+                    GuardKind::HoldingTorque { joint, sign } => {
+                        joint_body(joint, &f("kind.joint"))?;
+                        if !held_in(m, joint) {
+                            return Err(CoreError::invalid(
+                                f("kind.joint"),
+                                format!("{joint:?} is not held in this mode: nothing holds it"),
+                            ));
+                        }
+                        if *sign != 1.0 && *sign != -1.0 {
+                            return Err(CoreError::invalid(
+                                f("kind.sign"),
+                                format!("must be 1 or -1, got {sign}"),
+                            ));
+                        }
                     }
                 }
                 for (k, a) in g.accept.iter().enumerate() {
@@ -480,6 +558,56 @@ impl Description {
                                 f("outcome.reason"),
                                 "must not be empty",
                             ));
+                        }
+                    }
+                    GuardOutcome::Continue { mode, lock } => {
+                        let t = find(&mode_names, mode, &f("outcome.mode"), "mode")?;
+                        if t == i {
+                            return Err(CoreError::invalid(
+                                f("outcome.mode"),
+                                format!("{mode:?} is this mode: name the mode the step goes on in"),
+                            ));
+                        }
+                        let target = &self.modes[t];
+                        match lock {
+                            Some(joint) => {
+                                joint_body(joint, &f("outcome.lock"))?;
+                                if held_in(m, joint) {
+                                    return Err(CoreError::invalid(
+                                        f("outcome.lock"),
+                                        format!("{joint:?} is already held in this mode"),
+                                    ));
+                                }
+                                if !held_in(target, joint) {
+                                    return Err(CoreError::invalid(
+                                        f("outcome.lock"),
+                                        format!("mode {mode:?} does not hold {joint:?}"),
+                                    ));
+                                }
+                                // the rest held alike in both modes
+                                let same = m.held.iter().all(|h| target.held.contains(h))
+                                    && target.held.len() == m.held.len() + 1;
+                                if !same {
+                                    return Err(CoreError::invalid(
+                                        f("outcome.mode"),
+                                        format!(
+                                            "mode {mode:?} must hold what this mode holds, and {joint:?}"
+                                        ),
+                                    ));
+                                }
+                            }
+                            None => {
+                                // no impact: every joint the target holds is held here too
+                                if !target.held.iter().all(|h| m.held.contains(h)) {
+                                    return Err(CoreError::invalid(
+                                        f("outcome.mode"),
+                                        format!(
+                                            "mode {mode:?} holds a joint this mode leaves free \
+                                             (without a lock the state may not satisfy it)"
+                                        ),
+                                    ));
+                                }
+                            }
                         }
                     }
                 }
@@ -552,6 +680,19 @@ impl Description {
             return Err(CoreError::invalid(
                 "section.removes",
                 "the stance angle stays a section coordinate; name the swing body",
+            ));
+        }
+        if self.modes[initial_mode]
+            .held
+            .iter()
+            .any(|h| h.joint == self.section.removes)
+        {
+            return Err(CoreError::invalid(
+                "section.removes",
+                format!(
+                    "{:?} is held in the initial mode: its angle is not free to meet the ground",
+                    self.section.removes
+                ),
             ));
         }
         // the section contact must move with the removed angle

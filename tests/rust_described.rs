@@ -405,10 +405,16 @@ fn a_bad_description_names_the_field() {
     expect(d, "slope");
     let mut d = good.clone();
     d.modes[0].held.push(_core::description::HeldJoint {
+        joint: "stance leg".into(),
+        angle: 0.0,
+    });
+    expect(d, "modes[0].held[0].joint");
+    let mut d = good.clone();
+    d.modes[0].held.push(_core::description::HeldJoint {
         joint: "swing leg".into(),
         angle: 0.0,
     });
-    expect(d, "modes[0].held");
+    expect(d, "section.removes");
     // capacity: more bodies than the state can hold
     let mut d = good.clone();
     for k in 0..5 {
@@ -418,7 +424,7 @@ fn a_bad_description_names_the_field() {
     }
     let e = DescribedWalker::new(d).unwrap_err().to_string();
     assert!(e.starts_with("bodies:") && e.contains("at most"), "{e}");
-    // kneed walkers are not described yet
+    // a kneed walker has its own builder
     let e = straight_legged(&PlanarParams::mcgeer_kneed(0.0))
         .unwrap_err()
         .to_string();

@@ -27,8 +27,8 @@
 use std::sync::Mutex;
 
 use crate::description::{
-    Ahead, BodySpec, ContactSpec, Description, GuardKind, GuardOutcome, GuardSpec, ImpactSpec,
-    JointSpec, ModeSpec, PointMass, PointSpec, SectionSpec, SwapEntry,
+    Ahead, BodySpec, ContactSpec, Description, GuardKind, GuardOutcome, GuardSpec, HeldJoint,
+    ImpactSpec, JointSpec, ModeSpec, PointMass, PointSpec, SectionSpec, SwapEntry,
 };
 use crate::dual::{Dual, Real, solve, solve2, solve3, tangent};
 use crate::error::CoreError;
@@ -74,17 +74,45 @@ fn intern_guards(guards: Vec<Guard>) -> &'static [Guard] {
 /// A point fixed on a body: (body, body-frame position).
 type Fixed = (usize, C3);
 
+/// What a compiled guard measures.
+#[derive(Clone, Debug)]
+enum GuardFn {
+    /// The height of a fixed point, less a radius.
+    Height { point: Fixed, radius: f64 },
+    /// A joint's relative angle less its stop.
+    Stop {
+        joint: usize,
+        parent: usize,
+        stop: f64,
+    },
+    /// `sign` times the torque holding a joint (its spring and damper out).
+    Torque {
+        joint: usize,
+        sign: f64,
+        stiffness: f64,
+        damping: f64,
+    },
+}
+
+/// The reset of a compiled guard.
+#[derive(Clone, Copy, Debug)]
+enum Reset {
+    /// None (a fall, or a mode change without impact).
+    Identity,
+    /// A contact impact (by index).
+    Impact(usize),
+    /// A plastic lock of the joint of this body.
+    Lock(usize),
+}
+
 /// A compiled guard.
 #[derive(Clone, Debug)]
 struct CompiledGuard {
-    /// The point whose height is measured, and the radius taken off it.
-    point: Fixed,
-    radius: f64,
+    f: GuardFn,
     /// Acceptance: each first point ahead of the second.
     accept: Vec<(Fixed, Fixed)>,
     transition: Transition,
-    /// The impact applied (None for a fall).
-    impact: Option<usize>,
+    reset: Reset,
 }
 
 /// A compiled impact.
@@ -94,12 +122,50 @@ struct CompiledImpact {
     centre: Fixed,
     radius: f64,
     swap: bool,
+    /// Bodies whose joints are held through it.
+    held: Vec<usize>,
 }
 
 #[derive(Clone, Debug)]
 struct CompiledMode {
     guards: &'static [Guard],
     specs: Vec<CompiledGuard>,
+    /// Per body: the relative angle its joint is held at (None: free).
+    held: Vec<Option<f64>>,
+    /// The independent coordinates (bodies not held), in body order.
+    ind: Vec<usize>,
+    /// Joint variables from the independent coordinates.
+    map: CoordinateMap,
+    /// The mode's equations of motion in closed form (None: the recursive passes).
+    closed: Option<PlanarClosedForm>,
+}
+
+/// The coordinate map of a mode holding `held`: s_0 = q_0; a held joint at
+/// its angle; a free joint's variable q_i - q_a - (the held angles between),
+/// a the nearest free ancestor. Returns it and the independent coordinates.
+fn mode_map(parents: &[usize], held: &[Option<f64>]) -> (CoordinateMap, Vec<usize>) {
+    let n = parents.len();
+    let ind: Vec<usize> = (0..n).filter(|&i| held[i].is_none()).collect();
+    let pos = |i: usize| ind.iter().position(|&j| j == i).expect("a free body");
+    let mut map = CoordinateMap::new(n, ind.len());
+    map.set(0, &[(0, 1.0)], 0.0);
+    for i in 1..n {
+        match held[i] {
+            Some(a) => {
+                map.set(i, &[], a);
+            }
+            None => {
+                let mut p = parents[i];
+                let mut off = 0.0;
+                while let Some(a) = held[p] {
+                    off += a;
+                    p = parents[p];
+                }
+                map.set(i, &[(pos(i), 1.0), (pos(p), -1.0)], -off);
+            }
+        }
+    }
+    (map, ind)
 }
 
 /// A walker run from its [`Description`].
@@ -111,10 +177,10 @@ pub struct DescribedWalker {
     /// The bodies on the rolling stance contact, and on a free base (impacts).
     tree: Tree,
     free: Tree,
-    /// Joint variables from the absolute angles.
+    /// Joint variables from the absolute angles (every joint free: poses).
     map: CoordinateMap,
-    /// The equations of motion in closed form (None: the recursive passes).
-    closed: Option<PlanarClosedForm>,
+    /// Parent of each body (the root: itself).
+    parents: Vec<usize>,
     /// Radius of the stance contact (the rolling base).
     radius: f64,
     g_vec: (f64, f64),
@@ -127,6 +193,10 @@ pub struct DescribedWalker {
     section_centre: Fixed,
     section_radius: f64,
     removed: usize,
+    /// The joints held on the section (the initial mode's), per body.
+    section_held: Vec<Option<f64>>,
+    /// The state entries the section's independent coordinates keep.
+    kept: Vec<usize>,
 }
 
 /// Run `$body` with the const `$N` equal to the state size `$n` (even, at
@@ -188,11 +258,6 @@ impl DescribedWalker {
         for i in 1..n {
             map.set(i, &[(i, 1.0), (r.parents[i], -1.0)], 0.0);
         }
-        let closed = if n <= MAX_PLANAR_COORDS {
-            PlanarClosedForm::compile(&tree, &map)
-        } else {
-            None
-        };
         let fixed = |point: usize| (r.point_bodies[point], d.points[point].local);
         let point_index = |name: &str| {
             d.points
@@ -212,10 +277,32 @@ impl DescribedWalker {
                 .position(|m| m.name == name)
                 .expect("validated: an impact")
         };
+        let body_index = |name: &str| {
+            d.bodies
+                .iter()
+                .position(|b| b.name == name)
+                .expect("validated: a body")
+        };
+        let mode_index = |name: &str| {
+            d.modes
+                .iter()
+                .position(|m| m.name == name)
+                .expect("validated: a mode")
+        };
         let modes = d
             .modes
             .iter()
             .map(|m| {
+                let mut held = vec![None; n];
+                for h in &m.held {
+                    held[body_index(&h.joint)] = Some(h.angle);
+                }
+                let (mmap, ind) = mode_map(&r.parents, &held);
+                let closed = if ind.len() <= MAX_PLANAR_COORDS {
+                    PlanarClosedForm::compile(&tree, &mmap)
+                } else {
+                    None
+                };
                 let mut guards = Vec::with_capacity(m.guards.len());
                 let mut specs = Vec::with_capacity(m.guards.len());
                 for (id, g) in m.guards.iter().enumerate() {
@@ -224,34 +311,72 @@ impl DescribedWalker {
                         direction: g.direction,
                         kind: intern(&g.name),
                     });
-                    let (point, radius) = match &g.kind {
+                    let f = match &g.kind {
                         GuardKind::ContactHeight { contact } => {
                             let c = contact_index(contact);
-                            (fixed(r.contacts[c].1), d.contacts[c].radius)
+                            GuardFn::Height {
+                                point: fixed(r.contacts[c].1),
+                                radius: d.contacts[c].radius,
+                            }
                         }
-                        GuardKind::PointHeight { point } => (fixed(point_index(point)), 0.0),
+                        GuardKind::PointHeight { point } => GuardFn::Height {
+                            point: fixed(point_index(point)),
+                            radius: 0.0,
+                        },
+                        GuardKind::JointAtStop { joint, stop } => {
+                            let j = body_index(joint);
+                            GuardFn::Stop {
+                                joint: j,
+                                parent: r.parents[j],
+                                stop: *stop,
+                            }
+                        }
+                        GuardKind::HoldingTorque { joint, sign } => {
+                            let j = body_index(joint);
+                            let spec = d.bodies[j].joint.as_ref().expect("validated: a joint");
+                            GuardFn::Torque {
+                                joint: j,
+                                sign: *sign,
+                                stiffness: spec.stiffness,
+                                damping: spec.damping,
+                            }
+                        }
                     };
-                    let (transition, impact) = match &g.outcome {
+                    let (transition, reset) = match &g.outcome {
                         GuardOutcome::Impact { impact } => {
-                            (Transition::EndStride, Some(impact_index(impact)))
+                            (Transition::EndStride, Reset::Impact(impact_index(impact)))
                         }
-                        GuardOutcome::Fall { reason } => (Transition::Fall(intern(reason)), None),
+                        GuardOutcome::Fall { reason } => {
+                            (Transition::Fall(intern(reason)), Reset::Identity)
+                        }
+                        GuardOutcome::Continue { mode, lock } => (
+                            Transition::Continue {
+                                mode: mode_index(mode),
+                            },
+                            match lock {
+                                Some(j) => Reset::Lock(body_index(j)),
+                                None => Reset::Identity,
+                            },
+                        ),
                     };
                     specs.push(CompiledGuard {
-                        point,
-                        radius,
+                        f,
                         accept: g
                             .accept
                             .iter()
                             .map(|a| (fixed(point_index(&a.point)), fixed(point_index(&a.of))))
                             .collect(),
                         transition,
-                        impact,
+                        reset,
                     });
                 }
                 CompiledMode {
                     guards: intern_guards(guards),
                     specs,
+                    held,
+                    ind,
+                    map: mmap,
+                    closed,
                 }
             })
             .collect();
@@ -264,17 +389,25 @@ impl DescribedWalker {
                     centre: fixed(r.contacts[c].1),
                     radius: d.contacts[c].radius,
                     swap: m.swap_legs,
+                    held: m.held.iter().map(|h| body_index(h)).collect(),
                 }
             })
-            .collect();
+            .collect::<Vec<_>>();
         let (sc, removed) = r.section;
+        let section_held: Vec<Option<f64>> = {
+            let m: &Vec<CompiledMode> = &modes;
+            m[r.initial_mode].held.clone()
+        };
+        let kept: Vec<usize> = (0..2 * n)
+            .filter(|&i| i != removed && section_held[i % n].is_none())
+            .collect();
         let (gs, gc) = d.slope.sin_cos();
         Ok(DescribedWalker {
             n,
             free: free_tree::<Plane, f64>(&tree),
             tree,
             map,
-            closed,
+            parents: r.parents,
             radius,
             g_vec: (d.gravity * gs, -d.gravity * gc),
             modes,
@@ -284,6 +417,8 @@ impl DescribedWalker {
             section_centre: fixed(r.contacts[sc].1),
             section_radius: d.contacts[sc].radius,
             removed,
+            section_held,
+            kept,
             description,
         })
     }
@@ -298,9 +433,9 @@ impl DescribedWalker {
         &self.tree
     }
 
-    /// Whether the vector field runs on the compiled closed form.
+    /// Whether the vector field runs on the compiled closed form (in every mode).
     pub fn has_closed_form(&self) -> bool {
-        self.closed.is_some()
+        self.modes.iter().all(|m| m.closed.is_some())
     }
 
     // ----- the multibody core on this walker -------------------------------
@@ -328,63 +463,93 @@ impl DescribedWalker {
         chain_point::<Plane, T>(&self.tree, &s, (s[0] * (-r), T::cst(r)), p.0, &p.1)
     }
 
-    /// Accelerations at state `x`; false if the mass matrix is singular.
-    fn accelerations<T: Real + Send + Sync + 'static>(&self, x: &[T], qdd: &mut [T]) -> bool {
-        self.accelerations_by(self.closed.as_ref(), x, qdd)
+    /// Accelerations (of every angle) in `mode` at state `x`; false if the
+    /// mass matrix is singular.
+    fn accelerations<T: Real + Send + Sync + 'static>(
+        &self,
+        mode: usize,
+        x: &[T],
+        qdd: &mut [T],
+    ) -> bool {
+        self.accelerations_by(mode, true, x, qdd)
     }
 
-    /// Accelerations from the closed form `closed`, or (None) from the
-    /// recursive passes.
+    /// Accelerations in `mode` from its closed form (if `closed` and it has
+    /// one), else from the recursive passes. A held body moves with its parent.
     fn accelerations_by<T: Real + Send + Sync + 'static>(
         &self,
-        closed: Option<&PlanarClosedForm>,
+        mode: usize,
+        closed: bool,
         x: &[T],
         qdd: &mut [T],
     ) -> bool {
         let n = self.n;
+        let md = &self.modes[mode];
+        let k = md.ind.len();
         let zero = T::cst(0.0);
         let mut m = [zero; MAX_VARS * MAX_VARS];
         let mut h = [zero; MAX_VARS];
-        let (q, qd) = (&x[..n], &x[n..2 * n]);
-        match closed {
-            Some(cf) => match n {
-                2 => cf.equations_of_motion::<T, 2>(q, qd, self.g_vec, &mut m, &mut h),
-                3 => cf.equations_of_motion::<T, 3>(q, qd, self.g_vec, &mut m, &mut h),
-                _ => cf.equations_of_motion::<T, 4>(q, qd, self.g_vec, &mut m, &mut h),
+        let mut q = [zero; MAX_VARS];
+        let mut qd = [zero; MAX_VARS];
+        for (j, &i) in md.ind.iter().enumerate() {
+            q[j] = x[i];
+            qd[j] = x[n + i];
+        }
+        match md.closed.as_ref().filter(|_| closed) {
+            Some(cf) => match k {
+                1 => cf.equations_of_motion::<T, 1>(&q[..1], &qd[..1], self.g_vec, &mut m, &mut h),
+                2 => cf.equations_of_motion::<T, 2>(&q[..2], &qd[..2], self.g_vec, &mut m, &mut h),
+                3 => cf.equations_of_motion::<T, 3>(&q[..3], &qd[..3], self.g_vec, &mut m, &mut h),
+                _ => cf.equations_of_motion::<T, 4>(&q[..4], &qd[..4], self.g_vec, &mut m, &mut h),
             },
             None => {
                 let pose = self.pose_only(x);
                 let g = (T::cst(self.g_vec.0), T::cst(self.g_vec.1));
-                equations_of_motion(&pose, &self.map, qd, g, &mut m[..n * n], &mut h[..n]);
+                equations_of_motion(&pose, &md.map, &qd[..k], g, &mut m[..k * k], &mut h[..k]);
             }
         }
-        for (b, hi) in qdd.iter_mut().zip(&h[..n]) {
-            *b = -*hi;
+        let mut b = [zero; MAX_VARS];
+        for (bi, hi) in b.iter_mut().zip(&h[..k]) {
+            *bi = -*hi;
         }
-        match n {
+        let ok = match k {
             2 => {
-                let mut b = [qdd[0], qdd[1]];
-                let ok = solve2(&[m[0], m[1], m[2], m[3]], &mut b);
-                qdd[..2].copy_from_slice(&b);
+                let mut b2 = [b[0], b[1]];
+                let ok = solve2(&[m[0], m[1], m[2], m[3]], &mut b2);
+                b[..2].copy_from_slice(&b2);
                 ok
             }
-            3 => solve3(&m[..9], qdd),
-            _ => solve(&mut m[..n * n], qdd, n, 1),
+            3 => solve3(&m[..9], &mut b[..3]),
+            _ => solve(&mut m[..k * k], &mut b[..k], k, 1),
+        };
+        for (j, &i) in md.ind.iter().enumerate() {
+            qdd[i] = b[j];
         }
+        for i in 1..n {
+            if md.held[i].is_some() {
+                qdd[i] = qdd[self.parents[i]];
+            }
+        }
+        ok
     }
 
-    /// Accelerations at state `x` by the recursive passes and from the
-    /// closed form (None if the description compiles to none), for the
-    /// agreement test.
+    /// Accelerations at state `x` in the initial mode by the recursive
+    /// passes and from the closed form (None if the description compiles to
+    /// none), for the agreement test.
     pub fn accelerations_both(&self, x: &[f64]) -> (Vec<f64>, Option<Vec<f64>>) {
+        self.accelerations_both_in(self.initial_mode, x)
+    }
+
+    /// [`Self::accelerations_both`] in `mode`.
+    pub fn accelerations_both_in(&self, mode: usize, x: &[f64]) -> (Vec<f64>, Option<Vec<f64>>) {
         let n = self.n;
         let mut a = vec![f64::NAN; n];
-        if !self.accelerations_by(None, x, &mut a) {
+        if !self.accelerations_by(mode, false, x, &mut a) {
             a.fill(f64::NAN);
         }
-        let b = self.closed.as_ref().map(|cf| {
+        let b = self.modes[mode].closed.as_ref().map(|_| {
             let mut b = vec![f64::NAN; n];
-            if !self.accelerations_by(Some(cf), x, &mut b) {
+            if !self.accelerations_by(mode, true, x, &mut b) {
                 b.fill(f64::NAN);
             }
             b
@@ -392,19 +557,114 @@ impl DescribedWalker {
         (a, b)
     }
 
-    fn rhs_generic<T: Real + Send + Sync + 'static>(&self, x: &[T], dx: &mut [T]) {
+    /// The index of a mode by name.
+    pub fn mode_index(&self, name: &str) -> Option<usize> {
+        self.description.modes.iter().position(|m| m.name == name)
+    }
+
+    fn rhs_generic<T: Real + Send + Sync + 'static>(&self, mode: usize, x: &[T], dx: &mut [T]) {
         let n = self.n;
         let mut qdd = [T::cst(0.0); MAX_VARS];
-        if !self.accelerations(x, &mut qdd[..n]) {
+        if !self.accelerations(mode, x, &mut qdd[..n]) {
             qdd = [T::cst(f64::NAN); MAX_VARS];
         }
         dx[..n].copy_from_slice(&x[n..2 * n]);
         dx[n..2 * n].copy_from_slice(&qdd[..n]);
     }
 
+    /// The constraint torque (on the child) holding the joint of body `j` in
+    /// `mode`: the joint's load from the backward Newton-Euler pass at the
+    /// mode's accelerations, its spring and damper taken out.
+    fn holding_torque<T: Real + Send + Sync + 'static>(
+        &self,
+        mode: usize,
+        j: usize,
+        (stiffness, damping): (f64, f64),
+        x: &[T],
+    ) -> T {
+        let n = self.n;
+        let mut qdd = [T::cst(0.0); MAX_VARS];
+        self.accelerations_by(mode, false, x, &mut qdd[..n]);
+        let (pose, sd) = self.pose(x);
+        let sdd = self.map.apply(&qdd[..n], false);
+        let g = (T::cst(self.g_vec.0), T::cst(self.g_vec.1));
+        let loads = pose.inverse_dynamics(Some(&sd[..n]), &sdd[..n], Some(g));
+        let v = self.tree.nbase() + j - 1;
+        let mut tau = loads.tau[v];
+        if stiffness != 0.0 || damping != 0.0 {
+            tau = tau + pose.s[v] * stiffness + sd[v] * damping;
+        }
+        tau
+    }
+
     fn guard_generic<T: Real + Send + Sync + 'static>(&self, mode: usize, id: usize, x: &[T]) -> T {
-        let g = &self.modes[mode].specs[id];
-        self.point_at(x, &g.point).1 - g.radius
+        match &self.modes[mode].specs[id].f {
+            GuardFn::Height { point, radius } => self.point_at(x, point).1 - *radius,
+            GuardFn::Stop {
+                joint,
+                parent,
+                stop,
+            } => x[*joint] - x[*parent] - *stop,
+            GuardFn::Torque {
+                joint,
+                sign,
+                stiffness,
+                damping,
+            } => self.holding_torque(mode, *joint, (*stiffness, *damping), x) * *sign,
+        }
+    }
+
+    /// A plastic lock of the joint of body `j` in `mode` (kneestrike): the
+    /// joint's relative rate stops; with the rolling contact ideal, the
+    /// joint's impulse is the only one in the mode's coordinates. Angles
+    /// stay; a held body's rate (and the locked one's) is its parent's.
+    fn lock_generic<T: Real + Send + Sync + 'static>(
+        &self,
+        mode: usize,
+        j: usize,
+        x: &[T],
+        out: &mut [T],
+    ) {
+        let n = self.n;
+        let md = &self.modes[mode];
+        let k = md.ind.len();
+        let zero = T::cst(0.0);
+        let pose = self.pose_only(x);
+        let mut m = [zero; MAX_VARS * MAX_VARS];
+        let mut h = [zero; MAX_VARS];
+        equations_of_motion(
+            &pose,
+            &md.map,
+            &[zero; MAX_VARS][..k],
+            (zero, zero),
+            &mut m[..k * k],
+            &mut h[..k],
+        );
+        let mut row = [zero; MAX_VARS];
+        for &(c, f) in md.map.terms(j) {
+            row[c] = T::cst(f);
+        }
+        let mut qd = [zero; MAX_VARS];
+        for (c, &i) in md.ind.iter().enumerate() {
+            qd[c] = x[n + i];
+        }
+        let mut up = [zero; MAX_VARS];
+        let mut mu = [zero; 1];
+        out[..n].copy_from_slice(&x[..n]);
+        if solve_impact(&m[..k * k], &row[..k], 1, &qd[..k], &mut up[..k], &mut mu) {
+            for (c, &i) in md.ind.iter().enumerate() {
+                out[n + i] = up[c];
+            }
+            for i in 1..n {
+                if md.held[i].is_some() || i == j {
+                    out[n + i] = out[n + self.parents[i]];
+                }
+            }
+        } else {
+            for o in out[n..2 * n].iter_mut() {
+                *o = T::cst(f64::NAN);
+            }
+        }
     }
 
     /// The plastic impact `imp` at pre-impact state `x`, then the leg swap
@@ -426,22 +686,28 @@ impl DescribedWalker {
         pose.extended_velocity(&sd, &mut u[..ne]);
         // the new pivot's contact point stops (no slip, no bounce)
         let c = pose.point(imp.centre.0, &imp.centre.1);
-        let mut g = [zero; 2 * MAX_VARS];
+        // and the joints held through it keep zero relative rate
+        let nc = 2 + imp.held.len();
+        let mut g = [zero; (2 + MAX_VARS) * MAX_VARS];
         contact_rows(
             &ext,
             imp.centre.0,
             (c.0, c.1 - imp.radius),
             &mut g[..2 * ne],
         );
+        let nbase = self.free.nbase();
+        for (r, &j) in imp.held.iter().enumerate() {
+            g[(2 + r) * ne + nbase + j - 1] = T::cst(1.0);
+        }
         let mut up = [zero; MAX_VARS];
-        let mut mu = [zero; 2];
+        let mut mu = [zero; 2 + MAX_VARS];
         if !solve_impact(
             &me[..ne * ne],
-            &g[..2 * ne],
-            2,
+            &g[..nc * ne],
+            nc,
             &u[..ne],
             &mut up[..ne],
-            &mut mu,
+            &mut mu[..nc],
         ) {
             for o in out.iter_mut() {
                 *o = T::cst(f64::NAN);
@@ -460,6 +726,19 @@ impl DescribedWalker {
             let (from, sign) = if imp.swap { self.swap[i] } else { (i, 1.0) };
             out[i] = angle[from] * sign;
             out[n + i] = after.w[from] * sign;
+        }
+    }
+
+    /// Fill the angles and rates of the bodies held on the section from
+    /// their parents' (in body order, so a chain of held joints fills).
+    fn fill_held<T: Real>(&self, x: &mut [T]) {
+        let n = self.n;
+        for i in 1..n {
+            if let Some(a) = self.section_held[i] {
+                let p = self.parents[i];
+                x[i] = x[p] + a;
+                x[n + i] = x[n + p];
+            }
         }
     }
 
@@ -503,6 +782,23 @@ impl DescribedWalker {
         pose.angular_momentum(&sd, about, &all)
     }
 
+    /// Angular momentum about world point `about` of the bodies named
+    /// (None if a name is not a body).
+    pub fn angular_momentum_of(
+        &self,
+        x: &[f64],
+        about: (f64, f64),
+        bodies: &[&str],
+    ) -> Option<f64> {
+        let d = &self.description;
+        let idx: Option<Vec<usize>> = bodies
+            .iter()
+            .map(|b| d.bodies.iter().position(|s| s.name == *b))
+            .collect();
+        let (pose, sd) = self.pose(x);
+        Some(pose.angular_momentum(&sd, about, &idx?))
+    }
+
     /// The lowest point of a contact (by name) at state `x`, same frame.
     pub fn contact_point(&self, x: &[f64], contact: &str) -> Option<(f64, f64)> {
         let d = &self.description;
@@ -527,16 +823,43 @@ impl HybridModel for DescribedWalker {
         2 * self.n
     }
     fn section_dim(&self) -> usize {
-        2 * self.n - 1
+        self.kept.len()
     }
-    fn initial_mode(&self, _x: &[f64]) -> usize {
-        self.initial_mode
+    fn modes(&self) -> usize {
+        self.modes.len()
     }
-    fn rhs(&self, _mode: usize, x: &[f64], dx: &mut [f64]) {
-        self.rhs_generic(x, dx);
+    fn initial_mode(&self, x: &[f64]) -> usize {
+        // the initial mode, or where a mode change without impact is
+        // already past its zero (the knee already unlocking)
+        let mut mode = self.initial_mode;
+        for _ in 0..self.modes.len() {
+            let next = self.modes[mode]
+                .specs
+                .iter()
+                .enumerate()
+                .find_map(|(id, g)| match (g.transition, g.reset) {
+                    (Transition::Continue { mode: m }, Reset::Identity) => {
+                        let v = self.guard_generic(mode, id, x);
+                        let past = match self.modes[mode].guards[id].direction {
+                            Direction::Falling => v <= 0.0,
+                            Direction::Rising => v >= 0.0,
+                        };
+                        (past && self.guard_accepts(mode, id, x)).then_some(m)
+                    }
+                    _ => None,
+                });
+            match next {
+                Some(m) => mode = m,
+                None => break,
+            }
+        }
+        mode
     }
-    fn rhs_jacobian(&self, _mode: usize, x: &[f64], jac: &mut [f64]) {
-        with_size!(2 * self.n, N => Self::jacobian_of::<N>(x, jac, |xd, o| self.rhs_generic(xd, o)))
+    fn rhs(&self, mode: usize, x: &[f64], dx: &mut [f64]) {
+        self.rhs_generic(mode, x, dx);
+    }
+    fn rhs_jacobian(&self, mode: usize, x: &[f64], jac: &mut [f64]) {
+        with_size!(2 * self.n, N => Self::jacobian_of::<N>(x, jac, |xd, o| self.rhs_generic(mode, xd, o)))
     }
     fn rhs_tangent(
         &self,
@@ -549,7 +872,7 @@ impl HybridModel for DescribedWalker {
     ) {
         // one pass on duals seeded with the sensitivities' rows
         if m == self.dim() {
-            with_size!(m, M => tangent::<M>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(xd, o)))
+            with_size!(m, M => tangent::<M>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(mode, xd, o)))
         } else {
             crate::hybrid::tangent_from_jacobian(self, mode, x, psi, m, dx, dpsi)
         }
@@ -573,19 +896,23 @@ impl HybridModel for DescribedWalker {
         self.modes[mode].specs[id].transition
     }
     fn reset(&self, mode: usize, id: usize, x: &[f64], out: &mut [f64]) {
-        match self.modes[mode].specs[id].impact {
-            Some(k) => self.impact_generic(&self.impacts[k], x, out),
-            None => out.copy_from_slice(x),
+        match self.modes[mode].specs[id].reset {
+            Reset::Impact(k) => self.impact_generic(&self.impacts[k], x, out),
+            Reset::Lock(j) => self.lock_generic(mode, j, x, out),
+            Reset::Identity => out.copy_from_slice(x),
         }
     }
     fn reset_jacobian(&self, mode: usize, id: usize, x: &[f64], jac: &mut [f64]) {
         let n = x.len();
-        match self.modes[mode].specs[id].impact {
-            Some(k) => {
+        match self.modes[mode].specs[id].reset {
+            Reset::Impact(k) => {
                 let imp = &self.impacts[k];
                 with_size!(n, N => Self::jacobian_of::<N>(x, jac, |xd, o| self.impact_generic(imp, xd, o)))
             }
-            None => {
+            Reset::Lock(j) => {
+                with_size!(n, N => Self::jacobian_of::<N>(x, jac, |xd, o| self.lock_generic(mode, j, xd, o)))
+            }
+            Reset::Identity => {
                 jac.fill(0.0);
                 for i in 0..n {
                     jac[i * n + i] = 1.0;
@@ -594,15 +921,14 @@ impl HybridModel for DescribedWalker {
         }
     }
     fn lift(&self, z: &[f64], x: &mut [f64]) {
-        // z: the angles but the removed one, then every rate
+        // z: the kept entries (the angles but the removed and the held ones,
+        // the rates but the held ones); the held ones follow their parents
         let (n, r) = (self.n, self.removed);
-        let mut k = 0;
-        for (i, xi) in x.iter_mut().enumerate().take(2 * n) {
-            if i != r {
-                *xi = z[k];
-                k += 1;
-            }
+        x[..2 * n].fill(0.0);
+        for (&i, &v) in self.kept.iter().zip(z) {
+            x[i] = v;
         }
+        self.fill_held(x);
         // Newton on the section contact's height, from the mirror image
         // (about the slope normal) of the angle the leg swap brings in
         let (from, sign) = self.swap[r];
@@ -614,12 +940,14 @@ impl HybridModel for DescribedWalker {
                 d.v = v;
             }
             xd[r] = Dual::variable(x[r], 0);
+            self.fill_held(&mut xd[..2 * n]);
             let h = self.section_height(&xd[..2 * n]);
             if !(h.d[0].is_finite() && h.d[0] != 0.0 && h.v.is_finite()) {
                 break;
             }
             let step = h.v / h.d[0];
             x[r] -= step;
+            self.fill_held(x);
             if step.abs() <= 1e-15 * (1.0 + x[r].abs()) {
                 ok = true;
                 break;
@@ -627,46 +955,42 @@ impl HybridModel for DescribedWalker {
         }
         if !ok {
             x[r] = f64::NAN;
+            self.fill_held(x);
         }
     }
     fn project(&self, x: &[f64], z: &mut [f64]) {
-        let r = self.removed;
-        let mut k = 0;
-        for (i, &xi) in x.iter().enumerate().take(2 * self.n) {
-            if i != r {
-                z[k] = xi;
-                k += 1;
-            }
+        for (zi, &i) in z.iter_mut().zip(&self.kept) {
+            *zi = x[i];
         }
     }
     fn lift_jacobian(&self, z: &[f64], jac: &mut [f64]) {
-        // ns x (ns - 1): the kept entries copied; the removed angle from the
-        // implicit function theorem, d q_r / d q_j = -(dh/dq_j) / (dh/dq_r)
+        // ns x k: the kept entries copied, the held ones following; the
+        // removed angle from the implicit function theorem,
+        // d q_r / d z_c = -(dh/dz_c) / (dh/dq_r), q_r seeded last
         let (ns, k, r) = (self.dim(), self.section_dim(), self.removed);
         let mut x = [0.0; 10];
         self.lift(z, &mut x[..ns]);
-        let mut grad = [0.0; 10];
-        with_size!(ns, N => Self::gradient_of::<N>(&x[..ns], &mut grad, |xd| self.section_height(xd)));
-        jac.fill(0.0);
-        let mut c = 0;
+        let mut xd = [Dual::<10>::constant(0.0); 10];
+        for (d, &v) in xd.iter_mut().zip(&x[..ns]) {
+            d.v = v;
+        }
+        for (c, &i) in self.kept.iter().enumerate() {
+            xd[i] = Dual::variable(x[i], c);
+        }
+        xd[r] = Dual::variable(x[r], k);
+        self.fill_held(&mut xd[..ns]);
+        let h = self.section_height(&xd[..ns]);
         for i in 0..ns {
-            if i == r {
-                continue;
+            for c in 0..k {
+                jac[i * k + c] = xd[i].d[c] + xd[i].d[k] * (-h.d[c] / h.d[k]);
             }
-            jac[i * k + c] = 1.0;
-            jac[r * k + c] = -grad[i] / grad[r];
-            c += 1;
         }
     }
     fn project_jacobian(&self, _x: &[f64], jac: &mut [f64]) {
-        let (ns, r) = (self.dim(), self.removed);
+        let ns = self.dim();
         jac.fill(0.0);
-        let mut c = 0;
-        for i in 0..ns {
-            if i != r {
-                jac[c * ns + i] = 1.0;
-                c += 1;
-            }
+        for (c, &i) in self.kept.iter().enumerate() {
+            jac[c * ns + i] = 1.0;
         }
     }
     fn energy(&self, _mode: usize, x: &[f64]) -> f64 {
@@ -697,7 +1021,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
     if p.shank.is_some() {
         return Err(CoreError::invalid(
             "shank",
-            "kneed walkers are not described yet: straight legs only (shank: None)",
+            "a kneed walker (shank: Some): its description is `kneed`",
         ));
     }
     crate::error::non_negative("foot_radius", p.foot_radius)?;
@@ -804,6 +1128,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
             name: s("heelstrike"),
             contact: s("swing foot"),
             swap_legs: true,
+            held: Vec::new(),
         }],
         swap: vec![
             SwapEntry {
@@ -818,6 +1143,264 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
         section: SectionSpec {
             contact: s("swing foot"),
             removes: s("swing leg"),
+        },
+    })
+}
+
+/// The kneed planar walker of `p` (as
+/// [`PlanarWalker`](super::planar::PlanarWalker) builds it with a shank)
+/// written as a description: four bodies, the stance shank the root with
+/// its frame at the foot centre, the stance thigh on it (the hip mass lumped
+/// in), the swing thigh at the hip (spring and damper), the swing shank at
+/// the swing knee; round feet of radius R whose centres sit `foot_offset`
+/// ahead of the shank. The stance knee is held at its stop (thigh - shank =
+/// -knee_stop) in every mode. Modes: "knee locked" (the swing knee held at
+/// its stop too) until the stop's torque on the swing shank would pull
+/// ("knee unlock", to "knee free"), "knee free" until the swing knee
+/// reaches its stop ("kneestrike": a plastic lock, to "knee relocked"; a
+/// heelstrike first is a fall), "knee relocked" until heelstrike; with
+/// `lock_knees`, one mode "knees locked". Heelstrike holds both knees and
+/// swaps the legs; on the section both feet touch, which fixes the swing
+/// thigh's angle. `release_swing_knee` is not described yet (an error).
+pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
+    let Some(sh) = p.shank else {
+        return Err(CoreError::invalid(
+            "shank",
+            "a straight-legged walker (shank: None): its description is `straight_legged`",
+        ));
+    };
+    if p.release_swing_knee && !p.lock_knees {
+        return Err(CoreError::invalid(
+            "release_swing_knee",
+            "the thesis's release rule is not described yet",
+        ));
+    }
+    crate::error::non_negative("foot_radius", p.foot_radius)?;
+    crate::error::finite("foot_offset", p.foot_offset)?;
+    crate::error::finite("knee_stop", p.knee_stop)?;
+    let th = p.thigh;
+    let lf = sh.length - p.foot_radius;
+    let wf = p.foot_offset;
+    let stop = p.knee_stop;
+    fn s(v: &str) -> String {
+        v.to_owned()
+    }
+    let body = |name: &str,
+                parent: Option<&str>,
+                joint: Option<JointSpec>,
+                seg: &crate::models::planar::Segment,
+                com: C3| BodySpec {
+        name: s(name),
+        parent: parent.map(s),
+        joint,
+        mass: seg.mass,
+        gyration: seg.gyration,
+        com,
+        point_masses: Vec::new(),
+    };
+    let plain = |origin: C3| JointSpec {
+        origin,
+        stiffness: 0.0,
+        damping: 0.0,
+    };
+    let stance_shank = body(
+        "stance shank",
+        None,
+        None,
+        &sh,
+        [sh.com_offset - wf, 0.0, lf - sh.com],
+    );
+    let mut stance_thigh = body(
+        "stance thigh",
+        Some("stance shank"),
+        Some(plain([-wf, 0.0, lf])),
+        &th,
+        [th.com_offset, 0.0, th.length - th.com],
+    );
+    stance_thigh.point_masses.push(PointMass {
+        mass: p.hip_mass,
+        at: [0.0, 0.0, th.length],
+    });
+    let swing_thigh = body(
+        "swing thigh",
+        Some("stance thigh"),
+        Some(JointSpec {
+            origin: [0.0, 0.0, th.length],
+            stiffness: p.hip_stiffness,
+            damping: p.hip_damping,
+        }),
+        &th,
+        [th.com_offset, 0.0, -th.com],
+    );
+    let swing_shank = body(
+        "swing shank",
+        Some("swing thigh"),
+        Some(plain([0.0, 0.0, -th.length])),
+        &sh,
+        [sh.com_offset, 0.0, -sh.com],
+    );
+    let point = |name: &str, body: &str, local: C3| PointSpec {
+        name: s(name),
+        body: s(body),
+        local,
+    };
+    let contact = |name: &str, body: &str, centre: &str| ContactSpec {
+        name: s(name),
+        body: s(body),
+        centre: s(centre),
+        radius: p.foot_radius,
+    };
+    let ahead = |point: &str, of: &str| Ahead {
+        point: s(point),
+        of: s(of),
+    };
+    let stance_knee = HeldJoint {
+        joint: s("stance thigh"),
+        angle: -stop,
+    };
+    let swing_knee = HeldJoint {
+        joint: s("swing shank"),
+        angle: stop,
+    };
+    let heelstrike = GuardSpec {
+        name: s("heelstrike"),
+        kind: GuardKind::ContactHeight {
+            contact: s("swing foot"),
+        },
+        direction: Direction::Falling,
+        accept: vec![
+            ahead("swing foot centre", "hip"),
+            ahead("hip", "stance foot centre"),
+        ],
+        outcome: GuardOutcome::Impact {
+            impact: s("heelstrike"),
+        },
+    };
+    let fall = GuardSpec {
+        name: s("fall"),
+        kind: GuardKind::PointHeight { point: s("hip") },
+        direction: Direction::Falling,
+        accept: Vec::new(),
+        outcome: GuardOutcome::Fall {
+            reason: s("hip reached the ground"),
+        },
+    };
+    let both = vec![stance_knee.clone(), swing_knee.clone()];
+    let (modes, initial) = if p.lock_knees {
+        (
+            vec![ModeSpec {
+                name: s("knees locked"),
+                held: both,
+                guards: vec![heelstrike, fall],
+            }],
+            "knees locked",
+        )
+    } else {
+        (
+            vec![
+                ModeSpec {
+                    name: s("knee locked"),
+                    held: both.clone(),
+                    guards: vec![
+                        heelstrike.clone(),
+                        fall.clone(),
+                        GuardSpec {
+                            name: s("knee unlock"),
+                            kind: GuardKind::HoldingTorque {
+                                joint: s("swing shank"),
+                                sign: -1.0,
+                            },
+                            direction: Direction::Falling,
+                            accept: Vec::new(),
+                            outcome: GuardOutcome::Continue {
+                                mode: s("knee free"),
+                                lock: None,
+                            },
+                        },
+                    ],
+                },
+                ModeSpec {
+                    name: s("knee free"),
+                    held: vec![stance_knee],
+                    guards: vec![
+                        GuardSpec {
+                            name: s("kneestrike"),
+                            kind: GuardKind::JointAtStop {
+                                joint: s("swing shank"),
+                                stop,
+                            },
+                            direction: Direction::Rising,
+                            accept: Vec::new(),
+                            outcome: GuardOutcome::Continue {
+                                mode: s("knee relocked"),
+                                lock: Some(s("swing shank")),
+                            },
+                        },
+                        GuardSpec {
+                            name: s("heelstrike before kneestrike"),
+                            kind: GuardKind::ContactHeight {
+                                contact: s("swing foot"),
+                            },
+                            direction: Direction::Falling,
+                            accept: vec![
+                                ahead("hip", "stance foot centre"),
+                                ahead("swing foot centre", "stance foot centre"),
+                            ],
+                            outcome: GuardOutcome::Fall {
+                                reason: s("heelstrike before kneestrike (the knee never locked)"),
+                            },
+                        },
+                        fall.clone(),
+                    ],
+                },
+                ModeSpec {
+                    name: s("knee relocked"),
+                    held: both,
+                    guards: vec![heelstrike, fall],
+                },
+            ],
+            "knee locked",
+        )
+    };
+    let swap = |from: &str| SwapEntry {
+        from: s(from),
+        sign: 1.0,
+    };
+    Ok(Description {
+        name: s("kneed planar walker"),
+        slope: p.slope,
+        gravity: p.gravity,
+        leg_length: th.length + sh.length,
+        bodies: vec![stance_shank, stance_thigh, swing_thigh, swing_shank],
+        points: vec![
+            point("stance foot centre", "stance shank", [0.0; 3]),
+            point("stance knee", "stance thigh", [0.0; 3]),
+            point("hip", "stance thigh", [0.0, 0.0, th.length]),
+            point("swing knee", "swing shank", [0.0; 3]),
+            point("swing foot centre", "swing shank", [wf, 0.0, -lf]),
+        ],
+        contacts: vec![
+            contact("stance foot", "stance shank", "stance foot centre"),
+            contact("swing foot", "swing shank", "swing foot centre"),
+        ],
+        stance: s("stance foot"),
+        modes,
+        initial_mode: s(initial),
+        impacts: vec![ImpactSpec {
+            name: s("heelstrike"),
+            contact: s("swing foot"),
+            swap_legs: true,
+            held: vec![s("stance thigh"), s("swing shank")],
+        }],
+        swap: vec![
+            swap("swing shank"),
+            swap("swing thigh"),
+            swap("stance thigh"),
+            swap("stance shank"),
+        ],
+        section: SectionSpec {
+            contact: s("swing foot"),
+            removes: s("swing thigh"),
         },
     })
 }
