@@ -26,11 +26,13 @@
 //! - **impacts** ([`ImpactSpec`]): plastic, no-slip, no-bounce contact of a
 //!   contact with the slope; that contact becomes the new stance pivot,
 //!   the old one leaves; joints listed as held keep zero relative rate
-//!   through it (both knees); then the **leg swap**, a signed permutation of the
+//!   through it (both knees), one of them possibly released by the
+//!   thesis's rule ([`Release`]); then the **leg swap**, a signed permutation of the
 //!   coordinates ([`Description::swap`]).
 //! - the **section** ([`SectionSpec`]): both feet on the ground; the
 //!   section contact's height constraint removes one coordinate, and the
-//!   joints held in the initial mode their angles and rates.
+//!   joints held in the initial mode their angles and rates (but the rates
+//!   listed in [`SectionSpec::free_rates`]).
 //!
 //! [`Description::validate`] checks it and names the offending field in the
 //! error (e.g. `bodies[1].parent`, `modes[0].guards[1].kind.point`); it never
@@ -182,6 +184,19 @@ pub struct ImpactSpec {
     /// Joints (by body) held through the impact: their relative rate stays
     /// zero (a kneed walker's heelstrike holds both knees).
     pub held: Vec<String>,
+    /// A held joint released when holding it would take an impulse of the
+    /// releasing sign (the thesis's rule for the new swing knee).
+    pub release: Option<Release>,
+}
+
+/// A joint of an impact's `held` that is free through the impact when the
+/// impulse holding it (the torque impulse on the child body, from the KKT
+/// solve with it held) has the sign `sign`: then its subtree keeps its
+/// angular momentum about the joint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Release {
+    pub joint: String,
+    pub sign: f64,
 }
 
 /// One entry of the leg swap: the new coordinate is `sign` times the old
@@ -199,6 +214,13 @@ pub struct SwapEntry {
 pub struct SectionSpec {
     pub contact: String,
     pub removes: String,
+    /// Joints held in the initial mode whose relative rate stays a section
+    /// coordinate (a knee released at heelstrike: the section state gains
+    /// the shank's rate). At the start such a joint turning into its stop
+    /// locks plastically at once; turning away, the stride starts in the
+    /// mode the initial mode's unlocking guard leads to. The stop's side is
+    /// read off that mode's guard of the joint at its stop, whose lock it uses.
+    pub free_rates: Vec<String>,
 }
 
 /// A passive walker as data (see the module doc).
@@ -255,6 +277,9 @@ pub struct Resolved {
     pub swap: Vec<(usize, f64)>,
     /// Section: (contact, removed coordinate).
     pub section: (usize, usize),
+    /// Section: the free rates' (body, the mode where it is free, the
+    /// direction of that mode's guard at its stop).
+    pub free_rates: Vec<(usize, usize, Direction)>,
 }
 
 fn finite3(name: &str, v: &C3) -> Result<(), CoreError> {
@@ -469,6 +494,20 @@ impl Description {
                     return Err(CoreError::invalid(
                         format!("impacts[{i}].held[{k}]"),
                         format!("{h:?} is held twice"),
+                    ));
+                }
+            }
+            if let Some(rel) = &m.release {
+                if !m.held.contains(&rel.joint) {
+                    return Err(CoreError::invalid(
+                        format!("impacts[{i}].release.joint"),
+                        format!("{:?} is not held through the impact", rel.joint),
+                    ));
+                }
+                if rel.sign != 1.0 && rel.sign != -1.0 {
+                    return Err(CoreError::invalid(
+                        format!("impacts[{i}].release.sign"),
+                        format!("must be 1 or -1, got {}", rel.sign),
                     ));
                 }
             }
@@ -695,6 +734,51 @@ impl Description {
                 ),
             ));
         }
+        let mut free_rates = Vec::with_capacity(self.section.free_rates.len());
+        for (k, j) in self.section.free_rates.iter().enumerate() {
+            let f = format!("section.free_rates[{k}]");
+            let b = joint_body(j, &f)?;
+            let init = &self.modes[initial_mode];
+            if !held_in(init, j) {
+                return Err(CoreError::invalid(
+                    f,
+                    format!("{j:?} is not held in the initial mode (its rate is free anyway)"),
+                ));
+            }
+            // the unlocking guard and, in the mode it leads to, the stop's guard
+            let found = init.guards.iter().find_map(|g| match &g.outcome {
+                GuardOutcome::Continue { mode, lock: None } => {
+                    let t = mode_names
+                        .iter()
+                        .position(|n| n.as_str() == mode.as_str())?;
+                    let target = &self.modes[t];
+                    if held_in(target, j) {
+                        return None;
+                    }
+                    target
+                        .guards
+                        .iter()
+                        .find_map(|h| match (&h.kind, &h.outcome) {
+                            (
+                                GuardKind::JointAtStop { joint, .. },
+                                GuardOutcome::Continue { lock: Some(l), .. },
+                            ) if joint == j && l == j => Some((t, h.direction)),
+                            _ => None,
+                        })
+                }
+                _ => None,
+            });
+            let Some((t, direction)) = found else {
+                return Err(CoreError::invalid(
+                    f,
+                    format!(
+                        "the initial mode needs a guard unlocking {j:?} (a mode change without \
+                         lock) to a mode whose guard at its stop locks it"
+                    ),
+                ));
+            };
+            free_rates.push((b, t, direction));
+        }
         // the section contact must move with the removed angle
         let mut b = contacts[sc].0;
         while b != removes && b != 0 {
@@ -717,6 +801,7 @@ impl Description {
             initial_mode,
             swap,
             section: (sc, removes),
+            free_rates,
         })
     }
 }

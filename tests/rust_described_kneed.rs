@@ -695,11 +695,232 @@ fn a_bad_kneed_description_names_the_field() {
         .unwrap_err()
         .to_string();
     assert!(e.starts_with("shank:"), "{e}");
-    let e = kneed(&PlanarParams {
+    // the release rule's fields
+    let rel = kneed(&PlanarParams {
         release_swing_knee: true,
         ..PlanarParams::mcgeer_kneed(0.04)
     })
-    .unwrap_err()
-    .to_string();
-    assert!(e.starts_with("release_swing_knee:"), "{e}");
+    .unwrap();
+    assert!(DescribedWalker::new(rel.clone()).is_ok());
+    let mut d = rel.clone();
+    d.impacts[0].release.as_mut().unwrap().joint = "swing thigh".into();
+    expect(d, "impacts[0].release.joint");
+    let mut d = rel.clone();
+    d.impacts[0].release.as_mut().unwrap().sign = 0.0;
+    expect(d, "impacts[0].release.sign");
+    let mut d = rel.clone();
+    d.section.free_rates[0] = "swing thigh".into();
+    expect(d, "section.free_rates[0]");
+    let mut d = rel.clone();
+    d.modes[1].guards.remove(0);
+    d.modes[1].guards[0].name = "early".into();
+    expect(d, "section.free_rates[0]");
+}
+
+/// The released walkers (the thesis's heelstrike) with their gaits
+/// (PlanarWalker's section coordinates: stance thigh angle, stance and
+/// swing thigh rates, swing shank rate).
+fn released() -> Vec<(&'static str, PlanarParams, [f64; 4])> {
+    vec![
+        (
+            "mcgeer_kneed, release_swing_knee",
+            PlanarParams {
+                release_swing_knee: true,
+                ..PlanarParams::mcgeer_kneed(0.04)
+            },
+            [
+                0.306535921175152,
+                -0.3654501775849736,
+                0.039450789026096646,
+                -0.6265354936283932,
+            ],
+        ),
+        (
+            "garcia-like, release_swing_knee",
+            PlanarParams {
+                release_swing_knee: true,
+                ..garcia_like()
+            },
+            [
+                0.1449099915801774,
+                -1.0167162982318163,
+                -0.23022351471424632,
+                -1.452506826475777,
+            ],
+        ),
+    ]
+}
+
+/// A released walker's section state (5) -> the described state.
+fn from_section5(x: &[f64], stop: f64) -> [f64; 8] {
+    embed(&[x[0], x[1], x[1] + stop, x[2], x[3], x[4]], stop)
+}
+
+fn from_section5_jacobian() -> Vec<f64> {
+    let rows: [usize; 8] = [0, 0, 1, 1, 2, 2, 3, 4];
+    let mut e = vec![0.0; 40];
+    for (i, &j) in rows.iter().enumerate() {
+        e[i * 5 + j] = 1.0;
+    }
+    e
+}
+
+const PICK_SECTION5: [usize; 5] = [1, 2, 5, 6, 7];
+
+#[test]
+fn released_walkers_agree() {
+    // integrated at 1e-13: the described state has 8 entries to
+    // PlanarWalker's 6, so the RMS error norm and the steps differ; at 1e-12
+    // McGeer's released stride differs by 9.4e-12 (1.4e-13 at 1e-13)
+    let o = StrideOptions {
+        jacobian: true,
+        rtol: 1e-13,
+        atol: 1e-13,
+        ..Default::default()
+    };
+    for (name, p, z) in released() {
+        let (w, d) = pair(&p);
+        assert_eq!(d.section_dim(), w.section_dim(), "{name}");
+        // lift and project: the swing shank's rate is a section coordinate
+        let mut xa = [0.0; 5];
+        w.lift(&z, &mut xa);
+        let zd = [z[0] + p.knee_stop, z[1], z[2], z[3]];
+        let mut xb = [0.0; 8];
+        d.lift(&zd, &mut xb);
+        check(
+            &format!("{name}: lift"),
+            &from_section5(&xa, p.knee_stop),
+            &xb,
+            1e-12,
+        );
+        let mut pb = [0.0; 4];
+        d.project(&xb, &mut pb);
+        check(&format!("{name}: project"), &zd, &pb, 0.0);
+        let mut la = vec![0.0; 20];
+        w.lift_jacobian(&z, &mut la);
+        let mut lb = vec![0.0; 32];
+        d.lift_jacobian(&zd, &mut lb);
+        check(
+            &format!("{name}: lift jacobian"),
+            &mul(&from_section5_jacobian(), &la, 8, 5, 4),
+            &lb,
+            1e-12,
+        );
+        // whole strides
+        let a = stride(&w, &xa, &o).unwrap();
+        let xd = from_section5(&xa, p.knee_stop);
+        let b = stride(&d, &xd, &o).unwrap();
+        assert_eq!(a.status, Status::Ok, "{name}: {:?}", a.status);
+        assert_eq!(b.status, Status::Ok, "{name}: {:?}", b.status);
+        let ka: Vec<&str> = a.events.iter().map(|e| e.kind).collect();
+        let kb: Vec<&str> = b.events.iter().map(|e| e.kind).collect();
+        assert_eq!(ka, kb, "{name}");
+        println!("{name}: events {kb:?}");
+        check(
+            &format!("{name}: stride state"),
+            &a.state,
+            &pick(&b.state, &PICK_SECTION5),
+            1e-12,
+        );
+        check(&format!("{name}: period"), &[a.period], &[b.period], 1e-12);
+        let jb = rows(
+            &mul(
+                b.jacobian.as_ref().unwrap(),
+                &from_section5_jacobian(),
+                8,
+                8,
+                5,
+            ),
+            &PICK_SECTION5,
+            5,
+        );
+        check(
+            &format!("{name}: stride jacobian"),
+            a.jacobian.as_ref().unwrap(),
+            &jb,
+            1e-10,
+        );
+        check(
+            &format!("{name}: period gradient"),
+            a.period_gradient.as_ref().unwrap(),
+            &mul(
+                b.period_gradient.as_ref().unwrap(),
+                &from_section5_jacobian(),
+                1,
+                8,
+                5,
+            ),
+            1e-10,
+        );
+        // the heelstrike at the gait releases the new swing knee
+        let before = &a.before_impact;
+        let rep = w.heelstrike_report(&w_internal(before, p.knee_stop));
+        assert_eq!(rep.swing_knee_impulse, 0.0, "{name}: released");
+        // the heelstrike map and its Jacobian there and at nearby states,
+        // and the shank's momentum about its free knee through it
+        let m = d.mode_index("knee relocked").unwrap();
+        let xi = w_internal(before, p.knee_stop);
+        for s in [1.0, 0.9, 1.1] {
+            let mut x = xi;
+            x[3] *= s;
+            let xd = embed(&x, p.knee_stop);
+            let mut oa = [0.0; 6];
+            w.reset(LOCKED, 0, &x, &mut oa);
+            let mut ob = [0.0; 8];
+            d.reset(m, 0, &xd, &mut ob);
+            check(
+                &format!("{name}: released heelstrike"),
+                &oa,
+                &pick(&ob, &PICK),
+                1e-12,
+            );
+            let mut ja = vec![0.0; 36];
+            w.reset_jacobian(LOCKED, 0, &x, &mut ja);
+            let mut jb = vec![0.0; 64];
+            d.reset_jacobian(m, 0, &xd, &mut jb);
+            let jb = rows(&mul(&jb, &embed_jacobian(), 8, 8, 6), &PICK, 6);
+            check(
+                &format!("{name}: released heelstrike jacobian"),
+                &ja,
+                &jb,
+                1e-12,
+            );
+            let k0 = d.point(&xd, "stance knee").unwrap();
+            let h0 = d.angular_momentum_of(&xd, k0, &["stance shank"]).unwrap();
+            let k1 = d.point(&ob, "swing knee").unwrap();
+            let h1 = d.angular_momentum_of(&ob, k1, &["swing shank"]).unwrap();
+            println!(
+                "{name}: released shank about its knee {h0:.6} -> {h1:.6}, difference {:.3e}",
+                (h0 - h1).abs()
+            );
+            assert!((h0 - h1).abs() < 1e-12 * h0.abs().max(1.0), "{name}");
+        }
+        // entering: a swing shank turning into its stop locks at once, one
+        // turning away starts with the knee free
+        for r in [z[2] - 0.3, z[2] + 0.3, z[2]] {
+            let x5 = [xa[0], xa[1], xa[2], xa[3], r];
+            let mut ea = [0.0; 6];
+            w.enter(&x5, &mut ea);
+            let xd = from_section5(&x5, p.knee_stop);
+            let mut eb = [0.0; 8];
+            d.enter(&xd, &mut eb);
+            check(&format!("{name}: enter"), &ea, &pick(&eb, &PICK), 1e-12);
+            let mut ja = vec![0.0; 30];
+            w.enter_jacobian(&x5, &mut ja);
+            let mut jb = vec![0.0; 64];
+            d.enter_jacobian(&xd, &mut jb);
+            let jb = rows(&mul(&jb, &from_section5_jacobian(), 8, 8, 5), &PICK, 5);
+            check(&format!("{name}: enter jacobian"), &ja, &jb, 1e-12);
+            let ma = w.initial_mode(&ea);
+            let mb = d.initial_mode(&eb);
+            let names = ["knee locked", "knee free", "knee relocked"];
+            assert_eq!(names[ma], d.description().modes[mb].name, "{name}");
+        }
+    }
+}
+
+/// A released walker's section state (5) -> its internal state (6), the
+/// swing shank at the stop.
+fn w_internal(x: &[f64], stop: f64) -> [f64; 6] {
+    [x[0], x[1], x[1] + stop, x[2], x[3], x[4]]
 }

@@ -28,7 +28,7 @@ use std::sync::Mutex;
 
 use crate::description::{
     Ahead, BodySpec, ContactSpec, Description, GuardKind, GuardOutcome, GuardSpec, HeldJoint,
-    ImpactSpec, JointSpec, ModeSpec, PointMass, PointSpec, SectionSpec, SwapEntry,
+    ImpactSpec, JointSpec, ModeSpec, PointMass, PointSpec, Release, SectionSpec, SwapEntry,
 };
 use crate::dual::{Dual, Real, solve, solve2, solve3, tangent};
 use crate::error::CoreError;
@@ -124,6 +124,8 @@ struct CompiledImpact {
     swap: bool,
     /// Bodies whose joints are held through it.
     held: Vec<usize>,
+    /// The held joint released (its index in `held`) when its impulse has this sign.
+    release: Option<(usize, f64)>,
 }
 
 #[derive(Clone, Debug)]
@@ -197,6 +199,9 @@ pub struct DescribedWalker {
     section_held: Vec<Option<f64>>,
     /// The state entries the section's independent coordinates keep.
     kept: Vec<usize>,
+    /// Joints held on the section whose rate is a section coordinate:
+    /// (body, the mode it is free in, that mode's stop guard direction).
+    free_rates: Vec<(usize, usize, Direction)>,
 }
 
 /// Run `$body` with the const `$N` equal to the state size `$n` (even, at
@@ -390,6 +395,15 @@ impl DescribedWalker {
                     radius: d.contacts[c].radius,
                     swap: m.swap_legs,
                     held: m.held.iter().map(|h| body_index(h)).collect(),
+                    release: m.release.as_ref().map(|rel| {
+                        (
+                            m.held
+                                .iter()
+                                .position(|h| *h == rel.joint)
+                                .expect("validated"),
+                            rel.sign,
+                        )
+                    }),
                 }
             })
             .collect::<Vec<_>>();
@@ -398,8 +412,11 @@ impl DescribedWalker {
             let m: &Vec<CompiledMode> = &modes;
             m[r.initial_mode].held.clone()
         };
+        let free_rate = |i: usize| r.free_rates.iter().any(|f| f.0 == i);
         let kept: Vec<usize> = (0..2 * n)
-            .filter(|&i| i != removed && section_held[i % n].is_none())
+            .filter(|&i| {
+                i != removed && (section_held[i % n].is_none() || (i >= n && free_rate(i - n)))
+            })
             .collect();
         let (gs, gc) = d.slope.sin_cos();
         Ok(DescribedWalker {
@@ -419,6 +436,7 @@ impl DescribedWalker {
             removed,
             section_held,
             kept,
+            free_rates: r.free_rates.clone(),
             description,
         })
     }
@@ -701,14 +719,38 @@ impl DescribedWalker {
         }
         let mut up = [zero; MAX_VARS];
         let mut mu = [zero; 2 + MAX_VARS];
-        if !solve_impact(
+        let mut solved = solve_impact(
             &me[..ne * ne],
             &g[..nc * ne],
             nc,
             &u[..ne],
             &mut up[..ne],
             &mut mu[..nc],
-        ) {
+        );
+        // the release rule: a joint whose holding impulse has the releasing
+        // sign is free through the impact instead
+        if let Some((k, sign)) = imp.release
+            && solved
+            && mu[2 + k].value() * sign > 0.0
+        {
+            let mut g2 = [zero; (2 + MAX_VARS) * MAX_VARS];
+            let mut row = 0;
+            for c in 0..nc {
+                if c != 2 + k {
+                    g2[row * ne..(row + 1) * ne].copy_from_slice(&g[c * ne..(c + 1) * ne]);
+                    row += 1;
+                }
+            }
+            solved = solve_impact(
+                &me[..ne * ne],
+                &g2[..(nc - 1) * ne],
+                nc - 1,
+                &u[..ne],
+                &mut up[..ne],
+                &mut mu[..nc - 1],
+            );
+        }
+        if !solved {
             for o in out.iter_mut() {
                 *o = T::cst(f64::NAN);
             }
@@ -729,6 +771,30 @@ impl DescribedWalker {
         }
     }
 
+    /// The relative rate of a section free-rate joint, signed so that
+    /// positive turns it into its stop.
+    fn stop_rate(&self, x: &[f64], &(j, _, direction): &(usize, usize, Direction)) -> f64 {
+        let n = self.n;
+        let v = x[n + j] - x[n + self.parents[j]];
+        match direction {
+            Direction::Rising => v,
+            Direction::Falling => -v,
+        }
+    }
+
+    fn rate_tolerance(&self, x: &[f64], j: usize) -> f64 {
+        1e-12 * (1.0 + x[self.n + self.parents[j]].abs())
+    }
+
+    /// A section free-rate joint turning into its stop at the start (it
+    /// locks at once): (its body, the mode whose lock applies).
+    fn turning_into_stop(&self, x: &[f64]) -> Option<(usize, usize)> {
+        self.free_rates
+            .iter()
+            .find(|f| self.stop_rate(x, f) > self.rate_tolerance(x, f.0))
+            .map(|&(j, mode, _)| (j, mode))
+    }
+
     /// Fill the angles and rates of the bodies held on the section from
     /// their parents' (in body order, so a chain of held joints fills).
     fn fill_held<T: Real>(&self, x: &mut [T]) {
@@ -737,7 +803,9 @@ impl DescribedWalker {
             if let Some(a) = self.section_held[i] {
                 let p = self.parents[i];
                 x[i] = x[p] + a;
-                x[n + i] = x[n + p];
+                if !self.free_rates.iter().any(|f| f.0 == i) {
+                    x[n + i] = x[n + p];
+                }
             }
         }
     }
@@ -825,10 +893,38 @@ impl HybridModel for DescribedWalker {
     fn section_dim(&self) -> usize {
         self.kept.len()
     }
+    fn enter(&self, x: &[f64], out: &mut [f64]) {
+        match self.turning_into_stop(x) {
+            Some((j, mode)) => self.lock_generic(mode, j, x, out),
+            None => out.copy_from_slice(x),
+        }
+    }
+    fn enter_jacobian(&self, x: &[f64], jac: &mut [f64]) {
+        let n = x.len();
+        match self.turning_into_stop(x) {
+            Some((j, mode)) => {
+                with_size!(n, N => Self::jacobian_of::<N>(x, jac, |xd, o| self.lock_generic(mode, j, xd, o)))
+            }
+            None => {
+                jac.fill(0.0);
+                for i in 0..n {
+                    jac[i * n + i] = 1.0;
+                }
+            }
+        }
+    }
     fn modes(&self) -> usize {
         self.modes.len()
     }
     fn initial_mode(&self, x: &[f64]) -> usize {
+        // a joint released at heelstrike turning away from its stop
+        if let Some(&(_, mode, _)) = self
+            .free_rates
+            .iter()
+            .find(|f| self.stop_rate(x, f) < -self.rate_tolerance(x, f.0))
+        {
+            return mode;
+        }
         // the initial mode, or where a mode change without impact is
         // already past its zero (the knee already unlocking)
         let mut mode = self.initial_mode;
@@ -1129,6 +1225,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
             contact: s("swing foot"),
             swap_legs: true,
             held: Vec::new(),
+            release: None,
         }],
         swap: vec![
             SwapEntry {
@@ -1143,6 +1240,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
         section: SectionSpec {
             contact: s("swing foot"),
             removes: s("swing leg"),
+            free_rates: Vec::new(),
         },
     })
 }
@@ -1161,7 +1259,10 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
 /// heelstrike first is a fall), "knee relocked" until heelstrike; with
 /// `lock_knees`, one mode "knees locked". Heelstrike holds both knees and
 /// swaps the legs; on the section both feet touch, which fixes the swing
-/// thigh's angle. `release_swing_knee` is not described yet (an error).
+/// thigh's angle. With `release_swing_knee` (and knees not locked), the
+/// thesis's rule: heelstrike releases the new swing knee (the old stance
+/// knee, `stance thigh`'s joint) when holding it would take an impulse that
+/// pulls, and the section keeps the swing shank's rate.
 pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
     let Some(sh) = p.shank else {
         return Err(CoreError::invalid(
@@ -1169,12 +1270,7 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
             "a straight-legged walker (shank: None): its description is `straight_legged`",
         ));
     };
-    if p.release_swing_knee && !p.lock_knees {
-        return Err(CoreError::invalid(
-            "release_swing_knee",
-            "the thesis's release rule is not described yet",
-        ));
-    }
+    let release = p.release_swing_knee && !p.lock_knees;
     crate::error::non_negative("foot_radius", p.foot_radius)?;
     crate::error::finite("foot_offset", p.foot_offset)?;
     crate::error::finite("knee_stop", p.knee_stop)?;
@@ -1391,6 +1487,10 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
             contact: s("swing foot"),
             swap_legs: true,
             held: vec![s("stance thigh"), s("swing shank")],
+            release: release.then(|| Release {
+                joint: s("stance thigh"),
+                sign: -1.0,
+            }),
         }],
         swap: vec![
             swap("swing shank"),
@@ -1401,6 +1501,11 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
         section: SectionSpec {
             contact: s("swing foot"),
             removes: s("swing thigh"),
+            free_rates: if release {
+                vec![s("swing shank")]
+            } else {
+                Vec::new()
+            },
         },
     })
 }
