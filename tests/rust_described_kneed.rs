@@ -924,3 +924,43 @@ fn released_walkers_agree() {
 fn w_internal(x: &[f64], stop: f64) -> [f64; 6] {
     [x[0], x[1], x[1] + stop, x[2], x[3], x[4]]
 }
+
+#[test]
+fn a_stride_through_knee_unlock_agrees() {
+    // no gait of these walkers starts with the swing knee's stop pushing
+    // (each starts with the knee already unlocking); from this state the
+    // sprung walker's stop pushes at first, then the knee unlocks, strikes,
+    // and the walker falls (the swing leg thrown back too fast); at 1e-13
+    // (at 1e-12 the integrators' steps differ: 2.7e-12 in the kneestrike time)
+    let o = StrideOptions {
+        rtol: 1e-13,
+        atol: 1e-13,
+        ..Default::default()
+    };
+    let p = sprung();
+    let (w, d) = pair(&p);
+    let mut x0 = [0.0; 4];
+    w.lift(&[0.1, -0.05, 2.0], &mut x0);
+    let a = stride(&w, &x0, &o).unwrap();
+    let b = stride(&d, &from_section(&x0, p.knee_stop), &o).unwrap();
+    let ka: Vec<&str> = a.events.iter().map(|e| e.kind).collect();
+    let kb: Vec<&str> = b.events.iter().map(|e| e.kind).collect();
+    assert_eq!(ka, ["knee unlock", "kneestrike", "fall"]);
+    assert_eq!(ka, kb);
+    assert_eq!(a.status, b.status);
+    assert_eq!(a.status, Status::Fell("hip reached the ground".to_string()));
+    for (ea, eb) in a.events.iter().zip(&b.events) {
+        check(
+            &format!("through knee unlock: {} time", ea.kind),
+            &[ea.time],
+            &[eb.time],
+            1e-12,
+        );
+    }
+    check(
+        "through knee unlock: state at the fall",
+        &a.state,
+        &pick(&b.state, &PICK_SECTION),
+        1e-12,
+    );
+}
