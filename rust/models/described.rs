@@ -3,24 +3,38 @@
 //! [`DescribedWalker::new`] validates the description and compiles it once:
 //! the body tree into a multibody [`Tree`] on a rolling arc (the stance
 //! contact), the coordinates (absolute body angles) into a
-//! [`CoordinateMap`], the equations of motion into a planar closed form when
-//! they compile to one, guards and impacts into indices. Then every quantity
-//! of [`HybridModel`] comes from the multibody core:
+//! [`CoordinateMap`] for poses and one per mode (its held joints fixed at
+//! their angles, the independent coordinates the bodies not held), each
+//! mode's equations of motion into a planar closed form when they compile
+//! to one, guards and impacts into indices. Then every quantity of
+//! [`HybridModel`] comes from the multibody core:
 //!
-//! - vector field: the closed form, or recursive Newton-Euler and the
-//!   composite-rigid-body mass matrix;
+//! - vector field: the mode's closed form, or recursive Newton-Euler and the
+//!   composite-rigid-body mass matrix on the mode's map; a held body turns
+//!   with its parent (the state keeps every angle and rate);
 //! - guards: a contact's lowest point or a named point, walking its chain;
+//!   a joint's relative angle less its stop; the constraint torque holding
+//!   a held joint, from the backward Newton-Euler pass at the mode's
+//!   accelerations;
 //! - impacts: the plastic contact in extended (free-base) coordinates by one
-//!   KKT solve, the bodies' angles and angular velocities read off, then
-//!   the leg swap (a signed permutation);
-//! - lift: Newton on the section contact's height for the removed angle;
-//!   project: that angle left out;
+//!   KKT solve, with rows holding the listed joints (a second solve without
+//!   the released one when its impulse has the releasing sign), the bodies'
+//!   angles and angular velocities read off, then the leg swap (a signed
+//!   permutation); a joint lock (kneestrike) by one KKT solve in the mode's
+//!   coordinates;
+//! - the start: the initial mode, or the mode an unlocking guard already
+//!   past its zero leads to; a section free rate turning into its stop locks
+//!   on entry;
+//! - lift: Newton on the section contact's height for the removed angle,
+//!   the joints held on the section following; project: those left out;
 //! - every Jacobian from one pass on dual numbers (the lift's by the
 //!   implicit function theorem at the root).
 //!
 //! [`straight_legged`] writes the straight-legged [`PlanarWalker`] (compass
 //! gait, round feet, foot offset, hip mass, hip spring and damper) as a
-//! description; `tests/rust_described.rs` checks that the two agree.
+//! description, [`kneed`] the kneed one (knee stop, `lock_knees`,
+//! `release_swing_knee`); `tests/rust_described.rs` and
+//! `tests/rust_described_kneed.rs` check that they agree.
 //!
 //! [`PlanarWalker`]: super::planar::PlanarWalker
 
