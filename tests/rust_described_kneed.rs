@@ -8,7 +8,7 @@
 //! shank, rates) and its section state the swing shank too.
 use _core::description::{GuardKind, GuardOutcome, HeldJoint};
 use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
-use _core::models::described::{DescribedWalker, kneed};
+use _core::models::described::{DescribedWalker, kneed, planar, straight_legged};
 use _core::models::planar::{FREE, LOCKED, LOCKED_PRE, PlanarParams, PlanarWalker, Segment};
 
 fn worst(a: &[f64], b: &[f64]) -> f64 {
@@ -690,6 +690,13 @@ fn a_bad_kneed_description_names_the_field() {
         angle: 0.0,
     });
     expect(d, "section.removes");
+    // `planar` picks the builder
+    let goswami = PlanarParams::compass_goswami(0.05);
+    assert_eq!(
+        planar(&goswami).unwrap(),
+        straight_legged(&goswami).unwrap()
+    );
+    assert_eq!(planar(&PlanarParams::mcgeer_kneed(0.04)).unwrap(), good);
     // what the builder refuses
     let e = kneed(&PlanarParams::compass_goswami(0.05))
         .unwrap_err()

@@ -1523,3 +1523,13 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
         },
     })
 }
+
+/// The planar walker of `p` as a description: [`kneed`] with a shank, else
+/// [`straight_legged`].
+pub fn planar(p: &PlanarParams) -> Result<Description, CoreError> {
+    if p.shank.is_some() {
+        kneed(p)
+    } else {
+        straight_legged(p)
+    }
+}
