@@ -971,3 +971,93 @@ fn a_stride_through_knee_unlock_agrees() {
         1e-12,
     );
 }
+
+#[test]
+fn rewired_kneed_descriptions_never_panic() {
+    // every joint-naming field of the kneed descriptions pointed at every
+    // body (and a missing one): an error naming a field, or a walker whose
+    // every part runs (NaN allowed, no panic)
+    let bodies = [
+        "stance shank",
+        "stance thigh",
+        "swing thigh",
+        "swing shank",
+        "pelvis",
+    ];
+    let mut built = 0;
+    let mut refused = 0;
+    for release in [false, true] {
+        let good = kneed(&PlanarParams {
+            release_swing_knee: release,
+            ..PlanarParams::mcgeer_kneed(0.04)
+        })
+        .unwrap();
+        let mut variants = Vec::new();
+        for b in bodies {
+            for m in 0..good.modes.len() {
+                for h in 0..good.modes[m].held.len() {
+                    let mut d = good.clone();
+                    d.modes[m].held[h].joint = b.into();
+                    variants.push(d);
+                }
+                for g in 0..good.modes[m].guards.len() {
+                    let mut d = good.clone();
+                    match &mut d.modes[m].guards[g].kind {
+                        GuardKind::JointAtStop { joint, .. }
+                        | GuardKind::HoldingTorque { joint, .. } => *joint = b.into(),
+                        _ => continue,
+                    }
+                    variants.push(d);
+                    let mut d = good.clone();
+                    if let GuardOutcome::Continue { lock, .. } = &mut d.modes[m].guards[g].outcome {
+                        *lock = Some(b.into());
+                        variants.push(d);
+                    }
+                }
+            }
+            for h in 0..good.impacts[0].held.len() {
+                let mut d = good.clone();
+                d.impacts[0].held[h] = b.into();
+                variants.push(d);
+            }
+            if release {
+                let mut d = good.clone();
+                d.impacts[0].release.as_mut().unwrap().joint = b.into();
+                variants.push(d);
+                let mut d = good.clone();
+                d.section.free_rates[0] = b.into();
+                variants.push(d);
+            }
+            let mut d = good.clone();
+            d.section.removes = b.into();
+            variants.push(d);
+        }
+        for d in variants {
+            match DescribedWalker::new(d) {
+                Err(_) => refused += 1,
+                Ok(w) => {
+                    built += 1;
+                    let x = embed(&[0.21, -0.15, -0.32, -0.35, 0.6, -0.1], 0.0);
+                    let mut o = [0.0; 8];
+                    let mut j = vec![0.0; 64];
+                    for m in 0..w.modes() {
+                        w.rhs(m, &x, &mut o);
+                        w.rhs_jacobian(m, &x, &mut j);
+                        for g in w.guards(m) {
+                            w.guard(m, g.id, &x);
+                            w.reset(m, g.id, &x, &mut o);
+                            w.reset_jacobian(m, g.id, &x, &mut j);
+                        }
+                    }
+                    let k = w.section_dim();
+                    let mut xl = vec![0.0; 8];
+                    w.lift(&vec![0.1; k], &mut xl);
+                    w.enter(&x, &mut o);
+                    w.initial_mode(&x);
+                }
+            }
+        }
+    }
+    println!("rewired descriptions: {built} built, {refused} refused");
+    assert!(built > 0 && refused > 0);
+}
