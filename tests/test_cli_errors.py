@@ -3,6 +3,8 @@ checked before anything is computed, options that do not apply refused."""
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 from passivewalk import cli
@@ -77,4 +79,5 @@ def test_half_angle_is_refused_for_a_model_without_spokes(capsys, model):
 
 def test_half_angle_still_sets_the_rimless_wheel(capsys):
     assert cli.main(["gait", "--model", "rimless", "--half-angle", "0.3", "--json"]) == 0
-    assert "half_angle=0.3" in capsys.readouterr().out
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["model"]["params"]["half_angle"] == 0.3
