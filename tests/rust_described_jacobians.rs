@@ -5,6 +5,7 @@
 //! gyration, slope 0, no foot offset, symmetric states on the guard.
 //! (The same property that tests/test_exact_jacobians.py checks on every
 //! preset from Python.)
+mod common;
 use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
 use _core::models::described::{DescribedWalker, straight_legged};
 use _core::models::planar::{PlanarParams, Segment};
@@ -77,42 +78,18 @@ fn leg(gyration: f64, com_offset: f64) -> Segment {
 
 #[test]
 fn described_stride_jacobians_equal_differences_at_degenerate_points() {
-    let deg = std::f64::consts::PI / 180.0;
-    let goswami = PlanarParams::compass_goswami(3.0 * deg);
-    let round = PlanarParams {
-        slope: 0.03,
-        gravity: 9.81,
-        hip_mass: 2.0,
-        thigh: Segment {
-            mass: 1.0,
-            gyration: 0.25,
-            length: 1.0,
-            com: 0.6,
-            com_offset: 0.01,
-        },
-        foot_radius: 0.3,
-        foot_offset: 0.02,
-        hip_stiffness: 0.8,
-        hip_damping: 0.05,
-        ..PlanarParams::compass_goswami(0.03)
-    };
-    let massless_hip = PlanarParams {
-        hip_mass: 0.0,
-        thigh: leg(0.2, 0.0),
-        foot_radius: 0.1,
-        ..PlanarParams::compass_goswami(0.02)
-    };
     // (name, walker, section coordinates near its gait)
-    let goswami_z = [0.21867 + 3.0 * deg, -1.09238, -0.37737];
-    let round_z = [0.286598, -1.163443, -0.852343];
-    let massless_z = [0.154177, -1.109720, -0.870088];
+    let base = common::straight_walkers();
+    let (goswami, goswami_z) = (base[0].1.clone(), base[0].2);
+    let (round, round_z) = (base[1].1.clone(), base[1].2);
+    let (massless_hip, massless_z) = (base[2].1.clone(), base[2].2);
     let cases: Vec<(&str, PlanarParams, [f64; 3])> = vec![
         ("point feet, no gyration", goswami.clone(), goswami_z),
         (
             "point feet at slope 0",
             PlanarParams {
                 slope: 0.0,
-                ..goswami.clone()
+                ..goswami
             },
             goswami_z,
         ),

@@ -1,6 +1,8 @@
 //! Helpers shared by the cargo integration tests.
 #![allow(dead_code)]
 
+use _core::models::planar::{PlanarParams, Segment};
+
 /// Check the first `nin` columns of the n x n Jacobian `jac` of `f` at `x`
 /// against central differences (step 1e-6) to `tol`.
 pub fn fd_check(f: impl Fn(&[f64], &mut [f64]), jac: &[f64], x: &[f64], nin: usize, tol: f64) {
@@ -32,4 +34,54 @@ pub fn close(a: f64, b: f64, tol: f64, what: &str) {
         (a - b).abs() <= tol * 1f64.max(a.abs()),
         "{what}: {a} vs {b}"
     );
+}
+
+/// Straight-legged planar walkers, each with a state near its gait (independent
+/// section coordinates: stance angle, both rates; just after heelstrike).
+pub fn straight_walkers() -> Vec<(&'static str, PlanarParams, [f64; 3])> {
+    let deg = std::f64::consts::PI / 180.0;
+    let goswami = PlanarParams::compass_goswami(3.0 * deg);
+    let round = PlanarParams {
+        slope: 0.03,
+        gravity: 9.81,
+        hip_mass: 2.0,
+        thigh: Segment {
+            mass: 1.0,
+            gyration: 0.25,
+            length: 1.0,
+            com: 0.6,
+            com_offset: 0.01,
+        },
+        shank: None,
+        foot_radius: 0.3,
+        foot_offset: 0.02,
+        hip_stiffness: 0.8,
+        hip_damping: 0.05,
+        ..PlanarParams::compass_goswami(0.03)
+    };
+    let massless_hip = PlanarParams {
+        hip_mass: 0.0,
+        thigh: Segment {
+            mass: 1.0,
+            gyration: 0.2,
+            length: 1.0,
+            com: 0.5,
+            com_offset: 0.0,
+        },
+        foot_radius: 0.1,
+        ..PlanarParams::compass_goswami(0.02)
+    };
+    vec![
+        (
+            "compass_goswami",
+            goswami,
+            [0.21867 + 3.0 * deg, -1.09238, -0.37737],
+        ),
+        (
+            "round feet, offset, spring, damper",
+            round,
+            [0.286598, -1.163443, -0.852343],
+        ),
+        ("hip mass 0", massless_hip, [0.154177, -1.109720, -0.870088]),
+    ]
 }
