@@ -15,7 +15,7 @@ import numpy as np
 
 from ._common import GAIT_RANGES, check_param, param_value
 from .analysis import MAX_BASIN_STRIDES, basin, bifurcation_diagram
-from .cli import (
+from .cli_options import (
     CliError,
     add_model_options,
     add_start_options,
@@ -30,9 +30,16 @@ from .cli import (
     start_of,
 )
 from .continuation import Branch, continuation
+from .files import json_safe
 from .gait import GaitNotFound, find_gait
-from .io import json_safe
 from .models import Simplest
+from .plotting import (
+    FIGURE_DPI,
+    describe_model,
+    plot_basin,
+    plot_bifurcation_diagram,
+    plot_branch,
+)
 
 
 class ProgressBar:
@@ -156,8 +163,6 @@ def _param(model: Any, param: str) -> str:
 
 
 def cmd_continue(args: argparse.Namespace) -> int:
-    from .plotting import FIGURE_DPI, describe_model, plot_branch
-
     out = out_dir(args.out)
     model = model_from_args(args)
     _param(model, args.param)
@@ -207,8 +212,6 @@ def cmd_continue(args: argparse.Namespace) -> int:
 
 
 def cmd_bifurcate(args: argparse.Namespace) -> int:
-    from .plotting import FIGURE_DPI, describe_model, plot_bifurcation_diagram
-
     out = out_dir(args.out)
     model = model_from_args(args)
     _param(model, args.param)
@@ -262,8 +265,6 @@ def cmd_bifurcate(args: argparse.Namespace) -> int:
 
 
 def cmd_basin(args: argparse.Namespace) -> int:
-    from .plotting import FIGURE_DPI, describe_model, plot_basin
-
     out = out_dir(args.out)
     model = model_from_args(args)
     check_size("--resolution", args.resolution, args.resolution, model.dim)

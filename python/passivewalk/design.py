@@ -19,8 +19,12 @@ from typing import Any
 
 import numpy as np
 
+from . import _hooks
 from . import _validate as v
+from ._common import check_param, param_value
 from ._validate import FloatArray
+from .gait import Gait, GaitNotFound, find_gait
+from .planar import Walker2D
 
 
 @dataclass(frozen=True)
@@ -156,8 +160,6 @@ def characteristics(model: Any, gait: Any) -> dict[str, Any]:
     unlock it (the thesis releases that knee at heelstrike, see
     ``Walker2D(release_swing_knee=True)``; the engine holds it by default).
     """
-    from .gait import Gait
-    from .planar import Walker2D
 
     if not isinstance(model, Walker2D):
         raise ValueError(f"model: must be a Walker2D, got {type(model).__name__}")
@@ -228,8 +230,6 @@ def redesign(
     ("start") and every stage with its characteristics. GaitNotFound is
     raised, naming the stage, if the gait is lost on the way.
     """
-    from ._common import check_param, param_value
-    from .gait import GaitNotFound, find_gait
 
     substeps = v.positive_int(substeps, "substeps")
     out = [Stage("start", model, gait, characteristics(model, gait))]
@@ -270,7 +270,6 @@ def tune_kneed(model: Any) -> Any:
     (c_t + l_t m_s / m_t) tan(beta). Masses, inertias, lengths and the foot are
     unchanged.
     """
-    from .planar import Walker2D
 
     if not isinstance(model, Walker2D) or not model.kneed:
         raise ValueError("model: must be a kneed Walker2D")
@@ -281,3 +280,6 @@ def tune_kneed(model: Any) -> Any:
     w_s = sh.com * math.tan(beta - stop)
     w_t = (th.com + th.length * sh.mass / th.mass) * math.tan(beta)
     return model.replace(**{"thigh.com_offset": w_t, "shank.com_offset": w_s})
+
+
+_hooks.provide("tune_kneed", tune_kneed)

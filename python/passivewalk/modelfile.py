@@ -31,8 +31,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from .io import MODEL_KINDS, model_from_dict, model_to_dict, model_units
+from . import _hooks
 from .models import Model
+from .registry import MODEL_KINDS, model_from_dict, model_to_dict
+from .units import model_units
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -203,3 +205,6 @@ def load_model(path: Any) -> Model:
     except OSError as exc:
         raise ValueError(f"path: cannot read {str(path)!r} ({exc.strerror})") from None
     return model_from_toml(text, str(path))
+
+
+_hooks.provide("to_toml", to_toml)

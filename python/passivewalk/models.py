@@ -7,10 +7,11 @@ from typing import Any
 
 import numpy as np
 
-from . import _core, asymptotics
+from . import _core, _hooks, asymptotics
 from . import _validate as v
 from ._validate import FloatArray
 from .results import Step, Strides, Trajectory, step_from_result
+from .swings import multi_swing_guess
 
 
 class Model:
@@ -55,9 +56,8 @@ class Model:
 
     def to_toml(self) -> str:
         """This walker as a TOML model file; ``passivewalk.load_model`` reads it back."""
-        from .modelfile import to_toml
-
-        return to_toml(self)
+        text: str = _hooks.call("to_toml", self)
+        return text
 
     def replace(self, **changes: Any) -> Model:
         """A copy with some parameters changed (ValueError for an unknown name)."""
@@ -314,8 +314,6 @@ class Simplest(Model):
         """Section state from the small-slope formulas ("long" or "short" period gait);
         with ``swings > 1`` a grid search for a multiple-swing step."""
         if self._params["swings"] > 1:
-            from .swings import multi_swing_guess
-
             return multi_swing_guess(self, gait)
         s = self.slope
         if s <= 0:

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _core, asymptotics
+from . import _core, _hooks, asymptotics
 from . import _validate as v
 from ._validate import FloatArray
 from .models import Model
@@ -518,16 +518,15 @@ class Walker2D(Model):
         unstable, with step length proportional to the slope, and a long-step
         gait, stable from zero slope to a period doubling at slope 0.0720.
         """
-        from .design import tune_kneed
-
         lab = cls.garcia_physical(slope, release_swing_knee=release_swing_knee)
-        w = tune_kneed(
+        w = _hooks.call(
+            "tune_kneed",
             lab.replace(
                 **{
                     "thigh.com": cls.GARCIA_TUNED_THIGH_COM,
                     "shank.gyration": cls.GARCIA_TUNED_SHANK_GYRATION,
                 }
-            )
+            ),
         )
         return Walker2D(**w._params, source="tuned kneed walker near Garcia's lab walker")
 

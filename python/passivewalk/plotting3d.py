@@ -15,7 +15,19 @@ from typing import Any
 
 import numpy as np
 
+from .plotstyle import (
+    _legend,
+    _mark_events,
+    _named,
+    _step_indices,
+    _style,
+    _time_label,
+    state_quantity,
+    unit_of,
+)
+from .plotstyle import _title as title_2d
 from .results import Trajectory
+from .walker3d import Walker3D
 
 _MIRROR = np.array([1.0, -1.0, 1.0])
 
@@ -35,8 +47,6 @@ class _Placement3D:
     """World positions of every sample's skeleton, steps laid end to end."""
 
     def __init__(self, traj: Trajectory) -> None:
-        from .walker3d import Walker3D
-
         model = traj.model
         if not isinstance(model, Walker3D):
             raise ValueError("traj: needs a trajectory of a passivewalk.Walker3D")
@@ -44,8 +54,6 @@ class _Placement3D:
             raise ValueError("traj: needs at least two samples")
         self.traj = traj
         self.model = model
-        from .plotting import _step_indices
-
         # steps end at their heelstrikes; of the samples at a heelstrike only
         # the first (before the impact) is the old step's (as in 2-D)
         self.step = _step_indices(traj)
@@ -109,15 +117,11 @@ def _axes3d(ax: Any) -> Any:
 
 
 def _title(ax: Any, title: str | None, traj: Trajectory, what: str) -> None:
-    from .plotting import _title as title_2d
-
     title_2d(ax, title, traj.model, what)
 
 
 def _units(traj: Trajectory) -> tuple[str, str]:
     """(length, time) units of the trajectory's model, as figure text."""
-    from .plotting import unit_of
-
     return unit_of(traj.model, "length"), unit_of(traj.model, "time")
 
 
@@ -218,8 +222,6 @@ def plot_angles_3d(traj: Trajectory, ax: Any = None, title: str | None = None) -
     """Heading, bank and the two pitch angles over time (radians, time in the
     model's units), with the heelstrikes marked."""
     import matplotlib.pyplot as plt
-
-    from .plotting import _legend, _mark_events, _named, _style, _time_label, state_quantity
 
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 3.5))

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import _core
+from . import _core, _hooks
 from ._validate import FloatArray
 
 if TYPE_CHECKING:
@@ -71,20 +71,15 @@ class Result:
         null, complex numbers as labelled real and imaginary parts) or
         ``.npz`` (arrays as NumPy arrays, the description as JSON). Read it
         back with ``passivewalk.load``. Returns the path."""
-        from .io import save
-
-        return save(self, path)
+        return _hooks.call("save", self, path)
 
     def to_dataframe(self) -> Any:
         """The result as a pandas DataFrame (needs pandas), one row per point."""
-        from .io import to_dataframe
-
-        return to_dataframe(self)
+        return _hooks.call("to_dataframe", self)
 
     def _repr_html_(self) -> str:
-        from .io import html_summary
-
-        return html_summary(self)
+        result: str = _hooks.call("html_summary", self)
+        return result
 
 
 def _fmt(a: FloatArray) -> str:

@@ -10,10 +10,12 @@ from typing import Any
 
 import numpy as np
 
+from . import asymptotics
 from ._common import check_param, model_at
 from ._validate import FloatArray
 from .gait import Gait, find_gait
 from .models import Model
+from .planar import Walker2D
 from .progress import resolve as resolve_progress
 from .results import Result
 
@@ -202,9 +204,6 @@ def gait_family(make: Any, family: Any, slopes: Any) -> list[Gait]:
 def foot_mass_crossover(beta: float, family: str = "short", slopes: Any = None) -> Crossover:
     """Critical slope of the point-foot walker with foot mass ratio ``beta``
     (``Walker2D.point_foot``), estimated and computed; see ``Crossover``."""
-    from . import asymptotics
-    from .planar import Walker2D
-
     if family not in asymptotics.GAITS:
         raise ValueError(f"family: must be 'long' or 'short', got {family!r}")
     s = np.geomspace(0.009, 1e-5, 31) if slopes is None else np.asarray(slopes, dtype=float)

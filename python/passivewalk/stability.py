@@ -13,7 +13,9 @@ ordinary section coordinate: no eigenvalue is set aside.
 
 from __future__ import annotations
 
+import json
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -21,13 +23,22 @@ from typing import Any
 import numpy as np
 
 from . import _validate as v
-from ._common import SectionMap, check_gait, check_param, model_at, param_value
+from ._common import (
+    SectionMap,
+    check_gait,
+    check_param,
+    finite_range,
+    model_at,
+    param_value,
+    run_chunks,
+)
 from ._validate import FloatArray
 from .continuation import BifurcationPoint, continuation
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model
 from .progress import resolve as resolve_progress
 from .results import Result
+from .tables import _cols, _eig_cols, _pandas
 
 
 def _sort(ev: np.ndarray) -> np.ndarray:
@@ -135,8 +146,6 @@ class ParameterStudy(Result):
     def to_dataframe(self) -> Any:
         """One row per point: the parameter, period, state, z1, z2, the
         stability ratio, stable, and every eigenvalue (real and imaginary)."""
-        from .io import _cols, _eig_cols, _pandas
-
         pd = _pandas()
         d: dict[str, Any] = {self.param: self.values, "period": self.periods}
         d.update(_cols("x", self.model.state_names, self.states))
@@ -449,8 +458,6 @@ class StabilityOptimum(Result):
     def to_dataframe(self) -> Any:
         """One row per iteration: the parameters, objective, condition number,
         step and gradient norm."""
-        from .io import _pandas
-
         pd = _pandas()
         h = self.history
         d: dict[str, Any] = {"iteration": np.arange(len(h["objective"]))}
@@ -826,8 +833,6 @@ class StableGaitSearch(Result):
 
     def to_dataframe(self) -> Any:
         """One row per sample: its parameters, max |lambda| and stable."""
-        from .io import _pandas
-
         pd = _pandas()
         d: dict[str, Any] = {n: self.samples[:, i] for i, n in enumerate(self.names)}
         d["max_abs_eigenvalue"] = self.max_abs_eigenvalue
@@ -892,8 +897,6 @@ class StableGaitSearch(Result):
 
 
 def _fingerprint(**kw: Any) -> str:
-    import json
-
     return json.dumps(kw, sort_keys=True)
 
 
@@ -924,8 +927,6 @@ def _load_chunks(path: Path, fingerprint: str) -> dict[int, tuple[np.ndarray, Fl
 def _save_chunks(
     path: Path, fingerprint: str, done: dict[int, tuple[np.ndarray, FloatArray]]
 ) -> None:
-    import os
-
     arrays: dict[str, Any] = {"__search__": np.array(fingerprint)}
     for i, (eig, states) in done.items():
         arrays[f"c{i}.eig_real"] = np.ascontiguousarray(eig.real)
@@ -990,8 +991,6 @@ def search_stable_gaits(
     if not isinstance(ranges, dict) or not ranges:
         raise ValueError(f"ranges: must be a dict of parameter name to (low, high), got {ranges!r}")
     names = [check_param(model, p) for p in ranges]
-    from ._common import finite_range
-
     pairs = [finite_range(ranges[k], "ranges") for k in ranges]
     lows = np.array([a for a, _ in pairs])
     highs = np.array([b for _, b in pairs])
@@ -1073,8 +1072,6 @@ def search_stable_gaits(
     picks = [i for i in order if np.isfinite(mods[i])][:refine]
     bdict = {k: (float(a), float(b)) for k, a, b in zip(names, lows, highs, strict=True)}
     jobs = [(model, names, samples[i], states[i], bdict, refine_iter, max_condition) for i in picks]
-    from ._common import run_chunks
-
     refined = run_chunks(
         executor, _refine_one, jobs, lambda j: f"refinement from sample {picks[j]}"
     )

@@ -46,8 +46,9 @@ import numpy as np
 from . import _core
 from . import _validate as v
 from ._validate import FloatArray
+from .gait import find_gait
 from .models import Model
-from .planar import Walker2D
+from .planar import Segment, Walker2D
 from .results import HeelstrikeReport
 
 STATE_NAMES = (
@@ -439,8 +440,6 @@ class Walker3D(Model):
         """The straight-legged planar walker with the same leg in its sagittal
         plane (what the 3-D walker reduces to with zero hip spacing and no
         lateral offsets)."""
-        from .planar import Segment
-
         leg = self.leg
         pitch_inertia = float(leg.inertia_matrix()[1, 1])
         gyr = math.sqrt(pitch_inertia / leg.mass) if leg.mass > 0 else 0.0
@@ -464,8 +463,6 @@ class Walker3D(Model):
             if self.reference_gait is None:
                 raise ValueError("gait: this walker has no reference gait")
             return np.array(self.reference_gait, dtype=float)
-        from .gait import find_gait
-
         g = find_gait(self.planar_equivalent(), gait)
         q, qs, w1, w2 = g.state
         x = np.array([0.0, 0.0, q, qs, 0.0, 0.0, w1, w2])

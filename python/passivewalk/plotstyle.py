@@ -1,0 +1,347 @@
+"""What every plot shares: quantities and their units, labels, titles,
+legends, styles, event marks, and the steps of a trajectory. Like the plots,
+it imports matplotlib only inside the functions that draw."""
+
+from __future__ import annotations
+
+import re
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from .results import Trajectory
+from .units import model_units
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+
+#: the resolution every saved figure uses (the command line's too)
+FIGURE_DPI = 120
+
+
+#: What each state entry of each kind of walker is: its description and its
+#: kind of quantity ("angle", "rate" or "length"), which with the model's
+#: unit system (``passivewalk.io.model_units``) gives its unit. Keyed by the
+#: names in ``Model.internal_names`` (a superset of ``state_names``).
+STATE_QUANTITIES: dict[str, dict[str, tuple[str, str]]] = {
+    "Simplest": {
+        "theta": ("stance leg angle", "angle"),
+        "theta_dot": ("stance leg rate", "rate"),
+        "phi": ("angle between the legs", "angle"),
+        "phi_dot": ("rate of the angle between the legs", "rate"),
+    },
+    "RimlessWheel": {
+        "theta": ("stance spoke angle", "angle"),
+        "theta_dot": ("stance spoke rate", "rate"),
+    },
+    "Walker2D": {
+        "q_stance": ("stance leg angle", "angle"),
+        "q_swing": ("swing leg (thigh) angle", "angle"),
+        "q_swing_shank": ("swing shank angle", "angle"),
+        "rate_stance": ("stance leg rate", "rate"),
+        "rate_swing": ("swing leg (thigh) rate", "rate"),
+        "rate_swing_shank": ("swing shank rate", "rate"),
+    },
+    "Walker3D": {
+        "heading": ("heading", "angle"),
+        "bank": ("bank", "angle"),
+        "pitch_stance": ("stance leg pitch", "angle"),
+        "pitch_swing": ("swing leg pitch", "angle"),
+        "heading_rate": ("heading rate", "rate"),
+        "bank_rate": ("bank rate", "rate"),
+        "pitch_rate_stance": ("stance leg pitch rate", "rate"),
+        "pitch_rate_swing": ("swing leg pitch rate", "rate"),
+        "stance_disk_x": ("stance disk centre, downhill", "length"),
+        "stance_disk_y": ("stance disk centre, to the left", "length"),
+    },
+}
+
+
+#: the kind of quantity of each model parameter (a segment's or leg's fields
+#: by their own name: ``thigh.length`` is a length)
+PARAM_QUANTITIES: dict[str, str] = {
+    "slope": "angle",
+    "half_angle": "angle",
+    "knee_stop": "angle",
+    "hip_spacing": "length",
+    "foot_radius": "length",
+    "foot_offset": "length",
+    "length": "length",
+    "com": "length",
+    "com_offset": "length",
+    "com_forward": "length",
+    "com_outward": "length",
+    "gyration": "length",
+    "hip_mass": "mass",
+    "mass": "mass",
+    "gravity": "acceleration",
+    "hip_stiffness": "stiffness",
+    "hip_damping": "damping",
+    "steering_damping": "damping",
+    "impulse": "momentum",
+    "swings": "count",
+}
+
+
+_SQRT_LG = r"$\sqrt{l/g}$"
+
+
+_UNITS = {
+    "SI": {
+        "angle": "rad",
+        "rate": "rad / s",
+        "time": "s",
+        "length": "m",
+        "mass": "kg",
+        "acceleration": r"m / s$^2$",
+        "stiffness": "N m / rad",
+        "damping": "N m s / rad",
+        "momentum": "N s",
+        "count": "1",
+    },
+    "nondimensional": {
+        "angle": "rad",
+        "rate": f"rad / {_SQRT_LG}",
+        "time": _SQRT_LG,
+        "length": "l",
+        "mass": "M",
+        "acceleration": "g",
+        "stiffness": "M g l / rad",
+        "damping": r"M l $\sqrt{g l}$ / rad",
+        "momentum": r"M $\sqrt{g l}$",
+        "count": "1",
+    },
+}
+
+
+def _system(model: Any) -> str:
+    return model_units(model)["system"]
+
+
+def unit_of(model: Any, kind: str) -> str:
+    """The unit of a kind of quantity ("angle", "rate", "time", "length", ...)
+    in ``model``'s unit system, as figure text."""
+    return _UNITS[_system(model)][kind]
+
+
+def state_quantity(model: Any, name: str) -> tuple[str, str]:
+    """(description, unit) of the state entry ``name`` of ``model``, from
+    :data:`STATE_QUANTITIES`. ValueError for a name the model does not have."""
+    table = STATE_QUANTITIES.get(type(model).__name__, {})
+    if name not in table:
+        raise ValueError(f"name: {name!r} is not a state entry of {type(model).__name__}")
+    what, kind = table[name]
+    if name == "q_swing" and not getattr(model, "kneed", False):
+        what = "swing leg angle"
+    if name == "rate_swing" and not getattr(model, "kneed", False):
+        what = "swing leg rate"
+    return what, unit_of(model, kind)
+
+
+def state_label(model: Any, name: str) -> str:
+    """An axis label for a state entry: its name and unit, ``theta [rad]``."""
+    return f"{name} [{state_quantity(model, name)[1]}]"
+
+
+def param_label(model: Any, param: str) -> str:
+    """An axis label for a model parameter: its name and unit (``slope
+    [rad]``); the name alone for a parameter of no known kind."""
+    kind = PARAM_QUANTITIES.get(param.rsplit(".", 1)[-1])
+    return f"{param} [{unit_of(model, kind)}]" if kind else param
+
+
+def describe_model(model: Any, swept: str | None = None, values: Any = None) -> str:
+    """A short title for figures: the model and its parameters that are set.
+    ``swept``: a parameter that varies over the figure; it is shown as the
+    range of ``values`` (or as "swept") instead of the model's one value."""
+    if model is None:
+        return ""
+    kind = type(model).__name__
+    p = model.params
+
+    shown: set[str] = set()
+
+    def span(fmt: str) -> str:
+        if values is not None and len(values):
+            v = np.asarray(values, dtype=float)
+            return f"{format(float(v[0]), fmt)} to {format(float(v[-1]), fmt)}"
+        return "swept"
+
+    def val(name: str, fmt: str) -> str:
+        shown.add(name)
+        return span(fmt) if name == swept else format(p[name], fmt)
+
+    if kind == "Simplest":
+        parts = [f"simplest walker, slope {val('slope', '.6g')}"]
+        if p.get("swings", 1) != 1:
+            parts.append(f"{p['swings']} swings")
+        if p.get("impulse") or swept == "impulse":
+            parts.append(f"push-off {val('impulse', '.4g')}")
+        if p.get("hip_stiffness") or swept == "hip_stiffness":
+            parts.append(f"hip spring {val('hip_stiffness', '.4g')}")
+        text = ", ".join(parts)
+    elif kind == "RimlessWheel":
+        text = f"rimless wheel, slope {val('slope', '.6g')}, half-angle {val('half_angle', '.4g')}"
+    elif kind == "Walker2D":
+        name = getattr(model, "source", "") or (
+            "kneed planar walker" if p.get("shank") is not None else "straight-legged planar walker"
+        )
+        extra = ""
+        if p.get("foot_radius") or swept == "foot_radius":
+            extra += f", foot radius {val('foot_radius', '.3g')}"
+        text = f"{name}, slope {val('slope', '.6g')}{extra}"
+    elif kind == "Walker3D":
+        text = (
+            f"3-D walker, slope {val('slope', '.4g')}, hip spacing {val('hip_spacing', '.3g')}, "
+            f"foot radius {val('foot_radius', '.3g')}"
+        )
+    else:
+        return repr(model)
+    if swept is not None and swept not in shown:
+        text += f", {swept} {span('.4g')}"
+    return text
+
+
+def _time_label(model: Any) -> str:
+    """The time axis label in the model's units."""
+    return f"time [{unit_of(model, 'time')}]"
+
+
+def _length_unit(model: Any) -> str:
+    return unit_of(model, "length")
+
+
+def wrap_title(title: str, width: int) -> str:
+    """``title`` on lines of at most about ``width`` characters, broken only
+    after a comma or a colon (so that "slope 0.009" stays together)."""
+    if len(title) <= width:
+        return title
+    chunks = re.findall(r"[^,:]+(?:[,:]|$)", title)
+    lines: list[str] = []
+    line = ""
+    for c in chunks:
+        if line and len(line) + len(c) > width:
+            lines.append(line.rstrip())
+            line = c.lstrip()
+        else:
+            line += c
+    if line:
+        lines.append(line.rstrip())
+    return "\n".join(lines)
+
+
+def _title_width(ax: Any, fontsize: float) -> int:
+    """How many characters of a title fit over ``ax``."""
+    fig = ax.figure
+    # a 3-D axes box is narrower than the title room above it
+    share = 0.85 if getattr(ax, "name", "") == "3d" else ax.get_position().width
+    width_in = fig.get_figwidth() * share
+    return max(30, int(width_in * 72 / (0.52 * fontsize)))
+
+
+TITLE_SIZE = 10
+
+
+LEGEND_SIZE = 8
+
+
+def _title(ax: Axes, title: str | None, model: Any, what: str = "", swept: Any = None) -> None:
+    """Every figure says what it shows and for which model and parameters:
+    ``title`` when given, else the model's description (and ``what``);
+    wrapped to fit over the axes. ``swept``: (parameter, values) varied over
+    the figure, shown as a range, not the model's value."""
+    if title is None:
+        desc = describe_model(model, *(swept or (None, None)))
+        title = desc + (f": {what}" if what and desc else what)
+    if title:
+        ax.set_title(wrap_title(title, _title_width(ax, TITLE_SIZE)), fontsize=TITLE_SIZE)
+
+
+def _legend(ax: Axes, **kw: Any) -> None:
+    kw.setdefault("loc", "best")
+    ax.legend(fontsize=LEGEND_SIZE, framealpha=0.85, **kw)
+
+
+def _once(ax: Axes, label: str) -> str | None:
+    """``label`` the first time a kind of mark is drawn on ``ax``, else None
+    (one legend entry per kind)."""
+    seen = getattr(ax, "_passivewalk_labels", None)
+    if seen is None:
+        seen = set()
+        ax._passivewalk_labels = seen  # type: ignore[attr-defined]
+    if label in seen:
+        return None
+    seen.add(label)
+    return label
+
+
+def _style(ax: Axes) -> None:
+    """The look every 2-D plot shares: a light grid behind the data."""
+    ax.grid(True, color="0.92", lw=0.6)
+    ax.set_axisbelow(True)
+    ax.tick_params(labelsize=9)
+
+
+def _axes(ax: Axes | None, figsize: tuple[float, float] = (7, 4)) -> Axes:
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+
+    _, ax = plt.subplots(figsize=figsize)
+    return ax
+
+
+#: how the events of a trajectory are marked on time axes
+EVENT_STYLES: dict[str, dict[str, Any]] = {
+    "heelstrike": {"color": "0.45", "ls": "--", "lw": 0.9},
+    "kneestrike": {"color": "C2", "ls": ":", "lw": 1.1},
+    "knee unlock": {"color": "C4", "ls": "-.", "lw": 0.9},
+}
+
+
+def _mark_events(ax: Axes, traj: Trajectory) -> None:
+    """Vertical lines at the events, one legend entry per kind. Heelstrikes
+    are the ends of the steps; other events (kneestrikes, a guard crossing a
+    multiple-swing step passes through) keep their own kind."""
+    ends = set(_step_ends(traj).tolist()) if traj.times.size else set()
+    for te, kind in zip(traj.event_times, traj.event_kinds, strict=False):
+        if kind == "heelstrike" and float(te) not in ends:
+            kind = "swing crossing (no heelstrike)"
+        style = EVENT_STYLES.get(kind, {"color": "0.7", "ls": ":", "lw": 0.8})
+        ax.axvline(float(te), label=_once(ax, kind), **style)
+
+
+def _named(what: str, name: str) -> str:
+    """A legend entry: the description, and the state name when it differs."""
+    return what if what.replace(" ", "_") == name else f"{what} ({name})"
+
+
+def _step_ends(traj: Trajectory) -> np.ndarray:
+    """The time of each completed step's heelstrike: the recorded event at
+    the cumulative step period. Other events (kneestrikes, a knee unlocking,
+    the guard crossings a multiple-swing step passes through) are not steps."""
+    t0 = float(traj.times[0]) if traj.times.size else 0.0
+    ends = t0 + np.cumsum(np.asarray(traj.periods, dtype=float))
+    ev = np.asarray(traj.event_times, dtype=float)
+    if ev.size == 0:
+        return ends
+    # the engine's own event times, so that samples at a heelstrike match exactly
+    near = np.abs(ev[None, :] - ends[:, None]).argmin(axis=1)
+    return np.asarray(ev[near])
+
+
+def _step_indices(traj: Trajectory, ends: np.ndarray | None = None) -> np.ndarray:
+    """The step each sample belongs to. Steps end at their heelstrikes
+    (``ends``, from :func:`_step_ends`); several samples share a heelstrike's
+    time: the first, just before the impact, belongs to the old step, the
+    others, after it, to the new one."""
+    t = np.asarray(traj.times)
+    ends = _step_ends(traj) if ends is None else ends
+    k = np.searchsorted(ends, t, side="right")
+    if t.size:
+        first = np.r_[True, t[1:] != t[:-1]]
+        repeated = np.r_[t[1:] == t[:-1], False]
+        at_end = (k > 0) & (t == ends[np.maximum(k - 1, 0)]) if ends.size else np.zeros_like(first)
+        k = k - (at_end & first & repeated)
+    return np.asarray(k, dtype=int)

@@ -1,0 +1,126 @@
+"""The model registry: every model kind by name, and a model to and from a
+plain ``{"kind", "params"}`` description (what files and model files hold)."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import numpy as np
+
+from .models import Model, RimlessWheel, Simplest
+from .planar import Segment, Walker2D
+from .walker3d import Leg3D, Walker3D
+
+MODEL_KINDS: dict[str, type[Model]] = {
+    "Simplest": Simplest,
+    "RimlessWheel": RimlessWheel,
+    "Walker2D": Walker2D,
+    "Walker3D": Walker3D,
+}
+
+
+def model_to_dict(model: Model) -> dict[str, Any]:
+    """``{"kind", "params"}`` (plus ``reference_gait`` and ``source`` for a
+    planar preset) from which ``model_from_dict`` rebuilds the model."""
+    kind = type(model).__name__
+    if kind not in MODEL_KINDS:
+        raise ValueError(f"model: cannot describe a {kind} (known: {sorted(MODEL_KINDS)})")
+    params: dict[str, Any] = {}
+    for k, val in model.params.items():
+        if isinstance(val, Segment):
+            params[k] = {f.name: float(getattr(val, f.name)) for f in dataclasses.fields(Segment)}
+        elif isinstance(val, Leg3D):
+            leg: dict[str, Any] = {
+                n: float(getattr(val, n))
+                for n in ("mass", "length", "com", "com_forward", "com_outward")
+            }
+            if val.inertia is None:
+                leg["radii"] = [float(x) for x in val.radii]
+            else:
+                leg["inertia"] = [[float(x) for x in row] for row in val.inertia]
+            params[k] = leg
+        elif val is None:
+            continue  # a straight walker's shank
+        elif isinstance(val, (bool, np.bool_)):
+            params[k] = bool(val)
+        elif isinstance(val, (int, np.integer)):
+            params[k] = int(val)
+        else:
+            params[k] = float(val)
+    if isinstance(model, Walker2D) and model.params["shank"] is None:
+        # a straight walker: one segment, the leg; no knee settings unless set
+        params["leg"] = params.pop("thigh")
+        for k, default in (
+            ("knee_stop", 0.0),
+            ("lock_knees", False),
+            ("release_swing_knee", False),
+        ):
+            if params.get(k) == default:
+                params.pop(k, None)
+    d: dict[str, Any] = {"kind": kind, "params": params}
+    if isinstance(model, (Walker2D, Walker3D)):
+        if model.reference_gait is not None:
+            d["reference_gait"] = [float(x) for x in model.reference_gait]
+        if model.source:
+            d["source"] = model.source
+    return d
+
+
+def model_from_dict(d: Any) -> Model:
+    """The model described by ``d`` (from ``model_to_dict`` or a model file)."""
+    if not isinstance(d, dict) or "kind" not in d:
+        raise ValueError("model: a model description needs a 'kind'")
+    kind = d["kind"]
+    cls = MODEL_KINDS.get(kind) if isinstance(kind, str) else None
+    if cls is None:
+        raise ValueError(f"model: unknown kind {kind!r}; known: {sorted(MODEL_KINDS)}")
+    if not isinstance(d.get("params"), dict):
+        raise ValueError(f"model: a {kind} description needs its parameters (params)")
+    if "source" in d and not isinstance(d["source"], str):
+        raise ValueError(f"model: source: must be a string, got {d['source']!r}")
+    try:
+        return _model_from_dict(cls, kind, d)
+    except (TypeError, KeyError, AttributeError, IndexError, OverflowError) as exc:
+        raise ValueError(f"model: bad description of a {kind}: {exc}") from None
+
+
+def _model_from_dict(cls: type[Model], kind: str, d: dict[str, Any]) -> Model:
+    params = dict(d["params"])
+    given_leg = cls is Walker2D and "leg" in params
+    if given_leg:
+        # a straight walker's one segment
+        if "thigh" in params or "shank" in params:
+            raise ValueError("leg: a straight walker has a leg, not a thigh or shank too")
+        params["thigh"] = params.pop("leg")
+        params["shank"] = None
+    if cls is Walker2D:
+        for seg in ("thigh", "shank"):
+            if isinstance(params.get(seg), dict):
+                try:
+                    params[seg] = Segment(**params[seg])
+                except TypeError as exc:
+                    name = "leg" if given_leg else seg
+                    raise ValueError(f"{name}: {exc}") from None
+        params.setdefault("shank", None)
+    if cls is Walker3D and isinstance(params.get("leg"), dict):
+        leg = dict(params["leg"])
+        if "radii" in leg:
+            leg["radii"] = tuple(float(x) for x in leg["radii"])
+        if "inertia" in leg:
+            leg["inertia"] = tuple(tuple(float(x) for x in row) for row in leg["inertia"])
+        try:
+            params["leg"] = Leg3D(**leg)
+        except TypeError as exc:
+            raise ValueError(f"leg: {exc}") from None
+    if cls in (Walker2D, Walker3D):
+        if "reference_gait" in d:
+            params["reference_gait"] = tuple(float(x) for x in d["reference_gait"])
+        if "source" in d:
+            if not isinstance(d["source"], str):
+                raise ValueError(f"source: must be a string, got {d['source']!r}")
+            params["source"] = d["source"]
+    try:
+        return cls(**params)
+    except TypeError as exc:
+        raise ValueError(f"model: bad parameters for {kind}: {exc}") from None
