@@ -324,7 +324,7 @@ def test_search_on_dask_equals_local(spring_walker, local_search):
 
 
 def test_search_resumes_from_its_results_file(spring_walker, local_search, tmp_path, monkeypatch):
-    from passivewalk import stability
+    from passivewalk import search
 
     m, g = spring_walker
     path = tmp_path / "search.npz"
@@ -339,13 +339,13 @@ def test_search_resumes_from_its_results_file(spring_walker, local_search, tmp_p
         )
     assert path.exists()
     calls = []
-    real = stability._search_chunk
+    real = search._search_chunk
 
     def counted(*args):
         calls.append(args[4].shape[0])
         return real(*args)
 
-    monkeypatch.setattr(stability, "_search_chunk", counted)
+    monkeypatch.setattr(search, "_search_chunk", counted)
     s = pw.search_stable_gaits(m, g, RANGES, 6, chunk=2, refine=1, refine_iter=2, results_file=path)
     assert calls == [2]  # only the third chunk ran
     _same_search(s, local_search)

@@ -40,7 +40,7 @@ from typing import IO, Any
 import numpy as np
 
 # every module that defines result types, so that ``load`` knows them all
-from . import _hooks, analysis, chaos, control, gait, scaling, stability  # noqa: F401
+from . import _hooks, analysis, chaos, control, gait, optimize, scaling, search, study  # noqa: F401
 from ._core import __version__
 from .continuation import Branch  # noqa: F401
 from .models import Model

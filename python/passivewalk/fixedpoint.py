@@ -72,6 +72,8 @@ class StrideMapZ(SectionMap):
         super().__init__(model, strides, rtol, atol, t_max)
         self.method = method
         self.fd_step = fd_step
+        #: the period of the strides of the last ``section`` (at its ``z``)
+        self.period = math.nan
 
     def run(  # type: ignore[override]
         self, x0: FloatArray, jacobian: bool
@@ -88,7 +90,9 @@ class StrideMapZ(SectionMap):
         if not np.all(np.isfinite(x0)):
             raise Fell("no state of the section has these coordinates (both feet cannot touch)")
         use_var = jacobian and self.method == "variational"
-        x1, _, jx = self.run(x0, use_var)
+        x1, steps, jx = self.run(x0, use_var)
+        period = float(sum(s.period for s in steps))
+        self.period = period
         z1 = self.model.project(x1)
         if not jacobian:
             return z1, None
@@ -105,6 +109,7 @@ class StrideMapZ(SectionMap):
             fp, _ = self.section(zp, False)
             fm, _ = self.section(zm, False)
             jz[:, i] = (fp - fm) / (2 * h)
+        self.period = period
         return z1, jz
 
     def full_jacobian(self, x0: FloatArray) -> FloatArray:
@@ -205,6 +210,30 @@ def newton(fmap: StrideMapZ, z0: FloatArray, tol: float, max_iter: int) -> Newto
         rn = float(np.max(np.abs(r)))
     assert jz is not None
     return NewtonResult(z, rn, it, jz, at_floor=rn > tol)
+
+
+def fixed_point(
+    model: Model,
+    z0: FloatArray,
+    tol: float = 1e-11,
+    max_iter: int = 25,
+    rtol: float = 1e-12,
+    atol: float = 1e-12,
+) -> tuple[FloatArray, FloatArray, float] | None:
+    """``newton`` on the one-stride map of ``model`` from ``z0`` (section
+    coordinates), for the stability studies: (z, exact section Jacobian at z,
+    period), or None when it fails (the walker falls, J - I is singular, no
+    convergence) or stops at the precision floor short of ``tol`` (the
+    studies difference and continue these gaits, so they are converged to
+    ``tol`` or not at all)."""
+    fmap = StrideMapZ(model, 1, rtol, atol)
+    try:
+        r = newton(fmap, z0, tol, max_iter)
+    except GaitNotFound:
+        return None
+    if r.at_floor:
+        return None
+    return r.z, r.jacobian, fmap.period
 
 
 def _lift(model: Model, z: FloatArray) -> FloatArray | None:
