@@ -175,3 +175,17 @@ def mode(value: Any) -> int:
     if m >= 2**32:
         raise ValueError(f"mode: no model has mode {m}")
     return m
+
+
+def finite_range(value: Any, name: str) -> tuple[float, float]:
+    try:
+        lo, hi = (float(value[0]), float(value[1]))
+        if len(value) != 2:
+            raise ValueError
+    except (TypeError, ValueError, IndexError):
+        raise ValueError(f"{name}: must be a pair (low, high), got {value!r}") from None
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise ValueError(f"{name}: must be finite, got {value!r}")
+    if not lo < hi:
+        raise ValueError(f"{name}: needs low < high, got {value!r}")
+    return lo, hi

@@ -14,17 +14,11 @@ import numpy as np
 
 from . import _core
 from . import _validate as v
-from ._common import (
-    check_gait,
-    check_param,
-    finite_range,
-    model_at,
-    run_chunks,
-    warn_outside_gaits,
-)
-from ._validate import FloatArray
-from .gait import Gait, GaitNotFound, find_gait
+from ._validate import FloatArray, finite_range
+from .executors import run_chunks
+from .gait import Gait, GaitNotFound, check_gait, find_gait
 from .models import Model, orbit_sweep
+from .params import check_param, model_at, warn_outside_gaits
 from .progress import Progress
 from .progress import resolve as resolve_progress
 from .results import Result

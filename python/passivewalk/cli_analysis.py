@@ -13,7 +13,6 @@ from typing import Any
 
 import numpy as np
 
-from ._common import GAIT_RANGES, check_param, param_value
 from .analysis import MAX_BASIN_STRIDES, basin, bifurcation_diagram
 from .cli_options import (
     CliError,
@@ -33,6 +32,7 @@ from .continuation import Branch, continuation
 from .files import json_safe
 from .gait import GaitNotFound, find_gait
 from .models import Simplest
+from .params import GAIT_RANGES, check_param, param_value
 from .plotting import (
     FIGURE_DPI,
     describe_model,

@@ -11,20 +11,13 @@ from typing import Any
 import numpy as np
 
 from . import _validate as v
-from ._common import (
-    GAIT_RANGES,
-    SectionMap,
-    check_gait,
-    check_param,
-    model_at,
-    param_value,
-    warn_outside_gaits,
-)
 from ._validate import FloatArray
-from .gait import Gait, GaitNotFound, find_gait
+from .gait import Gait, GaitNotFound, check_gait, find_gait
 from .models import Model
+from .params import GAIT_RANGES, check_param, model_at, param_value, warn_outside_gaits
 from .progress import resolve as resolve_progress
 from .results import Result, sort_eigenvalues
+from .sectionmap import SectionMap
 
 
 @dataclass(frozen=True)

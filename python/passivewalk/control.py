@@ -10,11 +10,12 @@ from typing import Any
 import numpy as np
 
 from . import _validate as v
-from ._common import SectionMap, check_gait, model_at
 from ._validate import FloatArray
-from .gait import Gait
+from .gait import Gait, check_gait
 from .models import Model
+from .params import model_at
 from .results import Result, sort_eigenvalues
+from .sectionmap import SectionMap
 
 CONTROLS = ("impulse", "hip_stiffness")
 

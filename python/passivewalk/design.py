@@ -21,9 +21,9 @@ import numpy as np
 
 from . import _hooks
 from . import _validate as v
-from ._common import check_param, param_value
 from ._validate import FloatArray
 from .gait import Gait, GaitNotFound, find_gait
+from .params import check_param, param_value
 from .planar import Walker2D
 
 

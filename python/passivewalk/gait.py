@@ -15,6 +15,7 @@ from ._validate import FloatArray
 from .fixedpoint import METHODS, GaitNotFound, NewtonResult, StrideMapZ, newton
 from .models import Model, RimlessWheel
 from .results import Result, sort_eigenvalues
+from .sectionmap import SectionMap
 
 __all__ = ["METHODS", "Gait", "GaitNotFound", "find_gait"]
 
@@ -283,3 +284,28 @@ def _gait_at(
         model=model,
         **extra,
     )
+
+
+#: A gait handed to an analysis must be a fixed point to this residual.
+GAIT_RESIDUAL = 1e-7
+
+
+def gait_residual(model: Model, gait: Gait, rtol: float = 1e-12, atol: float = 1e-12) -> float:
+    z = model.project(gait.state)
+    r = SectionMap(model, gait.strides, rtol, atol)(z)
+    if r is None:
+        return math.inf
+    return float(np.max(np.abs(r[0] - z)))
+
+
+def check_gait(model: Model, gait: Any) -> Gait:
+    """ValueError unless ``gait`` is a Gait that is a fixed point of ``model``'s map."""
+    if not isinstance(gait, Gait):
+        raise ValueError(f"gait: must be a Gait from find_gait, got {type(gait).__name__}")
+    res = gait_residual(model, gait)
+    if not res <= GAIT_RESIDUAL:
+        raise ValueError(
+            f"gait: not a fixed point of the {gait.strides}-stride map of {model!r} "
+            f"(residual {res:.3e} > {GAIT_RESIDUAL:g}); find it with find_gait on this model"
+        )
+    return gait

@@ -12,15 +12,11 @@ from typing import Any
 import numpy as np
 
 from . import _validate as v
-from ._common import (
-    check_gait,
-    check_param,
-    param_value,
-)
 from ._validate import FloatArray
 from .fixedpoint import fixed_point
-from .gait import Gait, find_gait
+from .gait import Gait, check_gait, find_gait
 from .models import Model
+from .params import check_param, param_value
 from .progress import resolve as resolve_progress
 from .results import Result
 from .tables import _pandas

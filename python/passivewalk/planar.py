@@ -22,6 +22,7 @@ from . import _core, _hooks, asymptotics
 from . import _validate as v
 from ._validate import FloatArray
 from .models import Model
+from .params import split_path
 from .results import HeelstrikeReport
 
 DEG = math.pi / 180.0
@@ -198,8 +199,8 @@ class Walker2D(Model):
         """A copy with parameters changed; segment fields as ``"thigh.mass"`` etc."""
         p = dict(self._params)
         for key, val in changes.items():
-            if "." in key:
-                seg, field = key.split(".", 1)
+            seg, field = split_path(key)
+            if field is not None:
                 if seg not in ("thigh", "shank") or p.get(seg) is None:
                     raise ValueError(f"param: unknown parameter {key!r} for Walker2D")
                 if field not in {f.name for f in dataclasses.fields(Segment)}:

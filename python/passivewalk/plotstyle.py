@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .params import split_path
 from .results import Trajectory
 from .units import model_units
 
@@ -147,7 +148,7 @@ def state_label(model: Any, name: str) -> str:
 def param_label(model: Any, param: str) -> str:
     """An axis label for a model parameter: its name and unit (``slope
     [rad]``); the name alone for a parameter of no known kind."""
-    kind = PARAM_QUANTITIES.get(param.rsplit(".", 1)[-1])
+    kind = PARAM_QUANTITIES.get(split_path(param)[1] or param)
     return f"{param} [{unit_of(model, kind)}]" if kind else param
 
 

@@ -11,10 +11,10 @@ from typing import Any
 import numpy as np
 
 from . import asymptotics
-from ._common import check_param, model_at
 from ._validate import FloatArray
 from .gait import Gait, find_gait
 from .models import Model
+from .params import check_param, model_at
 from .planar import Walker2D
 from .progress import resolve as resolve_progress
 from .results import Result

@@ -15,17 +15,12 @@ from typing import Any
 import numpy as np
 
 from . import _validate as v
-from ._common import (
-    check_gait,
-    check_param,
-    finite_range,
-    param_value,
-    run_chunks,
-)
-from ._validate import FloatArray
-from .gait import Gait, GaitNotFound, find_gait
+from ._validate import FloatArray, finite_range
+from .executors import run_chunks
+from .gait import Gait, GaitNotFound, check_gait, find_gait
 from .models import Model
 from .optimize import StabilityOptimum, _Family, optimize_stability
+from .params import check_param, param_value
 from .progress import resolve as resolve_progress
 from .results import Result, sort_eigenvalues
 from .tables import _pandas

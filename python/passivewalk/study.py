@@ -17,17 +17,12 @@ from typing import Any
 import numpy as np
 
 from . import _validate as v
-from ._common import (
-    check_gait,
-    check_param,
-    model_at,
-    param_value,
-)
 from ._validate import FloatArray
 from .continuation import BifurcationPoint, continuation
 from .fixedpoint import fixed_point
-from .gait import Gait
+from .gait import Gait, check_gait
 from .models import Model
+from .params import check_param, model_at, param_value
 from .progress import resolve as resolve_progress
 from .results import Result, sort_eigenvalues
 from .tables import _cols, _eig_cols, _pandas

@@ -48,6 +48,7 @@ from . import _validate as v
 from ._validate import FloatArray
 from .gait import find_gait
 from .models import Model
+from .params import split_path
 from .planar import Segment, Walker2D
 from .results import HeelstrikeReport
 
@@ -291,8 +292,8 @@ class Walker3D(Model):
         """A copy with parameters changed; the leg's fields as ``"leg.com"`` etc."""
         p = dict(self._params)
         for key, val in changes.items():
-            if "." in key:
-                part, field = key.split(".", 1)
+            part, field = split_path(key)
+            if field is not None:
                 if part != "leg" or field not in {f.name for f in dataclasses.fields(Leg3D)}:
                     raise ValueError(f"param: unknown parameter {key!r} for Walker3D")
                 p["leg"] = dataclasses.replace(p["leg"], **{field: val})

@@ -1,22 +1,25 @@
-"""Helpers shared by the analyses: parameter checks, the n-fold section map,
-fixed-point checks of a given gait, and running chunks on an executor."""
+"""Parameter paths: a model's parameters by name, a segment's or a leg's
+field as a dotted path (``"thigh.mass"``, ``"leg.com"``). The one parser of
+those paths (``split_path``), what is continuous, values, checks, and the
+ranges where each model is known to walk."""
 
 from __future__ import annotations
 
 import dataclasses
 import math
 import warnings
-from collections.abc import Callable, Sequence
-from typing import Any
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
+if TYPE_CHECKING:
+    from .models import Model
 
-from .gait import Gait
-from .models import Model
-from .sectionmap import SectionMap as SectionMap
 
-#: A gait handed to an analysis must be a fixed point to this residual.
-GAIT_RESIDUAL = 1e-7
+def split_path(path: str) -> tuple[str, str | None]:
+    """A parameter path's parts: ``"thigh.mass"`` -> ``("thigh", "mass")``,
+    ``"slope"`` -> ``("slope", None)``."""
+    part, dot, field = path.partition(".")
+    return (part, field) if dot else (path, None)
 
 
 def continuous_params(model: Model) -> list[str]:
@@ -39,10 +42,10 @@ def continuous_params(model: Model) -> list[str]:
 
 def param_value(model: Model, param: str) -> float:
     """The current value of a continuous parameter (``"thigh.mass"`` allowed)."""
-    if "." in param:
-        seg, name = param.split(".", 1)
-        return float(getattr(model.params[seg], name))
-    return float(model.params[param])
+    part, field = split_path(param)
+    if field is not None:
+        return float(getattr(model.params[part], field))
+    return float(model.params[part])
 
 
 def check_param(model: Model, param: Any) -> str:
@@ -109,75 +112,3 @@ def warn_outside_gaits(
 
 def model_at(model: Model, param: str, value: float) -> Model:
     return model.replace(**{param: float(value)})
-
-
-def gait_residual(model: Model, gait: Gait, rtol: float = 1e-12, atol: float = 1e-12) -> float:
-    z = model.project(gait.state)
-    r = SectionMap(model, gait.strides, rtol, atol)(z)
-    if r is None:
-        return math.inf
-    return float(np.max(np.abs(r[0] - z)))
-
-
-def check_gait(model: Model, gait: Any) -> Gait:
-    """ValueError unless ``gait`` is a Gait that is a fixed point of ``model``'s map."""
-    if not isinstance(gait, Gait):
-        raise ValueError(f"gait: must be a Gait from find_gait, got {type(gait).__name__}")
-    res = gait_residual(model, gait)
-    if not res <= GAIT_RESIDUAL:
-        raise ValueError(
-            f"gait: not a fixed point of the {gait.strides}-stride map of {model!r} "
-            f"(residual {res:.3e} > {GAIT_RESIDUAL:g}); find it with find_gait on this model"
-        )
-    return gait
-
-
-def run_chunks(
-    executor: Any,
-    fn: Callable[..., Any],
-    chunks: Sequence[tuple[Any, ...]],
-    describe: Callable[[int], str],
-    done: Callable[[int], None] | None = None,
-) -> list[Any]:
-    """``fn(*args)`` for every chunk, on ``executor`` (a concurrent.futures
-    Executor or a dask.distributed Client) or here when it is None; results in
-    order. A chunk that fails raises RuntimeError saying what it held."""
-    if executor is None:
-        out = []
-        for i, args in enumerate(chunks):
-            out.append(fn(*args))
-            if done is not None:
-                done(i)
-        return out
-    if not hasattr(executor, "submit"):
-        raise ValueError(
-            f"executor: must be a concurrent.futures.Executor or a dask Client, got {type(executor).__name__}"
-        )
-    futures = [executor.submit(fn, *args) for args in chunks]
-    out = []
-    for i, f in enumerate(futures):
-        try:
-            out.append(f.result())
-        except Exception as exc:
-            for g in futures[i + 1 :]:
-                cancel = getattr(g, "cancel", None)
-                if cancel is not None:
-                    cancel()
-            raise RuntimeError(f"a chunk failed on a worker ({describe(i)}): {exc!r}") from exc
-        if done is not None:
-            done(i)
-    return out
-
-
-def finite_range(value: Any, name: str) -> tuple[float, float]:
-    try:
-        lo, hi = (float(value[0]), float(value[1]))
-        if len(value) != 2:
-            raise ValueError
-    except (TypeError, ValueError, IndexError):
-        raise ValueError(f"{name}: must be a pair (low, high), got {value!r}") from None
-    if not (math.isfinite(lo) and math.isfinite(hi)):
-        raise ValueError(f"{name}: must be finite, got {value!r}")
-    if not lo < hi:
-        raise ValueError(f"{name}: needs low < high, got {value!r}")
-    return lo, hi
