@@ -6,9 +6,9 @@ Runs one stride of McGeer's 3-D walker (``Walker3D.mcgeer()``: h = 0.15, slope
 0.032, foot radius 0.3, the thesis's fig. 5.10 leg) from its reference gait,
 twice: with passivewalk, and with SciPy's DOP853 ``solve_ivp`` on an
 independent implementation of the same walker: the swing equations derived
-with SymPy by Kane's method (benches/derive_walker3d.py, generated into
-benches/walker3d_numpy.py) and the heelstrike written out by hand
-(benches/walker3d_reference.py). Only the parameters are taken from the
+with SymPy by Kane's method (tests/oracles/derive_walker3d.py, generated into
+tests/oracles/walker3d_numpy.py) and the heelstrike written out by hand
+(tests/oracles/walker3d_reference.py). Only the parameters are taken from the
 engine's walker.
 
 Checks that the engine's right-hand side equals the NumPy one along the SciPy
@@ -20,9 +20,10 @@ Python, and ``strides`` on 1 and 2 cores.
 from __future__ import annotations
 
 import numpy as np
+import oracles_path  # noqa: F401  (tests/oracles on the path)
+from oracles.walker3d_reference import Walker3DReference, parameters_of
 from scipy.integrate import solve_ivp
 from scipy_reference import best_of, stride_bench_arguments
-from walker3d_reference import Walker3DReference, parameters_of
 
 import passivewalk as pw
 

@@ -455,15 +455,11 @@ def test_search_on_the_simplest_walker_finds_its_stable_gaits():
 
 
 def test_the_stable_3d_gait_is_stable_for_the_independent_model_too():
-    # benches/walker3d_numpy.py + walker3d_reference.py: the same walker
+    # tests/oracles/walker3d_numpy.py + walker3d_reference.py: the same walker
     # derived by Kane's method in SymPy, integrated by SciPy (shares no code
     # with the engine; see tests/test_walker3d_oracle.py)
-    import sys
-    from pathlib import Path
-
     pytest.importorskip("scipy")
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benches"))
-    from walker3d_reference import Walker3DReference, parameters_of
+    from oracles.walker3d_reference import Walker3DReference, parameters_of
 
     m = pw.Walker3D.mcgeer(hip_stiffness=0.68).replace(
         **{

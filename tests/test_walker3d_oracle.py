@@ -1,8 +1,8 @@
 """The engine's 3-D walker against an independent model of the same physics.
 
-The oracle is benches/walker3d_numpy.py (swing equations derived with SymPy by
-Kane's method, benches/derive_walker3d.py, generated as plain math / NumPy
-code) and benches/walker3d_reference.py (the heelstrike by hand, in extended
+The oracle is tests/oracles/walker3d_numpy.py (swing equations derived with SymPy by
+Kane's method, tests/oracles/derive_walker3d.py, generated as plain math / NumPy
+code) and tests/oracles/walker3d_reference.py (the heelstrike by hand, in extended
 coordinates, and a SciPy DOP853 stride). It shares no code with the engine:
 only the parameters are read from the engine's walker. Two derivations that
 agree to rounding are what makes a wrong term in either show.
@@ -10,18 +10,12 @@ agree to rounding are what makes a wrong term in either show.
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
+from oracles import walker3d_numpy as gen
+from oracles.walker3d_reference import Walker3DReference, parameters_of
 
 import passivewalk as pw
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benches"))
-
-import walker3d_numpy as gen  # noqa: E402
-from walker3d_reference import Walker3DReference, parameters_of  # noqa: E402
 
 
 def reference_of(walker: pw.Walker3D) -> Walker3DReference:

@@ -25,8 +25,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import walker3d_numpy as gen
 from scipy.integrate import solve_ivp
+
+from . import walker3d_numpy as gen
 
 
 def rot_z(a: float) -> np.ndarray:
