@@ -35,6 +35,7 @@ lint:
 	ruff check python tests benches docs/gallery docs/hooks
 	ruff format --check python tests benches docs/gallery docs/hooks
 	mypy python/passivewalk
+	$(PYTHON) -m mypy.stubtest passivewalk._core --allowlist .ci/stubtest-allowlist.txt
 
 fmt:
 	cargo fmt

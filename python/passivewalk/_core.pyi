@@ -1,5 +1,7 @@
 """Type stubs of the Rust engine (passivewalk._core)."""
 
+from typing import final
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -7,6 +9,7 @@ __version__: str
 
 class EngineError(Exception): ...
 
+@final
 class StrideResult:
     @property
     def state(self) -> NDArray[np.float64]: ...
@@ -27,6 +30,7 @@ class StrideResult:
     @property
     def rhs_evaluations(self) -> int: ...
 
+@final
 class WalkResult:
     @property
     def times(self) -> NDArray[np.float64]: ...
@@ -47,6 +51,7 @@ class WalkResult:
     @property
     def reason(self) -> str: ...
 
+@final
 class ImpactReport:
     @property
     def impulse(self) -> list[float]: ...
@@ -61,6 +66,7 @@ class ImpactReport:
     @property
     def kinetic_after(self) -> float: ...
 
+@final
 class BatchResult:
     @property
     def states(self) -> NDArray[np.float64]: ...
@@ -71,6 +77,7 @@ class BatchResult:
     @property
     def reasons(self) -> list[str]: ...
 
+@final
 class Engine:
     @staticmethod
     def simplest(
