@@ -184,3 +184,30 @@ def test_lazy_third_party_imports_are_listed() -> None:
 def test_the_circle_finder_finds_one() -> None:
     assert _circle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
     assert _circle({"a": {"b"}, "b": set()}) is None
+
+
+def test_every_hook_is_provided_once_the_package_is_imported() -> None:
+    # what a low layer offers and a higher one does (see passivewalk._hooks)
+    import passivewalk  # noqa: F401
+    from passivewalk import _hooks
+
+    assert set(_hooks._PROVIDED) == {
+        "save",
+        "to_dataframe",
+        "html_summary",
+        "to_toml",
+        "tune_kneed",
+    }
+    hooked = sorted(
+        node.args[0].value
+        for path in ROOT.glob("*.py")
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8")))
+        if isinstance(node, ast.Call)
+        and isinstance(node.func, ast.Attribute)
+        and node.func.attr == "call"
+        and isinstance(node.func.value, ast.Name)
+        and node.func.value.id == "_hooks"
+        and node.args
+        and isinstance(node.args[0], ast.Constant)
+    )
+    assert set(hooked) <= set(_hooks._PROVIDED), hooked
