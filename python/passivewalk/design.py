@@ -23,6 +23,7 @@ from . import _hooks
 from . import _validate as v
 from ._validate import FloatArray
 from .gait import Gait, GaitNotFound, find_gait
+from .inertia import about, combine
 from .params import check_param, param_value
 from .planar import Walker2D
 
@@ -61,10 +62,9 @@ class EquivalentLegs:
 
 def combined(body: Body, additions: tuple[PointMass, ...]) -> Body:
     """The body with point masses added: its mass, centre of mass and inertia."""
-    m = body.mass + sum(p.mass for p in additions)
-    c = (body.mass * np.array(body.com) + sum(p.mass * np.array(p.position) for p in additions)) / m
-    inertia = body.inertia + body.mass * float(np.sum((np.array(body.com) - c) ** 2))
-    inertia += sum(p.mass * float(np.sum((np.array(p.position) - c) ** 2)) for p in additions)
+    m, c, inertia = combine(
+        [(body.mass, body.com, body.inertia)] + [(p.mass, p.position, 0.0) for p in additions]
+    )
     return Body(float(m), (float(c[0]), float(c[1])), float(inertia))
 
 
@@ -104,11 +104,7 @@ def equivalent_legs(
         mu = m_target - body.mass
         p = (m_target * c_target - body.mass * np.array(body.com)) / mu
         mids.append((mu, p))
-        base.append(
-            body.inertia
-            + body.mass * float(np.sum((np.array(body.com) - c_target) ** 2))
-            + mu * float(np.sum((p - c_target) ** 2))
-        )
+        base.append(about([(body.mass, body.com, body.inertia), (mu, p, 0.0)], c_target))
     j_target = max(base) if inertia is None else v.non_negative(inertia, "inertia")
     if j_target < max(base) - 1e-15 * max(1.0, abs(max(base))):
         raise ValueError(

@@ -21,6 +21,7 @@ import numpy as np
 from . import _core, _hooks, asymptotics
 from . import _validate as v
 from ._validate import FloatArray
+from .inertia import combine
 from .models import Model
 from .params import split_path
 from .results import HeelstrikeReport
@@ -73,12 +74,13 @@ def combine_segments(thigh: Segment, shank: Segment, knee_stop: float = 0.0) -> 
     m = thigh.mass + shank.mass
     if m <= 0:
         raise ValueError("mass: the combined segment has no mass")
-    ct, wt = thigh.com, thigh.com_offset
-    cs, ws = thigh.length + shank.com, shank.com_offset
-    c = (thigh.mass * ct + shank.mass * cs) / m
-    w = (thigh.mass * wt + shank.mass * ws) / m
-    inertia = thigh.inertia + thigh.mass * ((ct - c) ** 2 + (wt - w) ** 2)
-    inertia += shank.inertia + shank.mass * ((cs - c) ** 2 + (ws - w) ** 2)
+    # positions (along the leg, fore-aft) in the thigh's frame
+    m, (c, w), inertia = combine(
+        [
+            (thigh.mass, (thigh.com, thigh.com_offset), thigh.inertia),
+            (shank.mass, (thigh.length + shank.com, shank.com_offset), shank.inertia),
+        ]
+    )
     return Segment(m, math.sqrt(inertia / m), thigh.length + shank.length, c, w)
 
 
