@@ -17,7 +17,7 @@ from .models import Model
 from .params import GAIT_RANGES, check_param, model_at, param_value, warn_outside_gaits
 from .progress import resolve as resolve_progress
 from .results import Result, sort_eigenvalues
-from .sectionmap import SectionMap
+from .sectionmap import Fell, SectionMap
 
 
 @dataclass(frozen=True)
@@ -178,7 +178,12 @@ class _Problem:
 
     def _apply(self, p: float, z: FloatArray, jacobian: bool = False) -> Any:
         m = self.map(p)
-        return None if m is None else m(z, jacobian)
+        if m is None:
+            return None
+        try:
+            return m(z, jacobian)
+        except Fell:
+            return None  # the corrector's convention: None where it cannot go
 
     def residual(self, u: FloatArray) -> FloatArray | None:
         r = self._apply(float(u[-1]), u[:-1])

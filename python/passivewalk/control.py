@@ -15,7 +15,7 @@ from .gait import Gait, check_gait
 from .models import Model
 from .params import model_at
 from .results import Result, sort_eigenvalues
-from .sectionmap import SectionMap
+from .sectionmap import Fell, SectionMap
 
 CONTROLS = ("impulse", "hip_stiffness")
 
@@ -166,8 +166,7 @@ def stabilize(
     h = v.tolerance(fd_step, "fd_step")
     u0 = float(model.params[control])
     z0 = model.project(gait.state)
-    r = SectionMap(model, 1, rtol, atol)(z0, True)
-    assert r is not None  # check_gait passed
+    r = SectionMap(model, 1, rtol, atol)(z0, True)  # check_gait passed: no fall
     a = r[1]
     assert a is not None
     try:
@@ -178,10 +177,11 @@ def stabilize(
             f"linear feedback cannot act both ways; start from a walker with {control} "
             f"inside its range (e.g. model.replace({control}=0.1))"
         ) from None
-    rp = SectionMap(above, 1, rtol, atol)(z0)
-    rm = SectionMap(below, 1, rtol, atol)(z0)
-    if rp is None or rm is None:
-        raise ValueError(f"fd_step: the walker falls when {control} changes by {h}")
+    try:
+        rp = SectionMap(above, 1, rtol, atol)(z0)
+        rm = SectionMap(below, 1, rtol, atol)(z0)
+    except Fell:
+        raise ValueError(f"fd_step: the walker falls when {control} changes by {h}") from None
     b = (rp[0] - rm[0]) / (2 * h)
     gain = _ackermann(a, b, pl)
     closed = sort_eigenvalues(np.linalg.eigvals(a - np.outer(b, gain)))

@@ -12,6 +12,7 @@ import numpy as np
 
 from ._validate import FloatArray
 from .models import Model
+from .sectionmap import Fell as Fell
 from .sectionmap import SectionMap
 
 METHODS = ("variational", "fd")
@@ -51,13 +52,10 @@ class GaitNotFound(RuntimeError):
         return (type(self), (self.reason, self.message, self.residual, self.state, self.where))
 
 
-class Fell(Exception):
-    """The walker fell (or no section state has the coordinates asked for)."""
-
-
 class StrideMapZ(SectionMap):
     """The n-fold stride map in section coordinates, with Jacobians by the
-    variational method or central differences; a fall raises ``Fell``."""
+    variational method or central differences; a fall raises ``Fell`` (as
+    every section map)."""
 
     def __init__(
         self,
@@ -74,15 +72,6 @@ class StrideMapZ(SectionMap):
         self.fd_step = fd_step
         #: the period of the strides of the last ``section`` (at its ``z``)
         self.period = math.nan
-
-    def run(  # type: ignore[override]
-        self, x0: FloatArray, jacobian: bool
-    ) -> tuple[FloatArray, list[Any], FloatArray | None]:
-        """(final state, steps, full Jacobian or None); raises Fell."""
-        r = super().run(x0, jacobian)
-        if r is None:
-            raise Fell(self.reason)
-        return r
 
     def section(self, z: FloatArray, jacobian: bool) -> tuple[FloatArray, FloatArray | None]:
         """z -> next z, and d(next z)/dz when asked (by the chosen method)."""

@@ -15,7 +15,7 @@ from ._validate import FloatArray
 from .fixedpoint import METHODS, GaitNotFound, NewtonResult, StrideMapZ, newton
 from .models import Model, RimlessWheel
 from .results import Result, sort_eigenvalues
-from .sectionmap import SectionMap
+from .sectionmap import Fell, SectionMap
 
 __all__ = ["METHODS", "Gait", "GaitNotFound", "find_gait"]
 
@@ -292,8 +292,9 @@ GAIT_RESIDUAL = 1e-7
 
 def gait_residual(model: Model, gait: Gait, rtol: float = 1e-12, atol: float = 1e-12) -> float:
     z = model.project(gait.state)
-    r = SectionMap(model, gait.strides, rtol, atol)(z)
-    if r is None:
+    try:
+        r = SectionMap(model, gait.strides, rtol, atol)(z)
+    except Fell:
         return math.inf
     return float(np.max(np.abs(r[0] - z)))
 

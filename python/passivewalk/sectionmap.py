@@ -1,7 +1,10 @@
 """The section map: the n-fold stride map in the section's independent
 coordinates, with its Jacobian. The one place the analyses (gait search,
 continuation, control, residual checks) run strides from section
-coordinates."""
+coordinates.
+
+One failure convention: a fall (or a section point that no state has)
+raises ``Fell``, whose message says why."""
 
 from __future__ import annotations
 
@@ -11,6 +14,10 @@ import numpy as np
 
 from ._validate import FloatArray
 from .models import Model
+
+
+class Fell(Exception):
+    """The walker fell (or no section state has the coordinates asked for)."""
 
 
 class SectionMap:
@@ -29,9 +36,10 @@ class SectionMap:
 
     def run(
         self, x0: FloatArray, jacobian: bool
-    ) -> tuple[FloatArray, list[Any], FloatArray | None] | None:
+    ) -> tuple[FloatArray, list[Any], FloatArray | None]:
         """(final full state, the steps, the full Jacobian or None) of the
-        strides from full state ``x0``; None if the walker fell (``reason``)."""
+        strides from full state ``x0``; raises ``Fell`` (also kept in
+        ``reason``) if the walker fell."""
         m = self.model
         x = x0
         steps = []
@@ -40,7 +48,7 @@ class SectionMap:
             s = m.stride(x, self.rtol, self.atol, t_max=self.t_max, jacobian=jacobian)
             if not s.ok:
                 self.reason = s.reason
-                return None
+                raise Fell(s.reason)
             if jac is not None:
                 assert s.jacobian is not None
                 jac = s.jacobian @ jac
@@ -51,18 +59,16 @@ class SectionMap:
 
     def __call__(
         self, z: FloatArray, jacobian: bool = False
-    ) -> tuple[FloatArray, FloatArray | None, float, FloatArray] | None:
-        """(next z, d next z / dz or None, total period, full end state), None
-        if it fell or no state of the section has coordinates ``z``."""
+    ) -> tuple[FloatArray, FloatArray | None, float, FloatArray]:
+        """(next z, d next z / dz or None, total period, full end state);
+        raises ``Fell`` if it fell or no state of the section has coordinates
+        ``z``."""
         m = self.model
         x = m.lift(z)
         if not np.all(np.isfinite(x)):
             self.reason = "no state of the section has these coordinates (both feet cannot touch)"
-            return None
-        r = self.run(x, jacobian)
-        if r is None:
-            return None
-        x1, steps, jac = r
+            raise Fell(self.reason)
+        x1, steps, jac = self.run(x, jacobian)
         period = float(sum(s.period for s in steps))
         jz = None
         if jac is not None:
