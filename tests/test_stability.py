@@ -324,7 +324,7 @@ def test_search_on_dask_equals_local(spring_walker, local_search):
 
 
 def test_search_resumes_from_its_results_file(spring_walker, local_search, tmp_path, monkeypatch):
-    from passivewalk import stability
+    from passivewalk import search
 
     m, g = spring_walker
     path = tmp_path / "search.npz"
@@ -339,13 +339,13 @@ def test_search_resumes_from_its_results_file(spring_walker, local_search, tmp_p
         )
     assert path.exists()
     calls = []
-    real = stability._search_chunk
+    real = search._search_chunk
 
     def counted(*args):
         calls.append(args[4].shape[0])
         return real(*args)
 
-    monkeypatch.setattr(stability, "_search_chunk", counted)
+    monkeypatch.setattr(search, "_search_chunk", counted)
     s = pw.search_stable_gaits(m, g, RANGES, 6, chunk=2, refine=1, refine_iter=2, results_file=path)
     assert calls == [2]  # only the third chunk ran
     _same_search(s, local_search)
@@ -455,15 +455,11 @@ def test_search_on_the_simplest_walker_finds_its_stable_gaits():
 
 
 def test_the_stable_3d_gait_is_stable_for_the_independent_model_too():
-    # benches/walker3d_numpy.py + walker3d_reference.py: the same walker
+    # tests/oracles/walker3d_numpy.py + walker3d_reference.py: the same walker
     # derived by Kane's method in SymPy, integrated by SciPy (shares no code
     # with the engine; see tests/test_walker3d_oracle.py)
-    import sys
-    from pathlib import Path
-
     pytest.importorskip("scipy")
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benches"))
-    from walker3d_reference import Walker3DReference, parameters_of
+    from oracles.walker3d_reference import Walker3DReference, parameters_of
 
     m = pw.Walker3D.mcgeer(hip_stiffness=0.68).replace(
         **{

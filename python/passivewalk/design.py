@@ -19,8 +19,13 @@ from typing import Any
 
 import numpy as np
 
+from . import _hooks
 from . import _validate as v
 from ._validate import FloatArray
+from .gait import Gait, GaitNotFound, find_gait
+from .inertia import about, combine
+from .params import check_param, param_value
+from .planar import Walker2D
 
 
 @dataclass(frozen=True)
@@ -57,10 +62,9 @@ class EquivalentLegs:
 
 def combined(body: Body, additions: tuple[PointMass, ...]) -> Body:
     """The body with point masses added: its mass, centre of mass and inertia."""
-    m = body.mass + sum(p.mass for p in additions)
-    c = (body.mass * np.array(body.com) + sum(p.mass * np.array(p.position) for p in additions)) / m
-    inertia = body.inertia + body.mass * float(np.sum((np.array(body.com) - c) ** 2))
-    inertia += sum(p.mass * float(np.sum((np.array(p.position) - c) ** 2)) for p in additions)
+    m, c, inertia = combine(
+        [(body.mass, body.com, body.inertia)] + [(p.mass, p.position, 0.0) for p in additions]
+    )
     return Body(float(m), (float(c[0]), float(c[1])), float(inertia))
 
 
@@ -100,11 +104,7 @@ def equivalent_legs(
         mu = m_target - body.mass
         p = (m_target * c_target - body.mass * np.array(body.com)) / mu
         mids.append((mu, p))
-        base.append(
-            body.inertia
-            + body.mass * float(np.sum((np.array(body.com) - c_target) ** 2))
-            + mu * float(np.sum((p - c_target) ** 2))
-        )
+        base.append(about([(body.mass, body.com, body.inertia), (mu, p, 0.0)], c_target))
     j_target = max(base) if inertia is None else v.non_negative(inertia, "inertia")
     if j_target < max(base) - 1e-15 * max(1.0, abs(max(base))):
         raise ValueError(
@@ -156,8 +156,6 @@ def characteristics(model: Any, gait: Any) -> dict[str, Any]:
     unlock it (the thesis releases that knee at heelstrike, see
     ``Walker2D(release_swing_knee=True)``; the engine holds it by default).
     """
-    from .gait import Gait
-    from .planar import Walker2D
 
     if not isinstance(model, Walker2D):
         raise ValueError(f"model: must be a Walker2D, got {type(model).__name__}")
@@ -228,8 +226,6 @@ def redesign(
     ("start") and every stage with its characteristics. GaitNotFound is
     raised, naming the stage, if the gait is lost on the way.
     """
-    from ._common import check_param, param_value
-    from .gait import GaitNotFound, find_gait
 
     substeps = v.positive_int(substeps, "substeps")
     out = [Stage("start", model, gait, characteristics(model, gait))]
@@ -270,7 +266,6 @@ def tune_kneed(model: Any) -> Any:
     (c_t + l_t m_s / m_t) tan(beta). Masses, inertias, lengths and the foot are
     unchanged.
     """
-    from .planar import Walker2D
 
     if not isinstance(model, Walker2D) or not model.kneed:
         raise ValueError("model: must be a kneed Walker2D")
@@ -281,3 +276,6 @@ def tune_kneed(model: Any) -> Any:
     w_s = sh.com * math.tan(beta - stop)
     w_t = (th.com + th.length * sh.mass / th.mass) * math.tan(beta)
     return model.replace(**{"thigh.com_offset": w_t, "shank.com_offset": w_s})
+
+
+_hooks.provide("tune_kneed", tune_kneed)

@@ -12,6 +12,7 @@ import numpy as np
 
 from ._validate import FloatArray
 from .models import Model
+from .sectionmap import Fell as Fell
 from .sectionmap import SectionMap
 
 METHODS = ("variational", "fd")
@@ -51,13 +52,10 @@ class GaitNotFound(RuntimeError):
         return (type(self), (self.reason, self.message, self.residual, self.state, self.where))
 
 
-class Fell(Exception):
-    """The walker fell (or no section state has the coordinates asked for)."""
-
-
 class StrideMapZ(SectionMap):
     """The n-fold stride map in section coordinates, with Jacobians by the
-    variational method or central differences; a fall raises ``Fell``."""
+    variational method or central differences; a fall raises ``Fell`` (as
+    every section map)."""
 
     def __init__(
         self,
@@ -72,15 +70,8 @@ class StrideMapZ(SectionMap):
         super().__init__(model, strides, rtol, atol, t_max)
         self.method = method
         self.fd_step = fd_step
-
-    def run(  # type: ignore[override]
-        self, x0: FloatArray, jacobian: bool
-    ) -> tuple[FloatArray, list[Any], FloatArray | None]:
-        """(final state, steps, full Jacobian or None); raises Fell."""
-        r = super().run(x0, jacobian)
-        if r is None:
-            raise Fell(self.reason)
-        return r
+        #: the period of the strides of the last ``section`` (at its ``z``)
+        self.period = math.nan
 
     def section(self, z: FloatArray, jacobian: bool) -> tuple[FloatArray, FloatArray | None]:
         """z -> next z, and d(next z)/dz when asked (by the chosen method)."""
@@ -88,14 +79,18 @@ class StrideMapZ(SectionMap):
         if not np.all(np.isfinite(x0)):
             raise Fell("no state of the section has these coordinates (both feet cannot touch)")
         use_var = jacobian and self.method == "variational"
-        x1, _, jx = self.run(x0, use_var)
+        x1, steps, jx = self.run(x0, use_var)
+        period = float(sum(s.period for s in steps))
+        self.period = period
         z1 = self.model.project(x1)
         if not jacobian:
             return z1, None
         if use_var:
             assert jx is not None
             return z1, self.model.project_jacobian(x1) @ jx @ self.model.lift_jacobian(z)
-        return z1, self._differences(lambda y: self.section(y, False)[0], z)
+        jz = self._differences(lambda y: self.section(y, False)[0], z)
+        self.period = period  # the differences' strides overwrote it
+        return z1, jz
 
     def full_jacobian(self, x0: FloatArray) -> FloatArray:
         if self.method == "variational":
@@ -197,6 +192,30 @@ def newton(fmap: StrideMapZ, z0: FloatArray, tol: float, max_iter: int) -> Newto
         rn = float(np.max(np.abs(r)))
     assert jz is not None
     return NewtonResult(z, rn, it, jz, at_floor=rn > tol)
+
+
+def fixed_point(
+    model: Model,
+    z0: FloatArray,
+    tol: float = 1e-11,
+    max_iter: int = 25,
+    rtol: float = 1e-12,
+    atol: float = 1e-12,
+) -> tuple[FloatArray, FloatArray, float] | None:
+    """``newton`` on the one-stride map of ``model`` from ``z0`` (section
+    coordinates), for the stability studies: (z, exact section Jacobian at z,
+    period), or None when it fails (the walker falls, J - I is singular, no
+    convergence) or stops at the precision floor short of ``tol`` (the
+    studies difference and continue these gaits, so they are converged to
+    ``tol`` or not at all)."""
+    fmap = StrideMapZ(model, 1, rtol, atol)
+    try:
+        r = newton(fmap, z0, tol, max_iter)
+    except GaitNotFound:
+        return None
+    if r.at_floor:
+        return None
+    return r.z, r.jacobian, fmap.period
 
 
 def _lift(model: Model, z: FloatArray) -> FloatArray | None:

@@ -18,10 +18,12 @@ from typing import Any
 
 import numpy as np
 
-from . import _core, asymptotics
+from . import _core, _hooks, asymptotics
 from . import _validate as v
 from ._validate import FloatArray
+from .inertia import combine
 from .models import Model
+from .params import split_path
 from .results import HeelstrikeReport
 
 DEG = math.pi / 180.0
@@ -72,12 +74,13 @@ def combine_segments(thigh: Segment, shank: Segment, knee_stop: float = 0.0) -> 
     m = thigh.mass + shank.mass
     if m <= 0:
         raise ValueError("mass: the combined segment has no mass")
-    ct, wt = thigh.com, thigh.com_offset
-    cs, ws = thigh.length + shank.com, shank.com_offset
-    c = (thigh.mass * ct + shank.mass * cs) / m
-    w = (thigh.mass * wt + shank.mass * ws) / m
-    inertia = thigh.inertia + thigh.mass * ((ct - c) ** 2 + (wt - w) ** 2)
-    inertia += shank.inertia + shank.mass * ((cs - c) ** 2 + (ws - w) ** 2)
+    # positions (along the leg, fore-aft) in the thigh's frame
+    m, (c, w), inertia = combine(
+        [
+            (thigh.mass, (thigh.com, thigh.com_offset), thigh.inertia),
+            (shank.mass, (thigh.length + shank.com, shank.com_offset), shank.inertia),
+        ]
+    )
     return Segment(m, math.sqrt(inertia / m), thigh.length + shank.length, c, w)
 
 
@@ -198,8 +201,8 @@ class Walker2D(Model):
         """A copy with parameters changed; segment fields as ``"thigh.mass"`` etc."""
         p = dict(self._params)
         for key, val in changes.items():
-            if "." in key:
-                seg, field = key.split(".", 1)
+            seg, field = split_path(key)
+            if field is not None:
                 if seg not in ("thigh", "shank") or p.get(seg) is None:
                     raise ValueError(f"param: unknown parameter {key!r} for Walker2D")
                 if field not in {f.name for f in dataclasses.fields(Segment)}:
@@ -518,16 +521,15 @@ class Walker2D(Model):
         unstable, with step length proportional to the slope, and a long-step
         gait, stable from zero slope to a period doubling at slope 0.0720.
         """
-        from .design import tune_kneed
-
         lab = cls.garcia_physical(slope, release_swing_knee=release_swing_knee)
-        w = tune_kneed(
+        w = _hooks.call(
+            "tune_kneed",
             lab.replace(
                 **{
                     "thigh.com": cls.GARCIA_TUNED_THIGH_COM,
                     "shank.gyration": cls.GARCIA_TUNED_SHANK_GYRATION,
                 }
-            )
+            ),
         )
         return Walker2D(**w._params, source="tuned kneed walker near Garcia's lab walker")
 
