@@ -369,7 +369,8 @@ def basin(
     if not gait.stable:
         warnings.warn(
             f"gait: the gait is unstable (max |lambda| = {gait.max_abs_eigenvalue:.4g}): "
-            "no cell converges to it, so its basin is empty; cells fall or stay undecided",
+            "only states on its stable manifold converge to it, so its basin has no area "
+            "and nearly every cell falls or stays undecided",
             UserWarning,
             stacklevel=2,
         )
