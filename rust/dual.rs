@@ -99,6 +99,33 @@ pub fn tangent<const M: usize>(
     }
 }
 
+/// The N x N Jacobian of `f` at `x` (row-major), from one pass on duals
+/// seeded with the identity; no heap allocation.
+pub fn jacobian<const N: usize>(
+    x: &[f64],
+    jac: &mut [f64],
+    f: impl Fn(&[Dual<N>], &mut [Dual<N>]),
+) {
+    let mut xd = [Dual::<N>::constant(0.0); N];
+    for (i, d) in xd.iter_mut().enumerate() {
+        *d = Dual::variable(x[i], i);
+    }
+    let mut out = [Dual::<N>::constant(0.0); N];
+    f(&xd, &mut out);
+    for i in 0..N {
+        jac[i * N..(i + 1) * N].copy_from_slice(&out[i].d);
+    }
+}
+
+/// The gradient of the scalar `f` at `x` (N entries), from one dual pass.
+pub fn gradient<const N: usize>(x: &[f64], grad: &mut [f64], f: impl Fn(&[Dual<N>]) -> Dual<N>) {
+    let mut xd = [Dual::<N>::constant(0.0); N];
+    for (i, d) in xd.iter_mut().enumerate() {
+        *d = Dual::variable(x[i], i);
+    }
+    grad[..N].copy_from_slice(&f(&xd).d);
+}
+
 /// A value with N partial derivatives.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dual<const N: usize> {

@@ -44,7 +44,7 @@ use crate::description::{
     Ahead, BodySpec, ContactSpec, Description, GuardKind, GuardOutcome, GuardSpec, HeldJoint,
     ImpactSpec, JointSpec, ModeSpec, PointMass, PointSpec, Release, SectionSpec, SwapEntry,
 };
-use crate::dual::{Dual, Real, solve, solve2, solve3, tangent};
+use crate::dual::{self, Dual, Real, solve, solve2, solve3, tangent};
 use crate::error::CoreError;
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
 use crate::models::planar::PlanarParams;
@@ -247,6 +247,15 @@ macro_rules! with_size {
     };
 }
 
+/// The index of the item called `name` (a validated description names only
+/// items it has; `what` says which kind, should that ever fail).
+fn named<T>(items: &[T], name: &str, key: impl Fn(&T) -> &String, what: &str) -> usize {
+    items
+        .iter()
+        .position(|item| key(item) == name)
+        .unwrap_or_else(|| unreachable!("validated: a {what} called {name:?}"))
+}
+
 impl DescribedWalker {
     /// Validate `description` and compile it (see the module doc).
     pub fn new(description: Description) -> Result<Self, CoreError> {
@@ -278,36 +287,12 @@ impl DescribedWalker {
             map.set(i, &[(i, 1.0), (r.parents[i], -1.0)], 0.0);
         }
         let fixed = |point: usize| (r.point_bodies[point], d.points[point].local);
-        let point_index = |name: &str| {
-            d.points
-                .iter()
-                .position(|p| p.name == name)
-                .expect("validated: a point")
-        };
-        let contact_index = |name: &str| {
-            d.contacts
-                .iter()
-                .position(|c| c.name == name)
-                .expect("validated: a contact")
-        };
-        let impact_index = |name: &str| {
-            d.impacts
-                .iter()
-                .position(|m| m.name == name)
-                .expect("validated: an impact")
-        };
-        let body_index = |name: &str| {
-            d.bodies
-                .iter()
-                .position(|b| b.name == name)
-                .expect("validated: a body")
-        };
-        let mode_index = |name: &str| {
-            d.modes
-                .iter()
-                .position(|m| m.name == name)
-                .expect("validated: a mode")
-        };
+        // names were checked by `Description::validate`: each one is found
+        let point_index = |name: &str| named(&d.points, name, |p| &p.name, "point");
+        let contact_index = |name: &str| named(&d.contacts, name, |c| &c.name, "contact");
+        let impact_index = |name: &str| named(&d.impacts, name, |m| &m.name, "impact");
+        let body_index = |name: &str| named(&d.bodies, name, |b| &b.name, "body");
+        let mode_index = |name: &str| named(&d.modes, name, |m| &m.name, "mode");
         let modes = d
             .modes
             .iter()
@@ -829,31 +814,6 @@ impl DescribedWalker {
         self.point_at(x, &self.section_centre).1 - self.section_radius
     }
 
-    /// Jacobian (N x N) of `f` at `x` by one pass on dual numbers.
-    fn jacobian_of<const N: usize>(
-        x: &[f64],
-        jac: &mut [f64],
-        f: impl Fn(&[Dual<N>], &mut [Dual<N>]),
-    ) {
-        let mut xd = [Dual::<N>::constant(0.0); N];
-        for (i, d) in xd.iter_mut().enumerate() {
-            *d = Dual::variable(x[i], i);
-        }
-        let mut out = [Dual::<N>::constant(0.0); N];
-        f(&xd, &mut out);
-        for i in 0..N {
-            jac[i * N..(i + 1) * N].copy_from_slice(&out[i].d);
-        }
-    }
-
-    fn gradient_of<const N: usize>(x: &[f64], grad: &mut [f64], f: impl Fn(&[Dual<N>]) -> Dual<N>) {
-        let mut xd = [Dual::<N>::constant(0.0); N];
-        for (i, d) in xd.iter_mut().enumerate() {
-            *d = Dual::variable(x[i], i);
-        }
-        grad[..N].copy_from_slice(&f(&xd).d);
-    }
-
     // ----- physics for checks ---------------------------------------------
 
     /// Angular momentum of the whole walker about world point `about`
@@ -917,7 +877,7 @@ impl HybridModel for DescribedWalker {
         let n = x.len();
         match self.turning_into_stop(x) {
             Some((j, mode)) => {
-                with_size!(n, N => Self::jacobian_of::<N>(x, jac, |xd, o| self.lock_generic(mode, j, xd, o)))
+                with_size!(n, N => dual::jacobian::<N>(x, jac, |xd, o| self.lock_generic(mode, j, xd, o)))
             }
             None => {
                 jac.fill(0.0);
@@ -969,7 +929,7 @@ impl HybridModel for DescribedWalker {
         self.rhs_generic(mode, x, dx);
     }
     fn rhs_jacobian(&self, mode: usize, x: &[f64], jac: &mut [f64]) {
-        with_size!(2 * self.n, N => Self::jacobian_of::<N>(x, jac, |xd, o| self.rhs_generic(mode, xd, o)))
+        with_size!(2 * self.n, N => dual::jacobian::<N>(x, jac, |xd, o| self.rhs_generic(mode, xd, o)))
     }
     fn rhs_tangent(
         &self,
@@ -994,7 +954,7 @@ impl HybridModel for DescribedWalker {
         self.guard_generic(mode, id, x)
     }
     fn guard_gradient(&self, mode: usize, id: usize, x: &[f64], grad: &mut [f64]) {
-        with_size!(2 * self.n, N => Self::gradient_of::<N>(x, grad, |xd| self.guard_generic(mode, id, xd)))
+        with_size!(2 * self.n, N => dual::gradient::<N>(x, grad, |xd| self.guard_generic(mode, id, xd)))
     }
     fn guard_accepts(&self, mode: usize, id: usize, x: &[f64]) -> bool {
         self.modes[mode].specs[id]
@@ -1017,10 +977,10 @@ impl HybridModel for DescribedWalker {
         match self.modes[mode].specs[id].reset {
             Reset::Impact(k) => {
                 let imp = &self.impacts[k];
-                with_size!(n, N => Self::jacobian_of::<N>(x, jac, |xd, o| self.impact_generic(imp, xd, o)))
+                with_size!(n, N => dual::jacobian::<N>(x, jac, |xd, o| self.impact_generic(imp, xd, o)))
             }
             Reset::Lock(j) => {
-                with_size!(n, N => Self::jacobian_of::<N>(x, jac, |xd, o| self.lock_generic(mode, j, xd, o)))
+                with_size!(n, N => dual::jacobian::<N>(x, jac, |xd, o| self.lock_generic(mode, j, xd, o)))
             }
             Reset::Identity => {
                 jac.fill(0.0);

@@ -20,7 +20,7 @@
 // `!(x > 0.0)` is meant: it rejects NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::dual::{Dual, Real, solve2, solve3, tangent};
+use crate::dual::{self, Real, solve2, solve3, tangent};
 use crate::error::{CoreError, non_negative, positive, slope as check_slope};
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
 use crate::multibody::closed_form::PlanarClosedForm;
@@ -907,38 +907,6 @@ impl PlanarWalker {
         let (pose, sd) = self.pose(x);
         pose.kinetic_energy(&sd)
     }
-
-    /// Jacobian of `f` at `x` (n = N entries) by one pass on dual numbers;
-    /// no heap allocation.
-    fn jacobian_of<const N: usize>(
-        &self,
-        x: &[f64],
-        jac: &mut [f64],
-        f: impl Fn(&[Dual<N>], &mut [Dual<N>]),
-    ) {
-        let mut xd = [Dual::<N>::constant(0.0); N];
-        for (i, d) in xd.iter_mut().enumerate() {
-            *d = Dual::variable(x[i], i);
-        }
-        let mut out = [Dual::<N>::constant(0.0); N];
-        f(&xd, &mut out);
-        for i in 0..N {
-            jac[i * N..(i + 1) * N].copy_from_slice(&out[i].d);
-        }
-    }
-
-    fn gradient_of<const N: usize>(
-        &self,
-        x: &[f64],
-        grad: &mut [f64],
-        f: impl Fn(&[Dual<N>]) -> Dual<N>,
-    ) {
-        let mut xd = [Dual::<N>::constant(0.0); N];
-        for (i, d) in xd.iter_mut().enumerate() {
-            *d = Dual::variable(x[i], i);
-        }
-        grad[..N].copy_from_slice(&f(&xd).d);
-    }
 }
 
 impl HybridModel for PlanarWalker {
@@ -970,7 +938,7 @@ impl HybridModel for PlanarWalker {
         if self.shank_into_stop(&y) {
             // chain rule through the lock: d lock / d y times the copy
             let mut dk = [0.0; 36];
-            self.jacobian_of::<6>(&y, &mut dk, |yd, o| self.kneestrike_generic(yd, o));
+            dual::jacobian::<6>(&y, &mut dk, |yd, o| self.kneestrike_generic(yd, o));
             let e: Vec<f64> = jac[..6 * ns].to_vec();
             for i in 0..6 {
                 for j in 0..ns {
@@ -1014,9 +982,9 @@ impl HybridModel for PlanarWalker {
     }
     fn rhs_jacobian(&self, mode: usize, x: &[f64], jac: &mut [f64]) {
         if self.kneed {
-            self.jacobian_of::<6>(x, jac, |xd, o| self.rhs_generic(mode, xd, o));
+            dual::jacobian::<6>(x, jac, |xd, o| self.rhs_generic(mode, xd, o));
         } else {
-            self.jacobian_of::<4>(x, jac, |xd, o| self.rhs_generic(mode, xd, o));
+            dual::jacobian::<4>(x, jac, |xd, o| self.rhs_generic(mode, xd, o));
         }
     }
     fn rhs_tangent(
@@ -1048,9 +1016,9 @@ impl HybridModel for PlanarWalker {
     }
     fn guard_gradient(&self, mode: usize, id: usize, x: &[f64], grad: &mut [f64]) {
         if self.kneed {
-            self.gradient_of::<6>(x, grad, |xd| self.guard_generic(mode, id, xd));
+            dual::gradient::<6>(x, grad, |xd| self.guard_generic(mode, id, xd));
         } else {
-            self.gradient_of::<4>(x, grad, |xd| self.guard_generic(mode, id, xd));
+            dual::gradient::<4>(x, grad, |xd| self.guard_generic(mode, id, xd));
         }
     }
     fn guard_accepts(&self, _mode: usize, id: usize, x: &[f64]) -> bool {
@@ -1090,16 +1058,16 @@ impl HybridModel for PlanarWalker {
         match id {
             HEELSTRIKE => {
                 if self.kneed {
-                    self.jacobian_of::<6>(x, jac, |xd, o| {
+                    dual::jacobian::<6>(x, jac, |xd, o| {
                         self.heelstrike_generic(xd, o);
                     });
                 } else {
-                    self.jacobian_of::<4>(x, jac, |xd, o| {
+                    dual::jacobian::<4>(x, jac, |xd, o| {
                         self.heelstrike_generic(xd, o);
                     });
                 }
             }
-            KNEESTRIKE => self.jacobian_of::<6>(x, jac, |xd, o| self.kneestrike_generic(xd, o)),
+            KNEESTRIKE => dual::jacobian::<6>(x, jac, |xd, o| self.kneestrike_generic(xd, o)),
             _ => {
                 jac.fill(0.0);
                 for i in 0..n {
