@@ -7,7 +7,7 @@
 //! state leaves the stance shank out (stance thigh, swing thigh, swing
 //! shank, rates) and its section state the swing shank too.
 use _core::description::{GuardKind, GuardOutcome, HeldJoint};
-use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
+use _core::hybrid::{HybridModel, Status, StrideOptions, StrideOutcome, stride};
 use _core::models::described::{DescribedWalker, kneed, planar, straight_legged};
 use _core::models::planar::{FREE, LOCKED, LOCKED_PRE, PlanarParams, PlanarWalker, Segment};
 
@@ -358,6 +358,34 @@ fn from_section(x: &[f64], stop: f64) -> [f64; 8] {
     embed(&[x[0], x[1], x[1] + stop, x[2], x[3], x[3]], stop)
 }
 
+/// The stride Jacobian and period gradient of `PlanarWalker` (`a`, in its
+/// section state of `pick.len()` entries) against the described walker's
+/// (`b`, 8 entries), carried into the same coordinates: `embed` maps the
+/// section state into the described state, `pick` picks it back out.
+fn check_section_jacobians(
+    name: &str,
+    a: &StrideOutcome,
+    b: &StrideOutcome,
+    embed: &[f64],
+    pick: &[usize],
+) {
+    let k = pick.len();
+    let jb = rows(&mul(b.jacobian.as_ref().unwrap(), embed, 8, 8, k), pick, k);
+    check(
+        &format!("{name}: stride jacobian"),
+        a.jacobian.as_ref().unwrap(),
+        &jb,
+        1e-10,
+    );
+    let gb = mul(b.period_gradient.as_ref().unwrap(), embed, 1, 8, k);
+    check(
+        &format!("{name}: period gradient"),
+        a.period_gradient.as_ref().unwrap(),
+        &gb,
+        1e-10,
+    );
+}
+
 fn from_section_jacobian() -> Vec<f64> {
     let rows: [usize; 8] = [0, 0, 1, 1, 2, 2, 3, 3];
     let mut e = vec![0.0; 32];
@@ -443,35 +471,7 @@ fn whole_strides_agree() {
                 1e-12,
             );
         }
-        let jb = rows(
-            &mul(
-                b.jacobian.as_ref().unwrap(),
-                &from_section_jacobian(),
-                8,
-                8,
-                4,
-            ),
-            &PICK_SECTION,
-            4,
-        );
-        check(
-            &format!("{name}: stride jacobian"),
-            a.jacobian.as_ref().unwrap(),
-            &jb,
-            1e-10,
-        );
-        check(
-            &format!("{name}: period gradient"),
-            a.period_gradient.as_ref().unwrap(),
-            &mul(
-                b.period_gradient.as_ref().unwrap(),
-                &from_section_jacobian(),
-                1,
-                8,
-                4,
-            ),
-            1e-10,
-        );
+        check_section_jacobians(name, &a, &b, &from_section_jacobian(), &PICK_SECTION);
         // from the described walker's own lift of the same coordinates
         let zd = [z[0] + p.knee_stop, z[1], z[2]];
         let mut xl = [0.0; 8];
@@ -830,35 +830,7 @@ fn released_walkers_agree() {
             1e-12,
         );
         check(&format!("{name}: period"), &[a.period], &[b.period], 1e-12);
-        let jb = rows(
-            &mul(
-                b.jacobian.as_ref().unwrap(),
-                &from_section5_jacobian(),
-                8,
-                8,
-                5,
-            ),
-            &PICK_SECTION5,
-            5,
-        );
-        check(
-            &format!("{name}: stride jacobian"),
-            a.jacobian.as_ref().unwrap(),
-            &jb,
-            1e-10,
-        );
-        check(
-            &format!("{name}: period gradient"),
-            a.period_gradient.as_ref().unwrap(),
-            &mul(
-                b.period_gradient.as_ref().unwrap(),
-                &from_section5_jacobian(),
-                1,
-                8,
-                5,
-            ),
-            1e-10,
-        );
+        check_section_jacobians(name, &a, &b, &from_section5_jacobian(), &PICK_SECTION5);
         // the heelstrike at the gait releases the new swing knee
         let before = &a.before_impact;
         let rep = w.heelstrike_report(&w_internal(before, p.knee_stop));
