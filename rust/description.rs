@@ -86,6 +86,16 @@ pub struct PointSpec {
     pub local: C3,
 }
 
+impl PointSpec {
+    pub fn new(name: &str, body: &str, local: C3) -> Self {
+        PointSpec {
+            name: name.to_string(),
+            body: body.to_string(),
+            local,
+        }
+    }
+}
+
 /// A rolling arc: a planar round foot of radius `radius` (0: a point foot)
 /// centred at the named point `centre`, fixed on `body`.
 #[derive(Clone, Debug, PartialEq)]
@@ -94,6 +104,17 @@ pub struct ContactSpec {
     pub body: String,
     pub centre: String,
     pub radius: f64,
+}
+
+impl ContactSpec {
+    pub fn new(name: &str, body: &str, centre: &str, radius: f64) -> Self {
+        ContactSpec {
+            name: name.to_string(),
+            body: body.to_string(),
+            centre: centre.to_string(),
+            radius,
+        }
+    }
 }
 
 /// A joint held at a fixed angle in a mode (a knee at its stop).
@@ -128,6 +149,16 @@ pub enum GuardKind {
 pub struct Ahead {
     pub point: String,
     pub of: String,
+}
+
+impl Ahead {
+    /// `point` ahead of (downhill of) the point `of`.
+    pub fn new(point: &str, of: &str) -> Self {
+        Ahead {
+            point: point.to_string(),
+            of: of.to_string(),
+        }
+    }
 }
 
 /// What an accepted event does.

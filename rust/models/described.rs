@@ -1133,21 +1133,10 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
         }),
         [leg.com_offset, 0.0, -leg.com],
     );
-    let point = |name: &str, body: &str, local: C3| PointSpec {
-        name: s(name),
-        body: s(body),
-        local,
-    };
-    let contact = |name: &str, body: &str, centre: &str| ContactSpec {
-        name: s(name),
-        body: s(body),
-        centre: s(centre),
-        radius: p.foot_radius,
-    };
-    let ahead = |point: &str, of: &str| Ahead {
-        point: s(point),
-        of: s(of),
-    };
+    let point = PointSpec::new;
+    let contact =
+        |name: &str, body: &str, centre: &str| ContactSpec::new(name, body, centre, p.foot_radius);
+    let ahead = Ahead::new;
     Ok(Description {
         name: s("straight-legged planar walker"),
         slope: p.slope,
@@ -1309,21 +1298,10 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
         &sh,
         [sh.com_offset, 0.0, -sh.com],
     );
-    let point = |name: &str, body: &str, local: C3| PointSpec {
-        name: s(name),
-        body: s(body),
-        local,
-    };
-    let contact = |name: &str, body: &str, centre: &str| ContactSpec {
-        name: s(name),
-        body: s(body),
-        centre: s(centre),
-        radius: p.foot_radius,
-    };
-    let ahead = |point: &str, of: &str| Ahead {
-        point: s(point),
-        of: s(of),
-    };
+    let point = PointSpec::new;
+    let contact =
+        |name: &str, body: &str, centre: &str| ContactSpec::new(name, body, centre, p.foot_radius);
+    let ahead = Ahead::new;
     let stance_knee = HeldJoint {
         joint: s("stance thigh"),
         angle: -stop,
