@@ -6,28 +6,11 @@ use _core::description::{Description, GuardKind};
 use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
 use _core::models::described::{DescribedWalker, straight_legged};
 use _core::models::planar::{PlanarParams, PlanarWalker};
+use common::check;
 
 const MODE: usize = 0; // the described walker's one mode, "swing"
 const PLANAR_MODE: usize = _core::models::planar::LOCKED;
 const HEELSTRIKE: usize = 0;
-
-/// Worst absolute difference, printed for the report.
-fn worst(a: &[f64], b: &[f64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
-}
-
-fn check(what: &str, a: &[f64], b: &[f64], tol: f64) {
-    let d = worst(a, b);
-    println!("{what}: worst difference {d:.3e}");
-    assert!(
-        d <= tol,
-        "{what}: {a:?} vs {b:?} (difference {d:e} > {tol:e})"
-    );
-}
 
 use common::straight_walkers as walkers;
 

@@ -6,27 +6,12 @@
 //! thigh, swing thigh, swing shank, then rates); `PlanarWalker`'s internal
 //! state leaves the stance shank out (stance thigh, swing thigh, swing
 //! shank, rates) and its section state the swing shank too.
+mod common;
 use _core::description::{GuardKind, GuardOutcome, HeldJoint};
 use _core::hybrid::{HybridModel, Status, StrideOptions, StrideOutcome, stride};
 use _core::models::described::{DescribedWalker, kneed, planar, straight_legged};
 use _core::models::planar::{FREE, LOCKED, LOCKED_PRE, PlanarParams, PlanarWalker, Segment};
-
-fn worst(a: &[f64], b: &[f64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
-}
-
-fn check(what: &str, a: &[f64], b: &[f64], tol: f64) {
-    let d = worst(a, b);
-    println!("{what}: worst difference {d:.3e}");
-    assert!(
-        d <= tol,
-        "{what}: {a:?} vs {b:?} (difference {d:e} > {tol:e})"
-    );
-}
+use common::check;
 
 /// Garcia's physical walker in the "lowest-point" reading (bent knee stop
 /// k = 0.1708 rad, the foot centre offset forward; SI units, no hip mass).

@@ -1077,6 +1077,43 @@ impl HybridModel for DescribedWalker {
     }
 }
 
+/// An owned name.
+fn s(v: &str) -> String {
+    v.to_string()
+}
+
+/// The planar walkers' heelstrike: the swing foot reaching the slope with
+/// the swing foot ahead of the hip and the hip ahead of the stance foot.
+fn heelstrike_guard() -> GuardSpec {
+    GuardSpec {
+        name: s("heelstrike"),
+        kind: GuardKind::ContactHeight {
+            contact: s("swing foot"),
+        },
+        direction: Direction::Falling,
+        accept: vec![
+            Ahead::new("swing foot centre", "hip"),
+            Ahead::new("hip", "stance foot centre"),
+        ],
+        outcome: GuardOutcome::Impact {
+            impact: s("heelstrike"),
+        },
+    }
+}
+
+/// The planar walkers' fall: the hip reaching the ground.
+fn hip_fall_guard() -> GuardSpec {
+    GuardSpec {
+        name: s("fall"),
+        kind: GuardKind::PointHeight { point: s("hip") },
+        direction: Direction::Falling,
+        accept: Vec::new(),
+        outcome: GuardOutcome::Fall {
+            reason: s("hip reached the ground"),
+        },
+    }
+}
+
 /// The straight-legged planar walker of `p` (as
 /// [`PlanarWalker`](super::planar::PlanarWalker) builds it with
 /// `shank: None`) written as a description: the stance leg the root with its
@@ -1100,9 +1137,6 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
     // the foot centre lies lf down the leg from the hip, wf ahead of it
     let lf = leg.length - p.foot_radius;
     let wf = p.foot_offset;
-    fn s(v: &str) -> String {
-        v.to_owned()
-    }
     let hip: C3 = [-wf, 0.0, lf];
     let spec = |name: &str, parent: Option<&str>, joint: Option<JointSpec>, com: C3| BodySpec {
         name: s(name),
@@ -1136,7 +1170,6 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
     let point = PointSpec::new;
     let contact =
         |name: &str, body: &str, centre: &str| ContactSpec::new(name, body, centre, p.foot_radius);
-    let ahead = Ahead::new;
     Ok(Description {
         name: s("straight-legged planar walker"),
         slope: p.slope,
@@ -1156,31 +1189,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
         modes: vec![ModeSpec {
             name: s("swing"),
             held: Vec::new(),
-            guards: vec![
-                GuardSpec {
-                    name: s("heelstrike"),
-                    kind: GuardKind::ContactHeight {
-                        contact: s("swing foot"),
-                    },
-                    direction: Direction::Falling,
-                    accept: vec![
-                        ahead("swing foot centre", "hip"),
-                        ahead("hip", "stance foot centre"),
-                    ],
-                    outcome: GuardOutcome::Impact {
-                        impact: s("heelstrike"),
-                    },
-                },
-                GuardSpec {
-                    name: s("fall"),
-                    kind: GuardKind::PointHeight { point: s("hip") },
-                    direction: Direction::Falling,
-                    accept: Vec::new(),
-                    outcome: GuardOutcome::Fall {
-                        reason: s("hip reached the ground"),
-                    },
-                },
-            ],
+            guards: vec![heelstrike_guard(), hip_fall_guard()],
         }],
         initial_mode: s("swing"),
         impacts: vec![ImpactSpec {
@@ -1241,9 +1250,6 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
     let lf = sh.length - p.foot_radius;
     let wf = p.foot_offset;
     let stop = p.knee_stop;
-    fn s(v: &str) -> String {
-        v.to_owned()
-    }
     let body = |name: &str,
                 parent: Option<&str>,
                 joint: Option<JointSpec>,
@@ -1301,7 +1307,6 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
     let point = PointSpec::new;
     let contact =
         |name: &str, body: &str, centre: &str| ContactSpec::new(name, body, centre, p.foot_radius);
-    let ahead = Ahead::new;
     let stance_knee = HeldJoint {
         joint: s("stance thigh"),
         angle: -stop,
@@ -1310,29 +1315,8 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
         joint: s("swing shank"),
         angle: stop,
     };
-    let heelstrike = GuardSpec {
-        name: s("heelstrike"),
-        kind: GuardKind::ContactHeight {
-            contact: s("swing foot"),
-        },
-        direction: Direction::Falling,
-        accept: vec![
-            ahead("swing foot centre", "hip"),
-            ahead("hip", "stance foot centre"),
-        ],
-        outcome: GuardOutcome::Impact {
-            impact: s("heelstrike"),
-        },
-    };
-    let fall = GuardSpec {
-        name: s("fall"),
-        kind: GuardKind::PointHeight { point: s("hip") },
-        direction: Direction::Falling,
-        accept: Vec::new(),
-        outcome: GuardOutcome::Fall {
-            reason: s("hip reached the ground"),
-        },
-    };
+    let heelstrike = heelstrike_guard();
+    let fall = hip_fall_guard();
     let both = vec![stance_knee.clone(), swing_knee.clone()];
     let (modes, initial) = if p.lock_knees {
         (
@@ -1391,8 +1375,8 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
                             },
                             direction: Direction::Falling,
                             accept: vec![
-                                ahead("hip", "stance foot centre"),
-                                ahead("swing foot centre", "stance foot centre"),
+                                Ahead::new("hip", "stance foot centre"),
+                                Ahead::new("swing foot centre", "stance foot centre"),
                             ],
                             outcome: GuardOutcome::Fall {
                                 reason: s("heelstrike before kneestrike (the knee never locked)"),

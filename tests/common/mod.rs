@@ -85,3 +85,21 @@ pub fn straight_walkers() -> Vec<(&'static str, PlanarParams, [f64; 3])> {
         ("hip mass 0", massless_hip, [0.154177, -1.109720, -0.870088]),
     ]
 }
+
+/// Worst absolute difference, printed for the report.
+pub fn worst(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+pub fn check(what: &str, a: &[f64], b: &[f64], tol: f64) {
+    let d = worst(a, b);
+    println!("{what}: worst difference {d:.3e}");
+    assert!(
+        d <= tol,
+        "{what}: {a:?} vs {b:?} (difference {d:e} > {tol:e})"
+    );
+}
