@@ -38,13 +38,16 @@
 //! error (e.g. `bodies[1].parent`, `modes[0].guards[1].kind.point`); it never
 //! panics. [`crate::models::described::DescribedWalker`] runs it.
 
+use serde::{Deserialize, Serialize};
+
 use crate::error::CoreError;
 use crate::hybrid::{Direction, MAX_DIM};
 use crate::multibody::C3;
 use crate::multibody::tree::{MAX_BODIES, MAX_COORDS};
 
 /// A point mass rigidly attached to a body.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PointMass {
     pub mass: f64,
     /// Position in the body frame.
@@ -52,34 +55,43 @@ pub struct PointMass {
 }
 
 /// A planar revolute joint to the parent (axis: the plane's normal).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct JointSpec {
     /// Joint point in the parent frame.
     pub origin: C3,
     /// Torsional spring and damper on the joint angle (torque -k s - c s').
+    #[serde(default)]
     pub stiffness: f64,
+    #[serde(default)]
     pub damping: f64,
 }
 
 /// A rigid body. Local coordinates are (forward, 0, up along the body).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct BodySpec {
     pub name: String,
     /// None for the root (the first body), else a body listed before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub parent: Option<String>,
     /// The joint to the parent (None for the root).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub joint: Option<JointSpec>,
     pub mass: f64,
     /// Radius of gyration about the centre of mass.
+    #[serde(default)]
     pub gyration: f64,
     /// Centre of mass in the body frame.
     pub com: C3,
     /// Point masses lumped into the body (a hip mass).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub point_masses: Vec<PointMass>,
 }
 
 /// A named point fixed on a body.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PointSpec {
     pub name: String,
     pub body: String,
@@ -98,11 +110,13 @@ impl PointSpec {
 
 /// A rolling arc: a planar round foot of radius `radius` (0: a point foot)
 /// centred at the named point `centre`, fixed on `body`.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ContactSpec {
     pub name: String,
     pub body: String,
     pub centre: String,
+    #[serde(default)]
     pub radius: f64,
 }
 
@@ -118,7 +132,8 @@ impl ContactSpec {
 }
 
 /// A joint held at a fixed angle in a mode (a knee at its stop).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct HeldJoint {
     /// The body whose joint to its parent is held.
     pub joint: String,
@@ -126,7 +141,8 @@ pub struct HeldJoint {
 }
 
 /// What a guard measures (its zero is the event).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum GuardKind {
     /// Height of a contact's lowest point above the slope (heelstrike).
     ContactHeight { contact: String },
@@ -145,7 +161,8 @@ pub enum GuardKind {
 
 /// An acceptance condition: `point` is ahead of `of` along the slope
 /// (downhill). Points are named points; a contact's centre is one.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Ahead {
     pub point: String,
     pub of: String,
@@ -162,7 +179,8 @@ impl Ahead {
 }
 
 /// What an accepted event does.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum GuardOutcome {
     /// Apply the named impact: the stride ends on the section.
     Impact { impact: String },
@@ -171,11 +189,16 @@ pub enum GuardOutcome {
     /// The step goes on in `mode`; if `lock` names a joint, it first locks
     /// plastically at its current angle (kneestrike: its relative rate stops,
     /// the joint's impulse the only one; `mode` must hold it).
-    Continue { mode: String, lock: Option<String> },
+    Continue {
+        mode: String,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        lock: Option<String>,
+    },
 }
 
 /// A guard of a mode.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GuardSpec {
     /// The event's name (reported in a stride's events).
     pub name: String,
@@ -183,6 +206,7 @@ pub struct GuardSpec {
     pub direction: Direction,
     /// All must hold at a root for it to count (else it is ignored, e.g. the
     /// swing foot scuffing near mid-stance).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub accept: Vec<Ahead>,
     pub outcome: GuardOutcome,
 }
@@ -192,13 +216,15 @@ pub struct GuardSpec {
 /// already past its zero at the start (at or below zero for a falling
 /// guard, at or above for a rising one) and accepted: in that mode (the
 /// knee already unlocking).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ModeSpec {
     pub name: String,
     /// Joints held in this mode: each joint's relative angle (the body's
     /// angle minus its parent's) stays at `angle` through the coordinate
     /// map; the state still keeps every angle and rate (a held body's rate
     /// is its parent's). The root has no joint and cannot be held.
+    #[serde(default)]
     pub held: Vec<HeldJoint>,
     pub guards: Vec<GuardSpec>,
 }
@@ -207,16 +233,20 @@ pub struct ModeSpec {
 /// becomes the new stance pivot; the old stance contact leaves. Whatever the
 /// impact leaves free keeps its momentum (the whole walker's angular
 /// momentum about the new contact). Then, if `swap_legs`, the leg swap.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ImpactSpec {
     pub name: String,
     pub contact: String,
+    #[serde(default = "yes")]
     pub swap_legs: bool,
     /// Joints (by body) held through the impact: their relative rate stays
     /// zero (a kneed walker's heelstrike holds both knees).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub held: Vec<String>,
     /// A held joint released when holding it would take an impulse of the
     /// releasing sign (the thesis's rule for the new swing knee).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub release: Option<Release>,
 }
 
@@ -224,7 +254,8 @@ pub struct ImpactSpec {
 /// impulse holding it (the torque impulse on the child body, from the KKT
 /// solve with it held) has the sign `sign`: then its subtree keeps its
 /// angular momentum about the joint.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Release {
     pub joint: String,
     pub sign: f64,
@@ -232,16 +263,19 @@ pub struct Release {
 
 /// One entry of the leg swap: the new coordinate is `sign` times the old
 /// coordinate of body `from` (angles and rates alike).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SwapEntry {
     pub from: String,
+    #[serde(default = "one")]
     pub sign: f64,
 }
 
 /// The Poincare section: `contact` on the ground (with the stance contact)
 /// determines the angle of body `removes`, which the section's independent
 /// coordinates leave out.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SectionSpec {
     pub contact: String,
     pub removes: String,
@@ -251,17 +285,21 @@ pub struct SectionSpec {
     /// locks plastically at once; turning away, the stride starts in the
     /// mode the initial mode's unlocking guard leads to. The stop's side is
     /// read off that mode's guard of the joint at its stop, whose lock it uses.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub free_rates: Vec<String>,
 }
 
 /// A passive walker as data (see the module doc).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Description {
     pub name: String,
     pub slope: f64,
+    #[serde(default = "one")]
     pub gravity: f64,
     /// Length scale: a stride without heelstrike within
     /// 12 pi sqrt(leg_length / gravity) is a fall.
+    #[serde(default = "one")]
     pub leg_length: f64,
     pub bodies: Vec<BodySpec>,
     pub points: Vec<PointSpec>,
@@ -271,6 +309,7 @@ pub struct Description {
     pub modes: Vec<ModeSpec>,
     /// The mode a stride starts in.
     pub initial_mode: String,
+    #[serde(default)]
     pub impacts: Vec<ImpactSpec>,
     /// The leg swap: one entry per coordinate (body order).
     pub swap: Vec<SwapEntry>,
@@ -292,6 +331,28 @@ pub const MAX_DESCRIBED_BODIES: usize = {
         by_tree
     }
 };
+
+fn yes() -> bool {
+    true
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// The field path of a serde error (`bodies[1].joint`), or "description".
+fn serde_error(path: &serde_path_to_error::Path, e: &serde_json::Error) -> CoreError {
+    let field = match path.to_string() {
+        p if p.is_empty() || p == "." || p == "?" => "description".to_string(),
+        p => p,
+    };
+    let msg = e.to_string();
+    let msg = match msg.rsplit_once(" at line ") {
+        Some((m, _)) => m.to_string(),
+        None => msg,
+    };
+    CoreError::invalid(field, msg)
+}
 
 /// Indices of a description's names, resolved by [`Description::validate`].
 #[derive(Clone, Debug, PartialEq)]
@@ -336,6 +397,12 @@ fn unique<'a>(
                 "must not be empty",
             ));
         }
+        if n.contains(['.', '[', ']']) {
+            return Err(CoreError::invalid(
+                format!("{field}[{i}].name"),
+                format!("{n:?} must not contain '.', '[' or ']' (parameter paths use them)"),
+            ));
+        }
         if seen.contains(&n) {
             return Err(CoreError::invalid(
                 format!("{field}[{i}].name"),
@@ -359,6 +426,26 @@ impl Description {
     /// Number of coordinates (one absolute angle per body).
     pub fn ncoords(&self) -> usize {
         self.bodies.len()
+    }
+
+    /// A description from JSON (the layout of a TOML walker file), checked
+    /// by [`Description::validate`]. A missing, unknown or mistyped field is
+    /// an error naming it (`bodies[1]: missing field `mass``).
+    pub fn from_json(text: &str) -> Result<Self, CoreError> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        let d: Description = serde_path_to_error::deserialize(&mut de)
+            .map_err(|e| serde_error(e.path(), e.inner()))?;
+        de.end()
+            .map_err(|e| CoreError::invalid("description", e.to_string()))?;
+        d.validate()?;
+        Ok(d)
+    }
+
+    /// This description as JSON (every default written out, `None` left out);
+    /// [`Description::from_json`] reads it back exactly (floats round-trip).
+    pub fn to_json(&self) -> String {
+        // plain data of strings, finite floats, vectors and options: cannot fail
+        serde_json::to_string(self).unwrap_or_else(|e| unreachable!("description to JSON: {e}"))
     }
 
     /// Check the description and resolve its names to indices. The error

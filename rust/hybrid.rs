@@ -18,7 +18,8 @@ mod walk;
 pub use walk::{Walk, simulate, strides};
 
 /// Which zero crossings of a guard count.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Direction {
     /// From negative to positive.
     Rising,

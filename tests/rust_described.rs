@@ -255,8 +255,8 @@ fn angular_momentum_about_the_new_contact_is_conserved_through_the_impact() {
             d.reset(MODE, HEELSTRIKE, &x, &mut xp);
             // before: about the swing foot's contact point; after (legs
             // swapped, the frame rolled on): about the stance contact point
-            let before = d.angular_momentum(&x, d.contact_point(&x, "swing foot").unwrap());
-            let after = d.angular_momentum(&xp, d.contact_point(&xp, "stance foot").unwrap());
+            let before = d.angular_momentum(&x, d.contact_point(&x, "swing_foot").unwrap());
+            let after = d.angular_momentum(&xp, d.contact_point(&xp, "stance_foot").unwrap());
             let diff = (before - after).abs();
             println!("{name}: angular momentum {before:.6} -> {after:.6}, difference {diff:.3e}");
             assert!(diff < 1e-12 * before.abs().max(1.0), "{name}");
@@ -290,7 +290,7 @@ fn a_bad_description_names_the_field() {
     d.contacts[1].centre = "hip".into();
     expect(d, "contacts[1].centre");
     let mut d = good.clone();
-    d.stance = "swing foot".into();
+    d.stance = "swing_foot".into();
     expect(d, "stance");
     let mut d = good.clone();
     d.modes[0].guards[1].kind = GuardKind::PointHeight {
@@ -301,24 +301,24 @@ fn a_bad_description_names_the_field() {
     d.modes[0].guards[0].accept[1].of = "toe".into();
     expect(d, "modes[0].guards[0].accept[1].of");
     let mut d = good.clone();
-    d.impacts[0].contact = "stance foot".into();
+    d.impacts[0].contact = "stance_foot".into();
     expect(d, "impacts[0].contact");
     let mut d = good.clone();
-    d.swap[1].from = "swing leg".into();
+    d.swap[1].from = "swing_leg".into();
     expect(d, "swap[1].from");
     let mut d = good.clone();
     d.swap[0].sign = 0.5;
     expect(d, "swap[0].sign");
     let mut d = good.clone();
-    d.section.removes = "stance leg".into();
+    d.section.removes = "stance_leg".into();
     expect(d, "section.removes");
     let mut d = good.clone();
-    d.section.contact = "stance foot".into();
+    d.section.contact = "stance_foot".into();
     expect(d, "section.contact");
     let mut d = good.clone();
     d.contacts.push(_core::description::ContactSpec {
         name: "heel".into(),
-        body: "stance leg".into(),
+        body: "stance_leg".into(),
         centre: "hip".into(),
         radius: 0.0,
     });
@@ -326,7 +326,7 @@ fn a_bad_description_names_the_field() {
     let heel = d.clone();
     expect(d, "section.removes");
     let mut d = heel;
-    d.section.contact = "swing foot".into();
+    d.section.contact = "swing_foot".into();
     d.impacts[0].contact = "heel".into();
     expect(d, "impacts[0].contact");
     let mut d = good.clone();
@@ -340,13 +340,13 @@ fn a_bad_description_names_the_field() {
     expect(d, "slope");
     let mut d = good.clone();
     d.modes[0].held.push(_core::description::HeldJoint {
-        joint: "stance leg".into(),
+        joint: "stance_leg".into(),
         angle: 0.0,
     });
     expect(d, "modes[0].held[0].joint");
     let mut d = good.clone();
     d.modes[0].held.push(_core::description::HeldJoint {
-        joint: "swing leg".into(),
+        joint: "swing_leg".into(),
         angle: 0.0,
     });
     expect(d, "section.removes");
@@ -395,7 +395,7 @@ fn beyond_planar(arms: bool) -> DescribedWalker {
         };
     d.bodies.push(body(
         "torso",
-        "stance leg",
+        "stance_leg",
         hip,
         40.0,
         3.0,
@@ -491,8 +491,8 @@ fn walkers_beyond_the_planar_walker_run_from_their_description() {
         common::fd_check(|s, o| w.reset(MODE, HEELSTRIKE, s, o), &j, &xs, n, 1e-6);
         let mut xp = vec![0.0; n];
         w.reset(MODE, HEELSTRIKE, &xs, &mut xp);
-        let before = w.angular_momentum(&xs, w.contact_point(&xs, "swing foot").unwrap());
-        let after = w.angular_momentum(&xp, w.contact_point(&xp, "stance foot").unwrap());
+        let before = w.angular_momentum(&xs, w.contact_point(&xs, "swing_foot").unwrap());
+        let after = w.angular_momentum(&xp, w.contact_point(&xp, "stance_foot").unwrap());
         println!("arms {arms}: angular momentum through the impact {before} -> {after}");
         assert!((before - after).abs() < 1e-12 * before.abs().max(1.0));
         // energy: dE/dt = 0 along the vector field (springs, no dampers)

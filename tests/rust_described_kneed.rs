@@ -94,12 +94,12 @@ fn pair(p: &PlanarParams) -> (PlanarWalker, DescribedWalker) {
 /// (planar mode, described mode name) pairs of a walker.
 fn modes(p: &PlanarParams) -> Vec<(usize, &'static str)> {
     if p.lock_knees {
-        vec![(LOCKED, "knees locked")]
+        vec![(LOCKED, "knees_locked")]
     } else {
         vec![
-            (LOCKED_PRE, "knee locked"),
-            (FREE, "knee free"),
-            (LOCKED, "knee relocked"),
+            (LOCKED_PRE, "knee_locked"),
+            (FREE, "knee_free"),
+            (LOCKED, "knee_relocked"),
         ]
     }
 }
@@ -287,9 +287,9 @@ fn the_initial_mode_agrees() {
             let b = d.initial_mode(&embed(&x, p.knee_stop));
             let name = &d.description().modes[b].name;
             let expect = if a == LOCKED_PRE {
-                "knee locked"
+                "knee_locked"
             } else {
-                "knee free"
+                "knee_free"
             };
             assert_eq!(name, expect);
             seen[usize::from(a == FREE)] = true;
@@ -541,12 +541,12 @@ fn energy_is_conserved_during_each_swing_phase() {
 fn angular_momenta_are_conserved_through_kneestrike_and_heelstrike() {
     for (name, p, _) in walkers() {
         let (_, d) = pair(&p);
-        let swing = ["swing thigh", "swing shank"];
+        let swing = ["swing_thigh", "swing_shank"];
         if !p.lock_knees {
             // kneestrike: the knee's impulse is internal to the swing leg and
             // the hip is free, so the swing leg's momentum about the hip is
             // conserved, and the whole walker's about the stance contact
-            let m = d.mode_index("knee free").unwrap();
+            let m = d.mode_index("knee_free").unwrap();
             let id = d
                 .guards(m)
                 .iter()
@@ -558,7 +558,7 @@ fn angular_momenta_are_conserved_through_kneestrike_and_heelstrike() {
                 let mut xp = [0.0; 8];
                 d.reset(m, id, &x, &mut xp);
                 let hip = d.point(&x, "hip").unwrap();
-                let c = d.contact_point(&x, "stance foot").unwrap();
+                let c = d.contact_point(&x, "stance_foot").unwrap();
                 let (a0, a1) = (
                     d.angular_momentum_of(&x, hip, &swing).unwrap(),
                     d.angular_momentum_of(&xp, hip, &swing).unwrap(),
@@ -586,8 +586,8 @@ fn angular_momenta_are_conserved_through_kneestrike_and_heelstrike() {
             x[3] = x[2] + p.knee_stop;
             let mut xp = [0.0; 8];
             d.reset(m, 0, &x, &mut xp);
-            let before = d.angular_momentum(&x, d.contact_point(&x, "swing foot").unwrap());
-            let after = d.angular_momentum(&xp, d.contact_point(&xp, "stance foot").unwrap());
+            let before = d.angular_momentum(&x, d.contact_point(&x, "swing_foot").unwrap());
+            let after = d.angular_momentum(&xp, d.contact_point(&xp, "stance_foot").unwrap());
             let diff = (before - after).abs();
             println!("{name}: heelstrike, angular momentum about the new contact {diff:.3e}");
             assert!(diff < 1e-12 * before.abs().max(1.0), "{name}");
@@ -604,74 +604,74 @@ fn a_bad_kneed_description_names_the_field() {
         assert!(e.starts_with(&format!("{field}:")), "{field}: got {e}");
     };
     let mut d = good.clone();
-    d.modes[0].held[1].joint = "stance shank".into();
+    d.modes[0].held[1].joint = "stance_shank".into();
     expect(d, "modes[0].held[1].joint");
     let mut d = good.clone();
-    d.modes[0].held[1].joint = "stance thigh".into();
+    d.modes[0].held[1].joint = "stance_thigh".into();
     expect(d, "modes[0].held[1].joint");
     let mut d = good.clone();
     d.modes[0].held[0].angle = f64::NAN;
     expect(d, "modes[0].held[0].angle");
     let mut d = good.clone();
     d.modes[0].guards[2].kind = GuardKind::HoldingTorque {
-        joint: "swing thigh".into(),
+        joint: "swing_thigh".into(),
         sign: -1.0,
     };
     expect(d, "modes[0].guards[2].kind.joint");
     let mut d = good.clone();
     d.modes[0].guards[2].kind = GuardKind::HoldingTorque {
-        joint: "swing shank".into(),
+        joint: "swing_shank".into(),
         sign: 2.0,
     };
     expect(d, "modes[0].guards[2].kind.sign");
     let mut d = good.clone();
     d.modes[1].guards[0].kind = GuardKind::JointAtStop {
-        joint: "stance thigh".into(),
+        joint: "stance_thigh".into(),
         stop: 0.0,
     };
     expect(d, "modes[1].guards[0].kind.joint");
     let mut d = good.clone();
     d.modes[1].guards[0].kind = GuardKind::JointAtStop {
-        joint: "swing shank".into(),
+        joint: "swing_shank".into(),
         stop: f64::INFINITY,
     };
     expect(d, "modes[1].guards[0].kind.stop");
     let mut d = good.clone();
     d.modes[1].guards[0].outcome = GuardOutcome::Continue {
         mode: "double support".into(),
-        lock: Some("swing shank".into()),
+        lock: Some("swing_shank".into()),
     };
     expect(d, "modes[1].guards[0].outcome.mode");
     let mut d = good.clone();
     d.modes[1].guards[0].outcome = GuardOutcome::Continue {
-        mode: "knee relocked".into(),
-        lock: Some("stance thigh".into()),
+        mode: "knee_relocked".into(),
+        lock: Some("stance_thigh".into()),
     };
     expect(d, "modes[1].guards[0].outcome.lock");
     let mut d = good.clone();
     d.modes[1].guards[0].outcome = GuardOutcome::Continue {
-        mode: "knee relocked".into(),
+        mode: "knee_relocked".into(),
         lock: Some("hip".into()),
     };
     expect(d, "modes[1].guards[0].outcome.lock");
     let mut d = good.clone();
     d.modes[1].guards[0].outcome = GuardOutcome::Continue {
-        mode: "knee relocked".into(),
+        mode: "knee_relocked".into(),
         lock: None,
     };
     expect(d, "modes[1].guards[0].outcome.mode");
     let mut d = good.clone();
     d.modes[0].guards[2].outcome = GuardOutcome::Continue {
-        mode: "knee locked".into(),
+        mode: "knee_locked".into(),
         lock: None,
     };
     expect(d, "modes[0].guards[2].outcome.mode");
     let mut d = good.clone();
-    d.impacts[0].held.push("stance shank".into());
+    d.impacts[0].held.push("stance_shank".into());
     expect(d, "impacts[0].held[2]");
     let mut d = good.clone();
     d.modes[0].held.push(HeldJoint {
-        joint: "swing thigh".into(),
+        joint: "swing_thigh".into(),
         angle: 0.0,
     });
     expect(d, "section.removes");
@@ -695,13 +695,13 @@ fn a_bad_kneed_description_names_the_field() {
     .unwrap();
     assert!(DescribedWalker::new(rel.clone()).is_ok());
     let mut d = rel.clone();
-    d.impacts[0].release.as_mut().unwrap().joint = "swing thigh".into();
+    d.impacts[0].release.as_mut().unwrap().joint = "swing_thigh".into();
     expect(d, "impacts[0].release.joint");
     let mut d = rel.clone();
     d.impacts[0].release.as_mut().unwrap().sign = 0.0;
     expect(d, "impacts[0].release.sign");
     let mut d = rel.clone();
-    d.section.free_rates[0] = "swing thigh".into();
+    d.section.free_rates[0] = "swing_thigh".into();
     expect(d, "section.free_rates[0]");
     let mut d = rel.clone();
     d.modes[1].guards.remove(0);
@@ -822,7 +822,7 @@ fn released_walkers_agree() {
         assert_eq!(rep.swing_knee_impulse, 0.0, "{name}: released");
         // the heelstrike map and its Jacobian there and at nearby states,
         // and the shank's momentum about its free knee through it
-        let m = d.mode_index("knee relocked").unwrap();
+        let m = d.mode_index("knee_relocked").unwrap();
         let xi = w_internal(before, p.knee_stop);
         for s in [1.0, 0.9, 1.1] {
             let mut x = xi;
@@ -849,10 +849,10 @@ fn released_walkers_agree() {
                 &jb,
                 1e-12,
             );
-            let k0 = d.point(&xd, "stance knee").unwrap();
-            let h0 = d.angular_momentum_of(&xd, k0, &["stance shank"]).unwrap();
-            let k1 = d.point(&ob, "swing knee").unwrap();
-            let h1 = d.angular_momentum_of(&ob, k1, &["swing shank"]).unwrap();
+            let k0 = d.point(&xd, "stance_knee").unwrap();
+            let h0 = d.angular_momentum_of(&xd, k0, &["stance_shank"]).unwrap();
+            let k1 = d.point(&ob, "swing_knee").unwrap();
+            let h1 = d.angular_momentum_of(&ob, k1, &["swing_shank"]).unwrap();
             println!(
                 "{name}: released shank about its knee {h0:.6} -> {h1:.6}, difference {:.3e}",
                 (h0 - h1).abs()
@@ -877,7 +877,7 @@ fn released_walkers_agree() {
             check(&format!("{name}: enter jacobian"), &ja, &jb, 1e-12);
             let ma = w.initial_mode(&ea);
             let mb = d.initial_mode(&eb);
-            let names = ["knee locked", "knee free", "knee relocked"];
+            let names = ["knee_locked", "knee_free", "knee_relocked"];
             assert_eq!(names[ma], d.description().modes[mb].name, "{name}");
         }
     }
@@ -935,10 +935,10 @@ fn rewired_kneed_descriptions_never_panic() {
     // body (and a missing one): an error naming a field, or a walker whose
     // every part runs (NaN allowed, no panic)
     let bodies = [
-        "stance shank",
-        "stance thigh",
-        "swing thigh",
-        "swing shank",
+        "stance_shank",
+        "stance_thigh",
+        "swing_thigh",
+        "swing_shank",
         "pelvis",
     ];
     let mut built = 0;

@@ -20,6 +20,7 @@ from .chaos import (
 )
 from .continuation import BifurcationPoint, Branch, continuation
 from .control import ControlledWalk, Controller, stabilize
+from .described import DescribedWalker
 from .gait import Gait, GaitNotFound, find_gait
 from .io import load
 from .modelfile import load_model
@@ -91,6 +92,7 @@ __all__ = [
     "Strides",
     "Trajectory",
     "Walker2D",
+    "DescribedWalker",
     "combine_segments",
     "find_gait",
     "load",

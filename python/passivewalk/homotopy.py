@@ -25,6 +25,7 @@ why (``.where``).
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import functools
 import math
@@ -36,6 +37,7 @@ import numpy as np
 
 from . import asymptotics
 from ._validate import FloatArray
+from .described import DescribedWalker, parameters, with_parameter
 from .fixedpoint import GaitNotFound, NewtonResult, StrideMapZ, newton
 from .models import Model, RimlessWheel, Simplest
 
@@ -342,6 +344,141 @@ def simplest_route(model: Simplest, family: str) -> tuple[Model, FloatArray, lis
 
 Route = tuple[Model, FloatArray, list[Stretch]]
 
+#: a described walker's numeric fields by kind (the end of their dotted path)
+DESCRIBED_GROUPS = {
+    "feet": (".radius",),
+    "masses": (".mass", ".gyration", ".stiffness", ".damping"),
+    "slope": ("slope",),
+}
+
+
+def _in_group(path: str, groups: tuple[str, ...]) -> bool:
+    return any(path == e or path.endswith(e) for g in groups for e in DESCRIBED_GROUPS[g])
+
+
+def _described_stretch(
+    name: str, a: dict[str, Any], b: dict[str, Any], groups: tuple[str, ...], source: Model
+) -> tuple[Stretch, dict[str, Any]]:
+    """The stretch from description ``a`` to ``a`` with the fields of
+    ``groups`` taken from ``b``, and the description it ends on."""
+    pa, pb = parameters(a), parameters(b)
+    changed = [k for k in pa if _in_group(k, groups) and pa[k] != pb[k]]
+
+    def at(t: float) -> Model:
+        d = a
+        for k in changed:
+            d = with_parameter(d, k, pb[k] if t >= 1.0 else (1.0 - t) * pa[k] + t * pb[k])
+        return DescribedWalker(d, source=getattr(source, "source", ""))
+
+    end = a
+    for k in changed:
+        end = with_parameter(end, k, pb[k])
+    return Stretch(name, at, tuple(changed)), end
+
+
+def locked_description(d: dict[str, Any]) -> dict[str, Any]:
+    """``d`` staying in its initial mode all stride: the initial mode's
+    changes of mode without impact (a knee unlocking) dropped, the section's
+    free rates and the impacts' releases with them (the knees locked)."""
+    out = copy.deepcopy(d)
+    for m in out["modes"]:
+        if m["name"] == out["initial_mode"]:
+            m["guards"] = [
+                g
+                for g in m["guards"]
+                if not (g["outcome"]["type"] == "continue" and "lock" not in g["outcome"])
+            ]
+    out["section"].pop("free_rates", None)
+    for imp in out["impacts"]:
+        imp.pop("release", None)
+    return out
+
+
+#: the described walkers' routes: groups changed one after another
+DESCRIBED_ORDERS: tuple[tuple[tuple[str, ...], ...], ...] = (
+    (("feet", "masses"), ("slope",)),
+    (("feet", "masses", "slope"),),
+    (("masses",), ("feet",), ("slope",)),
+)
+
+
+def described_route(
+    model: DescribedWalker, family: str, order: tuple[tuple[str, ...], ...] = DESCRIBED_ORDERS[0]
+) -> Route:
+    """(start walker, its gait, the stretches) to the described walker
+    ``model``: from the same geometry with nearly all the mass at the hip
+    (a point mass where the swing leg hangs; every body START_FOOT_RATIO of
+    it), point feet, no springs or dampers, slope START_SLOPE and the joints
+    held in the initial mode locked all stride, whose gait the simplest
+    walker's formulas give; then the groups of ``order``; then the joints
+    freed."""
+    d = model.description
+    target = copy.deepcopy(d)
+    bodies = {b["name"]: b for b in target["bodies"]}
+    points = {p["name"]: p for p in target["points"]}
+    # where the start's masses sit: the hip, and each contact's centre (the
+    # feet); massless in the target, so that it is the same walker
+    body = bodies[d["section"]["removes"]]
+    sites = [(body["parent"], list(body["joint"]["origin"]))]
+    sites += [(c["body"], list(points[c["centre"]]["local"])) for c in target["contacts"]]
+    slots = []  # (body, index of the added point mass)
+    for name, at in sites:
+        pms = bodies[name].setdefault("point_masses", [])
+        pms.append({"mass": 0.0, "at": at})
+        slots.append((name, len(pms) - 1))
+    locked = locked_description(target)
+    mass = model.total_mass()
+    hip = mass * (1.0 - START_FOOT_RATIO) / (1.0 + (len(sites) - 1) * START_FOOT_RATIO)
+    start = copy.deepcopy(locked)
+    start["slope"] = START_SLOPE
+    for c in start["contacts"]:
+        c["radius"] = 0.0
+    for b in start["bodies"]:
+        # light, but with their inertia's shape: a body free to turn keeps
+        # a mass matrix that can be inverted
+        b["mass"] *= START_FOOT_RATIO
+        if b["name"] == d["section"]["removes"]:
+            # the hip's spring and damper (others hold up what they carry)
+            b["joint"]["stiffness"] = b["joint"]["damping"] = 0.0
+        for pm in b.get("point_masses", []):
+            pm["mass"] *= START_FOOT_RATIO
+    start_bodies = {b["name"]: b for b in start["bodies"]}
+    for k, (name, j) in enumerate(slots):
+        start_bodies[name]["point_masses"][j]["mass"] = hip if k == 0 else START_FOOT_RATIO * hip
+    w0 = DescribedWalker(start)
+    z0 = _settled(w0, w0.guess(family))
+    stretches = []
+    here = start
+    for groups in order:
+        s, here = _described_stretch(
+            "the walker's " + ", ".join(groups), here, locked, groups, model
+        )
+        if s.changes:
+            stretches.append(s)
+    if locked != target:
+        full = DescribedWalker(target, source=model.source)
+        lifted = functools.partial(_relift, DescribedWalker(locked), full)
+        stretches.append(
+            Stretch("freeing the joints", lambda t: full, ("lock_knees",), lift=lifted)
+        )
+    return w0, z0, stretches
+
+
+def _settled(model: Model, x: FloatArray, strides: int = 10) -> FloatArray:
+    """Section coordinates after letting ``model`` walk up to ``strides``
+    steps from ``x`` (towards a stable gait; the last state that walked)."""
+    for _ in range(strides):
+        step = model.stride(x)
+        if step.status != "ok":
+            break
+        x = step.state
+    return model.project(x)
+
+
+def _relift(a: Model, b: Model, z: FloatArray) -> FloatArray:
+    """Section coordinates of walker ``a`` as ``b``'s (the same state)."""
+    return b.project(a.lift(z))
+
 
 def routes(model: Model, family: str) -> list[Callable[[], Route]]:
     """The routes to ``model``'s gait, in the order they are tried."""
@@ -367,6 +504,8 @@ def routes(model: Model, family: str) -> list[Callable[[], Route]]:
             functools.partial(walker3d_route, model, family, o, planar_state)
             for o in WALKER3D_ORDERS
         ]
+    if isinstance(model, DescribedWalker):
+        return [functools.partial(described_route, model, family, o) for o in DESCRIBED_ORDERS]
     if hasattr(model, "kneed") and "thigh" in model.params:
         return [functools.partial(planar_route, model, family, o) for o in PLANAR_ORDERS]
     raise ValueError(f"model: no homotopy route to a {type(model).__name__}")

@@ -91,6 +91,64 @@ _SEGMENT_NOTES = {
 }
 _TOP_KEYS = {"kind", "units", "source", "params", "gait"}
 
+#: the comment written beside a described walker's fields
+_DESCRIPTION_NOTES = {
+    "slope": "rad",
+    "gravity": "{gravity}",
+    "leg_length": "{length}, the length scale (a stride's time limit)",
+    "mass": "{mass}",
+    "gyration": "{length}, radius of gyration about the centre of mass",
+    "com": "{length}, body frame (forward, 0, up)",
+    "local": "{length}, body frame (forward, 0, up)",
+    "radius": "{length}",
+    "joint": "origin in the parent's frame ({length}); spring {torque}/rad, damper {torque} {time}/rad",
+}
+#: lists of tables written as [[...]] (others inline)
+_TABLE_LISTS = {"bodies", "points", "contacts", "modes", "guards", "impacts"}
+
+
+def _inline(x: Any) -> str:
+    """A value as TOML, dictionaries as inline tables."""
+    if isinstance(x, dict):
+        return "{" + ", ".join(f"{_key(k)} = {_inline(val)}" for k, val in x.items()) + "}"
+    if isinstance(x, (list, tuple)):
+        return "[" + ", ".join(_inline(i) for i in x) + "]"
+    return _value(x)
+
+
+def _key(k: str) -> str:
+    return k if k.replace("_", "").isalnum() else json.dumps(k)
+
+
+def _table(lines: list[str], prefix: str, table: dict[str, Any], sub: dict[str, str]) -> None:
+    subtables = []
+    for k, val in table.items():
+        if k in _TABLE_LISTS and isinstance(val, list) and val:
+            subtables.append((k, val))
+            continue
+        text = f"{_key(k)} = {_inline(val)}"
+        note = _DESCRIPTION_NOTES.get(k, "").format(**sub)
+        lines.append(f"{text:<36} # {note}" if note else text)
+    for k, items in subtables:
+        for item in items:
+            lines += ["", f"[[{prefix}{k}]]"]
+            _table(lines, f"{prefix}{k}.", item, sub)
+
+
+def _description_toml(model: Model, d: dict[str, Any], sub: dict[str, str]) -> list[str]:
+    lines = [
+        "# passivewalk walker description (load with passivewalk.load_model)",
+        'kind = "DescribedWalker"',
+        f'units = "{model_units(model)["system"]}"',
+    ]
+    if "source" in d:
+        lines.append(f"source = {_value(d['source'])}")
+    _table(lines, "", d["description"], sub)
+    if "reference_gait" in d:
+        names = ", ".join(model.state_names)
+        lines += ["", "[gait]", _line("guess", d["reference_gait"], f"({names})")]
+    return lines
+
 
 def _value(x: Any) -> str:
     if isinstance(x, bool):
@@ -129,6 +187,8 @@ def to_toml(model: Model) -> str:
         "gravity": "m/s^2" if si else "g (1: nondimensional)",
         "torque": "N m" if si else "M g l",
     }
+    if kind == "DescribedWalker":
+        return "\n".join(_description_toml(model, d, sub)) + "\n"
     notes = _PARAM_NOTES.get(kind, {})
     lines = ["# passivewalk model file (load with passivewalk.load_model)", f'kind = "{kind}"']
     lines.append(f'units = "{u["system"]}"')
@@ -158,6 +218,8 @@ def model_from_toml(text: str, where: str = "model file") -> Model:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"{where}: not valid TOML ({exc})") from None
+    if doc.get("kind") == "DescribedWalker" or ("bodies" in doc and "kind" not in doc):
+        return _described_from_doc(doc, where)
     unknown = set(doc) - _TOP_KEYS
     if unknown:
         raise ValueError(f"{where}: unknown keys {sorted(unknown)}; known: {sorted(_TOP_KEYS)}")
@@ -192,6 +254,31 @@ def model_from_toml(text: str, where: str = "model file") -> Model:
     if declared is not None and declared != model_units(model)["system"]:
         raise ValueError(
             f"{where}: units = {declared!r}, but these parameters are "
+            f"{model_units(model)['system']} (gravity = 1 means nondimensional)"
+        )
+    return model
+
+
+def _described_from_doc(doc: dict[str, Any], where: str) -> Model:
+    """A described walker from a walker file's tables: the description at the
+    top level, besides kind, units, source and [gait]."""
+    description = {k: val for k, val in doc.items() if k not in _TOP_KEYS - {"params"}}
+    gait = doc.get("gait", {})
+    if not isinstance(gait, dict) or set(gait) - {"guess"}:
+        raise ValueError(f"{where}: [gait] takes only guess = [...]")
+    d: dict[str, Any] = {"kind": "DescribedWalker", "description": description}
+    if "guess" in gait:
+        d["reference_gait"] = gait["guess"]
+    if "source" in doc:
+        d["source"] = doc["source"]
+    try:
+        model = model_from_dict(d)
+    except ValueError as exc:
+        raise ValueError(f"{where}: {exc}") from None
+    declared = doc.get("units")
+    if declared is not None and declared != model_units(model)["system"]:
+        raise ValueError(
+            f"{where}: units = {declared!r}, but this description is "
             f"{model_units(model)['system']} (gravity = 1 means nondimensional)"
         )
     return model

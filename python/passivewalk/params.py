@@ -41,7 +41,10 @@ def continuous_params(model: Model) -> list[str]:
 
 
 def param_value(model: Model, param: str) -> float:
-    """The current value of a continuous parameter (``"thigh.mass"`` allowed)."""
+    """The current value of a continuous parameter (``"thigh.mass"`` allowed;
+    a described walker's parameters are its dotted paths themselves)."""
+    if param in model.params:
+        return float(model.params[param])
     part, field = split_path(param)
     if field is not None:
         return float(getattr(model.params[part], field))

@@ -12,6 +12,7 @@ slope normal; independent coordinates ``(q_stance, rate_stance, rate_swing)``.
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -21,6 +22,7 @@ import numpy as np
 from . import _core, _hooks, asymptotics
 from . import _validate as v
 from ._validate import FloatArray
+from .described import DescribedWalker
 from .inertia import combine
 from .models import Model
 from .params import split_path
@@ -196,6 +198,19 @@ class Walker2D(Model):
             hip_damping=hip_damping,
             **kw,
         )
+
+    def describe(self) -> DescribedWalker:
+        """This walker as a description (data): a ``DescribedWalker`` that
+        walks the same gaits, with this walker's reference gait (in its own
+        section layout) and source. A place to start describing a walker of
+        one's own: ``walker.describe().description`` is a plain dict, and
+        ``walker.describe().to_toml()`` its walker file."""
+        d = DescribedWalker(json.loads(self._engine.description()), source=self.source)
+        if self.reference_gait is None:
+            return d
+        x = self.internal_state(self.guess("reference"))
+        full = _described_state(x, self.kneed, self._params["knee_stop"])
+        return DescribedWalker(d.description, d.project(full), self.source)
 
     def replace(self, **changes: Any) -> Walker2D:
         """A copy with parameters changed; segment fields as ``"thigh.mass"`` etc."""
@@ -793,6 +808,15 @@ class Walker2D(Model):
 
     def _time_unit(self) -> float:
         return math.sqrt(self.leg_length / self.gravity())
+
+
+def _described_state(x: FloatArray, kneed: bool, knee_stop: float) -> FloatArray:
+    """A planar walker's internal state as its description's (one absolute
+    angle per body: kneed, stance shank, stance thigh, swing thigh, swing shank)."""
+    if not kneed:
+        return np.asarray(x, dtype=float)
+    q_st, q_sw, q_sh, w_st, w_sw, w_sh = x
+    return np.array([q_st + knee_stop, q_st, q_sw, q_sh, w_st, w_st, w_sw, w_sh])
 
 
 def kneed_foot(

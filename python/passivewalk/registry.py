@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from .described import DescribedWalker
 from .models import Model, RimlessWheel, Simplest
 from .planar import Segment, Walker2D
 from .walker3d import Leg3D, Walker3D
@@ -17,6 +18,7 @@ MODEL_KINDS: dict[str, type[Model]] = {
     "RimlessWheel": RimlessWheel,
     "Walker2D": Walker2D,
     "Walker3D": Walker3D,
+    "DescribedWalker": DescribedWalker,
 }
 
 
@@ -26,6 +28,13 @@ def model_to_dict(model: Model) -> dict[str, Any]:
     kind = type(model).__name__
     if kind not in MODEL_KINDS:
         raise ValueError(f"model: cannot describe a {kind} (known: {sorted(MODEL_KINDS)})")
+    if isinstance(model, DescribedWalker):
+        out: dict[str, Any] = {"kind": kind, "description": model.description}
+        if model.reference_gait is not None:
+            out["reference_gait"] = [float(x) for x in model.reference_gait]
+        if model.source:
+            out["source"] = model.source
+        return out
     params: dict[str, Any] = {}
     for k, val in model.params.items():
         if isinstance(val, Segment):
@@ -75,6 +84,13 @@ def model_from_dict(d: Any) -> Model:
     cls = MODEL_KINDS.get(kind) if isinstance(kind, str) else None
     if cls is None:
         raise ValueError(f"model: unknown kind {kind!r}; known: {sorted(MODEL_KINDS)}")
+    if cls is DescribedWalker:
+        if not isinstance(d.get("description"), dict):
+            raise ValueError("model: a DescribedWalker needs its description (a table)")
+        source = d.get("source", "")
+        if not isinstance(source, str):
+            raise ValueError(f"model: source: must be a string, got {source!r}")
+        return DescribedWalker(d["description"], d.get("reference_gait"), source)
     if not isinstance(d.get("params"), dict):
         raise ValueError(f"model: a {kind} description needs its parameters (params)")
     if "source" in d and not isinstance(d["source"], str):

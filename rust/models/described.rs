@@ -1015,7 +1015,10 @@ impl HybridModel for DescribedWalker {
             if !(h.d[0].is_finite() && h.d[0] != 0.0 && h.v.is_finite()) {
                 break;
             }
-            let step = h.v / h.d[0];
+            // at most a quarter radian a step: near the leg's lowest
+            // position the height is flat, and a full step would leap to
+            // another root (the leg a turn away)
+            let step = (h.v / h.d[0]).clamp(-0.25, 0.25);
             x[r] -= step;
             self.fill_held(x);
             if step.abs() <= 1e-15 * (1.0 + x[r].abs()) {
@@ -1088,12 +1091,12 @@ fn heelstrike_guard() -> GuardSpec {
     GuardSpec {
         name: s("heelstrike"),
         kind: GuardKind::ContactHeight {
-            contact: s("swing foot"),
+            contact: s("swing_foot"),
         },
         direction: Direction::Falling,
         accept: vec![
-            Ahead::new("swing foot centre", "hip"),
-            Ahead::new("hip", "stance foot centre"),
+            Ahead::new("swing_foot_centre", "hip"),
+            Ahead::new("hip", "stance_foot_centre"),
         ],
         outcome: GuardOutcome::Impact {
             impact: s("heelstrike"),
@@ -1148,7 +1151,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
         point_masses: Vec::new(),
     };
     let mut stance = spec(
-        "stance leg",
+        "stance_leg",
         None,
         None,
         [leg.com_offset - wf, 0.0, lf - leg.com],
@@ -1158,8 +1161,8 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
         at: hip,
     });
     let swing = spec(
-        "swing leg",
-        Some("stance leg"),
+        "swing_leg",
+        Some("stance_leg"),
         Some(JointSpec {
             origin: hip,
             stiffness: p.hip_stiffness,
@@ -1171,21 +1174,21 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
     let contact =
         |name: &str, body: &str, centre: &str| ContactSpec::new(name, body, centre, p.foot_radius);
     Ok(Description {
-        name: s("straight-legged planar walker"),
+        name: s("straight_legged"),
         slope: p.slope,
         gravity: p.gravity,
         leg_length: leg.length,
         bodies: vec![stance, swing],
         points: vec![
-            point("stance foot centre", "stance leg", [0.0; 3]),
-            point("hip", "stance leg", hip),
-            point("swing foot centre", "swing leg", [wf, 0.0, -lf]),
+            point("stance_foot_centre", "stance_leg", [0.0; 3]),
+            point("hip", "stance_leg", hip),
+            point("swing_foot_centre", "swing_leg", [wf, 0.0, -lf]),
         ],
         contacts: vec![
-            contact("stance foot", "stance leg", "stance foot centre"),
-            contact("swing foot", "swing leg", "swing foot centre"),
+            contact("stance_foot", "stance_leg", "stance_foot_centre"),
+            contact("swing_foot", "swing_leg", "swing_foot_centre"),
         ],
-        stance: s("stance foot"),
+        stance: s("stance_foot"),
         modes: vec![ModeSpec {
             name: s("swing"),
             held: Vec::new(),
@@ -1194,24 +1197,24 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
         initial_mode: s("swing"),
         impacts: vec![ImpactSpec {
             name: s("heelstrike"),
-            contact: s("swing foot"),
+            contact: s("swing_foot"),
             swap_legs: true,
             held: Vec::new(),
             release: None,
         }],
         swap: vec![
             SwapEntry {
-                from: s("swing leg"),
+                from: s("swing_leg"),
                 sign: 1.0,
             },
             SwapEntry {
-                from: s("stance leg"),
+                from: s("stance_leg"),
                 sign: 1.0,
             },
         ],
         section: SectionSpec {
-            contact: s("swing foot"),
-            removes: s("swing leg"),
+            contact: s("swing_foot"),
+            removes: s("swing_leg"),
             free_rates: Vec::new(),
         },
     })
@@ -1224,12 +1227,12 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
 /// in), the swing thigh at the hip (spring and damper), the swing shank at
 /// the swing knee; round feet of radius R whose centres sit `foot_offset`
 /// ahead of the shank. The stance knee is held at its stop (thigh - shank =
-/// -knee_stop) in every mode. Modes: "knee locked" (the swing knee held at
+/// -knee_stop) in every mode. Modes: "knee_locked" (the swing knee held at
 /// its stop too) until the stop's torque on the swing shank would pull
-/// ("knee unlock", to "knee free"), "knee free" until the swing knee
-/// reaches its stop ("kneestrike": a plastic lock, to "knee relocked"; a
-/// heelstrike first is a fall), "knee relocked" until heelstrike; with
-/// `lock_knees`, one mode "knees locked". Heelstrike holds both knees and
+/// ("knee unlock", to "knee_free"), "knee_free" until the swing knee
+/// reaches its stop ("kneestrike": a plastic lock, to "knee_relocked"; a
+/// heelstrike first is a fall), "knee_relocked" until heelstrike; with
+/// `lock_knees`, one mode "knees_locked". Heelstrike holds both knees and
 /// swaps the legs; on the section both feet touch, which fixes the swing
 /// thigh's angle. With `release_swing_knee` (and knees not locked), the
 /// thesis's rule: heelstrike releases the new swing knee (the old stance
@@ -1269,15 +1272,15 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
         damping: 0.0,
     };
     let stance_shank = body(
-        "stance shank",
+        "stance_shank",
         None,
         None,
         &sh,
         [sh.com_offset - wf, 0.0, lf - sh.com],
     );
     let mut stance_thigh = body(
-        "stance thigh",
-        Some("stance shank"),
+        "stance_thigh",
+        Some("stance_shank"),
         Some(plain([-wf, 0.0, lf])),
         &th,
         [th.com_offset, 0.0, th.length - th.com],
@@ -1287,8 +1290,8 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
         at: [0.0, 0.0, th.length],
     });
     let swing_thigh = body(
-        "swing thigh",
-        Some("stance thigh"),
+        "swing_thigh",
+        Some("stance_thigh"),
         Some(JointSpec {
             origin: [0.0, 0.0, th.length],
             stiffness: p.hip_stiffness,
@@ -1298,8 +1301,8 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
         [th.com_offset, 0.0, -th.com],
     );
     let swing_shank = body(
-        "swing shank",
-        Some("swing thigh"),
+        "swing_shank",
+        Some("swing_thigh"),
         Some(plain([0.0, 0.0, -th.length])),
         &sh,
         [sh.com_offset, 0.0, -sh.com],
@@ -1308,11 +1311,11 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
     let contact =
         |name: &str, body: &str, centre: &str| ContactSpec::new(name, body, centre, p.foot_radius);
     let stance_knee = HeldJoint {
-        joint: s("stance thigh"),
+        joint: s("stance_thigh"),
         angle: -stop,
     };
     let swing_knee = HeldJoint {
-        joint: s("swing shank"),
+        joint: s("swing_shank"),
         angle: stop,
     };
     let heelstrike = heelstrike_guard();
@@ -1321,17 +1324,17 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
     let (modes, initial) = if p.lock_knees {
         (
             vec![ModeSpec {
-                name: s("knees locked"),
+                name: s("knees_locked"),
                 held: both,
                 guards: vec![heelstrike, fall],
             }],
-            "knees locked",
+            "knees_locked",
         )
     } else {
         (
             vec![
                 ModeSpec {
-                    name: s("knee locked"),
+                    name: s("knee_locked"),
                     held: both.clone(),
                     guards: vec![
                         heelstrike.clone(),
@@ -1339,44 +1342,44 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
                         GuardSpec {
                             name: s("knee unlock"),
                             kind: GuardKind::HoldingTorque {
-                                joint: s("swing shank"),
+                                joint: s("swing_shank"),
                                 sign: -1.0,
                             },
                             direction: Direction::Falling,
                             accept: Vec::new(),
                             outcome: GuardOutcome::Continue {
-                                mode: s("knee free"),
+                                mode: s("knee_free"),
                                 lock: None,
                             },
                         },
                     ],
                 },
                 ModeSpec {
-                    name: s("knee free"),
+                    name: s("knee_free"),
                     held: vec![stance_knee],
                     guards: vec![
                         GuardSpec {
                             name: s("kneestrike"),
                             kind: GuardKind::JointAtStop {
-                                joint: s("swing shank"),
+                                joint: s("swing_shank"),
                                 stop,
                             },
                             direction: Direction::Rising,
                             accept: Vec::new(),
                             outcome: GuardOutcome::Continue {
-                                mode: s("knee relocked"),
-                                lock: Some(s("swing shank")),
+                                mode: s("knee_relocked"),
+                                lock: Some(s("swing_shank")),
                             },
                         },
                         GuardSpec {
                             name: s("heelstrike before kneestrike"),
                             kind: GuardKind::ContactHeight {
-                                contact: s("swing foot"),
+                                contact: s("swing_foot"),
                             },
                             direction: Direction::Falling,
                             accept: vec![
-                                Ahead::new("hip", "stance foot centre"),
-                                Ahead::new("swing foot centre", "stance foot centre"),
+                                Ahead::new("hip", "stance_foot_centre"),
+                                Ahead::new("swing_foot_centre", "stance_foot_centre"),
                             ],
                             outcome: GuardOutcome::Fall {
                                 reason: s("heelstrike before kneestrike (the knee never locked)"),
@@ -1386,12 +1389,12 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
                     ],
                 },
                 ModeSpec {
-                    name: s("knee relocked"),
+                    name: s("knee_relocked"),
                     held: both,
                     guards: vec![heelstrike, fall],
                 },
             ],
-            "knee locked",
+            "knee_locked",
         )
     };
     let swap = |from: &str| SwapEntry {
@@ -1399,46 +1402,46 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
         sign: 1.0,
     };
     Ok(Description {
-        name: s("kneed planar walker"),
+        name: s("kneed"),
         slope: p.slope,
         gravity: p.gravity,
         leg_length: th.length + sh.length,
         bodies: vec![stance_shank, stance_thigh, swing_thigh, swing_shank],
         points: vec![
-            point("stance foot centre", "stance shank", [0.0; 3]),
-            point("stance knee", "stance thigh", [0.0; 3]),
-            point("hip", "stance thigh", [0.0, 0.0, th.length]),
-            point("swing knee", "swing shank", [0.0; 3]),
-            point("swing foot centre", "swing shank", [wf, 0.0, -lf]),
+            point("stance_foot_centre", "stance_shank", [0.0; 3]),
+            point("stance_knee", "stance_thigh", [0.0; 3]),
+            point("hip", "stance_thigh", [0.0, 0.0, th.length]),
+            point("swing_knee", "swing_shank", [0.0; 3]),
+            point("swing_foot_centre", "swing_shank", [wf, 0.0, -lf]),
         ],
         contacts: vec![
-            contact("stance foot", "stance shank", "stance foot centre"),
-            contact("swing foot", "swing shank", "swing foot centre"),
+            contact("stance_foot", "stance_shank", "stance_foot_centre"),
+            contact("swing_foot", "swing_shank", "swing_foot_centre"),
         ],
-        stance: s("stance foot"),
+        stance: s("stance_foot"),
         modes,
         initial_mode: s(initial),
         impacts: vec![ImpactSpec {
             name: s("heelstrike"),
-            contact: s("swing foot"),
+            contact: s("swing_foot"),
             swap_legs: true,
-            held: vec![s("stance thigh"), s("swing shank")],
+            held: vec![s("stance_thigh"), s("swing_shank")],
             release: release.then(|| Release {
-                joint: s("stance thigh"),
+                joint: s("stance_thigh"),
                 sign: -1.0,
             }),
         }],
         swap: vec![
-            swap("swing shank"),
-            swap("swing thigh"),
-            swap("stance thigh"),
-            swap("stance shank"),
+            swap("swing_shank"),
+            swap("swing_thigh"),
+            swap("stance_thigh"),
+            swap("stance_shank"),
         ],
         section: SectionSpec {
-            contact: s("swing foot"),
-            removes: s("swing thigh"),
+            contact: s("swing_foot"),
+            removes: s("swing_thigh"),
             free_rates: if release {
-                vec![s("swing shank")]
+                vec![s("swing_shank")]
             } else {
                 Vec::new()
             },

@@ -9,9 +9,11 @@ use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
 
+use crate::description::Description;
 use crate::error::CoreError;
 use crate::hybrid::{self, HybridModel, StrideOptions};
 use crate::integrator::Method;
+use crate::models::described::{self, DescribedWalker};
 use crate::models::planar::{PlanarParams, PlanarWalker, Segment};
 use crate::models::rimless::RimlessWheel;
 use crate::models::simplest::Simplest;
@@ -185,6 +187,7 @@ enum Family {
     Rimless(RimlessWheel),
     Planar(Box<PlanarWalker>),
     Walker3D(Box<Walker3D>),
+    Described(Box<DescribedWalker>),
 }
 
 /// A walker model held by the engine.
@@ -229,7 +232,27 @@ impl Engine {
             Family::Rimless(m) => m,
             Family::Planar(m) => &**m,
             Family::Walker3D(m) => &**m,
+            Family::Described(m) => &**m,
         }
+    }
+
+    fn described_model(&self) -> PyResult<&DescribedWalker> {
+        match &self.family {
+            Family::Described(w) => Ok(w),
+            _ => Err(PyValueError::new_err(format!(
+                "model: {} is not a described walker",
+                self.name
+            ))),
+        }
+    }
+
+    /// The described walker and a checked internal state from `x`.
+    fn described_state<'a>(
+        &'a self,
+        x: &'a PyReadonlyArray1<'_, f64>,
+    ) -> PyResult<(&'a DescribedWalker, &'a [f64])> {
+        let w = self.described_model()?;
+        Ok((w, state(x, w.dim(), "x")?))
     }
 
     fn planar_model(&self) -> PyResult<&PlanarWalker> {
@@ -397,6 +420,82 @@ impl Engine {
             family: Family::Walker3D(Box::new(w)),
             name: "walker3d",
         })
+    }
+
+    /// A walker from its description, as JSON (the layout of a TOML walker
+    /// file; see `Description`). ValueError naming the field at fault.
+    #[staticmethod]
+    fn described(description: &str) -> PyResult<Self> {
+        let d = Description::from_json(description).map_err(to_py)?;
+        Ok(Engine {
+            family: Family::Described(Box::new(DescribedWalker::new(d).map_err(to_py)?)),
+            name: "described",
+        })
+    }
+
+    /// The walker's description as JSON: a described walker's own, a planar
+    /// walker's as the builders write it (every default filled in).
+    fn description(&self) -> PyResult<String> {
+        match &self.family {
+            Family::Described(w) => Ok(w.description().to_json()),
+            Family::Planar(w) => Ok(described::planar(&w.p).map_err(to_py)?.to_json()),
+            _ => Err(PyValueError::new_err(format!(
+                "model: {} has no description",
+                self.name
+            ))),
+        }
+    }
+
+    /// Described walkers: the named points (in the description's order) at
+    /// internal state `x`, slope frame (along, normal), as an (n, 2) array.
+    fn named_points<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        let (w, x) = self.described_state(&x)?;
+        let v: Vec<f64> = w
+            .description()
+            .points
+            .iter()
+            .flat_map(|p| {
+                let (a, b) = w.point(x, &p.name).unwrap_or((f64::NAN, f64::NAN));
+                [a, b]
+            })
+            .collect();
+        let n = v.len() / 2;
+        Ok(Array2::from_shape_vec((n, 2), v)
+            .map_err(|e| EngineError::new_err(e.to_string()))?
+            .into_pyarray(py))
+    }
+
+    /// Described walkers: the lowest point of the contact `contact` at
+    /// internal state `x` (slope frame).
+    fn contact_point(&self, x: PyReadonlyArray1<'_, f64>, contact: &str) -> PyResult<(f64, f64)> {
+        let (w, x) = self.described_state(&x)?;
+        w.contact_point(x, contact)
+            .ok_or_else(|| PyValueError::new_err(format!("contact: no contact named {contact:?}")))
+    }
+
+    /// Described walkers: angular momentum about the slope-frame point
+    /// `about` of the bodies named (all of them when None).
+    #[pyo3(signature = (x, about, bodies=None))]
+    fn angular_momentum(
+        &self,
+        x: PyReadonlyArray1<'_, f64>,
+        about: (f64, f64),
+        bodies: Option<Vec<String>>,
+    ) -> PyResult<f64> {
+        let (w, x) = self.described_state(&x)?;
+        match bodies {
+            None => Ok(w.angular_momentum(x, about)),
+            Some(b) => {
+                let names: Vec<&str> = b.iter().map(String::as_str).collect();
+                w.angular_momentum_of(x, about, &names).ok_or_else(|| {
+                    PyValueError::new_err(format!("bodies: not all bodies of the walker: {b:?}"))
+                })
+            }
+        }
     }
 
     /// 3-D walker: (hip centre, stance disk centre, swing disk centre, stance

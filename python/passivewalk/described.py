@@ -1,0 +1,373 @@
+"""Walkers from descriptions: any planar passive walker given as data.
+
+A description is a plain dictionary (or the same layout in a TOML walker
+file, see ``docs/describe-a-walker.md``): the body tree (``bodies``, each
+with its mass, radius of gyration, centre of mass, point masses and the
+revolute joint to its parent, possibly sprung and damped), named ``points``,
+``contacts`` (round feet rolling on the slope; radius 0 for a point foot),
+``modes`` (the joints each holds, its guards: a contact's or a point's
+height, a joint at its stop, the sign of a holding torque, with acceptance
+conditions and outcomes), ``impacts`` (plastic contact of a foot, joints held
+or released), the leg ``swap`` and the Poincare ``section``. The engine
+checks it and names the field at fault (``bodies[1].parent: no body named
+'thigh'``).
+
+``DescribedWalker(description)`` runs it: strides, their exact Jacobians,
+gait search, continuation in any numeric field by its dotted path
+(``"bodies.swing_leg.mass"``, ``"contacts.swing_foot.radius"``,
+``"points.hip.local[2]"``), save and load, energy and momentum checks and the
+plots, like every other model. ``Walker2D.describe()`` gives the description
+of any planar walker the package builds, a place to start from.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import re
+from collections.abc import Iterator, Mapping
+from typing import Any
+
+import numpy as np
+
+from . import _core, asymptotics
+from . import _validate as v
+from ._validate import FloatArray
+from .models import Model
+
+#: keys of list items named by their ``name`` (paths use the name)
+_NAMED_LISTS = ("bodies", "points", "contacts", "modes", "guards", "impacts")
+#: numeric fields that are not parameters (signs of permutations and rules)
+_NOT_PARAMETERS = ("sign",)
+_INDEX = re.compile(r"^(.*)\[(\d+)\]$")
+
+
+def _numeric_leaves(node: Any, prefix: str) -> Iterator[tuple[str, float]]:
+    """(dotted path, value) of every real number in a description."""
+    if isinstance(node, bool) or node is None or isinstance(node, str):
+        return
+    if isinstance(node, int | float):
+        yield prefix, float(node)
+        return
+    if isinstance(node, Mapping):
+        for k, val in node.items():
+            if k in _NOT_PARAMETERS or k == "swap":
+                continue
+            yield from _numeric_leaves(val, f"{prefix}.{k}" if prefix else k)
+        return
+    if isinstance(node, list):
+        key = prefix.rsplit(".", 1)[-1]
+        for i, item in enumerate(node):
+            if key in _NAMED_LISTS and isinstance(item, Mapping) and "name" in item:
+                yield from _numeric_leaves(item, f"{prefix}.{item['name']}")
+            elif isinstance(item, Mapping) and key == "held" and "joint" in item:
+                yield from _numeric_leaves(item, f"{prefix}.{item['joint']}")
+            else:
+                yield from _numeric_leaves(item, f"{prefix}[{i}]")
+
+
+def parameters(description: Mapping[str, Any]) -> dict[str, float]:
+    """Every numeric field of ``description`` by its dotted path, in order:
+    ``{"slope": ..., "bodies.stance_leg.mass": ..., "points.hip.local[2]": ...}``.
+    Items of lists are named by their ``name`` (held joints by their joint);
+    signs (leg swap, release and torque rules) are not parameters."""
+    return dict(_numeric_leaves(description, ""))
+
+
+def with_parameter(description: Mapping[str, Any], path: str, value: float) -> dict[str, Any]:
+    """A copy of ``description`` with the field at ``path`` (see
+    ``parameters``) set to ``value``; ValueError naming ``path`` if no such
+    numeric field exists."""
+    known = parameters(description)
+    if path not in known:
+        close = [p for p in known if p.endswith(path.rsplit(".", 1)[-1])][:6]
+        hint = f"; e.g. {close}" if close else ""
+        raise ValueError(f"param: {path!r} is not a numeric field of the description{hint}")
+    d = copy.deepcopy(dict(description))
+    node: Any = d
+    parts = path.split(".")
+    for i, part in enumerate(parts):
+        last = i == len(parts) - 1
+        m = _INDEX.match(part)
+        key, index = (m.group(1), int(m.group(2))) if m else (part, None)
+        if isinstance(node, list):
+            # an item named by its name (or a held joint by its joint)
+            node = next(it for it in node if it.get("name", it.get("joint")) == key)
+            continue
+        if index is None:
+            if last:
+                node[key] = float(value)
+            else:
+                node = node[key]
+        else:
+            if last:
+                node[key][index] = float(value)
+            else:
+                node = node[key][index]
+    return d
+
+
+def _to_json(description: Any) -> str:
+    if isinstance(description, str):
+        return description
+    if not isinstance(description, Mapping):
+        raise ValueError(
+            f"description: must be a mapping (a dict, or a walker file's tables), "
+            f"got {type(description).__name__}"
+        )
+    try:
+        return json.dumps(description, allow_nan=False)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"description: {exc}") from None
+
+
+class DescribedWalker(Model):
+    """A planar passive walker given as a description (see the module doc).
+
+    Parameters
+    ----------
+    description : dict or str
+        The description (the layout of a TOML walker file), or its JSON text.
+    reference_gait : sequence of float, optional
+        A section state near a gait (a walker file's ``[gait] guess``);
+        ``find_gait(walker)`` starts there first.
+    source : str, optional
+        Where the walker comes from (kept in files).
+
+    Raises
+    ------
+    ValueError
+        A field of the description is missing, unknown, of the wrong type or
+        out of range; the message names it.
+    """
+
+    _extras = ("reference_gait", "source")
+
+    def __init__(
+        self,
+        description: Mapping[str, Any] | str,
+        reference_gait: Any = None,
+        source: str = "",
+    ) -> None:
+        self._engine = _core.Engine.described(_to_json(description))
+        #: the description with every default written out
+        self.description: dict[str, Any] = json.loads(self._engine.description())
+        self._params = parameters(self.description)
+        if reference_gait is not None:
+            g = v.as_vector(reference_gait, "reference_gait")
+            if g.shape[0] not in (self.dim, self.section_dim):
+                raise ValueError(
+                    f"reference_gait: must have {self.dim} (full state) or "
+                    f"{self.section_dim} (section) entries, got {g.shape[0]}"
+                )
+            reference_gait = tuple(float(x) for x in g)
+        self.reference_gait: tuple[float, ...] | None = reference_gait
+        if not isinstance(source, str):
+            raise ValueError(f"source: must be a string, got {source!r}")
+        self.source = source
+        d = self.description
+        self._bodies = [b["name"] for b in d["bodies"]]
+        self._parent = [
+            self._bodies.index(b["parent"]) if "parent" in b else -1 for b in d["bodies"]
+        ]
+        self._points = {p["name"]: i for i, p in enumerate(d["points"])}
+        self._contacts = {c["name"]: c for c in d["contacts"]}
+        self._impact_contact = (
+            d["impacts"][0]["contact"] if d["impacts"] else d["section"]["contact"]
+        )
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (DescribedWalker, (self.description, self.reference_gait, self.source))
+
+    def __repr__(self) -> str:
+        return (
+            f"DescribedWalker({self.description['name']!r}, slope={self.slope!r}, "
+            f"bodies={self._bodies!r})"
+        )
+
+    def __hash__(self) -> int:
+        return hash(("DescribedWalker", self.description["name"], self.slope))
+
+    @property
+    def name(self) -> str:
+        return str(self.description["name"])
+
+    def replace(self, **changes: Any) -> DescribedWalker:
+        """A copy with numeric fields changed, by dotted path (see
+        ``parameters``): ``walker.replace(slope=0.02)``,
+        ``walker.replace(**{"bodies.swing_leg.mass": 0.5})``."""
+        d: dict[str, Any] = self.description
+        for path, value in changes.items():
+            d = with_parameter(d, path, v.finite(value, path))
+        return DescribedWalker(d, self.reference_gait, self.source)
+
+    # ----- names --------------------------------------------------------
+    @property
+    def state_names(self) -> tuple[str, ...]:  # type: ignore[override]
+        """Each body's absolute angle from the slope normal (by body name),
+        then its rate (``<body>_rate``)."""
+        return tuple(self._bodies) + tuple(f"{b}_rate" for b in self._bodies)
+
+    @property
+    def section_names(self) -> tuple[str, ...]:  # type: ignore[override]
+        z = self.project(np.arange(self.dim, dtype=float))
+        return tuple(self.state_names[int(i)] for i in z)
+
+    @property
+    def body_names(self) -> tuple[str, ...]:
+        return tuple(self._bodies)
+
+    # ----- geometry -------------------------------------------------------
+    def total_mass(self) -> float:
+        return float(
+            sum(
+                b["mass"] + sum(pm["mass"] for pm in b.get("point_masses", []))
+                for b in self.description["bodies"]
+            )
+        )
+
+    def gravity(self) -> float:
+        return float(self.description["gravity"])
+
+    @property
+    def leg_length(self) -> float:
+        return float(self.description["leg_length"])
+
+    def point(self, x: Any, name: str) -> FloatArray:
+        """The named point at state ``x`` (section or internal), slope frame
+        (along the slope, downhill positive; normal to it)."""
+        if name not in self._points:
+            raise ValueError(f"name: no point named {name!r}; known: {sorted(self._points)}")
+        return np.asarray(self._engine.named_points(self.internal_state(x)))[self._points[name]]
+
+    def points(self, x: Any) -> dict[str, FloatArray]:
+        """Every named point at state ``x``, by name."""
+        p = np.asarray(self._engine.named_points(self.internal_state(x)))
+        return {n: p[i] for n, i in self._points.items()}
+
+    def contact_point(self, x: Any, contact: str) -> FloatArray:
+        """The lowest point of the contact ``contact`` at state ``x``."""
+        return np.asarray(self._engine.contact_point(self.internal_state(x), contact))
+
+    def angular_momentum(self, x: Any, about: Any, bodies: list[str] | None = None) -> float:
+        """Angular momentum about the slope-frame point ``about`` of the
+        bodies named (the whole walker when None), at state ``x``."""
+        a = v.as_vector(about, "about", 2)
+        return float(
+            self._engine.angular_momentum(
+                self.internal_state(x), (float(a[0]), float(a[1])), bodies
+            )
+        )
+
+    def body_origins(self, x: Any) -> FloatArray:
+        """Each body's frame origin (its joint to the parent; the root's: the
+        stance contact's centre) at state ``x``, as an (n_bodies, 2) array."""
+        xi = self.internal_state(x)
+        d = self.description
+        stance = self._contacts[d["stance"]]
+        out = np.zeros((len(self._bodies), 2))
+        out[0] = self.point(xi, stance["centre"])
+        for i, b in enumerate(d["bodies"][1:], start=1):
+            p = self._parent[i]
+            o = b["joint"]["origin"]
+            out[i] = out[p] + _rotate(xi[p], o[0], o[2])
+        return out
+
+    def skeleton(self, x: FloatArray) -> list[FloatArray]:
+        """Polylines drawing the walker: each body from its origin through
+        its joints to children and its named points (in order along the
+        body), and an arc for each round foot."""
+        xi = self.internal_state(x)
+        d = self.description
+        origins = self.body_origins(xi)
+        lines = []
+        for i, b in enumerate(d["bodies"]):
+            local = [(0.0, 0.0)]
+            local += [
+                (c["joint"]["origin"][0], c["joint"]["origin"][2])
+                for c in d["bodies"]
+                if c.get("parent") == b["name"]
+            ]
+            local += [(p["local"][0], p["local"][2]) for p in d["points"] if p["body"] == b["name"]]
+            local.sort(key=lambda fu: fu[1])
+            pts = np.array([origins[i] + _rotate(xi[i], f, u) for f, u in local])
+            if len(pts) > 1:
+                lines.append(pts)
+        for c in d["contacts"]:
+            if c["radius"] > 0:
+                i = self._bodies.index(c["body"])
+                centre = self.point(xi, c["centre"])
+                ang = np.linspace(-0.9, 0.9, 25) + xi[i] - math.pi / 2
+                lines.append(centre + c["radius"] * np.column_stack([np.cos(ang), np.sin(ang)]))
+        return lines
+
+    def skeleton_masses(self, x: FloatArray) -> FloatArray:
+        """Where the point masses sit (drawn as dots), (k, 2)."""
+        xi = self.internal_state(x)
+        origins = self.body_origins(xi)
+        out = [
+            origins[i] + _rotate(xi[i], pm["at"][0], pm["at"][2])
+            for i, b in enumerate(self.description["bodies"])
+            for pm in b.get("point_masses", [])
+            if pm["mass"] > 0
+        ]
+        return np.array(out).reshape(-1, 2)
+
+    def step_length(self, before_impact: FloatArray, start: FloatArray | None = None) -> float:
+        """Advance of the contact point over a step: from the stance contact
+        at the start (``start``; at heelstrike when omitted) to the landing
+        foot's contact at heelstrike, rolling included."""
+        s = before_impact if start is None else start
+        land = self.contact_point(before_impact, self._impact_contact)
+        return float(land[0] - self.contact_point(s, self.description["stance"])[0])
+
+    def contact_origin(self, start: FloatArray) -> float:
+        return float(self.contact_point(start, self.description["stance"])[0])
+
+    # ----- gaits ------------------------------------------------------------
+    def guess(self, gait: str = "long") -> FloatArray:
+        """A section state to start a gait search from: the walker file's
+        gait ("reference"), or the simplest walker's small-slope formulas
+        ("long", "short") for the stance angle and rate, scaled by
+        sqrt(g / leg length), every other body's rate ``rate cos(2 theta)``
+        (the swing leg just after heelstrike)."""
+        if gait == "reference":
+            if self.reference_gait is None:
+                raise ValueError("gait: this walker has no reference gait")
+            g = np.array(self.reference_gait)
+            return g if g.shape[0] == self.dim else self.lift(g)
+        if gait not in asymptotics.GAITS:
+            raise ValueError(f"gait: must be 'long', 'short' or 'reference', got {gait!r}")
+        s = self.slope
+        if s <= 0:
+            raise ValueError(f"slope: the small-slope formulas need slope > 0, got {s}")
+        th = asymptotics.stance_angle(s, gait)
+        n = len(self._bodies)
+        x = np.zeros(2 * n)
+        x[0] = 0.2  # legs apart: with both upright a point foot's height is flat
+        x = self.lift(self.project(x))
+        # the stance angle is the hip's, about the stance contact's centre;
+        # the leg's length from the hip to the ground
+        removes = self._bodies.index(self.description["section"]["removes"])
+        hip, centre = self.body_origins(x)[[removes, 0]]
+        leg = (
+            float(np.hypot(*(hip - centre))) + self._contacts[self.description["stance"]]["radius"]
+        )
+        rate = asymptotics.stance_rate(s, gait) * math.sqrt(self.gravity() / leg)
+        hip_angle = math.atan2(-(hip[0] - centre[0]), hip[1] - centre[1])
+        x = np.zeros(2 * n)
+        x[0] = th - (hip_angle - 0.2)
+        x[n] = rate
+        x[n + 1 :] = rate * math.cos(2 * th)
+        return self.lift(self.project(x))
+
+    def _time_unit(self) -> float:
+        return math.sqrt(self.leg_length / self.gravity())
+
+
+def _rotate(angle: float, forward: float, up: float) -> FloatArray:
+    """A body-frame vector (forward, up) of a body at ``angle`` from the slope
+    normal, in the slope frame (along, normal)."""
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([forward * c - up * s, forward * s + up * c])
