@@ -15,9 +15,13 @@ from .swings import multi_swing_guess
 
 
 class Model:
-    """A walker: the stride map and its section, computed by the engine.
+    """A walker: the stride map and its Poincare section, computed by the engine.
 
-    Subclasses set ``_engine`` and ``_params`` and name their state entries.
+    The base class of :class:`Simplest`, :class:`RimlessWheel`,
+    :class:`Walker2D` and :class:`Walker3D`; not built directly. Subclasses set
+    ``_engine`` and ``_params`` and name their state entries
+    (``state_names``, ``section_names``). States, frames, angle signs and units
+    are fixed in the [conventions](conventions.md).
     """
 
     state_names: tuple[str, ...] = ()
@@ -55,12 +59,35 @@ class Model:
         return (_rebuild, (type(self), self.params, extras))
 
     def to_toml(self) -> str:
-        """This walker as a TOML model file; ``passivewalk.load_model`` reads it back."""
+        """This walker as a TOML model file.
+
+        Returns
+        -------
+        str
+            The model file's text; ``passivewalk.load_model`` reads it back.
+        """
         text: str = _hooks.call("to_toml", self)
         return text
 
     def replace(self, **changes: Any) -> Model:
-        """A copy with some parameters changed (ValueError for an unknown name)."""
+        """A copy with some parameters changed.
+
+        Parameters
+        ----------
+        **changes
+            New values of parameters, by the names in ``params``.
+
+        Returns
+        -------
+        Model
+            A new walker of the same kind.
+
+        Raises
+        ------
+        ValueError
+            ``param``: an unknown parameter name; or the argument's own name when a
+            new value is invalid.
+        """
         unknown = set(changes) - set(self._params)
         if unknown:
             raise ValueError(
@@ -86,7 +113,24 @@ class Model:
         return int(self._engine.dim)
 
     def internal_state(self, x: Any) -> FloatArray:
-        """A section state, or an internal state, as an internal state."""
+        """A section state, or an internal state, as an internal state.
+
+        Parameters
+        ----------
+        x : array_like, shape ``(dim,)`` or ``(internal_dim,)``
+            A section state (angles in rad, rates in rad per time unit) or an
+            internal state, which is returned unchanged.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(internal_dim,)``
+            The state the equations of motion use (entries ``internal_names``).
+
+        Raises
+        ------
+        ValueError
+            ``x``: not 1-D, not finite, or of neither size.
+        """
         a = v.as_vector(x, "x")
         if a.shape[0] == self.internal_dim:
             return a
@@ -115,7 +159,41 @@ class Model:
         method: str = "dop853",
         jacobian: bool = False,
     ) -> Step:
-        """One step from section state ``x`` to just after the next heelstrike."""
+        """One step from section state ``x`` to just after the next heelstrike.
+
+        Parameters
+        ----------
+        x : array_like, shape ``(dim,)``
+            Section state just after a heelstrike (``state_names``): angles in rad,
+            rates in rad per time unit.
+            rtol, atol : float, optional
+                Relative and absolute tolerances of the adaptive integrator (each in
+                ``[1e-15, 1e-3]``; default ``1e-10``).
+            t_max : float, optional
+                Longest step to integrate, in the model's time unit (``sqrt(l/g)``
+                when nondimensional, s in SI; see [conventions](conventions.md)). ``None``: the
+                model's own bound. A step that reaches it ends as a fall.
+            method : {"dop853", "dopri5"}, optional
+                Runge-Kutta pair of the integrator (``"rk45"`` is an alias of
+                ``"dopri5"``).
+        jacobian : bool, optional
+            Also integrate the variational equations and return the exact Jacobian
+            of the stride map and the gradient of the step time.
+
+        Returns
+        -------
+        Step
+            The state just after the next heelstrike (or where the walker fell),
+            the state just before it, the step time and ``status`` ("ok" or
+            "fell", with a ``reason``). Falling is a result, not an exception.
+
+        Raises
+        ------
+        ValueError
+            Naming the argument: ``x`` of the wrong size or not finite, ``rtol``,
+            ``atol`` or ``t_max`` out of range, an unknown ``method``, a
+            ``jacobian`` that is not a bool.
+        """
         # The engine checks the size and finiteness of x and the tolerances
         # (ValueError naming the argument). A float64 array and float
         # tolerances go straight to it; anything else is converted and
@@ -148,6 +226,37 @@ class Model:
         """One stride from every row of ``X``, in parallel with the GIL released.
 
         Identical, bit for bit, to calling ``stride`` row by row.
+
+        Parameters
+        ----------
+        X : array_like, shape ``(n, dim)``
+            One section state per row (see :meth:`stride`).
+            rtol, atol : float, optional
+                Relative and absolute tolerances of the adaptive integrator (each in
+                ``[1e-15, 1e-3]``; default ``1e-10``).
+            t_max : float, optional
+                Longest step to integrate, in the model's time unit (``sqrt(l/g)``
+                when nondimensional, s in SI; see [conventions](conventions.md)). ``None``: the
+                model's own bound. A step that reaches it ends as a fall.
+            method : {"dop853", "dopri5"}, optional
+                Runge-Kutta pair of the integrator (``"rk45"`` is an alias of
+                ``"dopri5"``).
+        threads : int, optional
+            Number of worker threads; ``None``: the engine's pool (all cores).
+
+        Returns
+        -------
+        Strides
+            ``states`` of shape ``(n, dim)`` (the state after each stride),
+            ``periods`` of shape ``(n,)`` in the model's time unit, ``codes``
+            (0 ok, 1 fell, 2 numerical failure) and ``reasons``.
+
+        Raises
+        ------
+        ValueError
+            Naming the argument: ``X`` not a finite ``(n, dim)`` matrix, ``rtol``,
+            ``atol`` or ``t_max`` out of range, ``threads`` not a positive integer
+            (or far more than the machine's cores).
         """
         X = v.as_matrix(X, "X", self.dim)
         if threads is not None:
@@ -175,8 +284,45 @@ class Model:
         method: str = "dop853",
         dt: float = 0.0,
     ) -> Trajectory:
-        """``steps`` consecutive strides with the motion recorded (samples every
-        ``dt`` when dt > 0, otherwise every accepted integrator step)."""
+        """``steps`` consecutive strides with the motion recorded.
+
+        Parameters
+        ----------
+        x : array_like, shape ``(dim,)``
+            Initial section state (see :meth:`stride`).
+        steps : int, optional
+            Number of strides (positive).
+            rtol, atol : float, optional
+                Relative and absolute tolerances of the adaptive integrator (each in
+                ``[1e-15, 1e-3]``; default ``1e-10``).
+            t_max : float, optional
+                Longest step to integrate, in the model's time unit (``sqrt(l/g)``
+                when nondimensional, s in SI; see [conventions](conventions.md)). ``None``: the
+                model's own bound. A step that reaches it ends as a fall.
+            method : {"dop853", "dopri5"}, optional
+                Runge-Kutta pair of the integrator (``"rk45"`` is an alias of
+                ``"dopri5"``).
+        dt : float, optional
+            Sampling interval in the model's time unit; ``0`` (default) records
+            every accepted integrator step.
+
+        Returns
+        -------
+        Trajectory
+            ``times`` of shape ``(m,)``, ``states`` of shape
+            ``(m, internal_dim)`` (the internal state, entries ``internal_names``),
+            the events, ``section_states`` of shape ``(k + 1, dim)`` just after each
+            heelstrike (the first is ``x``) and ``periods`` of shape ``(k,)``;
+            ``status`` "fell" with a ``reason`` if the walker fell before ``steps``
+            strides.
+
+        Raises
+        ------
+        ValueError
+            Naming the argument: ``x``, ``steps`` (not a positive integer, or a
+            result too large for memory), ``rtol``, ``atol``, ``t_max``, ``dt``
+            (negative) or ``method``.
+        """
         x = v.as_vector(x, "x", self.dim)
         steps = v.positive_int(steps, "steps")
         v.check_size("steps", steps, self.internal_dim + 2)
@@ -204,49 +350,224 @@ class Model:
 
     # ----- the section ------------------------------------------------
     def lift(self, z: Any) -> FloatArray:
-        """Independent section coordinates -> full state just after heelstrike."""
+        """Independent section coordinates to the full state just after heelstrike.
+
+        Parameters
+        ----------
+        z : array_like, shape ``(section_dim,)``
+            Independent section coordinates (``section_names``): rad and rad per
+            time unit.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(dim,)``
+            The section state with both feet on the ground.
+
+        Raises
+        ------
+        ValueError
+            ``z``: of the wrong size or not finite.
+        """
         return np.asarray(self._engine.lift(v.as_vector(z, "z", self.section_dim)))
 
     def project(self, x: Any) -> FloatArray:
-        """Full state -> independent section coordinates."""
+        """Full section state to its independent section coordinates.
+
+        Parameters
+        ----------
+        x : array_like, shape ``(dim,)``
+            A section state (``state_names``).
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(section_dim,)``
+            Its independent coordinates (``section_names``); ``lift`` inverts it on
+            the section.
+
+        Raises
+        ------
+        ValueError
+            ``x``: of the wrong size or not finite.
+        """
         return np.asarray(self._engine.project(v.as_vector(x, "x", self.dim)))
 
     def lift_jacobian(self, z: Any) -> FloatArray:
+        """Jacobian of :meth:`lift`.
+
+        Parameters
+        ----------
+        z : array_like, shape ``(section_dim,)``
+            Independent section coordinates.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(dim, section_dim)``
+            d section state / d independent coordinates.
+
+        Raises
+        ------
+        ValueError
+            ``z``: of the wrong size or not finite.
+        """
         return np.asarray(self._engine.lift_jacobian(v.as_vector(z, "z", self.section_dim)))
 
     def project_jacobian(self, x: Any) -> FloatArray:
+        """Jacobian of :meth:`project`.
+
+        Parameters
+        ----------
+        x : array_like, shape ``(dim,)``
+            A section state.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(section_dim, dim)``
+            d independent coordinates / d section state.
+
+        Raises
+        ------
+        ValueError
+            ``x``: of the wrong size or not finite.
+        """
         return np.asarray(self._engine.project_jacobian(v.as_vector(x, "x", self.dim)))
 
     def energy(self, x: Any, mode: int = 0) -> float:
-        """Total mechanical energy at state ``x`` (section or internal state),
-        potential measured from the stance contact point."""
+        """Total mechanical energy at a state.
+
+        The potential energy is measured from the stance contact point.
+
+        Parameters
+        ----------
+        x : array_like, shape ``(dim,)`` or ``(internal_dim,)``
+            A section state or an internal state.
+        mode : int, optional
+            The engine's phase (0: the first phase of a step; kneed walkers have
+            more).
+
+        Returns
+        -------
+        float
+            Energy in the model's unit (``M g l`` nondimensional, J in SI).
+
+        Raises
+        ------
+        ValueError
+            ``x`` of neither size or not finite; ``mode`` that no model has.
+        """
         return float(self._engine.energy(self.internal_state(x), v.mode(mode)))
 
     def kinetic_energy(self, x: Any, mode: int = 0) -> float:
-        """Kinetic energy at state ``x`` (section or internal state)."""
+        """Kinetic energy at a state.
+
+        Parameters
+        ----------
+        x : array_like, shape ``(dim,)`` or ``(internal_dim,)``
+            A section state or an internal state.
+        mode : int, optional
+            The engine's phase (see :meth:`energy`).
+
+        Returns
+        -------
+        float
+            Kinetic energy in the model's energy unit (``M g l``, or J).
+
+        Raises
+        ------
+        ValueError
+            ``x`` of neither size or not finite; an unknown ``mode``.
+        """
         return float(self._engine.kinetic_energy(self.internal_state(x), v.mode(mode)))
 
     def rhs(self, x: Any, mode: int = 0) -> FloatArray:
-        """The vector field at internal state ``x`` in ``mode``."""
+        """The vector field at an internal state.
+
+        Parameters
+        ----------
+        x : array_like, shape ``(internal_dim,)``
+            Internal state (``internal_names``).
+        mode : int, optional
+            The engine's phase (see :meth:`energy`).
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(internal_dim,)``
+            dx/dt: rates in rad per time unit, accelerations in rad per time unit
+            squared.
+
+        Raises
+        ------
+        ValueError
+            ``x`` of the wrong size or not finite; an unknown ``mode``.
+        """
         return np.asarray(self._engine.rhs(v.as_vector(x, "x", self.internal_dim), v.mode(mode)))
 
     def guess(self, gait: str = "long") -> FloatArray:
+        """A section state to start a gait search from (each model defines it).
+
+        Parameters
+        ----------
+        gait : str, optional
+            Name of the gait family.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(dim,)``
+            A section state near a gait of that family.
+        """
         raise NotImplementedError
 
     # ----- geometry for drawing and gait characteristics ---------------
     def total_mass(self) -> float:
+        """Total mass of the walker.
+
+        Returns
+        -------
+        float
+            In the model's mass unit (1 for the nondimensional models).
+        """
         return 1.0
 
     def gravity(self) -> float:
+        """Acceleration of gravity of the model.
+
+        Returns
+        -------
+        float
+            1 for a nondimensional model; 9.81 (m/s^2) for the SI presets.
+        """
         return 1.0
 
     def step_length(self, before_impact: FloatArray, start: FloatArray | None = None) -> float:
-        """Advance of the contact point over the step that starts at ``start``
-        and reaches heelstrike at ``before_impact``."""
+        """Advance of the contact point over one step.
+
+        Parameters
+        ----------
+        before_impact : numpy.ndarray, shape ``(internal_dim,)``
+            State just before the heelstrike that ends the step.
+        start : numpy.ndarray, shape ``(dim,)``, optional
+            Section state at the start of the step.
+
+        Returns
+        -------
+        float
+            Step length in the model's length unit (leg lengths, or m).
+        """
         raise NotImplementedError
 
     def skeleton(self, x: FloatArray) -> list[FloatArray]:
-        """Polylines (arrays of points in the slope frame) drawing the walker."""
+        """Polylines drawing the walker.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape ``(dim,)`` or ``(internal_dim,)``
+            A section or internal state.
+
+        Returns
+        -------
+        list of numpy.ndarray
+            Arrays of points, each of shape ``(k, 2)``, in the slope frame (model
+            length unit).
+        """
         raise NotImplementedError
 
     @property
@@ -256,13 +577,30 @@ class Model:
         return self.state_names
 
     def angle_names(self) -> tuple[str, ...]:
-        """Names of the angles of the internal state (entries of
-        ``internal_names``): by default its first half, the rates after them."""
+        """Names of the angles of the internal state.
+
+        Returns
+        -------
+        tuple of str
+            Entries of ``internal_names``: by default its first half, the rates
+            after them.
+        """
         names = self.internal_names
         return names[: len(names) // 2]
 
     def contact_origin(self, start: FloatArray) -> float:
-        """Where ``skeleton`` puts the stance contact at the start of a step."""
+        """Where ``skeleton`` puts the stance contact at the start of a step.
+
+        Parameters
+        ----------
+        start : numpy.ndarray, shape ``(dim,)``
+            Section state at the start of the step.
+
+        Returns
+        -------
+        float
+            Position along the slope, model length unit (0 by default).
+        """
         return 0.0
 
 
@@ -276,22 +614,44 @@ class Simplest(Model):
     """The simplest walking model (Garcia, Chatterjee, Ruina & Coleman 1998).
 
     A point mass at the hip, infinitesimal point-mass feet, massless rigid
-    legs of unit length (l = g = M = 1). State ``(theta, theta_dot, phi,
-    phi_dot)``: stance-leg angle from the slope normal and the angle between
-    the legs; independent section coordinates ``(theta, theta_dot)``.
+    legs of unit length (nondimensional: l = g = M = 1). State ``(theta,
+    theta_dot, phi, phi_dot)``: stance-leg angle from the slope normal and the
+    angle between the legs; independent section coordinates ``(theta,
+    theta_dot)``. Equations: [simplest walker](models/simplest.md).
 
-    Optional (off by default, and then exactly the plain model):
-    ``swings = n`` counts heelstrike only at the n-th accepted crossing of the
-    heelstrike guard (multiple-swing gaits); ``impulse = P`` is a push-off
-    impulse along the trailing leg just before heelstrike, adding
-    ``P sin(2 theta-)`` to the new stance rate (P > 0 speeds the walker up);
-    ``hip_stiffness = k`` is a hip spring, ``phi_ddot`` gets ``-k phi``.
+    Parameters
+    ----------
+    slope : float, optional
+        Slope angle gamma, rad, in ``(-pi/2, pi/2)``.
+    swings : int, optional
+        Heelstrike only at the n-th accepted crossing of the heelstrike guard
+        (multiple-swing gaits), 1 to 16; 1 is the plain model.
+    impulse : float, optional
+        Push-off impulse P along the trailing leg just before heelstrike,
+        nondimensional (``M sqrt(g l)``): adds ``P sin(2 theta-)`` to the new
+        stance rate (P > 0 speeds the walker up).
+    hip_stiffness : float, optional
+        Hip spring k, nondimensional (``M g l`` per rad): ``phi_ddot`` gets
+        ``-k phi``.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: ``slope`` outside ``(-pi/2, pi/2)``, ``swings``
+        not an integer in 1..16, ``impulse`` or ``hip_stiffness`` not finite.
     """
 
     state_names = ("theta", "theta_dot", "phi", "phi_dot")
     section_names = ("theta", "theta_dot")
 
     def angle_names(self) -> tuple[str, ...]:
+        """The angles of the state.
+
+        Returns
+        -------
+        tuple of str
+            ``("theta", "phi")``.
+        """
         return ("theta", "phi")
 
     def __init__(
@@ -311,8 +671,26 @@ class Simplest(Model):
         self._engine = _core.Engine.simplest(s, n, p, k)
 
     def guess(self, gait: str = "long") -> FloatArray:
-        """Section state from the small-slope formulas ("long" or "short" period gait);
-        with ``swings > 1`` a grid search for a multiple-swing step."""
+        """A section state near a gait, from the small-slope formulas.
+
+        Parameters
+        ----------
+        gait : {"long", "short"}, optional
+            The long- or short-period gait. With ``swings > 1`` a grid search for
+            a multiple-swing step.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(4,)``
+            Section state ``(theta, theta_dot, phi, phi_dot)``, rad and
+            rad per ``sqrt(l/g)``.
+
+        Raises
+        ------
+        ValueError
+            ``slope``: the small-slope formulas need slope > 0; ``gait``: an
+            unknown family.
+        """
         if self._params["swings"] > 1:
             return multi_swing_guess(self, gait)
         s = self.slope
@@ -322,9 +700,36 @@ class Simplest(Model):
         return self.lift(z)
 
     def step_length(self, before_impact: FloatArray, start: FloatArray | None = None) -> float:
+        """Step length: the distance between the feet at heelstrike.
+
+        Parameters
+        ----------
+        before_impact : numpy.ndarray, shape ``(4,)``
+            State just before the heelstrike.
+        start : numpy.ndarray, optional
+            Unused (point feet do not roll).
+
+        Returns
+        -------
+        float
+            ``2 |sin theta|``, in leg lengths.
+        """
         return 2.0 * abs(math.sin(float(before_impact[0])))
 
     def skeleton(self, x: FloatArray) -> list[FloatArray]:
+        """The two legs as polylines in the slope frame.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape ``(4,)``
+            A state.
+
+        Returns
+        -------
+        list of numpy.ndarray
+            Two arrays of shape ``(2, 2)``: stance leg (foot to hip), swing leg
+            (hip to foot), in leg lengths.
+        """
         th, ph = float(x[0]), float(x[2])
         hip = np.array([-math.sin(th), math.cos(th)])
         sw = th - ph
@@ -332,16 +737,40 @@ class Simplest(Model):
         return [np.array([[0.0, 0.0], hip]), np.array([hip, foot])]
 
     def skeleton_masses(self, x: FloatArray) -> FloatArray:
+        """Where the walker's point masses are drawn.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape ``(4,)``
+            A state.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(1, 2)``
+            The hip, slope frame, leg lengths.
+        """
         th = float(x[0])
         return np.array([[-math.sin(th), math.cos(th)]])
 
 
 class RimlessWheel(Model):
-    """The rimless wheel: spokes of unit length, half-angle ``half_angle``
-    between neighbours, a point mass at the hub (l = g = 1).
+    """The rimless wheel: spokes of unit length around a point mass at the hub.
 
-    State ``(theta, theta_dot)`` of the stance spoke; section coordinate
-    ``theta_dot`` (theta = half_angle just after a spoke lands).
+    Nondimensional (l = g = 1). State ``(theta, theta_dot)`` of the stance
+    spoke; section coordinate ``theta_dot`` (theta = half_angle just after a
+    spoke lands). Equations: [rimless wheel](models/rimless-wheel.md).
+
+    Parameters
+    ----------
+    slope : float, optional
+        Slope angle, rad, in ``(-pi/2, pi/2)``.
+    half_angle : float, optional
+        Half the angle between neighbouring spokes, rad.
+
+    Raises
+    ------
+    ValueError
+        ``slope`` outside ``(-pi/2, pi/2)``; ``half_angle`` not finite.
     """
 
     state_names = ("theta", "theta_dot")
@@ -358,15 +787,45 @@ class RimlessWheel(Model):
         return float(self._params["half_angle"])
 
     def rolling_rate(self) -> float:
-        """Closed-form fixed point: theta_dot* = -cot(2a) sqrt(4 sin a sin slope)."""
+        """Closed-form fixed point of the return map.
+
+        Returns
+        -------
+        float
+            ``theta_dot* = -cot(2a) sqrt(4 sin a sin slope)``, rad per
+            ``sqrt(l/g)``.
+        """
         a = self.half_angle
         return -math.sqrt(4 * math.sin(a) * math.sin(self.slope)) / math.tan(2 * a)
 
     def map_slope(self) -> float:
-        """Closed-form slope of the return map at its fixed point, cos^2(2a)."""
+        """Closed-form slope of the return map at its fixed point.
+
+        Returns
+        -------
+        float
+            ``cos^2(2a)`` (dimensionless).
+        """
         return math.cos(2 * self.half_angle) ** 2
 
     def guess(self, gait: str = "rolling") -> FloatArray:
+        """The steady rolling state.
+
+        Parameters
+        ----------
+        gait : str, optional
+            Ignored: the wheel has one gait ("rolling").
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(2,)``
+            ``lift([rolling_rate()])``.
+
+        Raises
+        ------
+        ValueError
+            ``slope``: the wheel rolls steadily only for slope > 0.
+        """
         if self.slope <= 0:
             raise ValueError(
                 f"slope: the rimless wheel rolls steadily only for slope > 0, got {self.slope}"
@@ -374,9 +833,35 @@ class RimlessWheel(Model):
         return self.lift(np.array([self.rolling_rate()]))
 
     def step_length(self, before_impact: FloatArray, start: FloatArray | None = None) -> float:
+        """Distance between neighbouring spoke tips.
+
+        Parameters
+        ----------
+        before_impact : numpy.ndarray
+            Unused.
+        start : numpy.ndarray, optional
+            Unused.
+
+        Returns
+        -------
+        float
+            ``2 sin(half_angle)``, in spoke lengths.
+        """
         return 2.0 * math.sin(self.half_angle)
 
     def skeleton(self, x: FloatArray) -> list[FloatArray]:
+        """The spokes as polylines in the slope frame.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape ``(2,)``
+            A state.
+
+        Returns
+        -------
+        list of numpy.ndarray
+            One ``(2, 2)`` array (hub to tip) per spoke, in spoke lengths.
+        """
         th = float(x[0])
         hub = np.array([-math.sin(th), math.cos(th)])
         spokes = []
@@ -387,6 +872,18 @@ class RimlessWheel(Model):
         return spokes
 
     def skeleton_masses(self, x: FloatArray) -> FloatArray:
+        """Where the hub mass is drawn.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape ``(2,)``
+            A state.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(1, 2)``
+            The hub, slope frame.
+        """
         th = float(x[0])
         return np.array([[-math.sin(th), math.cos(th)]])
 

@@ -31,11 +31,31 @@ DEG = math.pi / 180.0
 
 @dataclass(frozen=True)
 class Segment:
-    """One rigid segment of a leg.
+    """One rigid segment of a leg (a thigh, a shank, or a whole straight leg).
 
-    ``com`` is the distance of the centre of mass from the segment's proximal
-    joint along the segment, ``com_offset`` its fore-aft offset (w, along the
-    forward normal), ``gyration`` the radius of gyration about the centre of mass.
+    Lengths are in the walker's length unit (leg lengths, or m) and masses in
+    its mass unit (or kg): see [conventions](conventions.md#units).
+
+    Parameters
+    ----------
+    mass : float
+        Mass of the segment (non-negative).
+    gyration : float
+        Radius of gyration about the centre of mass (non-negative).
+    length : float
+        Length from the proximal joint to the distal end (positive).
+    com : float
+        Distance of the centre of mass from the proximal joint, along the
+        segment.
+    com_offset : float, optional
+        Fore-aft offset of the centre of mass (w, along the forward normal,
+        forward positive).
+
+    Raises
+    ------
+    ValueError
+        Naming the field: not finite, a negative ``mass`` or ``gyration``, a
+        ``length`` that is not positive.
     """
 
     mass: float
@@ -52,6 +72,13 @@ class Segment:
         v.positive(self.length, "length")
 
     def as_tuple(self) -> tuple[float, float, float, float, float]:
+        """The fields as plain floats, in the engine's order.
+
+        Returns
+        -------
+        tuple of float
+            ``(mass, gyration, length, com, com_offset)``.
+        """
         return (
             float(self.mass),
             float(self.gyration),
@@ -67,8 +94,28 @@ class Segment:
 
 
 def combine_segments(thigh: Segment, shank: Segment, knee_stop: float = 0.0) -> Segment:
-    """The one rigid segment equal to thigh and shank locked at ``knee_stop``
-    (same mass, centre of mass and moment of inertia), in the thigh's frame."""
+    """The one rigid segment equal to a thigh and shank locked straight.
+
+    Same mass, centre of mass and moment of inertia, in the thigh's frame.
+
+    Parameters
+    ----------
+    thigh, shank : Segment
+        The two segments (the shank hangs from the thigh's distal end).
+    knee_stop : float, optional
+        Relative knee angle, rad; must be 0 (a straight knee).
+
+    Returns
+    -------
+    Segment
+        Length ``thigh.length + shank.length``, the combined mass, centre of
+        mass and radius of gyration.
+
+    Raises
+    ------
+    ValueError
+        ``knee_stop``: not 0; ``mass``: the two segments have no mass.
+    """
     if abs(knee_stop) > 0.0:
         raise ValueError("knee_stop: combining segments needs a straight knee (knee_stop = 0)")
     m = thigh.mass + shank.mass
@@ -85,14 +132,17 @@ def combine_segments(thigh: Segment, shank: Segment, knee_stop: float = 0.0) -> 
 
 
 class Walker2D(Model):
-    """A planar walker: hip point mass, two identical legs of one segment
-    (straight) or two (thigh, shank, knee with a hyperextension stop at
-    relative angle ``knee_stop``), round feet of radius ``foot_radius`` whose
-    centre lies ``length - foot_radius`` along the last segment and
-    ``foot_offset`` forward of its axis, optional hip spring and damper.
+    """A planar walker: hip mass, two identical legs, round feet, optional knees.
+
+    Two identical legs of one segment (straight) or two (thigh, shank, knee with
+    a hyperextension stop at relative angle ``knee_stop``), round feet of radius
+    ``foot_radius`` whose centre lies ``length - foot_radius`` along the last
+    segment and ``foot_offset`` forward of its axis, optional hip spring and
+    damper. Equations and presets: [planar walkers](models/planar.md).
 
     Units are whatever the parameters are in (``gravity=1`` and unit leg
-    length for the dimensionless models, SI for the physical ones).
+    length for the dimensionless models, SI for the physical ones; see
+    [conventions](conventions.md#units)). Angles are rad.
 
     Heelstrike holds both knees at their stops through the impact, unless
     ``release_swing_knee=True`` (kneed walkers): then the new swing knee is
@@ -101,6 +151,45 @@ class Walker2D(Model):
     shank keeps its angular momentum about the knee), and the next step may
     start with that knee already flexing. The section state then has a fifth
     entry, the swing shank's rate (``rate_swing_shank``).
+
+    Parameters
+    ----------
+    slope : float
+        Slope angle, rad, in ``(-pi/2, pi/2)``.
+    thigh : Segment
+        The thigh, or the whole leg of a straight walker.
+    shank : Segment or None
+        The shank; ``None`` for straight legs (see :meth:`straight`).
+    hip_mass : float, optional
+        Point mass at the hip (non-negative), mass unit.
+    foot_radius : float, optional
+        Radius of the round feet (non-negative), length unit; 0: point feet.
+    foot_offset : float, optional
+        Foot centre forward of the last segment's axis, length unit.
+    knee_stop : float, optional
+        Relative knee angle at the stop, rad (kneed walkers).
+    gravity : float, optional
+        Acceleration of gravity (positive): 1 nondimensional, 9.81 m/s^2 SI.
+    hip_stiffness : float, optional
+        Torsional hip spring between the legs (non-negative), torque per rad.
+    hip_damping : float, optional
+        Torsional hip damper (non-negative), torque per rad per time unit.
+    lock_knees : bool, optional
+        Keep both knees locked all step (a kneed walker as a straight one).
+    release_swing_knee : bool, optional
+        Free the new swing knee at heelstrike (see above).
+    reference_gait : sequence of float, optional
+        A published or converged section state, the ``"reference"`` guess.
+    source : str, optional
+        Where the parameters come from (kept in files).
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: ``thigh`` or ``shank`` not a :class:`Segment`,
+        ``slope`` out of range, a negative mass, radius, stiffness or damping,
+        a non-positive ``gravity``, a non-finite value, a flag that is not a
+        bool, a ``source`` that is not a string.
     """
 
     _STATE_NAMES = ("q_stance", "q_swing", "rate_stance", "rate_swing")
@@ -183,7 +272,29 @@ class Walker2D(Model):
         hip_damping: float = 0.0,
         **kw: Any,
     ) -> Walker2D:
-        """A walker with one-segment (straight) legs."""
+        """A walker with one-segment (straight) legs.
+
+        Parameters
+        ----------
+        slope : float
+            Slope angle, rad.
+        leg : Segment
+            The leg, hip to foot.
+        hip_mass, foot_radius, foot_offset, gravity, hip_stiffness, hip_damping : float, optional
+            As for :class:`Walker2D`.
+        **kw
+            Other :class:`Walker2D` arguments (``reference_gait``, ``source``, ...).
+
+        Returns
+        -------
+        Walker2D
+            The walker, with ``shank=None``.
+
+        Raises
+        ------
+        ValueError
+            As :class:`Walker2D`, naming the argument.
+        """
         return cls(
             slope,
             leg,
@@ -198,7 +309,25 @@ class Walker2D(Model):
         )
 
     def replace(self, **changes: Any) -> Walker2D:
-        """A copy with parameters changed; segment fields as ``"thigh.mass"`` etc."""
+        """A copy with parameters changed.
+
+        Parameters
+        ----------
+        **changes
+            New values by parameter name; a segment's fields as ``"thigh.mass"``,
+            ``"shank.com_offset"`` and so on.
+
+        Returns
+        -------
+        Walker2D
+            The new walker (same ``source``).
+
+        Raises
+        ------
+        ValueError
+            ``param``: an unknown parameter or segment field (or a shank field of a
+            straight walker); otherwise as :class:`Walker2D`.
+        """
         p = dict(self._params)
         for key, val in changes.items():
             seg, field = split_path(key)
@@ -243,9 +372,23 @@ class Walker2D(Model):
         return float(self._beta)
 
     def total_mass(self) -> float:
+        """Total mass: hip mass plus both legs.
+
+        Returns
+        -------
+        float
+            In the parameters' mass unit (kg for the SI presets).
+        """
         return float(self._mass)
 
     def gravity(self) -> float:
+        """The ``gravity`` parameter.
+
+        Returns
+        -------
+        float
+            Acceleration of gravity (1 nondimensional, m/s^2 in SI).
+        """
         return float(self._params["gravity"])
 
     @property
@@ -279,12 +422,28 @@ class Walker2D(Model):
     # ----- presets -----------------------------------------------------
     @classmethod
     def compass_goswami(cls, slope: float = 3 * DEG) -> Walker2D:
-        """Goswami, Thuilot & Espiau (1998) compass gait: legs of mass 5 with
-        the centre of mass 0.5 from the hip, no inertia about it, hip mass 10,
-        l = 1, g = 9.81 (SI), point feet. Their angles are from the vertical;
-        ours from the slope normal: ours = theirs + slope. Their period-one gait
-        at 3 degrees, [swing, stance, swing rate, stance rate] =
-        [-0.32339, 0.21867, -0.37737, -1.09238], is the reference guess."""
+        """Goswami, Thuilot & Espiau (1998) compass gait, SI, point feet.
+
+        Legs of mass 5 kg (centre of mass 0.5 m from the hip, no inertia about it),
+        hip mass 10 kg, l = 1 m, g = 9.81; their published gait at 3 degrees is the
+        ``"reference"`` guess. Notes:
+        [Goswami's compass gait](models/planar.md#goswamis-compass-gait).
+
+        Parameters
+        ----------
+        slope : float, optional
+            Slope angle, rad (default 3 degrees).
+
+        Returns
+        -------
+        Walker2D
+            The straight-legged walker.
+
+        Raises
+        ------
+        ValueError
+            ``slope``: out of range.
+        """
         ref = (0.21867 + 3 * DEG, -0.32339 + 3 * DEG, -1.09238, -0.37737)
         return cls.straight(
             slope,
@@ -297,9 +456,29 @@ class Walker2D(Model):
 
     @classmethod
     def point_foot(cls, beta: float = 0.01, slope: float = 0.009) -> Walker2D:
-        """Garcia's point-foot straight-legged walker: hip mass 1, a point mass
-        ``beta`` at each foot, massless legs of length 1, g = 1. It tends to the
-        simplest walker as beta -> 0 (the mass ratio must be > 0 here)."""
+        """Garcia's point-foot straight-legged walker, nondimensional.
+
+        Hip mass 1, a point mass ``beta`` at each foot, massless legs of length 1,
+        g = 1; it tends to the simplest walker as beta -> 0. Notes:
+        [Garcia's point-foot walker](models/planar.md#garcias-point-foot-walker).
+
+        Parameters
+        ----------
+        beta : float, optional
+            Foot-to-hip mass ratio (positive).
+        slope : float, optional
+            Slope angle, rad.
+
+        Returns
+        -------
+        Walker2D
+            The straight-legged walker.
+
+        Raises
+        ------
+        ValueError
+            ``beta``: not positive; ``slope``: out of range.
+        """
         b = v.positive(beta, "beta")
         return cls.straight(
             slope,
@@ -318,32 +497,41 @@ class Walker2D(Model):
         epsilon_t: float | None = None,
         release_swing_knee: bool = False,
     ) -> Walker2D:
-        """McGeer (1990) "Passive walking with knees", nominal walker: thigh
-        m = 0.1, r = 0.135, l = 0.46, c = 0.20; shank m = 0.062, r = 0.186,
-        l = 0.54, c = 0.24, w = 0.01; foot radius 0.2; 68% of the mass at the
-        hip (0.6885); slope 0.0456; l = g = 1. The foot-centre offset is not
-        printed in the paper: ``foot_offset`` (default 0.04, see
-        docs/planar-walkers.md), with a straight knee stop and the foot centre
-        that far forward of the shank's end. At the default slope and offset
-        the reference guess is our converged period-one gait.
+        """McGeer (1990) "Passive walking with knees", nominal kneed walker.
 
-        ``foot`` and ``epsilon_t`` place the foot centre instead as in
-        :meth:`garcia_physical` (one of ``GARCIA_FEET``, the hip-to-foot-centre
-        line at ``epsilon_t`` from the thigh; ``foot_offset`` is then unused).
+        Nondimensional (l = g = 1), round feet of radius 0.2, 68% of the mass at the
+        hip. The paper does not print the foot-centre offset; the default gait has
+        flags, and the version without flags releases the swing knee. Parameters,
+        readings and flags: [McGeer's kneed walker](models/planar.md#mcgeers-kneed-walker)
+        and [kneed walkers, section 4](kneed-walkers.md#4-mcgeers-nominal-kneed-walker-can-the-flags-go).
 
-        Flags. The default gait flags a slightly buckling stance knee (-0.007)
-        and heelstrike impulses of the unlocking sign on both knees. A search
-        over the unprinted offset and the conventions (docs/kneed-walkers.md,
-        section 4: 3 foot readings x epsilon_T 0-0.12 x the sign of w x where c
-        is measured from; 122 gaits) found that with the knees held through
-        heelstrike every gait has an impulse of the unlocking sign on the new
-        *swing* knee. McGeer and Garcia release that knee at heelstrike:
-        ``release_swing_knee=True``. With it,
-        ``mcgeer_kneed(foot="lowest-point", epsilon_t=0.1305,
-        release_swing_knee=True)`` walks with no flag at all: stable, its
-        dominant eigenvalues a complex pair of modulus 0.447 at +-0.92 rad
-        (McGeer prints 0.447 at +-0.947), stance knee torque 0.022, new
-        stance knee impulse 0.0046, clearance 0.0081.
+        Parameters
+        ----------
+        slope : float, optional
+            Slope angle, rad.
+        foot_offset : float, optional
+            Foot centre forward of the shank's end, leg lengths (with a straight
+            knee stop); unused when ``foot`` is given.
+        foot : {"lowest-point", "knee-angle", "offset", "line"}, optional
+            Place the foot centre as in :meth:`garcia_physical` instead
+            (``GARCIA_FEET``); needs ``epsilon_t``.
+        epsilon_t : float, optional
+            Angle of the hip-to-foot-centre line from the thigh, rad (with
+            ``foot``).
+        release_swing_knee : bool, optional
+            The thesis's heelstrike (see :class:`Walker2D`).
+
+        Returns
+        -------
+        Walker2D
+            The kneed walker; at the default ``foot`` its ``reference_gait`` is our
+            converged period-one gait.
+
+        Raises
+        ------
+        ValueError
+            ``epsilon_t``: missing with ``foot``, given without it, or unreachable;
+            ``foot``: an unknown reading; ``slope``: out of range.
         """
         shank_length, offset, stop = 0.54, foot_offset, 0.0
         if foot is not None:
@@ -371,9 +559,28 @@ class Walker2D(Model):
 
     @classmethod
     def mcgeer_straight(cls, slope: float = 0.0456, foot_offset: float = 0.04) -> Walker2D:
-        """McGeer's nominal kneed walker with its knees locked, as one rigid
-        straight leg (same mass, centre of mass and inertia; see
-        ``combine_segments``)."""
+        """McGeer's nominal kneed walker with its knees locked, as one rigid leg.
+
+        Same mass, centre of mass and inertia (see :func:`combine_segments`);
+        nondimensional. Notes: [McGeer's kneed walker](models/planar.md#mcgeers-kneed-walker).
+
+        Parameters
+        ----------
+        slope : float, optional
+            Slope angle, rad.
+        foot_offset : float, optional
+            Foot centre forward of the leg's end, leg lengths.
+
+        Returns
+        -------
+        Walker2D
+            The straight-legged walker.
+
+        Raises
+        ------
+        ValueError
+            ``slope``: out of range.
+        """
         k = cls.mcgeer_kneed(slope, foot_offset)
         leg = combine_segments(k._params["thigh"], k._params["shank"])
         return cls.straight(
@@ -388,12 +595,27 @@ class Walker2D(Model):
 
     @classmethod
     def hsu_chen_kneed(cls, slope: float = 0.0504) -> Walker2D:
-        """Hsu Chen (2007) point-foot kneed walker: hip mass 0.5; thigh mass 0.5,
-        length 0.5, centre of mass 0.325 below the hip; shank mass 0.05, length
-        0.5, centre of mass 0.125 below the knee; point masses (no inertia),
-        g = 9.81, slope 0.0504. Their angles are from the vertical: ours =
-        theirs + slope. Published gait: stance 0.1877, swing -0.2884, rates
-        -1.1014 and -0.0399 (the reference guess)."""
+        """Hsu Chen (2007) point-foot kneed walker, SI.
+
+        Point masses (no inertia), g = 9.81; their published gait, converted from
+        angles from the vertical, is the ``"reference"`` guess. Parameters:
+        [Hsu Chen's kneed walker](models/planar.md#hsu-chens-kneed-walker).
+
+        Parameters
+        ----------
+        slope : float, optional
+            Slope angle, rad.
+
+        Returns
+        -------
+        Walker2D
+            The kneed walker.
+
+        Raises
+        ------
+        ValueError
+            ``slope``: out of range.
+        """
         ref = (0.1877 + 0.0504, -0.2884 + 0.0504, -1.1014, -0.0399)
         return cls(
             slope,
@@ -420,52 +642,45 @@ class Walker2D(Model):
         hip_mass: float = 0.0,
         release_swing_knee: bool = False,
     ) -> Walker2D:
-        """Garcia's physical kneed walker (thesis fig. 4.3, SI), in the reading
-        of its caption chosen by computation (docs/kneed-walkers.md).
-        ``release_swing_knee=True`` uses the thesis's heelstrike (the new swing
-        knee free through the impact unless its stop must push).
+        """Garcia's physical kneed walker (thesis fig. 4.3), SI.
 
-        Printed: thigh l_t = 0.35, m_t = 2.345, r_t = 0.099, c_t = 0.091,
-        w_t = 0; shank l_s = 0.46, m_s = 1.013, r_s = 0.197, c_s = 0.17,
-        w_s = 0.025; foot radius R = 0.2; epsilon_T = 0.097, the angle between
-        the stance thigh and the line from the hip to the foot centre;
-        g = 9.81; slope 0.036 (the gait of fig. 4.3).
+        In the reading of its caption chosen by computation: the options below are
+        the questions the caption leaves open, their defaults the one reading that
+        walks as the thesis says. The printed parameters, the assumptions and the
+        survey: [the garcia_physical preset](kneed-walkers.md#the-garcia_physical-preset)
+        and [kneed walkers, section 1](kneed-walkers.md#1-garcias-physical-walker-which-reading-of-fig-43).
 
-        What the caption leaves open, and what we assume by default (the one
-        reading of the 4 x 2 x 2 x 2 x 5 surveyed that gives, with no hip
-        mass, a stable band of slopes containing 0.036 whose gaits clear the
-        ground, lock the stance knee with a positive torque and keep it locked
-        at heelstrike, and whose branch ends in scuffing at low slope):
+        Parameters
+        ----------
+        slope : float, optional
+            Slope angle, rad (0.036: the gait of fig. 4.3).
+        epsilon_t : float, optional
+            Angle between the stance thigh and the line from the hip to the foot
+            centre, rad (positive: foot centre forward).
+        shank_com_offset : float, optional
+            w_s, the shank's centre of mass forward of its axis, m (the default
+            -0.025 is behind).
+        foot : {"lowest-point", "knee-angle", "offset", "line"}, optional
+            Where the foot centre and the knee stop sit (``GARCIA_FEET``).
+        com_from : {"proximal", "distal"}, optional
+            Whether c_t, c_s are measured from the hip and knee or from the knee
+            and the shank's end.
+        hip_mass : float, optional
+            Point mass at the hip, kg (the caption lists none).
+        release_swing_knee : bool, optional
+            The thesis's heelstrike (see :class:`Walker2D`).
 
-        - ``com_from="proximal"``: c_t from the hip, c_s from the knee
-          (``"distal"``: from the knee and from the shank's end);
-        - ``shank_com_offset=-0.025``: the shank's centre of mass 0.025
-          *behind* the shank axis (w_s measured backward; forward is
-          positive everywhere in this package);
-        - ``epsilon_t=+0.097``: the foot centre forward of the thigh line
-          (negative: behind; no reading with it walks);
-        - ``foot="lowest-point"``: the knee stop holds the locked shank turned
-          forward from the thigh by the angle k that puts the shank's end on the
-          line at epsilon_T from the thigh (k = 0.1708 rad); the foot centre is
-          on that line R above the shank's end, so standing on a level floor
-          the foot's lowest point is the shank's end. Other readings:
-          ``"knee-angle"`` (the same kind of stop, foot centre on the shank axis
-          l_s - R from the knee), ``"offset"`` (straight knee stop, foot centre
-          (l_t + l_s - R) tan(epsilon_T) forward of the shank's end, the
-          preset before this reading was chosen), ``"line"`` (straight stop,
-          foot centre on the epsilon_T line l_t + l_s - R from the hip);
-        - ``hip_mass=0``: the caption lists no hip mass; the hip pieces of the
-          double leg set are counted in the thigh, as the equivalent-legs
-          procedure of section 2.14.2 does with everything bolted to a leg;
-        - r_t, r_s are radii of gyration about each segment's centre of mass.
+        Returns
+        -------
+        Walker2D
+            The kneed walker; ``reference_gait`` is ``GARCIA_GAIT_036``.
 
-        The thesis's own angles are measured from lines offset by epsilon_T from
-        the segments; ours are the thigh's absolute angle from the slope normal
-        (the leg line is at ``beta`` from it). The offset only shifts the angles
-        and does not change the motion. The segment "length" of the shank is set
-        so that the engine's foot centre (length - R along the shank,
-        ``foot_offset`` forward) is where the reading puts it; the shank's mass
-        distribution is measured from the knee and does not depend on it.
+        Raises
+        ------
+        ValueError
+            Naming the argument: an unknown ``foot`` or ``com_from``, a non-finite
+            ``epsilon_t`` or ``shank_com_offset``, an ``epsilon_t`` this shank
+            cannot reach.
         """
         lt, ls, r = 0.35, 0.46, 0.2
         eps = v.finite(epsilon_t, "epsilon_t")
@@ -502,24 +717,29 @@ class Walker2D(Model):
 
     @classmethod
     def garcia_tuned(cls, slope: float = 0.01, release_swing_knee: bool = False) -> Walker2D:
-        """A tuned kneed walker near the lab walker, with gaits down to zero
-        slope (thesis ch. 4, figs. 4.8-4.10; docs/kneed-walkers.md, section 3).
+        """A tuned kneed walker near Garcia's lab walker, with gaits to zero slope.
 
-        It is ``garcia_physical()`` with two changes and then tuned:
+        ``garcia_physical()`` with the thigh's centre of mass nearer the hip and a
+        smaller shank gyration, then tuned with ``pw.design.tune_kneed``; our
+        construction, not the thesis's walker C. Notes:
+        [the garcia_tuned preset](kneed-walkers.md#the-garcia_tuned-preset).
 
-        - the thigh's centre of mass 0.0273 m below the hip (lab: 0.091);
-        - the shank's radius of gyration 0.0985 m (lab: 0.197);
-        - ``pw.design.tune_kneed``: the fore-aft centre-of-mass offsets set so
-          that it stands still on level ground (thigh +0.01737 m, shank
-          -0.01256 m).
+        Parameters
+        ----------
+        slope : float, optional
+            Slope angle, rad.
+        release_swing_knee : bool, optional
+            The thesis's heelstrike (see :class:`Walker2D`).
 
-        It is not the thesis's tuned walker C: Table 4.1's parameters are not
-        in our notes. Tuning the lab walker itself gives no gaits at any slope
-        we searched; this one came from a search over the segments' mass
-        distributions for tuned walkers with gaits at slope 0.002. It has the
-        thesis's two families to zero slope: a short-step gait, always
-        unstable, with step length proportional to the slope, and a long-step
-        gait, stable from zero slope to a period doubling at slope 0.0720.
+        Returns
+        -------
+        Walker2D
+            The tuned kneed walker (SI).
+
+        Raises
+        ------
+        ValueError
+            ``slope``: out of range.
         """
         lab = cls.garcia_physical(slope, release_swing_knee=release_swing_knee)
         w = _hooks.call(
@@ -545,12 +765,41 @@ class Walker2D(Model):
         gravity: float = 1.0,
         **kw: Any,
     ) -> Walker2D:
-        """A tuned walker (thesis ch. 4): at zero slope it can stand with the
-        stance leg locked, the swing leg free, legs parallel and the hip above
-        the contact. The centre of mass of each leg (knee locked) is moved onto
-        the line through the hip and the foot centre by setting the fore-aft
-        offset of the last segment's centre of mass; the foot centre is on that
-        line by construction."""
+        """A tuned walker (thesis ch. 4): one that can stand still at zero slope.
+
+        At zero slope it can stand with the stance leg locked, the swing leg free,
+        legs parallel and the hip above the contact. The centre of mass of each leg
+        (knee locked) is moved onto the line through the hip and the foot centre by
+        setting the fore-aft offset of the last segment's centre of mass; the foot
+        centre is on that line by construction. See
+        [tuned walkers](models/planar.md#tuned-walkers).
+
+        Parameters
+        ----------
+        slope : float
+            Slope angle, rad.
+        thigh : Segment
+            The thigh, or the whole leg when ``shank`` is None.
+        shank : Segment, optional
+            The shank (its ``com_offset`` is replaced); ``None``: straight legs
+            (the leg's ``com_offset`` is replaced).
+        hip_mass, foot_radius, foot_offset, gravity : float, optional
+            As for :class:`Walker2D`.
+        **kw
+            Other :class:`Walker2D` arguments.
+
+        Returns
+        -------
+        Walker2D
+            The tuned walker (``source="tuned"``; ``is_tuned()`` is True).
+
+        Raises
+        ------
+        ValueError
+            ``foot_radius``: the foot centre would not lie below the hip;
+            ``shank.mass``: a massless shank cannot be moved; otherwise as
+            :class:`Walker2D`.
+        """
         last = shank if shank is not None else thigh
         lf = last.length - foot_radius
         along = (thigh.length + lf) if shank is not None else lf
@@ -589,8 +838,21 @@ class Walker2D(Model):
         )
 
     def is_tuned(self, tol: float = 1e-12) -> bool:
-        """Whether the leg's centre of mass (knee locked, at its stop) lies on
-        the hip-to-foot-centre line."""
+        """Whether the leg's centre of mass lies on the hip-to-foot-centre line.
+
+        With the knee locked at its stop.
+
+        Parameters
+        ----------
+        tol : float, optional
+            Tolerance on the centre of mass's distance from the line, relative to
+            ``max(1, leg_length)``.
+
+        Returns
+        -------
+        bool
+            True for a tuned walker.
+        """
         th, sh = self._params["thigh"], self._params["shank"]
         # (forward, down) in the thigh frame
         x, y, m = th.mass * th.com_offset, th.mass * th.com, th.mass
@@ -604,9 +866,27 @@ class Walker2D(Model):
 
     # ----- gaits -------------------------------------------------------
     def guess(self, gait: str = "long") -> FloatArray:
-        """A section state to start a gait search from: the preset's published
-        gait when it has one at this slope ("reference"), otherwise the
-        simplest walker's small-slope formulas scaled by sqrt(g / leg length)."""
+        """A section state to start a gait search from.
+
+        Parameters
+        ----------
+        gait : {"long", "short", "reference"}, optional
+            ``"reference"``: the preset's published (or converged) gait;
+            ``"long"``, ``"short"``: the simplest walker's small-slope formulas,
+            rates scaled by ``sqrt(gravity / leg_length)``.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(dim,)``
+            Section state ``state_names`` (4 entries, 5 with
+            ``release_swing_knee``): rad and rad per time unit.
+
+        Raises
+        ------
+        ValueError
+            ``gait``: an unknown name, or ``"reference"`` for a walker with no
+            reference gait; ``slope``: the formulas need slope > 0.
+        """
         if gait == "reference":
             if self.reference_gait is None:
                 raise ValueError("gait: this walker has no reference gait")
@@ -628,14 +908,50 @@ class Walker2D(Model):
 
     # ----- geometry and characteristics ---------------------------------
     def points(self, x: Any) -> FloatArray:
-        """(hip, stance foot centre, swing foot centre, stance contact, swing
-        contact) in the slope frame, for a section or internal state."""
+        """The walker's key points in the slope frame.
+
+        Parameters
+        ----------
+        x : array_like, shape ``(dim,)`` or ``(internal_dim,)``
+            A section or internal state.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(5, 2)``
+            Hip, stance foot centre, swing foot centre, stance contact, swing
+            contact; (along the slope, normal to it), length unit.
+
+        Raises
+        ------
+        ValueError
+            ``x``: of neither size or not finite.
+        """
         return np.asarray(self._engine.points(self.internal_state(x)))
 
     def step_length(self, before_impact: FloatArray, start: FloatArray | None = None) -> float:
-        """Advance of the contact point over a step: from the stance contact at
-        the start of the step (``start``; at heelstrike when omitted) to the new
-        contact at heelstrike. With round feet this includes the rolling."""
+        """Advance of the contact point over a step, rolling included.
+
+        From the stance contact at the start of the step (``start``; at heelstrike
+        when omitted) to the new contact at heelstrike.
+
+        Parameters
+        ----------
+        before_impact : numpy.ndarray, shape ``(dim,)`` or ``(internal_dim,)``
+            State just before the heelstrike.
+        start : numpy.ndarray, shape ``(dim,)``, optional
+            Section state at the start of the step; adds the rolling of the round
+            stance foot.
+
+        Returns
+        -------
+        float
+            Step length, length unit (leg lengths, or m).
+
+        Raises
+        ------
+        ValueError
+            ``start`` or ``x``: not a finite vector of a state's size.
+        """
         p = self.points(before_impact)
         length = float(p[4, 0] - p[3, 0])
         if start is not None:
@@ -649,31 +965,115 @@ class Walker2D(Model):
     def monitors(
         self, x: Any, mode: int = _core.PLANAR_KNEE_LOCKED
     ) -> tuple[float, float, float, float]:
-        """(swing foot height, swing foot ahead of the stance foot, stance knee
-        locking torque, swing knee stop torque) at an internal state in ``mode``."""
+        """What the guards and the flags watch, at one state.
+
+        Parameters
+        ----------
+        x : array_like, shape ``(dim,)`` or ``(internal_dim,)``
+            A section or internal state.
+        mode : int, optional
+            The engine's phase (default: knee locked, ``_core.PLANAR_KNEE_LOCKED``).
+
+        Returns
+        -------
+        tuple of float
+            (swing foot height, length unit; swing foot ahead of the stance foot,
+            length unit; stance knee locking torque; swing knee stop torque),
+            torques in the model's torque unit (``M g l``, or N m).
+
+        Raises
+        ------
+        ValueError
+            ``x``: of neither size or not finite; an unknown ``mode``.
+        """
         return tuple(self._engine.monitors(self.internal_state(x), v.mode(mode)))  # type: ignore[return-value]
 
     def heelstrike_report(self, before_impact: Any) -> HeelstrikeReport:
-        """Impulses and energies of the heelstrike from a pre-impact state."""
+        """Impulses and energies of the heelstrike from a pre-impact state.
+
+        Parameters
+        ----------
+        before_impact : array_like, shape ``(dim,)`` or ``(internal_dim,)``
+            State just before heelstrike (``Step.before_impact``).
+
+        Returns
+        -------
+        HeelstrikeReport
+            Impulse on the new stance foot (along the slope, normal to it),
+            momentum unit; knee impulses; takeoff speed; kinetic energies.
+
+        Raises
+        ------
+        ValueError
+            ``x``: of neither size or not finite.
+        """
         return HeelstrikeReport.from_engine(
             self._engine.heelstrike_report(self.internal_state(before_impact))
         )
 
     def shank_momenta(self, x: Any) -> tuple[float, float]:
-        """Angular momentum of each shank about its own knee: (stance shank
-        about the stance knee, swing shank about the swing knee), kneed
-        walkers. Conserved through an impact that leaves that knee free."""
+        """Angular momentum of each shank about its own knee (kneed walkers).
+
+        Conserved through an impact that leaves that knee free.
+
+        Parameters
+        ----------
+        x : array_like, shape ``(dim,)`` or ``(internal_dim,)``
+            A section or internal state.
+
+        Returns
+        -------
+        tuple of float
+            (stance shank about the stance knee, swing shank about the swing knee),
+            in the model's angular-momentum unit (``M l sqrt(g l)``, or N m s).
+
+        Raises
+        ------
+        ValueError
+            ``model``: a straight-legged walker; ``x``: of neither size.
+        """
         if not self.kneed:
             raise ValueError("model: shank momenta need a kneed walker")
         return tuple(self._engine.shank_momenta(self.internal_state(x)))  # type: ignore[return-value]
 
     def angular_momenta(self, x: Any, about: tuple[float, float]) -> tuple[float, float, float]:
-        """(whole walker about ``about``, swing leg about the hip, stance leg about the hip)."""
+        """Angular momenta about a point and about the hip.
+
+        Parameters
+        ----------
+        x : array_like, shape ``(dim,)`` or ``(internal_dim,)``
+            A section or internal state.
+        about : tuple of float, shape ``(2,)``
+            The point, slope frame, length unit.
+
+        Returns
+        -------
+        tuple of float
+            (whole walker about ``about``, swing leg about the hip, stance leg
+            about the hip), angular-momentum unit.
+
+        Raises
+        ------
+        ValueError
+            ``x``: of neither size or not finite.
+        """
         return tuple(
             self._engine.angular_momenta(self.internal_state(x), (float(about[0]), float(about[1])))
         )  # type: ignore[return-value]
 
     def skeleton(self, x: FloatArray) -> list[FloatArray]:
+        """Polylines drawing the walker: legs (with knees) and the arcs of the feet.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape ``(dim,)`` or ``(internal_dim,)``
+            A section or internal state.
+
+        Returns
+        -------
+        list of numpy.ndarray
+            Arrays of shape ``(k, 2)`` in the slope frame, length unit.
+        """
         xi = self.internal_state(x)
         p = self._params
         th = p["thigh"]
@@ -722,17 +1122,61 @@ class Walker2D(Model):
         return self._STATE_NAMES
 
     def contact_origin(self, start: FloatArray) -> float:
+        """Where ``skeleton`` puts the stance contact at the start of a step.
+
+        Parameters
+        ----------
+        start : numpy.ndarray, shape ``(dim,)``
+            Section state at the start of the step.
+
+        Returns
+        -------
+        float
+            ``-foot_radius * (stance angle + knee_stop)``, length unit (the
+            rolling of a round foot).
+        """
         stop = self._params["knee_stop"] if self.kneed else 0.0
         return -self._params["foot_radius"] * (float(start[0]) + stop)
 
     def skeleton_masses(self, x: FloatArray) -> FloatArray:
+        """Where the hip mass is drawn.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape ``(dim,)`` or ``(internal_dim,)``
+            A state.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(1, 2)``
+            The hip, slope frame.
+        """
         return self.points(x)[:1]
 
     def characteristics(
         self, gait_state: FloatArray, rtol: float = 1e-10, atol: float = 1e-10
     ) -> dict[str, Any]:
-        """Foot clearance, knee torques, impulses and flags of the step from
-        ``gait_state``, from a densely sampled simulation of one step."""
+        """Foot clearance, knee torques, impulses and flags of one step.
+
+        From a densely sampled simulation (every ``0.002 sqrt(leg_length/gravity)``)
+        of the step from ``gait_state``; ``find_gait`` stores them on the Gait.
+
+        Parameters
+        ----------
+        gait_state : numpy.ndarray, shape ``(dim,)``
+            Section state at the start of the step.
+        rtol, atol : float, optional
+            Integrator tolerances.
+
+        Returns
+        -------
+        dict
+            ``min_foot_clearance`` (length unit), ``min_knee_torque`` (torque unit,
+            NaN for straight legs), ``heelstrike_impulse`` (momentum unit, a pair),
+            ``knee_impulse`` and ``stance_knee_impulse`` (angular impulse unit),
+            ``takeoff_speed``, ``kneestrike_loss`` (energy unit) and ``flags``
+            (tuple of str).
+        """
         traj = self.simulate(
             gait_state, steps=1, rtol=rtol, atol=atol, dt=0.002 * self._time_unit()
         )

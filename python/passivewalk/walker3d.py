@@ -91,18 +91,38 @@ def _rotation(axis: int, a: float) -> FloatArray:
 class Leg3D:
     """One straight leg of the 3-D walker.
 
-    ``com`` is the distance of the centre of mass down the leg from its hip
-    end, ``com_forward`` its offset ahead of the leg axis, ``com_outward``
-    its offset away from the walker's midline. ``radii`` are the principal
-    radii of gyration about the centre of mass: about the leg's fore-aft axis,
-    about the hip axis (the pitch axis), and about the leg's long axis
-    (twist). The defaults are those of the thesis's fig. 5.10 leg
-    (``sqrt((d1^2 + d3^2)/3)`` and ``sqrt((d2^2 + d3^2)/3)``).
+    Lengths in the walker's length unit (leg lengths by default), mass in its
+    mass unit. Frames and the leg's description: [3-D walker](models/walker3d.md#the-walker).
 
-    ``inertia``: the full 3x3 inertia about the centre of mass, in the
-    RIGHT leg's frame (x forward, y along the axle to the left, z up the
-    leg). When it is given, ``radii`` are ignored. The left leg is built as
-    its mirror image.
+    Parameters
+    ----------
+    mass : float, optional
+        Mass of the leg (non-negative).
+    length : float, optional
+        Length from the hip end to the foot's end (positive).
+    com : float, optional
+        Distance of the centre of mass down the leg from its hip end.
+    com_forward : float, optional
+        Offset of the centre of mass ahead of the leg axis.
+    com_outward : float, optional
+        Offset of the centre of mass away from the walker's midline.
+    radii : tuple of float, shape ``(3,)``, optional
+        Principal radii of gyration about the centre of mass (non-negative):
+        about the leg's fore-aft axis, about the hip axis (pitch), about the
+        leg's long axis (twist). The defaults are those of the thesis's
+        fig. 5.10 leg (``sqrt((d1^2 + d3^2)/3)`` and ``sqrt((d2^2 + d3^2)/3)``).
+    inertia : 3 x 3 nested tuple of float, optional
+        The full inertia about the centre of mass in the RIGHT leg's frame (x
+        forward, y along the axle to the left, z up the leg), mass times length
+        squared. When given, ``radii`` are ignored. The left leg is built as its
+        mirror image.
+
+    Raises
+    ------
+    ValueError
+        Naming the field: not finite, a negative ``mass`` or radius, a
+        non-positive ``length``, ``radii`` without 3 entries, an ``inertia``
+        that is not a finite, symmetric, positive semi-definite 3 x 3 matrix.
     """
 
     mass: float = 1.0
@@ -150,7 +170,14 @@ class Leg3D:
         return f"Leg3D({', '.join(parts)})"
 
     def inertia_matrix(self) -> FloatArray:
-        """Inertia about the centre of mass in the right leg's frame."""
+        """Inertia about the centre of mass in the right leg's frame.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(3, 3)``
+            ``inertia`` if given, else ``mass * diag(radii**2)``; mass times length
+            squared.
+        """
         if self.inertia is not None:
             return np.array(self.inertia, dtype=float)
         return self.mass * np.diag(np.square(self.radii))
@@ -166,18 +193,34 @@ class Leg3D:
         d: tuple[float, float, float],
         alpha: tuple[float, float, float],
     ) -> Leg3D:
-        """A leg from the thesis's inertia parameterisation: six point masses
-        ``mass/6`` at ``+-d_i`` along the axes ``e_i`` of a frame turned from
-        the leg frame by ``alpha = (ax, ay, az)``, so that
-        ``I = (m/3) sum_i d_i^2 (E - e_i e_i^T)``: any positive ``d_i`` give a
-        realisable inertia.
+        """A leg from the thesis's six-point-mass inertia parameterisation.
 
-        Assumptions (the seed does not print them): the thesis's leg frame
-        has its first axis down the leg (our -z), its second forward (our x)
-        and its third our -y, which makes it right-handed. The turned frame is
-        ``Rx(ax) Ry(ay) Rz(az)`` in those axes. With zero angles, d1 along the
-        leg gives the transverse radii ``sqrt((d1^2 + d_j^2)/3)`` and the
-        twist radius ``sqrt((d2^2 + d3^2)/3)``."""
+        Six point masses ``mass/6`` at ``+-d_i`` along the axes of a frame turned
+        from the leg frame by ``alpha``: any positive ``d_i`` give a realisable
+        inertia. The formula and the frame assumptions:
+        [the mcgeer() preset and the inertia parameters](models/walker3d.md#the-mcgeer-preset-and-the-inertia-parameters).
+
+        Parameters
+        ----------
+        mass, length, com, com_forward, com_outward : float
+            As for :class:`Leg3D`.
+        d : tuple of float, shape ``(3,)``
+            Distances of the point masses along the turned axes (positive), length
+            unit.
+        alpha : tuple of float, shape ``(3,)``
+            Angles ``(ax, ay, az)`` of the turned frame, rad.
+
+        Returns
+        -------
+        Leg3D
+            The leg with its ``inertia`` set.
+
+        Raises
+        ------
+        ValueError
+            ``d`` (not positive, not 3 entries), ``alpha`` (not finite, not 3
+            entries), ``mass`` (negative), or a :class:`Leg3D` field.
+        """
         dd = [v.positive(float(x), "d") for x in d]
         if len(dd) != 3:
             raise ValueError("d: must have 3 entries")
@@ -204,17 +247,47 @@ class Leg3D:
 
 
 class Walker3D(Model):
-    """McGeer's 3-D straight-legged walker with disk feet (see the module
-    docstring for frames, signs and the section state).
+    """McGeer's 3-D straight-legged walker with disk feet (thesis chapter 5).
 
-    Parameters: ``slope`` (radians), ``leg`` (:class:`Leg3D`), ``hip_mass``,
-    ``hip_spacing`` (distance between the legs' hips along the axle; a
-    negative value is the mirror image, legs crossed, allowed so that
-    continuation can pass through the planar walker at 0),
-    ``foot_radius``, ``hip_stiffness`` and ``hip_damping`` (torsional, between
-    the legs' pitches), ``steering_damping`` (a torque ``-c psi'`` on the
-    heading), ``gravity``. Continuation and sweeps take any of them, and the
-    leg's fields as ``"leg.com"``, ``"leg.com_forward"``, ``"leg.mass"``, ...
+    Frames, signs and the section state are in the module docstring and on the
+    [3-D walker](models/walker3d.md) page. Nondimensional by default (leg
+    length 1, ``gravity=1``); any consistent units work, time is in
+    ``sqrt(length / gravity)``. Continuation and sweeps take any of the
+    parameters, and the leg's fields as ``"leg.com"``, ``"leg.com_forward"``,
+    ``"leg.mass"``, ...
+
+    Parameters
+    ----------
+    slope : float
+        Slope angle, rad, in ``(-pi/2, pi/2)``.
+    leg : Leg3D, optional
+        The leg; ``None``: ``Leg3D()``.
+    hip_mass : float, optional
+        Point mass at the hip centre (non-negative).
+    hip_spacing : float, optional
+        Distance between the legs' hips along the axle, length unit; a negative
+        value is the mirror image (legs crossed), allowed so that continuation
+        can pass through the planar walker at 0.
+    foot_radius : float, optional
+        Radius of the disk feet (non-negative).
+    hip_stiffness, hip_damping : float, optional
+        Torsional spring and damper between the legs' pitches (non-negative):
+        torque per rad, torque per rad per time unit.
+    steering_damping : float, optional
+        A generalised force ``-c psi'`` on the heading (non-negative).
+    gravity : float, optional
+        Acceleration of gravity (positive).
+    reference_gait : sequence of float, shape ``(8,)``, optional
+        A known gait, the ``"reference"`` guess.
+    source : str, optional
+        Where the parameters come from.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: ``leg`` not a :class:`Leg3D`, ``slope`` out of
+        range, a negative mass, radius, stiffness or damping, a non-positive
+        ``gravity``, a non-finite value, a ``source`` that is not a string.
     """
 
     state_names = STATE_NAMES
@@ -228,6 +301,13 @@ class Walker3D(Model):
         return STATE_NAMES + ("stance_disk_x", "stance_disk_y")
 
     def angle_names(self) -> tuple[str, ...]:
+        """The angles of the internal state.
+
+        Returns
+        -------
+        tuple of str
+            ``("heading", "bank", "pitch_stance", "pitch_swing")``.
+        """
         return STATE_NAMES[:4]
 
     def __init__(
@@ -289,7 +369,24 @@ class Walker3D(Model):
 
     # ----- construction ------------------------------------------------
     def replace(self, **changes: Any) -> Walker3D:
-        """A copy with parameters changed; the leg's fields as ``"leg.com"`` etc."""
+        """A copy with parameters changed.
+
+        Parameters
+        ----------
+        **changes
+            New values by parameter name; the leg's fields as ``"leg.com"`` etc.
+
+        Returns
+        -------
+        Walker3D
+            The new walker (same ``reference_gait`` and ``source``).
+
+        Raises
+        ------
+        ValueError
+            ``param``: an unknown parameter or leg field; otherwise as
+            :class:`Walker3D`.
+        """
         p = dict(self._params)
         for key, val in changes.items():
             part, field = split_path(key)
@@ -313,12 +410,35 @@ class Walker3D(Model):
         radii: tuple[float, float] | None = None,
         **kw: Any,
     ) -> Walker3D:
-        """The straight-legged planar walker ``walker`` in 3-D: the same leg
-        (mass, length, centre of mass, radius of gyration about the hip axis),
-        hip mass, foot radius, springs and slope, with ``hip_spacing``.
-        ``radii = (fore_aft, twist)`` give the two radii of gyration the planar
-        model does not have (default: the pitch radius, and a tenth of it).
-        The planar foot must be centred on the leg axis (foot_offset 0)."""
+        """A straight-legged planar walker in 3-D.
+
+        The same leg (mass, length, centre of mass, radius of gyration about the
+        hip axis), hip mass, foot radius, springs, gravity and slope; a planar
+        reference gait ``(q, qs, w1, w2)`` becomes ``(0, 0, q, qs, 0, 0, w1, w2)``.
+
+        Parameters
+        ----------
+        walker : Walker2D
+            A straight-legged walker whose feet are centred on the leg axis
+            (``foot_offset`` 0).
+        hip_spacing : float, optional
+            Distance between the hips along the axle, length unit.
+        radii : tuple of float, shape ``(2,)``, optional
+            ``(fore_aft, twist)``: the radii of gyration the planar model does not
+            have (default: the pitch radius, and a tenth of it).
+        **kw
+            Other :class:`Walker3D` arguments, overriding those taken over.
+
+        Returns
+        -------
+        Walker3D
+            The 3-D walker.
+
+        Raises
+        ------
+        ValueError
+            ``walker``: not a straight-legged Walker2D, or a nonzero foot offset.
+        """
         if not isinstance(walker, Walker2D) or walker.kneed:
             raise ValueError("walker: must be a straight-legged passivewalk.Walker2D")
         p = walker.params
@@ -362,28 +482,41 @@ class Walker3D(Model):
         hip_stiffness: float = 0.0,
         **kw: Any,
     ) -> Walker3D:
-        """McGeer's 3-D walker as in the thesis's fig. 5.10: legs 15% of the
-        leg length apart (h = 0.15), slope 0.032, feet of radius 0.3.
+        """McGeer's 3-D walker as in the thesis's fig. 5.10, nondimensional.
 
-        The leg is the one the thesis's six-parameter gradient search reached
-        (fig. 5.10): its centre of mass in the leg frame is (0.38, -0.004, 0.015),
-        and its inertia parameters are d = (0.562244, 0.072705, 0.070994) and
-        alpha = (-1.521920, -0.044393, 0.159859). McGeer's own leg parameters
-        are not printed in the seed.
+        Legs 15% of the leg length apart, slope 0.032, feet of radius 0.3, the leg
+        the thesis's gradient search reached; its ``"reference"`` gait (unstable,
+        largest eigenvalue modulus 4.36) was reached by continuation in
+        ``hip_spacing``. Leg parameters and the assumptions none of the thesis
+        material prints: [the mcgeer() preset](models/walker3d.md#the-mcgeer-preset-and-the-inertia-parameters).
 
-        Assumptions, none printed in the thesis material we have:
-        - leg mass 1 and leg length 1 (nondimensional), g = 1;
-        - the first centre-of-mass component is the distance down the leg,
-          the second is forward of the leg axis and the third is outward;
-        - the inertia frame convention of :meth:`Leg3D.from_inertia_parameters`;
-        - no hip mass (the caption gives none);
-        - no hip spring unless ``hip_stiffness`` is given (its value is cut
-          off in the seed).
+        Parameters
+        ----------
+        slope : float, optional
+            Slope angle, rad.
+        hip_spacing : float, optional
+            Distance between the hips, leg lengths.
+        foot_radius : float, optional
+            Radius of the disk feet, leg lengths.
+        hip_mass : float, optional
+            Point mass at the hip, leg masses (the caption gives none).
+        hip_stiffness : float, optional
+            Hip spring, nondimensional torque per rad (its value is cut off in the
+            seed).
+        **kw
+            Other :class:`Walker3D` arguments (``reference_gait`` defaults to
+            ``MCGEER_GAIT``).
 
-        ``find_gait(Walker3D.mcgeer(), "reference")`` starts from the gait at
-        the default parameters, reached by continuation in ``hip_spacing``
-        from the walker's gait at h = 0 (``docs/models/walker3d.md``). That gait
-        is unstable: the largest eigenvalue modulus is 4.36."""
+        Returns
+        -------
+        Walker3D
+            The walker.
+
+        Raises
+        ------
+        ValueError
+            As :class:`Walker3D`, naming the argument.
+        """
         leg = Leg3D.from_inertia_parameters(
             1.0,
             1.0,
@@ -415,9 +548,23 @@ class Walker3D(Model):
         return float(self.leg.length)
 
     def total_mass(self) -> float:
+        """Total mass: both legs and the hip mass.
+
+        Returns
+        -------
+        float
+            In the parameters' mass unit.
+        """
         return float(self._engine.total_mass3d())
 
     def gravity(self) -> float:
+        """The ``gravity`` parameter.
+
+        Returns
+        -------
+        float
+            Acceleration of gravity (1 nondimensional).
+        """
         return float(self._params["gravity"])
 
     def __repr__(self) -> str:
@@ -438,9 +585,16 @@ class Walker3D(Model):
         return f"Walker3D({', '.join(parts)})"
 
     def planar_equivalent(self) -> Walker2D:
-        """The straight-legged planar walker with the same leg in its sagittal
-        plane (what the 3-D walker reduces to with zero hip spacing and no
-        lateral offsets)."""
+        """The straight-legged planar walker with the same leg in its sagittal plane.
+
+        What the 3-D walker reduces to with zero hip spacing and no lateral
+        offsets (the steering damper is dropped).
+
+        Returns
+        -------
+        Walker2D
+            Leg radius of gyration from the inertia about the hip axis.
+        """
         leg = self.leg
         pitch_inertia = float(leg.inertia_matrix()[1, 1])
         gyr = math.sqrt(pitch_inertia / leg.mass) if leg.mass > 0 else 0.0
@@ -457,9 +611,28 @@ class Walker3D(Model):
 
     # ----- gaits -------------------------------------------------------
     def guess(self, gait: str = "long") -> FloatArray:
-        """A state to start a gait search from: the preset's reference gait
-        ("reference"), or the planar gait of :meth:`planar_equivalent` found
-        by a Newton search and placed in the sagittal plane ("long", "short")."""
+        """A section state to start a gait search from.
+
+        Parameters
+        ----------
+        gait : {"long", "short", "reference"}, optional
+            ``"reference"``: the preset's reference gait; ``"long"``, ``"short"``:
+            the gait of :meth:`planar_equivalent` found by a Newton search and
+            placed in the sagittal plane.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(8,)``
+            Section state ``state_names``: rad and rad per time unit.
+
+        Raises
+        ------
+        ValueError
+            ``gait``: ``"reference"`` for a walker with no reference gait, or an
+            unknown name.
+        GaitNotFound
+            The planar gait was not found.
+        """
         if gait == "reference":
             if self.reference_gait is None:
                 raise ValueError("gait: this walker has no reference gait")
@@ -471,32 +644,101 @@ class Walker3D(Model):
 
     # ----- geometry ----------------------------------------------------
     def points(self, x: Any) -> FloatArray:
-        """(hip centre, stance disk centre, swing disk centre, stance contact,
-        swing foot's lowest point) as a (5, 3) array, ground frame, for a
-        section or internal state (a section state puts the stance disk
-        centre at x = y = 0)."""
+        """The walker's key points in the ground frame.
+
+        Parameters
+        ----------
+        x : array_like, shape ``(8,)`` or ``(10,)``
+            A section or internal state; a section state puts the stance disk
+            centre at x = y = 0.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(5, 3)``
+            Hip centre, stance disk centre, swing disk centre, stance contact,
+            swing foot's lowest point; (x downhill, y left, z normal), length unit.
+
+        Raises
+        ------
+        ValueError
+            ``x``: of neither size or not finite.
+        """
         return np.asarray(self._engine.points3d(self.internal_state(x)))
 
     def heelstrike_report(self, before_impact: Any) -> HeelstrikeReport:
-        """Impulse on the new stance foot (ground frame), the old stance foot's
-        takeoff speed and the kinetic energy before and after, from a
-        pre-impact internal state."""
+        """What the heelstrike from a pre-impact state does.
+
+        Parameters
+        ----------
+        before_impact : array_like, shape ``(8,)`` or ``(10,)``
+            State just before heelstrike.
+
+        Returns
+        -------
+        HeelstrikeReport
+            Impulse on the new stance foot ``(x, y, z)`` in the ground frame
+            (momentum unit), the old stance foot's takeoff speed and the kinetic
+            energy before and after.
+
+        Raises
+        ------
+        ValueError
+            ``x``: of neither size or not finite.
+        """
         return HeelstrikeReport.from_engine(
             self._engine.heelstrike_report3d(self.internal_state(before_impact))
         )
 
     def angular_momenta(self, x: Any, about: Any) -> tuple[FloatArray, float]:
-        """(whole walker's angular momentum about point ``about`` (3-vector),
-        swing leg's about the hip axle)."""
+        """Angular momenta about a point and about the hip axle.
+
+        Parameters
+        ----------
+        x : array_like, shape ``(8,)`` or ``(10,)``
+            A section or internal state.
+        about : array_like, shape ``(3,)``
+            The point, ground frame, length unit.
+
+        Returns
+        -------
+        whole : numpy.ndarray, shape ``(3,)``
+            The whole walker's angular momentum about ``about``.
+        swing : float
+            The swing leg's about the hip axle.
+
+        Raises
+        ------
+        ValueError
+            ``about``: not 3 finite numbers; ``x``: of neither size.
+        """
         a = v.as_vector(about, "about", 3)
         whole, swing = self._engine.angular_momenta3d(self.internal_state(x), list(a))
         return np.asarray(whole, dtype=float), float(swing)
 
     def step_length(self, before_impact: FloatArray, start: FloatArray | None = None) -> float:
-        """Advance downhill of the contact point over a step. It runs from the
-        stance contact at the start of the step (``start``) to the new contact
-        just after heelstrike, rolling included. Without ``start`` it is the
-        downhill distance between the two contacts at heelstrike."""
+        """Advance downhill of the contact point over a step, rolling included.
+
+        From the stance contact at the start of the step (``start``) to the new
+        contact just after heelstrike. Without ``start``: the downhill distance
+        between the two contacts at heelstrike.
+
+        Parameters
+        ----------
+        before_impact : numpy.ndarray, shape ``(8,)`` or ``(10,)``
+            State just before the heelstrike.
+        start : numpy.ndarray, shape ``(8,)``, optional
+            Section state at the start of the step (the step is simulated).
+
+        Returns
+        -------
+        float
+            Step length, length unit.
+
+        Raises
+        ------
+        ValueError
+            ``start``: of the wrong size, or its step does not end in a heelstrike.
+        """
         if start is None:
             p = self.points(before_impact)
             return float(p[4, 0] - p[3, 0])
