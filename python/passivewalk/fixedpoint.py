@@ -26,9 +26,21 @@ FLOOR_FACTOR = 100.0
 class GaitNotFound(RuntimeError):
     """The Newton search for a gait cycle failed.
 
-    ``reason`` is one of "fell", "singular", "no convergence", "fold";
-    ``residual`` the last residual norm; ``state`` the last iterate (full
-    section state); ``where`` says where a homotopy stopped ("" otherwise).
+    Raised by :func:`find_gait`, the continuation and the analyses that search
+    gaits (a ``RuntimeError``).
+
+    Attributes
+    ----------
+    reason : str
+        One of "fell", "singular", "no convergence", "fold".
+    message : str
+        What happened.
+    residual : float
+        The last residual norm (``inf`` if the first stride fell).
+    state : numpy.ndarray, shape ``(dim,)``, or None
+        The last iterate, a full section state.
+    where : str
+        Where a homotopy stopped ("" otherwise).
     """
 
     def __init__(
@@ -128,11 +140,35 @@ class NewtonResult:
 
 
 def newton(fmap: StrideMapZ, z0: FloatArray, tol: float, max_iter: int) -> NewtonResult:
-    """Damped Newton on g(z) = f(z) - z from ``z0``, halving the step while
-    the residual (max norm) grows. A residual that no step reduces is a
-    success when it is at the precision floor of the strides
-    (``fmap.floor``); otherwise, and for falls or a singular J - I, raises
-    ``GaitNotFound`` saying why."""
+    """Damped Newton on g(z) = f(z) - z from ``z0``.
+
+    Halves the step while the residual (max norm) grows. A residual that no
+    step reduces is a success when it is at the precision floor of the strides
+    (``fmap.floor``).
+
+    Parameters
+    ----------
+    fmap : StrideMapZ
+        The n-fold stride map in independent section coordinates.
+    z0 : numpy.ndarray, shape ``(section_dim,)``
+        Starting point, rad and rad per time unit.
+    tol : float
+        Tolerance on the max-norm residual.
+    max_iter : int
+        Most iterations.
+
+    Returns
+    -------
+    NewtonResult
+        ``z`` (shape ``(section_dim,)``), ``residual``, ``iterations``, the
+        map's ``jacobian`` at ``z`` (shape ``(section_dim, section_dim)``) and
+        ``at_floor`` (accepted at the precision floor, above ``tol``).
+
+    Raises
+    ------
+    GaitNotFound
+        The walker fell, J - I was singular, or no convergence.
+    """
     z = np.array(z0, dtype=float)
     model = fmap.model
     k = z.shape[0]

@@ -24,12 +24,65 @@ __all__ = ["METHODS", "Gait", "GaitNotFound", "find_gait"]
 class Gait(Result):
     """A gait cycle: a fixed point of the stride map (of its ``strides``-th iterate).
 
-    ``state`` is the full state just after heelstrike; ``period`` the time of
-    the whole cycle (the step period for a period-one gait); ``eigenvalues``
-    the full set of the n x n stride-map Jacobian (``jacobian``), sorted by
-    modulus, largest first; ``section_eigenvalues`` those of the Jacobian in
-    the section's independent coordinates (``section_jacobian``), the
-    non-trivial set.
+    Returned by :func:`find_gait`; not built directly. Units follow the model
+    ([conventions](conventions.md#units)): "time unit" is ``sqrt(l/g)`` for a
+    nondimensional model and s in SI, "length unit" leg lengths or m, "energy
+    unit" ``M g l`` or J. ``passivewalk.units.gait_units(model)`` gives each
+    field's unit as files record it.
+
+    Attributes
+    ----------
+    state : numpy.ndarray, shape ``(dim,)``
+        The full section state just after heelstrike (``model.state_names``):
+        rad and rad per time unit.
+    period : float
+        Time of the whole cycle (the step period for a period-one gait), time
+        unit.
+    eigenvalues : numpy.ndarray of complex, shape ``(dim,)``
+        Eigenvalues of the full ``dim x dim`` stride-map Jacobian
+        (``jacobian``), sorted by modulus, largest first; some are exactly 0.
+    section_eigenvalues : numpy.ndarray of complex, shape ``(section_dim,)``
+        Those of the Jacobian in the section's independent coordinates
+        (``section_jacobian``), the non-trivial set.
+    jacobian : numpy.ndarray, shape ``(dim, dim)``
+        d state after / d state before over the cycle.
+    section_jacobian : numpy.ndarray, shape ``(section_dim, section_dim)``
+        The same in the independent coordinates.
+    residual : float
+        Max-norm of the fixed-point residual, the section state's units.
+    iterations : int
+        Newton iterations taken.
+    strides : int
+        Steps in the cycle (1: period-one gait).
+    method : str
+        How the Jacobian was computed: "variational" or "fd".
+    step_periods : tuple of float
+        The time of each step, time unit.
+    step_length, speed : float
+        Length unit; length unit per time unit.
+    collision_loss, heelstrike_loss, kneestrike_loss : float
+        Energy lost per step in the collisions, energy unit.
+    cost_of_transport : float
+        Energy lost per step / (weight x step length), dimensionless.
+    min_foot_clearance : float
+        Length unit (NaN where not computed).
+    min_knee_torque : float
+        Stance knee locking torque, torque unit (kneed walkers).
+    heelstrike_impulse : tuple of float, shape ``(2,)``
+        Impulse on the new stance foot (along the slope, normal to it),
+        momentum unit.
+    knee_impulse : float
+        Impulsive torque on the new swing knee, angular impulse unit.
+    flags : tuple of str
+        What is physically doubtful about the gait (scuffing, a buckling knee,
+        ...).
+    cycle_states : numpy.ndarray or None
+        Section states of every step of a multi-stride cycle, shape
+        ``(strides, dim)``.
+    model : Model or None
+        The walker the gait belongs to.
+    tolerances : dict
+        The ``rtol``, ``atol`` and ``tol`` of the search.
     """
 
     state: FloatArray
@@ -84,7 +137,15 @@ class Gait(Result):
         )
 
     def as_dict(self) -> dict[str, Any]:
-        """Plain JSON-ready numbers."""
+        """The gait as plain JSON-ready numbers.
+
+        Returns
+        -------
+        dict
+            The state, period, strides and step periods, the eigenvalues as
+            ``[real, imaginary]`` pairs, ``max_abs_eigenvalue``, ``stable``, the
+            residual, the characteristics and the flags (not the Jacobians).
+        """
 
         def cplx(e: np.ndarray) -> list[list[float]]:
             return [[float(x.real), float(x.imag)] for x in e]
@@ -129,27 +190,61 @@ def find_gait(
 ) -> Gait:
     """Find a gait cycle: a fixed point of the ``period``-fold stride map.
 
-    ``guess`` is a full section state, the section's independent coordinates,
-    or a name the model's ``Model.guess`` understands ("long", "short",
-    "reference" for presets with a published gait, "rolling" for the
-    rimless wheel). A name of a gait family ("long", "short") that does not
-    converge from the model's own guess is continued from a walker whose gait
-    is known (``passivewalk.homotopy``). With no guess (``None``), the
-    search tries the preset's reference gait, the long gait by homotopy, the
-    long gait from the model's own guess, then the short gait by homotopy:
-    it finds a gait from the parameters alone whenever a homotopy's path
-    reaches one.
-
     Newton's method on g(z) = f(z) - z in the independent coordinates, with
     step halving while the residual grows; the Jacobian is the exact
     variational one (``method="variational"``) or central differences
     (``method="fd"``). A residual that no step reduces but that is at the
     precision floor of the strides (100 times the integration tolerance) is
-    a success; ``Gait.residual`` reports it. Raises ``GaitNotFound`` saying
-    why it failed (and, after a homotopy, where: ``.where``).
+    a success; ``Gait.residual`` reports it. See
+    [conventions](conventions.md#the-stride-map-and-the-section).
 
-    ``swings = n`` searches a multiple-swing gait of a model with a ``swings``
-    parameter (heelstrike at the n-th crossing of the heelstrike guard).
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    guess : array_like or str or None, optional
+        A full section state, shape ``(dim,)``, or the section's independent
+        coordinates, shape ``(section_dim,)`` (rad and rad per time unit); or a
+        name the model's ``Model.guess`` understands ("long", "short",
+        "reference" for presets with a published gait, "rolling" for the
+        rimless wheel). A name of a gait family ("long", "short") that does not
+        converge from the model's own guess is continued from a walker whose
+        gait is known (``passivewalk.homotopy``). ``None``: the search tries the
+        preset's reference gait, the long gait by homotopy, the long gait from
+        the model's own guess, then the short gait by homotopy; it finds a gait
+        from the parameters alone whenever a homotopy's path reaches one.
+    period : int, optional
+        Number of strides in the cycle (positive).
+    method : {"variational", "fd"}, optional
+        How the Jacobian is computed.
+    rtol, atol : float, optional
+        Integrator tolerances (each in ``[1e-15, 1e-3]``).
+    tol : float, optional
+        Newton's tolerance on the max-norm residual, the section state's units.
+    max_iter : int, optional
+        Most Newton iterations (positive).
+    fd_step : float, optional
+        Step of the central differences (``method="fd"``).
+    t_max : float, optional
+        Longest step to integrate, time unit (``None``: the model's bound).
+    swings : int, optional
+        Search a multiple-swing gait of a model with a ``swings`` parameter
+        (heelstrike at the n-th crossing of the heelstrike guard).
+
+    Returns
+    -------
+    Gait
+        The gait, its eigenvalues and characteristics.
+
+    Raises
+    ------
+    GaitNotFound
+        The search failed: ``reason`` says why, and after a homotopy ``where``
+        says where.
+    ValueError
+        Naming the argument: ``guess`` of neither size or not finite, an
+        unknown guess name, ``method``, ``period``, ``max_iter``, a tolerance
+        out of range, ``swings`` for a model without the option.
     """
     if swings is not None:
         if "swings" not in model.params:

@@ -373,10 +373,30 @@ def routes(model: Model, family: str) -> list[Callable[[], Route]]:
 
 
 def gait_state(model: Model, family: str = "long", opt: Options | None = None) -> FloatArray:
-    """Section coordinates of ``model``'s gait of ``family`` ("long" or
-    "short": the simplest walker's gait it is continued from), a fixed point
-    to ``opt.tol``. Raises ``GaitNotFound`` with ``where`` set when the route
-    meets a fold or a fall."""
+    """Section coordinates of a model's gait of one family, by homotopy.
+
+    Continued from the simplest walker's gait of ``family`` along a route of
+    walkers, to a fixed point to ``opt.tol``.
+
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    family : {"long", "short"}, optional
+        The simplest walker's gait it is continued from.
+    opt : Options, optional
+        Corrector tolerances and step sizes (default ``Options()``).
+
+    Returns
+    -------
+    numpy.ndarray, shape ``(section_dim,)``
+        Independent section coordinates of the gait, rad and rad per time unit.
+
+    Raises
+    ------
+    GaitNotFound
+        With ``where`` set, when the route meets a fold or a fall.
+    """
     opt = opt or Options()
     if isinstance(model, RimlessWheel):
         return model.project(model.guess("rolling"))
