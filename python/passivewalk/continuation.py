@@ -22,13 +22,25 @@ from .sectionmap import Fell, SectionMap
 
 @dataclass(frozen=True)
 class BifurcationPoint(Result):
-    """A fold ("fold": an eigenvalue through +1, the branch turns back) or a
-    period doubling ("period doubling": an eigenvalue through -1) on a branch.
+    """A fold or a period doubling located on a branch.
 
-    ``value`` is the parameter there, ``state`` the full section state,
-    ``eigenvalues`` the section eigenvalues, ``eigenvector`` the section
-    eigenvector of the critical eigenvalue, ``index`` the branch point just
-    before it.
+    A fold ("fold": an eigenvalue through +1, the branch turns back) or a
+    period doubling ("period doubling": an eigenvalue through -1).
+
+    Attributes
+    ----------
+    kind : {"fold", "period doubling"}
+        What happens there.
+    value : float
+        The parameter there, in the parameter's unit.
+    state : numpy.ndarray, shape ``(dim,)``
+        The full section state, rad and rad per time unit.
+    eigenvalues : numpy.ndarray of complex, shape ``(section_dim,)``
+        The section eigenvalues.
+    eigenvector : numpy.ndarray, shape ``(section_dim,)``
+        The section eigenvector of the critical eigenvalue.
+    index : int
+        The branch point just before it.
     """
 
     kind: str
@@ -46,9 +58,33 @@ class BifurcationPoint(Result):
 class Branch(Result):
     """A branch of gait cycles (fixed points of the ``strides``-fold map).
 
-    Per point ``i``: ``values[i]`` the parameter, ``states[i]`` the full
-    section state, ``periods[i]`` the cycle time, ``eigenvalues[i]`` the
-    section eigenvalues sorted by modulus, ``stable[i]``.
+    Returned by :func:`continuation` and :meth:`Branch.switch`. ``n`` below is
+    the number of branch points.
+
+    Attributes
+    ----------
+    param : str
+        The continued parameter (``"slope"``, ``"thigh.mass"``, ...).
+    values : numpy.ndarray, shape ``(n,)``
+        The parameter at each point, in its unit (slope in rad).
+    states : numpy.ndarray, shape ``(n, dim)``
+        The full section state at each point, rad and rad per time unit.
+    periods : numpy.ndarray, shape ``(n,)``
+        The cycle time, time unit.
+    eigenvalues : numpy.ndarray of complex, shape ``(n, section_dim)``
+        The section eigenvalues, sorted by modulus.
+    stable : numpy.ndarray of bool, shape ``(n,)``
+        Whether every section eigenvalue is inside the unit circle.
+    folds, period_doublings : list of BifurcationPoint
+        The bifurcations located on the branch.
+    strides : int
+        Steps per cycle.
+    end_reason : str
+        Why the branch ended (reached ``stop``, the walker fell, ...).
+    model : Model
+        The walker at the branch's start.
+    options : dict
+        The continuation's settings (``stop``, ``step``, tolerances).
     """
 
     param: str
@@ -79,7 +115,23 @@ class Branch(Result):
         )
 
     def gait(self, i: int) -> Gait:
-        """The gait at branch point ``i`` (recomputed by find_gait)."""
+        """The gait at one branch point, recomputed by :func:`find_gait`.
+
+        Parameters
+        ----------
+        i : int
+            Index of the branch point.
+
+        Returns
+        -------
+        Gait
+            The gait of the model at ``values[i]``.
+
+        Raises
+        ------
+        GaitNotFound
+            Newton fails from the stored state.
+        """
         m = model_at(self.model, self.param, float(self.values[i]))
         return find_gait(m, self.states[i], period=self.strides)
 
@@ -90,13 +142,39 @@ class Branch(Result):
         step: float | None = None,
         offset: float | None = None,
     ) -> Branch:
-        """The period-2 branch born at the period doubling ``point``, continued
-        to ``stop`` (default: this branch's stop when it lies on the side the
-        new branch exists, else back across the start of this branch).
+        """The period-2 branch born at a period doubling, continued.
 
         Finds a period-2 gait just past the bifurcation (parameter ``point.value
         +- offset``) from states displaced along the -1 eigenvector, then
-        continues it."""
+        continues it.
+
+        Parameters
+        ----------
+        point : BifurcationPoint
+            A period doubling of this branch (``period_doublings``).
+        stop : float, optional
+            Where the new branch ends, parameter unit. Default: this branch's stop
+            when it lies on the side the new branch exists, else back across the
+            start of this branch.
+        step : float, optional
+            First arclength step (default: this branch's, or smaller against the
+            orbit's split).
+        offset : float, optional
+            How far past ``point.value`` to look for the period-2 gait, parameter
+            unit (default ``0.01 |value| + 1e-6``).
+
+        Returns
+        -------
+        Branch
+            The branch of ``2 * strides``-fold gaits.
+
+        Raises
+        ------
+        ValueError
+            ``point``: not a period doubling.
+        GaitNotFound
+            No period-2 gait near the period doubling.
+        """
         if point.kind != "period doubling":
             raise ValueError(f"point: must be a period doubling, got a {point.kind}")
         opts = self.options
@@ -341,24 +419,60 @@ def continuation(
     progress: Any = None,
     _start_value: float | None = None,
 ) -> Branch:
-    """Continue ``gait`` (a fixed point of ``model``'s stride map, from
-    ``find_gait``) in the model parameter ``param`` up to ``param = stop``
-    by pseudo-arclength continuation (arclength ``step`` in the space of
-    section coordinates and parameter, adapted between ``min_step`` and
-    ``max_step``). With no ``stop``, the branch goes up to the end of the
-    range where the model's family has gaits (a slope of 0.0195 for the
-    simplest walker, 0.3 for the planar and 3-D walkers), or to twice the
-    parameter's value (1 when it is 0) for other parameters; it ends
-    earlier where the walker falls (``Branch.end_reason``).
+    """Continue a gait along a model parameter (pseudo-arclength continuation).
 
-    Returns a ``Branch``: every point a fixed point to ``tol``, its
-    eigenvalues and stability; folds and period doublings located on the
-    branch by regula falsi on det(J - I) and det(J + I).
+    Arclength ``step`` in the space of section coordinates and parameter,
+    adapted between ``min_step`` and ``max_step``. Every point is a fixed point
+    to ``tol``, with its eigenvalues and stability; folds and period doublings
+    are located on the branch by regula falsi on det(J - I) and det(J + I).
+    See [analyses](analyses.md).
 
-    ``progress``: None (a bar on a terminal for calls over two seconds),
-    False, True for a progress bar, or a callable ``progress(done, total)``
-    called at each branch point with the percentage of the way to ``stop``
-    covered (total 100; see ``passivewalk.progress``).
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    gait : Gait
+        A fixed point of ``model``'s stride map, from :func:`find_gait`.
+    param : str, optional
+        The model parameter to continue in: a name in ``model.params``, or a
+        segment's or leg's field as ``"thigh.mass"``, ``"leg.com"``.
+    stop : float, optional
+        Where the branch ends, in the parameter's unit (slope in rad). With no
+        ``stop``, the branch goes up to the end of the range where the model's
+        family has gaits (a slope of 0.0195 for the simplest walker, 0.3 for
+        the planar and 3-D walkers), or to twice the parameter's value (1 when
+        it is 0) for other parameters; it ends earlier where the walker falls
+        (``Branch.end_reason``).
+    step : float, optional
+        First arclength step (positive).
+    max_step : float, optional
+        Largest step (default ``5 * step``).
+    min_step : float, optional
+        Smallest step before the continuation gives up.
+    max_points : int, optional
+        Most branch points.
+    tol : float, optional
+        Newton's tolerance at each point.
+    rtol, atol : float, optional
+        Integrator tolerances.
+    progress : None, bool or callable, optional
+        None (a bar on a terminal for calls over two seconds), False, True for
+        a progress bar, or a callable ``progress(done, total)`` called at each
+        branch point with the percentage of the way to ``stop`` covered (total
+        100; see ``passivewalk.progress``).
+
+    Returns
+    -------
+    Branch
+        The branch, its stability and its folds and period doublings.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: an unknown or non-continuous ``param``, a
+        non-finite ``stop``, a non-positive ``step``, ``max_step`` or
+        ``min_step``, ``max_points``, ``tol``; ``gait`` not a fixed point of
+        ``model``'s map (or Newton fails on it).
     """
     param = check_param(model, param)
     if stop is None:
@@ -462,7 +576,22 @@ def continuation(
 
 
 def default_stop(model: Model, param: str) -> float:
-    """Where a continuation with no ``stop`` goes (see ``continuation``)."""
+    """Where a continuation with no ``stop`` goes (see :func:`continuation`).
+
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    param : str
+        The continued parameter.
+
+    Returns
+    -------
+    float
+        The end of the model family's gait range in that parameter where one
+        is known (``GAIT_RANGES``, e.g. the slope), else twice the parameter's
+        value (1 when it is 0); parameter unit.
+    """
     family = GAIT_RANGES.get((type(model).__name__, param))
     if family is not None:
         return float(family[1])
