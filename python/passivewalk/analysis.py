@@ -33,11 +33,32 @@ START_OFFSET = 1e-3
 
 @dataclass(frozen=True)
 class Diagram(Result):
-    """A brute-force bifurcation diagram.
+    """A brute-force bifurcation diagram (from :func:`bifurcation_diagram`).
 
-    ``points[i]`` are the ``keep`` section states kept after the transient at
-    parameter ``values[i]`` (NaN after a fall); ``fell_at[i]`` is the stride
-    at which the walker fell there (-1: it did not), ``reasons[i]`` why.
+    ``n`` is the number of parameter values, ``keep`` the strides kept at each.
+
+    Attributes
+    ----------
+    param : str
+        The swept parameter.
+    values : numpy.ndarray, shape ``(n,)``
+        The parameter values, in the parameter's unit.
+    points : numpy.ndarray, shape ``(n, keep, dim)``
+        The section states kept after the transient at each value (rad and rad
+        per time unit); NaN after a fall.
+    fell_at : numpy.ndarray of int, shape ``(n,)``
+        The stride at which the walker fell at each value (-1: it did not).
+    reasons : tuple of str
+        Why it fell, per value ("" if it did not).
+    transient : int
+        Strides dropped before keeping.
+    chunk_len : int
+        Consecutive values run as one chunk (each starting from the last state
+        of the previous one).
+    model : Model
+        The walker.
+    tolerances : dict
+        The integrator's ``rtol`` and ``atol``.
     """
 
     param: str
@@ -55,8 +76,23 @@ class Diagram(Result):
         return np.asarray(self.fell_at >= 0)
 
     def distinct(self, i: int, coordinate: int = 0, tol: float = 1e-6) -> int:
-        """How many distinct values coordinate ``coordinate`` takes among the kept
-        points at value ``i`` (1: a period-one gait, 2: period two, many: chaos)."""
+        """How many distinct values one coordinate takes among the kept points.
+
+        Parameters
+        ----------
+        i : int
+            Index of the parameter value.
+        coordinate : int, optional
+            Index of the section-state entry.
+        tol : float, optional
+            Values closer than this count as one, the entry's unit.
+
+        Returns
+        -------
+        int
+            1: a period-one gait, 2: period two, many: chaos; 0 if the walker fell
+            there.
+        """
         x = self.points[i, :, coordinate]
         x = np.sort(x[np.isfinite(x)])
         if x.size == 0:
@@ -157,21 +193,55 @@ def bifurcation_diagram(
     atol: float = 1e-10,
     progress: Progress | bool | None = None,
 ) -> Diagram:
-    """Iterate the stride map at every parameter value: ``transient`` strides
-    dropped, ``keep`` kept.
+    """Iterate the stride map at every parameter value (a bifurcation diagram).
 
-    Values run in chunks of ``chunk_len`` consecutive values (default: the
-    range cut into 64 chunks); inside a chunk each value starts from the last
-    state of the previous one, so the diagram follows an attractor. The first
-    value of a chunk (and any value after a fall) starts from ``x0`` (one
-    state, or one per value; default: near the period-one gait found at the
-    chunk's first value, 0.1% off it so that an unstable cycle is left). Chunks run in parallel in the Rust core with the
-    GIL released, or on ``executor`` (a concurrent.futures.Executor or a dask
-    Client), with identical results. A fall is marked (``fell_at``), not raised.
+    ``transient`` strides dropped, ``keep`` kept. Values run in chunks of
+    ``chunk_len`` consecutive values; inside a chunk each value starts from the
+    last state of the previous one, so the diagram follows an attractor. Chunks
+    run in parallel in the Rust core with the GIL released, or on
+    ``executor``, with identical results. A fall is marked (``fell_at``), not
+    raised. See [analyses](analyses.md).
 
-    ``progress``: True for a progress bar (tqdm on a terminal, plain lines
-    otherwise) or a callable ``progress(done, total)`` in parameter values;
-    see ``passivewalk.progress``.
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    param : str
+        The parameter to sweep (a name in ``model.params`` or ``"thigh.mass"``
+        and the like).
+    values : array_like, shape ``(n,)``
+        The parameter values, in the parameter's unit.
+    transient : int, optional
+        Strides dropped at each value (non-negative).
+    keep : int, optional
+        Strides kept at each value (positive).
+    x0 : array_like, shape ``(dim,)`` or ``(n, dim)``, optional
+        Start of the first value of each chunk (and of any value after a fall):
+        one state, or one per value. Default: near the period-one gait found at
+        the chunk's first value, 0.1% off it so that an unstable cycle is left.
+    executor : concurrent.futures.Executor or dask Client, optional
+        Run the chunks on its workers.
+    chunk_len : int, optional
+        Values per chunk (default: the range cut into 64 chunks).
+    rtol, atol : float, optional
+        Integrator tolerances.
+    progress : bool or callable, optional
+        True for a progress bar (tqdm on a terminal, plain lines otherwise) or
+        a callable ``progress(done, total)``; see ``passivewalk.progress``.
+        Counted in parameter values.
+
+    Returns
+    -------
+    Diagram
+        The kept points, shape ``(n, keep, dim)``, and the falls.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: an unknown ``param``, ``values`` not a finite 1-D
+        array or holding an invalid value of the parameter, ``transient``,
+        ``keep`` (or a result too large for memory), ``chunk_len``, ``x0``,
+        ``rtol``, ``atol``.
     """
     progress = resolve_progress(progress, "bifurcation diagram")
     param = check_param(model, param)
@@ -244,10 +314,30 @@ UNDECIDED, CONVERGED, FELL = 0, 1, 2
 class Basin(Result):
     """The basin of attraction of a gait on a grid of section states.
 
-    ``codes[iy, ix]`` classifies the start ``(x[ix], y[iy])`` in section
-    coordinates ``axes`` (the others at the gait's values): 1 converged to
-    the gait cycle, 2 fell, 0 undecided after ``max_strides``; ``strides`` is
-    the stride at which that was decided.
+    From :func:`basin`; ``nx``, ``ny`` are the grid's sizes.
+
+    Attributes
+    ----------
+    axes : tuple of str, shape ``(2,)``
+        The two section coordinates of the grid (``model.section_names``).
+    x : numpy.ndarray, shape ``(nx,)``
+        Values of the first coordinate, its unit (rad or rad per time unit).
+    y : numpy.ndarray, shape ``(ny,)``
+        Values of the second coordinate.
+    codes : numpy.ndarray of int, shape ``(ny, nx)``
+        ``codes[iy, ix]`` classifies the start ``(x[ix], y[iy])`` (the other
+        coordinates at the gait's values): 1 converged to the gait cycle, 2
+        fell, 0 undecided after ``max_strides``.
+    strides : numpy.ndarray of int, shape ``(ny, nx)``
+        The stride at which that was decided.
+    max_strides : int
+        Most strides iterated.
+    gait : Gait
+        The gait whose basin it is.
+    model : Model
+        The walker.
+    tolerances : dict
+        ``tol``, ``rtol`` and ``atol``.
     """
 
     axes: tuple[str, str]
@@ -261,6 +351,23 @@ class Basin(Result):
     tolerances: dict[str, float] = field(default_factory=dict, repr=False, compare=False)
 
     def fraction(self, what: str = "converged") -> float:
+        """The fraction of grid cells of one class.
+
+        Parameters
+        ----------
+        what : {"converged", "fell", "undecided"}, optional
+            The class.
+
+        Returns
+        -------
+        float
+            Between 0 and 1.
+
+        Raises
+        ------
+        ValueError
+            ``what``: an unknown class.
+        """
         code = {"converged": CONVERGED, "fell": FELL, "undecided": UNDECIDED}.get(what)
         if code is None:
             raise ValueError(f"what: one of converged, fell, undecided; got {what!r}")
@@ -354,16 +461,59 @@ def basin(
     chunks: int = 16,
     progress: Progress | bool | None = None,
 ) -> Basin:
-    """Classify a grid of section states (coordinates ``axes``, each over its
-    ``ranges`` pair, ``resolution`` points per axis or a pair (nx, ny); the
-    other section coordinates at the gait's values; lifted to full states by
-    ``model.lift``; default ranges: the gait's value +- 10% and 0.01) by
-    iterating the stride map up to ``max_strides`` times:
-    converged (within ``tol`` of a state of the gait cycle), fell, or
-    undecided. All cells advance together one stride at a time, in parallel
-    in the Rust core; with ``executor`` the grid rows run in ``chunks``
-    pieces on its workers, with identical results. ``progress``: as for
-    ``bifurcation_diagram``, in grid cells."""
+    """Classify a grid of section states by where the stride map takes them.
+
+    Each start is iterated up to ``max_strides`` times: converged (within
+    ``tol`` of a state of the gait cycle), fell, or undecided. All cells advance
+    together one stride at a time, in parallel in the Rust core; with
+    ``executor`` the grid rows run in ``chunks`` pieces on its workers, with
+    identical results. An unstable gait warns (``UserWarning``): its basin has
+    no area.
+
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    gait : Gait
+        A gait of ``model`` (from :func:`find_gait`).
+    axes : sequence of two int or str, optional
+        The two section coordinates of the grid, by index or by name in
+        ``model.section_names``; the others stay at the gait's values, and
+        each grid point is lifted to a full state by ``model.lift``.
+    ranges : sequence of two (low, high) pairs, optional
+        Range of each axis in its unit (default: the gait's value +- 10% and
+        0.01).
+    resolution : int or (int, int), optional
+        Points per axis, or ``(nx, ny)``.
+    max_strides : int, optional
+        Most strides per start.
+    executor : concurrent.futures.Executor or dask Client, optional
+        Run the grid rows on its workers.
+    tol : float, optional
+        Distance from the gait cycle that counts as converged, max norm.
+    rtol, atol : float, optional
+        Integrator tolerances.
+    chunks : int, optional
+        Pieces the grid rows are cut into with ``executor``.
+    progress : bool or callable, optional
+        True for a progress bar (tqdm on a terminal, plain lines otherwise) or
+        a callable ``progress(done, total)``; see ``passivewalk.progress``.
+        Counted in grid cells.
+
+    Returns
+    -------
+    Basin
+        ``codes`` and ``strides`` of shape ``(ny, nx)``.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: ``gait`` not a fixed point of ``model``, ``axes``
+        not two different section coordinates, ``ranges`` not two finite
+        increasing pairs, ``resolution`` not a positive integer or pair (or too
+        large for memory), ``max_strides``, ``tol``, ``chunks``, ``rtol``,
+        ``atol``.
+    """
     progress = resolve_progress(progress, "basin", unit="cells")
     check_gait(model, gait)
     if not gait.stable:

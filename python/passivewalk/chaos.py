@@ -19,9 +19,25 @@ from .results import Result
 class PoincareSection(Result):
     """Consecutive section states of one orbit of the stride map.
 
-    ``states`` are full states just after heelstrike (NaN after a fall),
-    ``points`` the independent section coordinates; ``fell_at`` the stride
-    at which the walker fell (-1: it did not).
+    From :func:`poincare_section`; ``n`` is the number of strides asked for.
+
+    Attributes
+    ----------
+    states : numpy.ndarray, shape ``(n, dim)``
+        Full states just after heelstrike (rad and rad per time unit), NaN
+        after a fall.
+    points : numpy.ndarray, shape ``(n, section_dim)``
+        The independent section coordinates of the same states.
+    fell_at : int
+        The stride at which the walker fell (-1: it did not).
+    reason : str
+        Why it fell.
+    transient : int
+        Strides dropped before the first kept one.
+    model : Model
+        The walker.
+    tolerances : dict
+        The integrator's ``rtol`` and ``atol``.
     """
 
     states: FloatArray
@@ -51,8 +67,37 @@ def poincare_section(
     rtol: float = 1e-10,
     atol: float = 1e-10,
 ) -> PoincareSection:
-    """``n`` consecutive strides from ``x0`` (after ``transient`` dropped ones),
-    run in the Rust core. A fall ends the orbit (``fell_at``), the rest is NaN."""
+    """``n`` consecutive strides from ``x0``, run in the Rust core.
+
+    After ``transient`` dropped ones. A fall ends the orbit (``fell_at``), the
+    rest is NaN.
+
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    x0 : array_like, shape ``(dim,)``
+        Initial section state, rad and rad per time unit.
+    n : int
+        Strides to keep (positive).
+    transient : int, optional
+        Strides dropped first (non-negative).
+    rtol, atol : float, optional
+        Integrator tolerances.
+
+    Returns
+    -------
+    PoincareSection
+        ``states`` of shape ``(n, dim)`` and ``points`` of shape
+        ``(n, section_dim)``.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: ``x0`` of the wrong size or not finite, ``n`` not
+        a positive integer (or a result too large for memory), ``transient``
+        negative, ``rtol`` or ``atol`` out of range.
+    """
     x0 = v.as_vector(x0, "x0", model.dim)
     n = v.positive_int(n, "n")
     if isinstance(transient, bool) or not isinstance(transient, (int, np.integer)) or transient < 0:
@@ -85,9 +130,25 @@ def poincare_section(
 
 @dataclass(frozen=True)
 class BoxCounting(Result):
-    """Box counts ``counts[i]`` of boxes of side ``sizes[i]`` (relative to the
-    set's extent) and the fitted slope of log N against log(1/size) over the
-    scaling range ``fit_range`` (smallest, largest box size used)."""
+    """A box-counting dimension and the counts it was fitted to.
+
+    From :func:`box_counting_dimension`; ``k`` is the number of box sizes.
+
+    Attributes
+    ----------
+    dimension : float
+        The fitted slope of log N against log(1/size), dimensionless.
+    sizes : numpy.ndarray, shape ``(k,)``
+        Box sides, relative to the set's largest extent.
+    counts : numpy.ndarray of int, shape ``(k,)``
+        Occupied boxes at each size.
+    fit_range : tuple of float, shape ``(2,)``
+        The scaling range used: smallest and largest box size in the fit.
+    intercept : float
+        Intercept of the fitted line (log N at size 1).
+    fit_error : float
+        Root-mean-square residual of the fit in log N.
+    """
 
     dimension: float
     sizes: FloatArray
@@ -114,14 +175,38 @@ def box_counting_dimension(
     """Box-counting dimension of a set of points (rows; NaN rows dropped).
 
     The points are scaled by the largest extent of the set (one scale for
-    every coordinate) and counted in grids of box sizes ``sizes`` (default
-    2^-1 .. 2^-16). The dimension is the least-squares slope of log N(s)
-    against log(1/s) over ``fit_range`` (a pair of box sizes); by default the
-    scaling range is where the grid is neither too coarse (N >= ``min_boxes``)
-    nor undersampled (on average at least ``points_per_box`` points per
-    occupied box).
+    every coordinate) and counted in grids of box sizes ``sizes``. The
+    dimension is the least-squares slope of log N(s) against log(1/s) over
+    ``fit_range``; by default the scaling range is where the grid is neither
+    too coarse (N >= ``min_boxes``) nor undersampled (on average at least
+    ``points_per_box`` points per occupied box).
 
-    ``points`` is an array, or a ``PoincareSection`` (its ``points``)."""
+    Parameters
+    ----------
+    points : array_like, shape ``(m, d)``, or PoincareSection
+        The points, one per row (a PoincareSection: its ``points``); at least
+        10 finite ones.
+    sizes : array_like, shape ``(k,)``, optional
+        Box sizes relative to the set's extent (default 2^-1 .. 2^-16).
+    fit_range : tuple of float, shape ``(2,)``, optional
+        The box sizes (smallest, largest) to fit over.
+    min_boxes : int, optional
+        Fewest occupied boxes of a size in the default scaling range.
+    points_per_box : float, optional
+        Fewest points per occupied box, on average, in the default range.
+
+    Returns
+    -------
+    BoxCounting
+        The dimension, the counts and the fit.
+
+    Raises
+    ------
+    ValueError
+        ``points``: not 2-D, fewer than 10 finite points, all coincident, or
+        too few box sizes in the scaling range; ``sizes``: fewer than two
+        positive finite sizes; ``fit_range``: not two positive finite sizes.
+    """
     if isinstance(points, PoincareSection):
         points = points.points
     p = np.asarray(points, dtype=np.float64)
@@ -171,9 +256,23 @@ def box_counting_dimension(
 
 @dataclass(frozen=True)
 class Lyapunov(Result):
-    """Lyapunov exponents of the stride map (per stride, in the section's
-    independent coordinates), largest first; ``history[i]`` the running
-    estimate of the exponents after ``i + 1`` strides."""
+    """Lyapunov exponents of the stride map, largest first.
+
+    Per stride, in the section's independent coordinates (from
+    :func:`lyapunov_exponent`).
+
+    Attributes
+    ----------
+    exponents : numpy.ndarray, shape ``(section_dim,)``
+        The exponents, largest first, 1/stride.
+    strides : int
+        Strides averaged over.
+    history : numpy.ndarray, shape ``(strides, section_dim)``
+        ``history[i]``: the running estimate of the exponents after ``i + 1``
+        strides (in the QR factorisation's order, not sorted).
+    fell_at : int
+        The stride at which the walker fell (-1: it did not).
+    """
 
     exponents: FloatArray
     strides: int
@@ -197,10 +296,38 @@ def lyapunov_exponent(
     rtol: float = 1e-10,
     atol: float = 1e-10,
 ) -> Lyapunov:
-    """Lyapunov exponents of the stride map along the orbit from ``x0``: the
-    exact (variational) stride Jacobians, reduced to the section's independent
-    coordinates, multiplied along the orbit with QR re-orthonormalisation at
-    every stride. A fall ends the estimate (``fell_at``)."""
+    """Lyapunov exponents of the stride map along the orbit from ``x0``.
+
+    The exact (variational) stride Jacobians, reduced to the section's
+    independent coordinates, multiplied along the orbit with QR
+    re-orthonormalisation at every stride. A fall ends the estimate
+    (``fell_at``).
+
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    x0 : array_like, shape ``(dim,)``
+        Initial section state.
+    n : int
+        Strides to average over (positive).
+    transient : int, optional
+        Strides dropped first (non-negative).
+    rtol, atol : float, optional
+        Integrator tolerances.
+
+    Returns
+    -------
+    Lyapunov
+        ``exponents`` of shape ``(section_dim,)``, 1/stride.
+
+    Raises
+    ------
+    ValueError
+        ``x0``: of the wrong size, or the walker falls during the transient or
+        on the first stride; ``n``, ``transient``, ``rtol``, ``atol`` out of
+        range.
+    """
     x = v.as_vector(x0, "x0", model.dim)
     n = v.positive_int(n, "n")
     if isinstance(transient, bool) or not isinstance(transient, (int, np.integer)) or transient < 0:

@@ -22,9 +22,24 @@ CONTROLS = ("impulse", "hip_stiffness")
 
 @dataclass(frozen=True)
 class ControlledWalk(Result):
-    """Section states ``points[i]`` (independent coordinates) just after each
-    heelstrike of a controlled walk, the inputs ``inputs[i]`` used on step
-    ``i``, and how it ended."""
+    """A controlled walk (from :meth:`Controller.simulate`).
+
+    ``k`` is the number of steps taken.
+
+    Attributes
+    ----------
+    points : numpy.ndarray, shape ``(k + 1, section_dim)``
+        Independent section coordinates just after each heelstrike, the start
+        first.
+    states : numpy.ndarray, shape ``(k + 1, dim)``
+        The same as full section states.
+    inputs : numpy.ndarray, shape ``(k,)``
+        The input used on each step, in the control parameter's unit.
+    status : str
+        "ok", or "fell".
+    reason : str
+        Why it fell.
+    """
 
     points: FloatArray
     states: FloatArray
@@ -43,11 +58,35 @@ class ControlledWalk(Result):
 
 @dataclass(frozen=True)
 class Controller(Result):
-    """Step-to-step feedback u_k = nominal - gain @ (z_k - z*), where z are the
-    section's independent coordinates just after heelstrike and u the model
-    parameter ``control`` used during step k. ``A``, ``B`` linearise the
-    section map in state and input at the cycle; ``closed_loop_eigenvalues``
-    are those of A - B gain."""
+    """Step-to-step feedback on one model parameter (from :func:`stabilize`).
+
+    ``u_k = nominal - gain @ (z_k - z*)``, where z are the section's
+    independent coordinates just after heelstrike and u the model parameter
+    ``control`` used during step k.
+
+    Attributes
+    ----------
+    control : str
+        The parameter used as the input.
+    nominal : float
+        Its value at the gait, the parameter's unit.
+    gain : numpy.ndarray, shape ``(section_dim,)``
+        Feedback gain, input unit per section coordinate unit.
+    A : numpy.ndarray, shape ``(section_dim, section_dim)``
+        d(next z)/dz at the cycle.
+    B : numpy.ndarray, shape ``(section_dim,)``
+        d(next z)/du at the cycle.
+    target : numpy.ndarray, shape ``(section_dim,)``
+        z*, the gait's independent coordinates.
+    open_loop_eigenvalues, closed_loop_eigenvalues : numpy.ndarray of complex
+        Eigenvalues of A and of A - B gain.
+    gait : Gait
+        The stabilised gait.
+    model : Model
+        The walker.
+    rtol, atol : float
+        Integrator tolerances of the controlled strides.
+    """
 
     control: str
     nominal: float
@@ -70,19 +109,62 @@ class Controller(Result):
         )
 
     def input(self, z: Any) -> float:
+        """The input for one step.
+
+        Parameters
+        ----------
+        z : array_like, shape ``(section_dim,)``
+            Independent section coordinates just after heelstrike.
+
+        Returns
+        -------
+        float
+            ``nominal - gain @ (z - target)``, the control parameter's unit.
+        """
         z = v.as_vector(z, "z", self.target.shape[0])
         return float(self.nominal - self.gain @ (z - self.target))
 
     def step(self, x: FloatArray) -> tuple[FloatArray | None, float]:
-        """One controlled stride from full section state ``x``: (next state or
-        None when the walker fell, input used)."""
+        """One controlled stride from a full section state.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape ``(dim,)``
+            Section state just after heelstrike.
+
+        Returns
+        -------
+        next_state : numpy.ndarray, shape ``(dim,)``, or None
+            The state after the stride; None when the walker fell.
+        input : float
+            The input used.
+        """
         u = self.input(self.model.project(x))
         m = model_at(self.model, self.control, u)
         s = m.stride(x, self.rtol, self.atol)
         return (s.state if s.ok else None), u
 
     def simulate(self, x0: Any, steps: int = 100) -> ControlledWalk:
-        """``steps`` controlled strides from full section state ``x0``."""
+        """``steps`` controlled strides from a full section state.
+
+        Parameters
+        ----------
+        x0 : array_like, shape ``(dim,)``
+            Initial section state.
+        steps : int, optional
+            Most strides (the walk ends early if the walker falls).
+
+        Returns
+        -------
+        ControlledWalk
+            The section points, states and inputs.
+
+        Raises
+        ------
+        ValueError
+            ``x0`` of the wrong size or not finite; ``steps`` not a positive
+            integer.
+        """
         x = v.as_vector(x0, "x0", self.model.dim)
         steps = v.positive_int(steps, "steps")
         states = [x]
@@ -132,14 +214,45 @@ def stabilize(
     rtol: float = 1e-12,
     atol: float = 1e-12,
 ) -> Controller:
-    """Linear step-to-step feedback on the model parameter ``control`` (for the
-    simplest walker "impulse", a push-off impulse in the heelstrike reset, or
-    "hip_stiffness", a hip spring during the swing) that places the
-    eigenvalues of the section map of ``gait`` (a period-one gait of
-    ``model``) at ``poles`` (default: all at 0, deadbeat), by Ackermann's
-    formula. A = exact section Jacobian; B = d(next z)/du by central
-    differences with step ``fd_step``. Default ``control``: "impulse" where
-    the model has it, else "hip_stiffness"."""
+    """Linear step-to-step feedback that places the eigenvalues of a gait.
+
+    Places the eigenvalues of the section map of ``gait`` at ``poles`` by
+    Ackermann's formula, acting on the model parameter ``control``. A is the
+    exact section Jacobian; B = d(next z)/du by central differences with step
+    ``fd_step``. See [analyses](analyses.md).
+
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    gait : Gait
+        A period-one gait of ``model``.
+    control : str, optional
+        The parameter used as the input: for the simplest walker "impulse" (a
+        push-off impulse in the heelstrike reset) or "hip_stiffness" (a hip
+        spring during the swing). Default: "impulse" where the model has it,
+        else "hip_stiffness".
+    poles : array_like, shape ``(section_dim,)``, optional
+        Closed-loop eigenvalues, inside the unit circle, complex ones in
+        conjugate pairs (default: all at 0, deadbeat).
+    fd_step : float, optional
+        Step of the central differences in the input, its unit.
+    rtol, atol : float, optional
+        Integrator tolerances.
+
+    Returns
+    -------
+    Controller
+        The gain, the linearisation and the open- and closed-loop eigenvalues.
+
+    Raises
+    ------
+    ValueError
+        ``control``: not a continuous parameter of the model, or at the bound
+        of its range; ``gait``: not a period-one gait of the model; ``poles``:
+        wrong number, not finite, outside the unit circle, or unpaired complex
+        ones; ``fd_step``: the walker falls when the input changes by it.
+    """
     if control is None:
         control = next((c for c in CONTROLS if c in model.params), "impulse")
     if not isinstance(control, str) or control not in model.params:

@@ -107,11 +107,42 @@ def stability_gradient(
     rtol: float = 1e-12,
     atol: float = 1e-12,
 ) -> tuple[float, FloatArray]:
-    """(max |lambda|, its gradient in ``params``) at ``gait``: the objective
-    of :func:`optimize_stability` and its gradient by the same method (left
-    and right eigenvectors of the dominant eigenvalue and central differences,
-    step ``fd_step * max(|p|, 0.1)``, of exact Jacobians at the gaits
-    re-converged at p +- h)."""
+    """The largest eigenvalue modulus at a gait and its gradient in parameters.
+
+    The objective of :func:`optimize_stability` and its gradient by the same
+    method: left and right eigenvectors of the dominant eigenvalue and central
+    differences, step ``fd_step * max(|p|, 0.1)``, of exact Jacobians at the
+    gaits re-converged at p +- h.
+
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    gait : Gait
+        A gait of ``model``.
+    params : str or sequence of str, shape ``(k,)``
+        The parameter names.
+    fd_step : float, optional
+        Relative step of the central differences.
+    newton_tol : float, optional
+        Newton's tolerance for the re-converged gaits.
+    rtol, atol : float, optional
+        Integrator tolerances.
+
+    Returns
+    -------
+    max_abs_eigenvalue : float
+        max |lambda| of the section Jacobian, dimensionless.
+    gradient : numpy.ndarray, shape ``(k,)``
+        d max|lambda| / d p, per the parameters' units.
+
+    Raises
+    ------
+    ValueError
+        ``gait``: not a gait of the model, or Newton fails on it; ``params``:
+        not parameter names, or the family cannot be followed around the gait;
+        ``fd_step``: not positive.
+    """
     check_gait(model, gait)
     names, _, _ = _names_and_bounds(model, params, None)
     fd_step = v.positive(fd_step, "fd_step")
@@ -131,15 +162,34 @@ def stability_gradient(
 class StabilityOptimum(Result):
     """The end of a gradient search on the largest eigenvalue modulus.
 
-    ``model`` is the walker at the parameters reached (``params``, a dict),
-    ``gait`` its gait, ``max_abs_eigenvalue`` its largest section eigenvalue
-    modulus, ``gradient`` its gradient in the named parameters there.
-    ``history`` holds one entry per iteration: ``params`` (iterations x k),
-    ``objective`` (max |lambda|), ``condition`` (cond(J - I) of the Newton
-    problem), ``step`` (the parameter step that led there; 0 at the start)
-    and ``gradient_norm`` (of the projected, scaled gradient). ``reason``:
-    "local minimum", "bound", "conditioning wall", "max_iter" or "no
-    descent" (see ``optimize_stability``).
+    From :func:`optimize_stability`; ``k`` is the number of parameters and
+    ``m`` the number of iterations plus one.
+
+    Attributes
+    ----------
+    model : Model
+        The walker at the parameters reached.
+    gait : Gait
+        Its gait.
+    params : dict of str to float
+        The parameters reached, in their units.
+    max_abs_eigenvalue : float
+        The gait's largest section eigenvalue modulus.
+    gradient : numpy.ndarray, shape ``(k,)``
+        Its gradient in the named parameters there, per the parameters' units.
+    history : dict of str to numpy.ndarray
+        One entry per iteration: ``params`` (shape ``(m, k)``), ``objective``
+        (max |lambda|), ``condition`` (cond(J - I) of the Newton problem),
+        ``step`` (the parameter step that led there; 0 at the start) and
+        ``gradient_norm`` (of the projected, scaled gradient), each of shape
+        ``(m,)``.
+    reason : str
+        "local minimum", "bound", "conditioning wall", "max_iter" or "no
+        descent" (see :func:`optimize_stability`).
+    bounds : dict of str to (float, float)
+        The bounds used.
+    tolerances : dict
+        The search's tolerances.
     """
 
     model: Model
@@ -166,8 +216,13 @@ class StabilityOptimum(Result):
         return self.max_abs_eigenvalue < 1.0
 
     def to_dataframe(self) -> Any:
-        """One row per iteration: the parameters, objective, condition number,
-        step and gradient norm."""
+        """The search history as a table, one row per iteration (needs pandas).
+
+        Returns
+        -------
+        pandas.DataFrame
+            The parameters, objective, condition number, step and gradient norm.
+        """
         pd = _pandas()
         h = self.history
         d: dict[str, Any] = {"iteration": np.arange(len(h["objective"]))}
@@ -237,10 +292,62 @@ def optimize_stability(
     atol: float = 1e-12,
     progress: Any = None,
 ) -> StabilityOptimum:
-    """Minimise the largest eigenvalue modulus max |lambda| of the gait over
-    the named model parameters ``params``, following the gait as they change
-    (thesis 5.4.3, figs. 5.9-5.10).
+    """Minimise the largest eigenvalue modulus of a gait over model parameters.
 
+    Follows the gait as the parameters change (thesis 5.4.3, figs. 5.9-5.10;
+    [3-D stability](stability-3d.md)).
+
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    gait : Gait
+        A gait of ``model``, the start.
+    params : str or sequence of str, shape ``(k,)``
+        The parameter names (``"leg.com"`` for a leg field).
+    bounds : dict or sequence of (float, float), optional
+        A dict name -> (low, high), or one pair per parameter, in the
+        parameters' units; None for none. The start must lie inside.
+    max_condition : float, optional
+        Largest cond(J - I) of the Newton problem accepted (the conditioning
+        wall).
+    max_iter : int, optional
+        Most iterations.
+    tol : float, optional
+        Tolerance on the norm of the projected scaled gradient.
+    scales : array_like, shape ``(k,)``, optional
+        Parameter scales (positive; default: the bound width when finite, else
+        max(|p0|, 0.1)).
+    step : float, optional
+        Length of the first step, in scaled parameters.
+    min_step : float, optional
+        Smallest step before the search stops.
+    fd_step : float, optional
+        Relative step of the central differences of the Jacobian.
+    newton_tol : float, optional
+        Newton's tolerance at every iterate.
+    rtol, atol : float, optional
+        Integrator tolerances.
+    progress : bool or callable, optional
+        True or a callable ``progress(done, total)`` in iterations.
+
+    Returns
+    -------
+    StabilityOptimum
+        The parameters reached, the gait there, the history and why it stopped.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: ``params`` (not names, none, repeated, or the
+        family cannot be followed around the start), ``bounds`` (malformed,
+        naming another parameter, low >= high, or the start outside them),
+        ``scales`` (not one positive value per parameter), ``gait`` (not a gait
+        of the model), ``max_condition``, ``max_iter``, ``tol``, ``step``,
+        ``min_step``, ``fd_step``.
+
+    Notes
+    -----
     Method:
 
     - every iterate is a converged fixed point: Newton (exact variational
@@ -251,30 +358,25 @@ def optimize_stability(
       where dJ/dp is the derivative of the section Jacobian along the gait
       family, taken by central differences (step ``fd_step`` times the
       parameter's scale) of exact Jacobians at the fixed points re-converged
-      at p +- h. It is therefore a total derivative: it includes the
-      fixed point's motion with p. (Where a dominant complex pair meets
-      a real eigenvalue, max |lambda| has a kink and this is a one-sided
-      gradient.)
+      at p +- h. It is therefore a total derivative: it includes the fixed
+      point's motion with p. (Where a dominant complex pair meets a real
+      eigenvalue, max |lambda| has a kink and this is a one-sided gradient.)
     - projected quasi-Newton (BFGS) steps in scaled parameters
-      ``(p - p0) / scales`` (default scale: the bound width when finite, else
-      max(|p0|, 0.1)), the first of length ``step``, clipped to ``bounds``
-      (a dict name -> (low, high), or one pair per parameter; None for
-      none), with backtracking: a trial step is halved when the walker has
-      no gait there, when it does not lower the objective, or when the
-      Newton problem's condition number cond(J - I) exceeds
-      ``max_condition``: the thesis's conditioning wall (fig. 5.9), where the
-      gait family is near a fold and its continuation becomes unreliable.
+      ``(p - p0) / scales``, the first of length ``step``, clipped to
+      ``bounds``, with backtracking: a trial step is halved when the walker has
+      no gait there, when it does not lower the objective, or when the Newton
+      problem's condition number cond(J - I) exceeds ``max_condition``: the
+      thesis's conditioning wall (fig. 5.9), where the gait family is near a
+      fold and its continuation becomes unreliable.
 
     Stops (``reason``): "local minimum" when the norm of the projected scaled
-    gradient is below ``tol`` and no bound is active; "bound" when it is
-    below ``tol`` with some parameter on its bound (a constrained minimum),
-    or when every parameter is pinned to a bound; "conditioning wall" when
-    the step fell below ``min_step`` because of refused ill-conditioned
-    steps; "no descent" when it fell below ``min_step`` with no step lowering
-    the objective (the gradient is too inaccurate there, or the objective
-    has a kink); "max_iter" after ``max_iter`` iterations.
-
-    Returns a :class:`StabilityOptimum`.
+    gradient is below ``tol`` and no bound is active; "bound" when it is below
+    ``tol`` with some parameter on its bound (a constrained minimum), or when
+    every parameter is pinned to a bound; "conditioning wall" when the step
+    fell below ``min_step`` because of refused ill-conditioned steps; "no
+    descent" when it fell below ``min_step`` with no step lowering the
+    objective (the gradient is too inaccurate there, or the objective has a
+    kink); "max_iter" after ``max_iter`` iterations.
     """
     check_gait(model, gait)
     names, lo, hi = _names_and_bounds(model, params, bounds)

@@ -22,7 +22,21 @@ from .results import Result
 
 @dataclass(frozen=True)
 class PowerLaw(Result):
-    """y ~ prefactor * x^exponent, fitted by least squares on log-log axes."""
+    """A power law ``y ~ prefactor * x^exponent``, fitted on log-log axes.
+
+    From :func:`power_law_fit`; ``m`` is the number of data points.
+
+    Attributes
+    ----------
+    exponent : float
+        The fitted exponent p.
+    prefactor : float
+        The fitted c, in y's unit per x's unit to the p.
+    x, y : numpy.ndarray, shape ``(m,)``
+        The data fitted.
+    rms : float
+        Root-mean-square residual of the fit in log y.
+    """
 
     exponent: float
     prefactor: float
@@ -38,7 +52,24 @@ class PowerLaw(Result):
 
 
 def power_law_fit(x: Any, y: Any) -> PowerLaw:
-    """Fit y = c x^p to positive data (ValueError naming x or y otherwise)."""
+    """Fit ``y = c x^p`` to positive data by least squares on log-log axes.
+
+    Parameters
+    ----------
+    x, y : array_like, shape ``(m,)``
+        Positive, finite data; ``m >= 2``.
+
+    Returns
+    -------
+    PowerLaw
+        The exponent, the prefactor and the fit's residual.
+
+    Raises
+    ------
+    ValueError
+        ``x``: x and y not 1-D of the same length >= 2; ``x`` or ``y``: not
+        positive and finite.
+    """
     xa = np.asarray(x, dtype=float)
     ya = np.asarray(y, dtype=float)
     if xa.ndim != 1 or xa.shape != ya.shape or xa.size < 2:
@@ -58,8 +89,30 @@ def power_law_fit(x: Any, y: Any) -> PowerLaw:
 class GaitScaling(Result):
     """Gaits along a range of slopes and the power laws of their characteristics.
 
-    ``power`` is the mean mechanical power dissipated (= collision loss per
-    step / step period, equal to the rate of gravitational work on a cycle).
+    From :func:`gait_scaling`; ``m`` is the number of slopes. Units as the
+    model's ([conventions](conventions.md#units)).
+
+    Attributes
+    ----------
+    slopes : numpy.ndarray, shape ``(m,)``
+        The slopes (or values of the swept parameter), rad.
+    step_length : numpy.ndarray, shape ``(m,)``
+        Length unit.
+    speed : numpy.ndarray, shape ``(m,)``
+        Length unit per time unit.
+    stance_angle : numpy.ndarray, shape ``(m,)``
+        ``|state[0]|`` at each gait, rad.
+    power : numpy.ndarray, shape ``(m,)``
+        The mean mechanical power dissipated (collision loss per step / step
+        period, equal to the rate of gravitational work on a cycle), energy
+        unit per time unit.
+    cost_of_transport : numpy.ndarray, shape ``(m,)``
+        Dimensionless.
+    fits : dict of str to PowerLaw
+        "step_length", "speed", "stance_angle", "cost_of_transport" against
+        slope, "power" against speed.
+    gaits : list of Gait
+        The gaits.
     """
 
     slopes: FloatArray
@@ -72,6 +125,23 @@ class GaitScaling(Result):
     gaits: list[Gait] = field(repr=False, compare=False)
 
     def exponent(self, name: str) -> float:
+        """The fitted exponent of one characteristic.
+
+        Parameters
+        ----------
+        name : str
+            A key of ``fits``.
+
+        Returns
+        -------
+        float
+            The exponent.
+
+        Raises
+        ------
+        ValueError
+            ``name``: not a key of ``fits``.
+        """
         if name not in self.fits:
             raise ValueError(f"name: one of {sorted(self.fits)}, got {name!r}")
         return self.fits[name].exponent
@@ -92,13 +162,41 @@ def gait_scaling(
     *,
     progress: Any = None,
 ) -> GaitScaling:
-    """Find the gait ``gait`` (a guess name, or a state) at each slope and fit
-    power laws: "step_length", "speed", "stance_angle" and
-    "cost_of_transport" against slope, "power" against speed. Each gait
-    starts from the previous one. Default slopes: 8 between 1e-5 and 1e-3,
-    where the simplest walker's small-slope laws hold (step length ~
-    slope^(1/3), power ~ speed^4). ``progress``: True or a callable
-    ``progress(done, total)`` in slopes (see ``passivewalk.progress``)."""
+    """Find a gait at each slope and fit power laws to its characteristics.
+
+    "step_length", "speed", "stance_angle" and "cost_of_transport" against
+    slope, "power" against speed. Each gait starts from the previous one. See
+    [analyses](analyses.md).
+
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    gait : str or array_like, optional
+        A guess name, or a section state, for the first gait.
+    slopes : array_like, shape ``(m,)``, optional
+        Values of ``param``, rad for slopes; at least two positive finite ones.
+        Default: 8 between 1e-5 and 1e-3, where the simplest walker's
+        small-slope laws hold (step length ~ slope^(1/3), power ~ speed^4).
+    param : str, optional
+        The parameter swept (default the slope).
+    progress : bool or callable, optional
+        True or a callable ``progress(done, total)`` in slopes (see
+        ``passivewalk.progress``).
+
+    Returns
+    -------
+    GaitScaling
+        The characteristics and their fits.
+
+    Raises
+    ------
+    ValueError
+        ``slopes``: fewer than two positive finite values; an unknown
+        ``param``.
+    GaitNotFound
+        A gait was not found at one of the slopes.
+    """
     report = resolve_progress(progress, "gait scaling")
     param = check_param(model, param)
     s = np.geomspace(1e-5, 1e-3, 8) if slopes is None else np.asarray(slopes, dtype=float)
@@ -158,7 +256,26 @@ class Crossover(Result):
     laws, a * slope = b * slope^(1/3) -> slope = (b / a)^(3/2), with ``a`` from
     the computed family at its smallest slopes and ``b = 2 C1`` from the
     simplest walker's asymptotics; ``computed`` is where the family's local
-    log-log slope of step length passes 2/3.
+    log-log slope of step length passes 2/3. ``m`` is the number of slopes.
+
+    Attributes
+    ----------
+    beta : float
+        Foot-to-hip mass ratio.
+    family : str
+        The gait family followed ("short" or "long").
+    slopes : numpy.ndarray, shape ``(m,)``
+        Slopes, rad.
+    step_length : numpy.ndarray, shape ``(m,)``
+        Step length at each slope, leg lengths.
+    local_exponent : numpy.ndarray, shape ``(m,)``
+        d log step length / d log slope.
+    linear_prefactor : float
+        a, leg lengths per rad.
+    cube_root_prefactor : float
+        b, leg lengths per rad^(1/3).
+    estimate, computed : float
+        The critical slope, rad.
     """
 
     beta: float
@@ -179,9 +296,32 @@ class Crossover(Result):
 
 
 def gait_family(make: Any, family: Any, slopes: Any) -> list[Gait]:
-    """The gait ``family`` (a guess name or state) followed along ``slopes``
-    (in the given order) for models ``make(slope)``; each search starts from a
-    linear extrapolation of the previous two section states."""
+    """A gait family followed along slopes.
+
+    Each search starts from a linear extrapolation of the previous two
+    section states.
+
+    Parameters
+    ----------
+    make : callable
+        ``make(slope)`` returns the model at that slope.
+    family : str or array_like
+        A guess name, or a section state, for the first gait.
+    slopes : array_like, shape ``(m,)``
+        Slopes in the order followed, rad; at least two positive finite ones.
+
+    Returns
+    -------
+    list of Gait
+        One gait per slope.
+
+    Raises
+    ------
+    ValueError
+        ``slopes``: fewer than two positive finite values.
+    GaitNotFound
+        The family was lost at a slope.
+    """
     s = np.asarray(slopes, dtype=float)
     if s.ndim != 1 or s.size < 2 or not np.all(np.isfinite(s)) or np.any(s <= 0):
         raise ValueError("slopes: must be at least two positive finite values")
@@ -202,8 +342,31 @@ def gait_family(make: Any, family: Any, slopes: Any) -> list[Gait]:
 
 
 def foot_mass_crossover(beta: float, family: str = "short", slopes: Any = None) -> Crossover:
-    """Critical slope of the point-foot walker with foot mass ratio ``beta``
-    (``Walker2D.point_foot``), estimated and computed; see ``Crossover``."""
+    """Critical slope of the point-foot walker with foot mass ratio ``beta``.
+
+    Estimated and computed (``Walker2D.point_foot``); see :class:`Crossover`
+    and [analyses](analyses.md).
+
+    Parameters
+    ----------
+    beta : float
+        Foot-to-hip mass ratio (positive).
+    family : {"short", "long"}, optional
+        The gait family followed.
+    slopes : array_like, shape ``(m,)``, optional
+        Slopes to follow the family along, rad (default 31 from 0.009 down to
+        1e-5).
+
+    Returns
+    -------
+    Crossover
+        The step lengths, their local exponent and the critical slope.
+
+    Raises
+    ------
+    ValueError
+        ``family``: not "long" or "short"; ``beta`` not positive; ``slopes``.
+    """
     if family not in asymptotics.GAITS:
         raise ValueError(f"family: must be 'long' or 'short', got {family!r}")
     s = np.geomspace(0.009, 1e-5, 31) if slopes is None else np.asarray(slopes, dtype=float)

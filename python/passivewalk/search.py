@@ -106,13 +106,35 @@ def _refine_one(
 
 @dataclass(frozen=True)
 class StableGaitSearch(Result):
-    """A sampled search for stable gaits (``search_stable_gaits``).
+    """A sampled search for stable gaits (from :func:`search_stable_gaits`).
 
-    ``samples`` (n x k) are the parameter sets, in the order of ``names``;
-    ``max_abs_eigenvalue[i]`` the largest section eigenvalue modulus of the
-    gait found there (NaN: none found), ``eigenvalues[i]`` all of them
-    (sorted by modulus), ``states[i]`` the gait's full section state;
-    ``best`` the gradient-search optima started from the best samples.
+    ``n`` is the number of samples and ``k`` of parameters.
+
+    Attributes
+    ----------
+    names : tuple of str, shape ``(k,)``
+        The sampled parameters.
+    lows, highs : numpy.ndarray, shape ``(k,)``
+        The sampled ranges, in the parameters' units.
+    samples : numpy.ndarray, shape ``(n, k)``
+        The parameter sets, in the order of ``names``.
+    max_abs_eigenvalue : numpy.ndarray, shape ``(n,)``
+        The largest section eigenvalue modulus of the gait found at each
+        sample (NaN: none found).
+    eigenvalues : numpy.ndarray of complex, shape ``(n, section_dim)``
+        All of them, sorted by modulus.
+    states : numpy.ndarray, shape ``(n, dim)``
+        The gait's full section state, rad and rad per time unit.
+    best : list of StabilityOptimum
+        The gradient-search optima started from the best samples.
+    seed : int
+        The sampler's seed.
+    sampler : str
+        "lhs" or "sobol".
+    steps : int
+        Continuation steps from the model to each sample.
+    model : Model
+        The walker the search started from.
     """
 
     names: tuple[str, ...]
@@ -149,7 +171,13 @@ class StableGaitSearch(Result):
         )
 
     def to_dataframe(self) -> Any:
-        """One row per sample: its parameters, max |lambda| and stable."""
+        """The samples as a table, one row per sample (needs pandas).
+
+        Returns
+        -------
+        pandas.DataFrame
+            Each sample's parameters, max |lambda| and stable.
+        """
         pd = _pandas()
         d: dict[str, Any] = {n: self.samples[:, i] for i, n in enumerate(self.names)}
         d["max_abs_eigenvalue"] = self.max_abs_eigenvalue
@@ -157,9 +185,14 @@ class StableGaitSearch(Result):
         return pd.DataFrame(d)
 
     def report(self) -> str:
-        """A text summary: the sampled ranges, the distribution of the
-        largest modulus, the best samples and refined optima, and whether any
-        gait is stable."""
+        """A text summary of the search.
+
+        Returns
+        -------
+        str
+            The sampled ranges, the distribution of the largest modulus, the best
+            samples and refined optima, and whether any gait is stable.
+        """
         n = self.samples.shape[0]
         f = self.max_abs_eigenvalue[self.found]
         lines = [
@@ -278,31 +311,78 @@ def search_stable_gaits(
     rtol: float = 1e-12,
     atol: float = 1e-12,
 ) -> StableGaitSearch:
-    """Sample ``n`` parameter sets in ``ranges`` (a dict of parameter name to
-    (low, high)) and find each one's gait; then refine the best few by
-    :func:`optimize_stability`.
+    """Sample parameter sets, find each one's gait, refine the best few.
+
+    See [3-D stability](stability-3d.md#beyond-the-thesis-a-sampled-search-for-stable-gaits).
 
     - Sampling: a Latin hypercube (``sampler="lhs"``, NumPy, no extra
-      dependency) or a scrambled Sobol sequence (``"sobol"``, scipy), fixed
-      by ``seed``.
-    - Each gait: natural-parameter continuation from ``gait`` (a gait of
-      ``model``) along the straight line from the model's parameters to the
-      sample, in ``steps`` equal steps, each a Newton search from the
-      previous step's state; a failed step is halved, down to a sixteenth.
-      NaN where it still fails (the walker falls, no convergence): the
-      family does not reach that sample this way.
+      dependency) or a scrambled Sobol sequence (``"sobol"``, scipy), fixed by
+      ``seed``.
+    - Each gait: natural-parameter continuation from ``gait`` along the
+      straight line from the model's parameters to the sample, in ``steps``
+      equal steps, each a Newton search from the previous step's state; a
+      failed step is halved, down to a sixteenth. NaN where it still fails (the
+      walker falls, no convergence): the family does not reach that sample
+      this way.
     - Kept: every section eigenvalue and the largest modulus.
-    - Refinement: ``optimize_stability`` (``refine_iter`` iterations, the
+    - Refinement: :func:`optimize_stability` (``refine_iter`` iterations, the
       ranges as bounds) from the ``refine`` best samples.
 
-    Samples run in chunks of ``chunk`` on ``executor`` (any
-    ``concurrent.futures.Executor`` or a ``dask.distributed.Client``; here
-    when None); the refinements run there too. Results are identical for a
-    fixed seed on any executor: a sample's gait depends only on the sample.
-    ``results_file`` (``.npz``): completed chunks are saved as they finish,
-    and a rerun with the same file (and the same search) skips them, so an
-    interrupted search resumes. ``progress``: as for ``bifurcation_diagram``,
-    in samples.
+    Samples run in chunks of ``chunk`` on ``executor``; the refinements run
+    there too. Results are identical for a fixed seed on any executor: a
+    sample's gait depends only on the sample.
+
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    gait : Gait
+        A gait of ``model``, the start of every continuation.
+    ranges : dict of str to (float, float)
+        Parameter name to (low, high), in the parameter's unit.
+    n : int
+        Number of samples.
+    executor : concurrent.futures.Executor or dask.distributed.Client, optional
+        Where the chunks run (here when None).
+    seed : int, optional
+        Seed of the sampler.
+    chunk : int, optional
+        Samples per chunk.
+    results_file : str or path, optional
+        A ``.npz`` file: completed chunks are saved as they finish, and a rerun
+        with the same file (and the same search) skips them, so an interrupted
+        search resumes.
+    progress : bool or callable, optional
+        As for :func:`bifurcation_diagram`, in samples.
+    steps : int, optional
+        Continuation steps from the model to each sample.
+    refine : int, optional
+        How many of the best samples to refine (non-negative).
+    refine_iter : int, optional
+        Iterations of each refinement.
+    sampler : {"lhs", "sobol"}, optional
+        The sampling design.
+    max_condition : float, optional
+        The refinements' conditioning wall (see :func:`optimize_stability`).
+    tol : float, optional
+        Newton's tolerance.
+    rtol, atol : float, optional
+        Integrator tolerances.
+
+    Returns
+    -------
+    StableGaitSearch
+        The samples, their eigenvalues and gaits, and the refined optima.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: ``ranges`` not a dict of name to (low, high) (or
+        an unknown parameter), ``refine``, ``seed``, ``sampler``, ``executor``
+        of another kind, ``results_file`` not ending in ``.npz``, ``gait`` not
+        a gait of the model.
+    RuntimeError
+        A chunk failed on a worker.
     """
     check_gait(model, gait)
     if not isinstance(ranges, dict) or not ranges:

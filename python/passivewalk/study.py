@@ -32,21 +32,41 @@ from .tables import _cols, _eig_cols, _pandas
 class ParameterStudy(Result):
     """Eigenvalues along a gait family in one parameter (thesis figs. 5.5-5.8).
 
-    Per point ``i``: ``values[i]`` the parameter, ``periods[i]`` the step
-    period, ``states[i]`` the full section state, ``eigenvalues[i]`` every
-    eigenvalue of the section Jacobian (independent coordinates), sorted by
-    modulus, largest first; ``z1[i]`` and ``z2[i]`` the largest and
-    second-largest moduli; ``stability_ratio[i] = z1[i] / z2[i]``. NaN rows
-    are values where no gait was found (values form only).
+    From :func:`parameter_study`; ``n`` is the number of points. Every quantity
+    is in the section's independent coordinates. NaN rows are values where no
+    gait was found (values form only).
 
     The stability ratio: the thesis plots "eigenvalue modulus and stability
-    ratio" but its definition is not in our sources; we define it as
-    z1 / z2, the factor by which the dominant mode outgrows (or outlasts)
-    the next one per step. It is 1 when the dominant eigenvalues are a
-    complex pair, and large when one mode dominates.
+    ratio" but its definition is not in our sources; we define it as z1 / z2,
+    the factor by which the dominant mode outgrows (or outlasts) the next one
+    per step. It is 1 when the dominant eigenvalues are a complex pair, and
+    large when one mode dominates. See [3-D stability](stability-3d.md).
 
-    ``folds``: the folds located on the branch (continuation form);
-    ``end_reason`` why the family ended.
+    Attributes
+    ----------
+    param : str
+        The parameter studied.
+    values : numpy.ndarray, shape ``(n,)``
+        The parameter at each point, in its unit.
+    periods : numpy.ndarray, shape ``(n,)``
+        The step period, time unit.
+    states : numpy.ndarray, shape ``(n, dim)``
+        The full section state, rad and rad per time unit.
+    eigenvalues : numpy.ndarray of complex, shape ``(n, section_dim)``
+        Every eigenvalue of the section Jacobian, sorted by modulus, largest
+        first.
+    z1, z2 : numpy.ndarray, shape ``(n,)``
+        The largest and second-largest moduli.
+    stability_ratio : numpy.ndarray, shape ``(n,)``
+        ``z1 / z2``.
+    folds : list of BifurcationPoint
+        The folds located on the branch (continuation form).
+    end_reason : str
+        Why the family ended.
+    model : Model
+        The walker.
+    tolerances : dict
+        ``tol``, ``rtol`` and ``atol``.
     """
 
     param: str
@@ -70,8 +90,14 @@ class ParameterStudy(Result):
         return np.asarray(self.z1 < 1.0)
 
     def to_dataframe(self) -> Any:
-        """One row per point: the parameter, period, state, z1, z2, the
-        stability ratio, stable, and every eigenvalue (real and imaginary)."""
+        """The study as a table, one row per point (needs pandas).
+
+        Returns
+        -------
+        pandas.DataFrame
+            The parameter, period, state, z1, z2, the stability ratio, stable, and
+            every eigenvalue (real and imaginary parts).
+        """
         pd = _pandas()
         d: dict[str, Any] = {self.param: self.values, "period": self.periods}
         d.update(_cols("x", self.model.state_names, self.states))
@@ -109,22 +135,51 @@ def parameter_study(
     atol: float = 1e-12,
     progress: Any = None,
 ) -> ParameterStudy:
-    """Eigenvalues of the gait family of ``gait`` in the model parameter
-    ``param`` (any continuous parameter, ``"leg.com"`` for a leg field).
+    """Eigenvalues of the gait family of ``gait`` along one model parameter.
 
-    ``values_or_stop`` a number: pseudo-arclength continuation
-    (``passivewalk.continuation``) from the model's value to that one, with
-    arclength ``step`` (default 2% of the distance) and at most
-    ``max_points`` points; it passes folds and marks them (``folds``).
-    An array of values: natural-parameter continuation through them, each
-    gait found by Newton from the neighbouring value's state, outward from
-    the model's value on both sides; NaN from a value where no gait is found
-    on (a fold there shows as the end of the family, ``end_reason``). No
+    Two forms. ``values_or_stop`` a number: pseudo-arclength continuation
+    (:func:`continuation`) from the model's value to that one, with arclength
+    ``step`` and at most ``max_points`` points; it passes folds and marks them
+    (``folds``). An array of values: natural-parameter continuation through
+    them, each gait found by Newton from the neighbouring value's state, outward
+    from the model's value on both sides; NaN from a value where no gait is
+    found on (a fold there shows as the end of the family, ``end_reason``). No
     Newton step is longer than the grid's smallest spacing: the way from the
     model's value to the grid is cut into such steps.
 
-    Returns a :class:`ParameterStudy` (eigenvalues, z1, z2, stability ratio
-    z1/z2, periods, states; see its docstring for the definitions).
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    gait : Gait
+        A gait of ``model``.
+    param : str
+        Any continuous parameter, ``"leg.com"`` for a leg field.
+    values_or_stop : float or array_like, shape ``(n,)``
+        The value to continue to, or the values to visit, in the parameter's
+        unit.
+    step : float, optional
+        Arclength step of the continuation form (default 2% of the distance).
+    max_points : int, optional
+        Most points of the continuation form.
+    tol : float, optional
+        Newton's tolerance.
+    rtol, atol : float, optional
+        Integrator tolerances.
+    progress : bool or callable, optional
+        As for :func:`continuation`.
+
+    Returns
+    -------
+    ParameterStudy
+        Eigenvalues, z1, z2, stability ratio z1/z2, periods, states.
+
+    Raises
+    ------
+    ValueError
+        ``values_or_stop``: not a number or finite array, or a stop equal to
+        the model's value; an unknown ``param``; ``gait`` not a gait of
+        ``model``.
     """
     param = check_param(model, param)
     check_gait(model, gait)
