@@ -86,8 +86,19 @@ def _float(x: float) -> Any:
 
 
 def json_safe(obj: Any) -> Any:
-    """Plain data with NaN as None and infinities as "inf"/"-inf", so that
-    ``json.dumps(..., allow_nan=False)`` writes standard JSON."""
+    """Plain data that standard JSON can hold.
+
+    Parameters
+    ----------
+    obj : Any
+        Nested dicts, lists, tuples and numbers.
+
+    Returns
+    -------
+    Any
+        The same with NaN as None and infinities as "inf"/"-inf", so that
+        ``json.dumps(..., allow_nan=False)`` writes standard JSON.
+    """
     if isinstance(obj, dict):
         return {k: json_safe(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
@@ -301,9 +312,19 @@ def _nan(x: Any) -> Any:
 
 
 def header(model: Model | None) -> dict[str, Any]:
-    """What every self-describing document starts with: the format, its
-    version, the package's version and the model (kind, parameters, units,
-    state names)."""
+    """What every self-describing document starts with.
+
+    Parameters
+    ----------
+    model : Model or None
+        The walker the result belongs to.
+
+    Returns
+    -------
+    dict
+        The format, its version, the package's version and the model (kind,
+        parameters, units, state names).
+    """
     return {
         "format": FORMAT,
         "format_version": FORMAT_VERSION,
@@ -313,7 +334,20 @@ def header(model: Model | None) -> dict[str, Any]:
 
 
 def describe(obj: Any, arrays: dict[str, np.ndarray] | None = None) -> dict[str, Any]:
-    """The self-describing document of a result (what ``save`` writes)."""
+    """The self-describing document of a result (what :func:`save` writes).
+
+    Parameters
+    ----------
+    obj : Result
+        A result (Gait, Branch, Diagram, ...).
+    arrays : dict, optional
+        Where to put the arrays (for NPZ); ``None``: inline them as lists.
+
+    Returns
+    -------
+    dict
+        The header, the result's type, its fields and their units.
+    """
     kind = type(obj).__name__
     model = _find_model(obj)
     doc: dict[str, Any] = {
@@ -333,7 +367,27 @@ def describe(obj: Any, arrays: dict[str, np.ndarray] | None = None) -> dict[str,
 
 
 def save(obj: Any, path: Any) -> Path:
-    """Write result ``obj`` to ``path`` (``.json`` or ``.npz``); returns the path."""
+    """Write a result to a file (see [results and files](results.md)).
+
+    Parameters
+    ----------
+    obj : Result
+        A result (Gait, Branch, Diagram, Basin, ...).
+    path : str or path
+        ``.json`` (standard JSON, NaN as null, complex numbers as labelled real
+        and imaginary parts) or ``.npz`` (arrays as NumPy arrays, the
+        description as JSON). Written atomically.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Raises
+    ------
+    ValueError
+        ``path``: not ending in ``.json`` or ``.npz``.
+    """
     p = Path(path)
     suffix = p.suffix.lower()
     if suffix not in (".json", ".npz"):
@@ -436,18 +490,49 @@ def _read(p: Path, path: Any) -> tuple[dict[str, Any], dict[str, np.ndarray] | N
 
 
 def read_description(path: Any) -> dict[str, Any]:
-    """The JSON description in a saved result (for NPZ, without the arrays)."""
+    """The JSON description in a saved result.
+
+    Parameters
+    ----------
+    path : str or path
+        A file written by :func:`save`.
+
+    Returns
+    -------
+    dict
+        The description (for NPZ, without the arrays).
+
+    Raises
+    ------
+    ValueError
+        ``path``: unreadable or malformed.
+    """
     doc, _ = _read(Path(path), path)
     return doc
 
 
 def load(path: Any) -> Any:
-    """Read a result written by ``.save(path)``: the same type, with its
-    model rebuilt from the saved parameters.
+    """Read a result written by ``.save(path)``.
 
-    Anything malformed (not a result, another format version, a missing or
-    mistyped field, an array of the wrong shape or dtype) raises ValueError
-    naming the file and the field. Nothing is unpickled or evaluated.
+    Nothing is unpickled or evaluated.
+
+    Parameters
+    ----------
+    path : str or path
+        A ``.json`` or ``.npz`` file written by ``save``.
+
+    Returns
+    -------
+    Result
+        The same type as was saved, with its model rebuilt from the saved
+        parameters.
+
+    Raises
+    ------
+    ValueError
+        Anything malformed (not a result, another format version, a missing or
+        mistyped field, an array of the wrong shape or dtype), naming the file
+        and the field.
     """
     p = Path(path)
     doc, arrays = _read(p, path)

@@ -198,7 +198,26 @@ def model_from_toml(text: str, where: str = "model file") -> Model:
 
 
 def load_model(path: Any) -> Model:
-    """Read a walker from a TOML model file (written by ``model.to_toml()``)."""
+    """Read a walker from a TOML model file (written by ``model.to_toml()``).
+
+    See [results and files](results.md).
+
+    Parameters
+    ----------
+    path : str or path
+        The model file.
+
+    Returns
+    -------
+    Model
+        The walker it describes.
+
+    Raises
+    ------
+    ValueError
+        ``path``: the file cannot be read; or naming what is wrong in it (not
+        valid TOML, an unknown kind, a bad parameter).
+    """
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")

@@ -29,8 +29,21 @@ AUTO_DELAY = 2.0
 
 
 class LineProgress:
-    """One plain line per update on a stream (stderr by default), at most one
-    per ``every`` percent, plus the last."""
+    """One plain line per update on a stream, at most one per ``every`` percent.
+
+    Plus the last. Lines read ``label: done/total unit (pct%) elapsed s``.
+
+    Parameters
+    ----------
+    label : str
+        What is running.
+    stream : file-like, optional
+        Where to write (default: stderr).
+    every : float, optional
+        Percent between lines.
+    unit : str, optional
+        What ``done`` and ``total`` count.
+    """
 
     def __init__(self, label: str, stream: Any = None, every: float = 5.0, unit: str = "") -> None:
         self.label = label
@@ -56,7 +69,17 @@ class LineProgress:
 
 
 class TqdmProgress:
-    """A tqdm bar fed by ``(done, total)`` updates; closes itself at the end."""
+    """A tqdm bar fed by ``(done, total)`` updates; closes itself at the end.
+
+    Parameters
+    ----------
+    label : str
+        The bar's description.
+    delay : float, optional
+        Seconds before the bar appears.
+    unit : str, optional
+        What ``done`` and ``total`` count.
+    """
 
     def __init__(self, label: str, delay: float = 0.0, unit: str = "it") -> None:
         self.label = label
@@ -107,8 +130,28 @@ def _has_tqdm() -> bool:
 
 
 def resolve(progress: Any, label: str, unit: str = "") -> Progress | None:
-    """The reporter for a ``progress=`` argument (see the module docstring);
-    ``unit`` names what ``done`` and ``total`` count."""
+    """The reporter for a ``progress=`` argument (see the module docstring).
+
+    Parameters
+    ----------
+    progress : None, bool or callable
+        The argument: None (a bar on a terminal after ``AUTO_DELAY`` s), False,
+        True, or a callable ``progress(done, total)``.
+    label : str
+        What is running.
+    unit : str, optional
+        What ``done`` and ``total`` count.
+
+    Returns
+    -------
+    callable or None
+        A callable ``(done, total) -> None``, or None for silence.
+
+    Raises
+    ------
+    ValueError
+        ``progress``: none of those.
+    """
     if progress is False:
         return None
     if progress is None:

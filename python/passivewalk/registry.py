@@ -21,8 +21,24 @@ MODEL_KINDS: dict[str, type[Model]] = {
 
 
 def model_to_dict(model: Model) -> dict[str, Any]:
-    """``{"kind", "params"}`` (plus ``reference_gait`` and ``source`` for a
-    planar preset) from which ``model_from_dict`` rebuilds the model."""
+    """A model as a plain ``{"kind", "params"}`` description.
+
+    Parameters
+    ----------
+    model : Model
+        A walker of one of the ``MODEL_KINDS``.
+
+    Returns
+    -------
+    dict
+        ``{"kind", "params"}`` (plus ``reference_gait`` and ``source`` for a
+        preset) from which :func:`model_from_dict` rebuilds the model.
+
+    Raises
+    ------
+    ValueError
+        ``model``: not one of the known kinds.
+    """
     kind = type(model).__name__
     if kind not in MODEL_KINDS:
         raise ValueError(f"model: cannot describe a {kind} (known: {sorted(MODEL_KINDS)})")
@@ -68,7 +84,25 @@ def model_to_dict(model: Model) -> dict[str, Any]:
 
 
 def model_from_dict(d: Any) -> Model:
-    """The model described by ``d`` (from ``model_to_dict`` or a model file)."""
+    """The model a description holds.
+
+    Parameters
+    ----------
+    d : dict
+        From :func:`model_to_dict` or a model file: ``kind``, ``params`` and
+        optionally ``reference_gait`` and ``source``.
+
+    Returns
+    -------
+    Model
+        The walker.
+
+    Raises
+    ------
+    ValueError
+        ``model``: no kind, an unknown kind, missing or bad parameters; or
+        naming the parameter (``leg``, ``thigh``, ``source``, ...).
+    """
     if not isinstance(d, dict) or "kind" not in d:
         raise ValueError("model: a model description needs a 'kind'")
     kind = d["kind"]

@@ -67,14 +67,35 @@ class Result:
         )
 
     def save(self, path: Any) -> Any:
-        """Write this result to ``path``: ``.json`` (standard JSON, NaN as
-        null, complex numbers as labelled real and imaginary parts) or
-        ``.npz`` (arrays as NumPy arrays, the description as JSON). Read it
-        back with ``passivewalk.load``. Returns the path."""
+        """Write this result to a file; read it back with ``passivewalk.load``.
+
+        Parameters
+        ----------
+        path : str or path
+            ``.json`` (standard JSON, NaN as null, complex numbers as labelled real
+            and imaginary parts) or ``.npz`` (arrays as NumPy arrays, the
+            description as JSON).
+
+        Returns
+        -------
+        pathlib.Path
+            The path written.
+
+        Raises
+        ------
+        ValueError
+            ``path``: not ending in ``.json`` or ``.npz``.
+        """
         return _hooks.call("save", self, path)
 
     def to_dataframe(self) -> Any:
-        """The result as a pandas DataFrame (needs pandas), one row per point."""
+        """The result as a pandas DataFrame (needs pandas), one row per point.
+
+        Returns
+        -------
+        pandas.DataFrame
+            See ``passivewalk.io.to_dataframe``.
+        """
         return _hooks.call("to_dataframe", self)
 
     def _repr_html_(self) -> str:
@@ -88,11 +109,32 @@ def _fmt(a: FloatArray) -> str:
 
 @dataclass(frozen=True)
 class Step(Result):
-    """One application of the stride map.
+    """One application of the stride map (from ``Model.stride``).
 
-    ``state`` is the state just after the next heelstrike (or where the walker
-    fell), ``before_impact`` just before it, ``period`` the step time.
-    ``status`` is "ok" or "fell"; ``reason`` says how it fell.
+    Units as the model's: rad and rad per time unit (``sqrt(l/g)``, or s).
+
+    Attributes
+    ----------
+    state : numpy.ndarray, shape ``(dim,)``
+        The section state just after the next heelstrike (or where the walker
+        fell).
+    before_impact : numpy.ndarray, shape ``(internal_dim,)``
+        The state just before it.
+    period : float
+        The step time, time unit.
+    status : str
+        "ok" or "fell".
+    reason : str
+        How it fell.
+    events : tuple of (float, str)
+        The events of the step: time and kind ("heelstrike", "kneestrike",
+        ...).
+    jacobian : numpy.ndarray, shape ``(dim, dim)``, or None
+        d state / d start state (with ``jacobian=True``).
+    period_gradient : numpy.ndarray, shape ``(dim,)``, or None
+        d period / d start state.
+    rhs_evaluations : int
+        Vector-field evaluations the integrator used.
     """
 
     state: FloatArray
@@ -120,7 +162,19 @@ class Step(Result):
 
 @dataclass(frozen=True)
 class Strides(Result):
-    """A batch of strides, one per input row. ``codes``: 0 ok, 1 fell, 2 numerical failure."""
+    """A batch of strides, one per input row (from ``Model.strides``).
+
+    Attributes
+    ----------
+    states : numpy.ndarray, shape ``(n, dim)``
+        The section state after each stride.
+    periods : numpy.ndarray, shape ``(n,)``
+        The step times, time unit.
+    codes : numpy.ndarray of int, shape ``(n,)``
+        0 ok, 1 fell, 2 numerical failure.
+    reasons : tuple of str
+        Why each stride failed ("" if it did not).
+    """
 
     states: FloatArray
     periods: FloatArray
@@ -145,16 +199,25 @@ class Strides(Result):
 
 @dataclass(frozen=True)
 class HeelstrikeReport(Result):
-    """What one heelstrike did.
+    """What one heelstrike did (``Walker2D.heelstrike_report``, ``Walker3D.heelstrike_report``).
 
-    ``impulse`` is the impulse on the new stance foot: (along the slope,
-    normal to it) for planar walkers, (x, y, z) in the ground frame for the
-    3-D walker. ``stance_knee_impulse`` and ``swing_knee_impulse`` are the
-    impulsive torques the knee stops exert on the new stance and new swing
-    knee (kneed walkers; positive holds the knee at its stop, negative would
-    unlock it); None for straight legs. ``takeoff_speed`` is the old stance
-    foot's speed away from the ground just after (positive: it lifts off);
-    ``kinetic_before`` and ``kinetic_after`` are the kinetic energies.
+    Units as the model's: momentum ``M sqrt(g l)`` (or N s), angular impulse
+    ``M l sqrt(g l)`` (or N m s), energy ``M g l`` (or J).
+
+    Attributes
+    ----------
+    impulse : tuple of float
+        The impulse on the new stance foot: (along the slope, normal to it) for
+        planar walkers, (x, y, z) in the ground frame for the 3-D walker.
+    takeoff_speed : float
+        The old stance foot's speed away from the ground just after (positive:
+        it lifts off), length unit per time unit.
+    kinetic_before, kinetic_after : float
+        The kinetic energies.
+    stance_knee_impulse, swing_knee_impulse : float or None
+        The impulsive torques the knee stops exert on the new stance and new
+        swing knee (kneed walkers; positive holds the knee at its stop,
+        negative would unlock it); None for straight legs.
     """
 
     impulse: tuple[float, ...]
@@ -171,6 +234,18 @@ class HeelstrikeReport(Result):
 
     @classmethod
     def from_engine(cls, r: Any) -> HeelstrikeReport:
+        """The report from the engine's heelstrike result.
+
+        Parameters
+        ----------
+        r : object
+            The engine's result, with the same fields.
+
+        Returns
+        -------
+        HeelstrikeReport
+            The report.
+        """
         return cls(
             impulse=tuple(r.impulse),
             takeoff_speed=r.takeoff_speed,
@@ -185,10 +260,34 @@ class HeelstrikeReport(Result):
 class Trajectory(Result):
     """Consecutive strides with the motion recorded, for plotting.
 
-    ``states[i]`` is the internal state (entries ``model.internal_names``) at
-    ``times[i]``; at each event several rows share its time: the first just
-    before it, the others just after. ``section_states`` are the states just
-    after each heelstrike, starting with the initial state.
+    From ``Model.simulate``; ``m`` is the number of samples and ``k`` of
+    completed steps. At each event several rows share its time: the first just
+    before it, the others just after.
+
+    Attributes
+    ----------
+    times : numpy.ndarray, shape ``(m,)``
+        Time unit.
+    states : numpy.ndarray, shape ``(m, internal_dim)``
+        The internal state (entries ``model.internal_names``): angles in rad,
+        rates in rad per time unit (positions of the 3-D walker's disk in the
+        length unit).
+    modes : numpy.ndarray of int, shape ``(m,)``
+        The engine's phase at each sample.
+    event_times : numpy.ndarray, shape ``(e,)``
+        Time unit.
+    event_kinds : tuple of str, shape ``(e,)``
+        "heelstrike", "kneestrike", ...
+    section_states : numpy.ndarray, shape ``(k + 1, dim)``
+        The states just after each heelstrike, starting with the initial state.
+    periods : numpy.ndarray, shape ``(k,)``
+        Step times, time unit.
+    status : str
+        "ok" or "fell".
+    reason : str
+        How it fell.
+    model : Model or None
+        The walker.
     """
 
     times: FloatArray

@@ -38,8 +38,24 @@ def _eig_cols(ev: np.ndarray) -> dict[str, Any]:
 
 
 def to_dataframe(obj: Any) -> Any:
-    """A pandas DataFrame of a result, one row per point (per branch point,
-    parameter value and kept stride, grid cell, sample, ...)."""
+    """A pandas DataFrame of a result (needs pandas).
+
+    Parameters
+    ----------
+    obj : Result
+        A result.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per point (per branch point, parameter value and kept stride,
+        grid cell, sample, ...).
+
+    Raises
+    ------
+    ValueError
+        ``to_dataframe``: not available for this kind of result.
+    """
     pd = _pandas()
     kind = type(obj).__name__
     model = _find_model(obj)
@@ -101,7 +117,18 @@ def to_dataframe(obj: Any) -> Any:
 
 
 def html_summary(obj: Any) -> str:
-    """A small HTML table for Jupyter: the repr's summary, the model, units."""
+    """A small HTML table for Jupyter.
+
+    Parameters
+    ----------
+    obj : Result
+        A result.
+
+    Returns
+    -------
+    str
+        The repr's summary, the model, the units, as an HTML table.
+    """
     model = _find_model(obj)
     rows = [("result", repr(obj))]
     if model is not None:

@@ -9,7 +9,20 @@ if TYPE_CHECKING:
 
 
 def model_units(model: Model | None) -> dict[str, str]:
-    """The unit system of ``model``: time, length, energy, angle."""
+    """The unit system of a model.
+
+    Parameters
+    ----------
+    model : Model or None
+        The walker (``None``: nondimensional).
+
+    Returns
+    -------
+    dict of str to str
+        ``system`` ("SI" when ``gravity() != 1``, else "nondimensional") and
+        the units of time, length, energy, angle, torque, momentum and angular
+        impulse (``sqrt(l/g)``, ``l``, ``M g l``, ... or s, m, J, ...).
+    """
     si = model is not None and model.gravity() != 1.0
     if si:
         return {
@@ -179,5 +192,17 @@ def _units_for(kind: str, model: Model | None) -> dict[str, str]:
 
 
 def gait_units(model: Model | None) -> dict[str, str]:
-    """The units of a Gait's fields (as ``save`` writes them)."""
+    """The units of a Gait's fields, as ``save`` writes them.
+
+    Parameters
+    ----------
+    model : Model or None
+        The walker.
+
+    Returns
+    -------
+    dict of str to str
+        Field name to unit, from ``FIELD_UNITS["Gait"]`` in the model's unit
+        system.
+    """
     return _units_for("Gait", model)
