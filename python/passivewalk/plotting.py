@@ -47,8 +47,26 @@ if TYPE_CHECKING:
 
 
 def plot_angles(traj: Trajectory, ax: Axes | None = None, title: str | None = None) -> Axes:
-    """Leg angles (from the slope normal) against time: stance and swing leg,
-    with the events marked (heelstrikes, kneestrikes) and named in the legend."""
+    """Leg angles (from the slope normal) against time.
+
+    Stance and swing leg, with the events marked (heelstrikes, kneestrikes) and
+    named in the legend; the axes carry the model's units (rad against
+    ``sqrt(l/g)`` or s).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        From ``Model.simulate``.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; ``None``: a new figure.
+    title : str, optional
+        The title (default: one naming the model and what is drawn).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _axes(ax)
     model = traj.model
     t = traj.times
@@ -149,10 +167,34 @@ def _leg_of_line(model: Any, j: int, nlines: int) -> int | None:
 def plot_strobe(
     traj: Trajectory, ax: Axes | None = None, frames: int = 12, title: str | None = None
 ) -> Axes:
-    """A stick-figure strobe of the walker going down the slope. The two legs
-    have their own colours (blue: the leg that starts as the stance leg, orange:
-    the other; they keep them through heelstrikes), shaded from light (early)
-    to dark (late), with a time key."""
+    """A stick-figure strobe of the walker going down the slope.
+
+    The two legs have their own colours (blue: the leg that starts as the
+    stance leg, orange: the other; they keep them through heelstrikes), shaded
+    from light (early) to dark (late), with a time key. Lengths in the model's
+    length unit.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        From ``Model.simulate`` (it carries the model).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; ``None``: a new figure.
+    frames : int, optional
+        Number of stick figures, spread over the trajectory (at least 2).
+    title : str, optional
+        The title (default: one naming the model and what is drawn).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        ``traj``: without the model that made it.
+    """
     import matplotlib
     from matplotlib.lines import Line2D
 
@@ -229,14 +271,38 @@ def animate(
     frames: int | None = None,
     title: str | None = None,
 ) -> Any:
-    """An animation of the walker going down the slope, in real time at
-    ``fps`` frames per second of simulated time (or ``frames`` frames spread
+    """An animation of the walker going down the slope, in real time.
+
+    At ``fps`` frames per second of simulated time (or ``frames`` frames spread
     over the trajectory). The legs keep their colours through heelstrikes
-    (blue: the leg that starts as the stance leg, orange: the other); the
-    axes carry the model's units, the title the model (``title`` when
-    given), a clock the time. Saved to ``path`` when given (.gif with Pillow,
-    other suffixes with matplotlib's default movie writer). Returns the
-    matplotlib ``FuncAnimation``. Simulate with ``dt`` for smooth motion."""
+    (blue: the leg that starts as the stance leg, orange: the other); the axes
+    carry the model's units, the title the model, a clock the time. Simulate
+    with ``dt`` for smooth motion.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        From ``Model.simulate``, at least two samples.
+    path : str, optional
+        Save to this file: .gif with Pillow, other suffixes with matplotlib's
+        default movie writer.
+    fps : int, optional
+        Frames per second of simulated time (time unit).
+    frames : int, optional
+        Number of frames instead (at least 2).
+    title : str, optional
+        The title (default: the model).
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        The animation.
+
+    Raises
+    ------
+    ValueError
+        ``traj``: fewer than two samples or no model; ``frames``: fewer than 2.
+    """
     if isinstance(traj.model, Walker3D):
         return animate_3d(traj, path, fps=fps, frames=frames, title=title)
     import matplotlib.pyplot as plt
@@ -322,13 +388,38 @@ def plot_branch(
     title: str | None = None,
     color: str | None = None,
 ) -> Axes:
-    """A continuation branch against its parameter: a state coordinate
-    (``quantity="state"``), the cycle period ("period") or the largest
-    eigenvalue modulus ("max_eigenvalue"); stable parts solid, unstable
-    dashed, folds and period doublings marked (dotted lines) and put on the
-    curve where they were located. ``branch`` may be a list of branches
-    (a period-doubling cascade from ``Branch.switch``): every one is drawn,
-    coloured by its period."""
+    """A continuation branch against its parameter.
+
+    Stable parts solid, unstable dashed, folds and period doublings marked
+    (dotted lines) and put on the curve where they were located.
+
+    Parameters
+    ----------
+    branch : Branch or list of Branch
+        A branch, or a list of branches (a period-doubling cascade from
+        ``Branch.switch``): every one is drawn, coloured by its period.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; ``None``: a new figure.
+    coordinate : int, optional
+        Index of the section-state entry drawn (``quantity="state"``).
+    quantity : {"state", "period", "max_eigenvalue"}, optional
+        A state coordinate (rad or rad per time unit), the cycle period (time
+        unit) or the largest eigenvalue modulus.
+    title : str, optional
+        The title (default: one naming the model and what is drawn).
+    color : str, optional
+        Colour of a single branch.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        ``branch``: an empty list; ``quantity``: an unknown name.
+    """
     if isinstance(branch, (list, tuple)):
         if not branch:
             raise ValueError("branch: an empty list of branches")
@@ -412,9 +503,29 @@ def _span_of(ax: Axes, branch: Any) -> list[float]:
 
 
 def plot_eigenvalue_locus(branch: Any, ax: Axes | None = None, title: str | None = None) -> Axes:
-    """The section eigenvalues along a branch (or a list of branches, on one
-    colour scale) in the complex plane, coloured by the parameter, with the
-    unit circle."""
+    """The section eigenvalues along a branch in the complex plane.
+
+    Coloured by the parameter, with the unit circle.
+
+    Parameters
+    ----------
+    branch : Branch or list of Branch
+        A branch, or a list of branches on one colour scale.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; ``None``: a new figure.
+    title : str, optional
+        The title (default: one naming the model and what is drawn).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        ``branch``: an empty list.
+    """
     branches = list(branch) if isinstance(branch, (list, tuple)) else [branch]
     if not branches:
         raise ValueError("branch: an empty list of branches")
@@ -443,7 +554,24 @@ def plot_eigenvalue_locus(branch: Any, ax: Axes | None = None, title: str | None
 def plot_bifurcation_diagram(
     diagram: Any, ax: Axes | None = None, coordinate: int = 0, title: str | None = None
 ) -> Axes:
-    """Kept section states against the parameter (one dot per stride)."""
+    """Kept section states against the parameter (one dot per stride).
+
+    Parameters
+    ----------
+    diagram : Diagram
+        From ``bifurcation_diagram``.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; ``None``: a new figure.
+    coordinate : int, optional
+        Index of the section-state entry drawn.
+    title : str, optional
+        The title (default: one naming the model and what is drawn).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _axes(ax)
     keep = diagram.points.shape[1]
     x = np.repeat(diagram.values, keep)
@@ -480,7 +608,22 @@ def plot_bifurcation_diagram(
 
 
 def plot_poincare_section(section: Any, ax: Axes | None = None, title: str | None = None) -> Axes:
-    """Section points (first two independent coordinates)."""
+    """Section points: the first two independent coordinates.
+
+    Parameters
+    ----------
+    section : PoincareSection
+        From ``poincare_section``.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; ``None``: a new figure.
+    title : str, optional
+        The title (default: one naming the model and what is drawn).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _axes(ax)
     p = section.points
     ax.plot(p[:, 0], p[:, 1], ",", color="k")
@@ -494,7 +637,22 @@ def plot_poincare_section(section: Any, ax: Axes | None = None, title: str | Non
 
 
 def plot_box_counting(result: Any, ax: Axes | None = None, title: str | None = None) -> Axes:
-    """log N against log(1/box size), the scaling range and the fitted line."""
+    """log N against log(1/box size), the scaling range and the fitted line.
+
+    Parameters
+    ----------
+    result : BoxCounting
+        From ``box_counting_dimension``.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; ``None``: a new figure.
+    title : str, optional
+        The title (default: one naming the model and what is drawn).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _axes(ax)
     s, n = result.sizes, result.counts
     ax.loglog(1 / s, n, "o", color="0.5", ms=4, label="box counts")
@@ -521,8 +679,25 @@ BASIN_COLOURS = ("0.55", "C0", "#f3e6c8")
 
 
 def plot_basin(basin: Any, ax: Axes | None = None, title: str | None = None) -> Axes:
-    """The basin map with a legend: converged to the gait cycle (blue), fell
-    (light), undecided after ``max_strides`` (grey); the gait cycle marked."""
+    """The basin map with a legend, the gait cycle marked.
+
+    Converged to the gait cycle (blue), fell (light), undecided after
+    ``max_strides`` (grey).
+
+    Parameters
+    ----------
+    basin : Basin
+        From ``basin``.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; ``None``: a new figure.
+    title : str, optional
+        The title (default: one naming the model and what is drawn).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _axes(ax)
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
@@ -574,13 +749,33 @@ def plot_parameter_study(
     all_moduli: bool = True,
     legend: bool = True,
 ) -> Any:
-    """The thesis's layout for a one-parameter stability study (figs.
-    5.5-5.8): the eigenvalue moduli above (z1 and z2, the largest and
-    second-largest, and every other modulus as faint dots when
-    ``all_moduli``), with the unit line |lambda| = 1; the stability ratio
-    z1 / z2 below. Folds are dotted vertical lines. ``axes``: two axes
-    (top, bottom), for instance to draw two studies (both sides of a
-    value) on the same axes, the second with ``legend=False``; returns them."""
+    """The thesis's layout for a one-parameter stability study (figs. 5.5-5.8).
+
+    The eigenvalue moduli above (z1 and z2, the largest and second-largest,
+    and every other modulus as faint dots when ``all_moduli``), with the unit
+    line |lambda| = 1; the stability ratio z1 / z2 below. Folds are dotted
+    vertical lines.
+
+    Parameters
+    ----------
+    study : ParameterStudy
+        From ``parameter_study``.
+    axes : sequence of two matplotlib.axes.Axes, optional
+        Where to draw; ``None``: a new figure with two axes.
+        Give them to draw two studies (both sides of a value) on the same axes,
+        the second with ``legend=False``.
+    title : str, optional
+        The title (default: one naming the model and what is drawn).
+    all_moduli : bool, optional
+        Also draw every other modulus.
+    legend : bool, optional
+        Draw the legend.
+
+    Returns
+    -------
+    sequence of matplotlib.axes.Axes
+        The two axes (top, bottom).
+    """
     import matplotlib.pyplot as plt
 
     if axes is None:
@@ -619,10 +814,25 @@ def plot_parameter_study(
 
 
 def plot_optimization(result: Any, axes: Any = None, title: str | None = None) -> Any:
-    """The history of a gradient search (``optimize_stability``): the
-    objective max |lambda| per iteration above, with the unit line, and the
-    Newton problem's condition number cond(J - I) below, on a log scale.
-    ``axes``: two axes (top, bottom); returns them."""
+    """The history of a gradient search (``optimize_stability``).
+
+    The objective max |lambda| per iteration above, with the unit line, and
+    the Newton problem's condition number cond(J - I) below, on a log scale.
+
+    Parameters
+    ----------
+    result : StabilityOptimum
+        From ``optimize_stability``.
+    axes : sequence of two matplotlib.axes.Axes, optional
+        Where to draw; ``None``: a new figure with two axes.
+    title : str, optional
+        The title (default: one naming the model and what is drawn).
+
+    Returns
+    -------
+    sequence of matplotlib.axes.Axes
+        The two axes (top, bottom).
+    """
     import matplotlib.pyplot as plt
 
     if axes is None:
@@ -646,12 +856,29 @@ def plot_optimization(result: Any, axes: Any = None, title: str | None = None) -
 def plot_stable_gait_search(
     search: Any, axes: Any = None, params: tuple[int, int] = (0, 1), title: str | None = None
 ) -> Any:
-    """A sampled search for stable gaits (``search_stable_gaits``): the
-    distribution of the largest eigenvalue modulus over the samples (left,
-    the unit line marked) and the samples in two of the searched
-    parameters (right; indices ``params``), coloured by log10 max |lambda|,
-    with the samples where no gait was found as crosses and the refined
-    optima as stars. ``axes``: two axes; returns them."""
+    """A sampled search for stable gaits (``search_stable_gaits``).
+
+    The distribution of the largest eigenvalue modulus over the samples (left,
+    the unit line marked) and the samples in two of the searched parameters
+    (right), coloured by log10 max |lambda|, with the samples where no gait was
+    found as crosses and the refined optima as stars.
+
+    Parameters
+    ----------
+    search : StableGaitSearch
+        From ``search_stable_gaits``.
+    axes : sequence of two matplotlib.axes.Axes, optional
+        Where to draw; ``None``: a new figure with two axes.
+    params : tuple of int, shape ``(2,)``, optional
+        Indices (into ``search.names``) of the two parameters on the right.
+    title : str, optional
+        The title (default: one naming the model and what is drawn).
+
+    Returns
+    -------
+    sequence of matplotlib.axes.Axes
+        The two axes (left, right).
+    """
     import matplotlib.pyplot as plt
 
     if axes is None:

@@ -176,12 +176,35 @@ def _draw(ax: Any, s: dict[str, np.ndarray], shade: float, disks: float = 1.0) -
 def plot_strobe_3d(
     traj: Trajectory, ax: Any = None, frames: int = 10, title: str | None = None
 ) -> Any:
-    """A strobe of the 3-D walker on the slope. The two legs have their own
-    colours (blue: the first step's stance leg, orange: the other), shaded
-    from light (early) to dark (late). The disk feet are drawn faintly, the
-    footprints (where each step's stance disk touched down) as black squares;
-    the hip axle grey, the hip centre red. Axes in the model's length unit.
-    Returns the 3-D axes."""
+    """A strobe of the 3-D walker on the slope.
+
+    The two legs have their own colours (blue: the first step's stance leg,
+    orange: the other), shaded from light (early) to dark (late). The disk feet
+    are drawn faintly, the footprints (where each step's stance disk touched
+    down) as black squares; the hip axle grey, the hip centre red. Axes in the
+    model's length unit.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        From ``Walker3D.simulate``, at least two samples.
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
+        3-D axes to draw on; ``None``: a new figure.
+    frames : int, optional
+        Number of stick figures, spread over the trajectory.
+    title : str, optional
+        The title (default: one naming the model).
+
+    Returns
+    -------
+    mpl_toolkits.mplot3d.axes3d.Axes3D
+        The 3-D axes.
+
+    Raises
+    ------
+    ValueError
+        ``traj``: not a trajectory of a Walker3D, or fewer than two samples.
+    """
     import matplotlib
     from matplotlib.lines import Line2D
 
@@ -219,8 +242,29 @@ def plot_strobe_3d(
 
 
 def plot_angles_3d(traj: Trajectory, ax: Any = None, title: str | None = None) -> Any:
-    """Heading, bank and the two pitch angles over time (radians, time in the
-    model's units), with the heelstrikes marked."""
+    """Heading, bank and the two pitch angles over time, heelstrikes marked.
+
+    Angles in rad, time in the model's unit (``sqrt(l/g)``, or s).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        From ``Walker3D.simulate``.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; ``None``: a new figure.
+    title : str, optional
+        The title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        ``traj``: without the model that made it.
+    """
     import matplotlib.pyplot as plt
 
     if ax is None:
@@ -248,8 +292,31 @@ def animate_3d(
     frames: int | None = None,
     title: str | None = None,
 ) -> Any:
-    """An animation of the 3-D walker (see :func:`plot_strobe_3d`), saved to
-    ``path`` when given (.gif with Pillow). Returns the ``FuncAnimation``."""
+    """An animation of the 3-D walker (drawn as in :func:`plot_strobe_3d`).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        From ``Walker3D.simulate``, at least two samples.
+    path : str, optional
+        Save to this file (.gif with Pillow).
+    fps : int, optional
+        Frames per second of simulated time.
+    frames : int, optional
+        Number of frames instead (at least 2).
+    title : str, optional
+        The title.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        The animation.
+
+    Raises
+    ------
+    ValueError
+        ``traj``: not of a Walker3D or too short; ``frames``: fewer than 2.
+    """
     import matplotlib.pyplot as plt
     from matplotlib import animation
 
