@@ -30,8 +30,20 @@ from .planar import Walker2D
 
 @dataclass(frozen=True)
 class Body:
-    """A rigid body in its leg frame: mass, centre of mass (fore-aft w, along
-    the leg c from the hip) and moment of inertia about the centre of mass."""
+    """A rigid body in its leg frame.
+
+    Lengths in the walker's length unit (m for the thesis's walkers), mass in
+    its mass unit.
+
+    Parameters
+    ----------
+    mass : float
+        Mass.
+    com : tuple of float, shape ``(2,)``
+        Centre of mass (fore-aft w, along the leg c from the hip).
+    inertia : float
+        Moment of inertia about the centre of mass, mass times length squared.
+    """
 
     mass: float
     com: tuple[float, float]
@@ -46,13 +58,35 @@ class Body:
 
 @dataclass(frozen=True)
 class PointMass:
+    """A point mass to add to a body.
+
+    Parameters
+    ----------
+    mass : float
+        Mass.
+    position : tuple of float, shape ``(2,)``
+        (fore-aft, along the leg from the hip), in the leg frame.
+    """
+
     mass: float
     position: tuple[float, float]
 
 
 @dataclass(frozen=True)
 class EquivalentLegs:
-    """The common target and, for each body, the two point masses to add."""
+    """The common target of :func:`equivalent_legs` and the point masses to add.
+
+    Attributes
+    ----------
+    mass : float
+        The target mass.
+    com : tuple of float, shape ``(2,)``
+        The target centre of mass (fore-aft, along the leg).
+    inertia : float
+        The target moment of inertia about the centre of mass.
+    additions : tuple of two tuples of PointMass
+        For each body, the two point masses to add.
+    """
 
     mass: float
     com: tuple[float, float]
@@ -61,7 +95,20 @@ class EquivalentLegs:
 
 
 def combined(body: Body, additions: tuple[PointMass, ...]) -> Body:
-    """The body with point masses added: its mass, centre of mass and inertia."""
+    """A body with point masses added.
+
+    Parameters
+    ----------
+    body : Body
+        The body.
+    additions : tuple of PointMass
+        The point masses.
+
+    Returns
+    -------
+    Body
+        Its mass, centre of mass and inertia about it.
+    """
     m, c, inertia = combine(
         [(body.mass, body.com, body.inertia)] + [(p.mass, p.position, 0.0) for p in additions]
     )
@@ -76,14 +123,36 @@ def equivalent_legs(
     inertia: float | None = None,
     axis: tuple[float, float] = (0.0, 1.0),
 ) -> EquivalentLegs:
-    """Point masses to add to bodies ``a`` and ``b`` so that both have mass
-    ``mass``, centre of mass ``com`` and inertia ``inertia`` about it.
+    """Point masses that give two bodies the same mass, centre of mass and inertia.
 
     Each body gets two equal point masses placed symmetrically along ``axis``
-    (default: along the leg) about the point that moves its centre of mass to
-    ``com``; their spacing sets the inertia. Defaults: 5% more mass than the
-    heavier body, the mass-weighted mean centre of mass, and the smallest
-    inertia both bodies can reach. ValueError names what cannot be reached.
+    about the point that moves its centre of mass to ``com``; their spacing sets
+    the inertia (the equivalent-legs procedure of thesis section 2.14.2).
+
+    Parameters
+    ----------
+    a, b : Body
+        The two bodies.
+    mass : float, optional
+        Target mass (default: 5% more than the heavier body).
+    com : tuple of float, shape ``(2,)``, optional
+        Target centre of mass (default: the mass-weighted mean).
+    inertia : float, optional
+        Target inertia about it (default: the smallest both bodies can reach).
+    axis : tuple of float, shape ``(2,)``, optional
+        Direction along which the point masses are placed (default: along the
+        leg).
+
+    Returns
+    -------
+    EquivalentLegs
+        The target and the point masses for each body.
+
+    Raises
+    ------
+    ValueError
+        ``mass``: not above both bodies' masses; ``axis``: zero; ``inertia``:
+        below what both bodies can reach.
     """
     m_target = 1.05 * max(a.mass, b.mass) if mass is None else v.positive(mass, "mass")
     if m_target <= max(a.mass, b.mass):
@@ -137,24 +206,40 @@ _SWING_KNEE_NOTE = "holding the new swing knee"
 def characteristics(model: Any, gait: Any) -> dict[str, Any]:
     """Every characteristic of a candidate walker's gait, in one flat dict.
 
-    ``max_eig`` (largest section eigenvalue modulus), ``stable``,
-    ``eigenvalues``, ``period``, ``step_length``, ``speed``,
-    ``min_foot_clearance`` (lowest swing-foot height between passing the
-    stance foot and the top of the swing), ``min_knee_torque`` (lowest torque
-    the stop exerts to hold the stance knee locked; < 0 would buckle it),
-    ``heelstrike_knee_impulse`` (impulsive torque on the new stance knee at
-    heelstrike, "hstr imp" of Table 2.1; < 0 would unlock it),
-    ``swing_knee_impulse`` (the same on the new swing knee),
-    ``heelstrike_impulse`` (along and normal to the slope), ``takeoff_speed``,
-    the collision losses, ``cost_of_transport``, ``flags``, ``notes`` and
-    ``works`` (stable, clears the ground, the stance knee locked with a
-    positive torque and kept locked at heelstrike: the "final" test of Table
-    2.1, and no flag raised).
-
     ``flags`` are the failures: any flag makes ``works`` False. ``notes`` are
-    remarks outside Table 2.1's test: the new swing knee's impulse would
-    unlock it (the thesis releases that knee at heelstrike, see
+    remarks outside Table 2.1's test: the new swing knee's impulse would unlock
+    it (the thesis releases that knee at heelstrike, see
     ``Walker2D(release_swing_knee=True)``; the engine holds it by default).
+    See [kneed walkers, section 2](kneed-walkers.md#2-the-design-story-thesis-section-213-table-21).
+
+    Parameters
+    ----------
+    model : Walker2D
+        The walker.
+    gait : Gait
+        Its gait, from ``find_gait``.
+
+    Returns
+    -------
+    dict
+        ``max_eig`` (largest section eigenvalue modulus), ``stable``,
+        ``eigenvalues``, ``period`` (time unit), ``step_length``, ``speed``,
+        ``min_foot_clearance`` (lowest swing-foot height between passing the
+        stance foot and the top of the swing, length unit),
+        ``min_knee_torque`` (lowest torque the stop exerts to hold the stance
+        knee locked; < 0 would buckle it), ``heelstrike_knee_impulse``
+        (impulsive torque on the new stance knee at heelstrike, "hstr imp" of
+        Table 2.1; < 0 would unlock it), ``swing_knee_impulse`` (the same on
+        the new swing knee), ``heelstrike_impulse`` (along and normal to the
+        slope), ``takeoff_speed``, the collision losses, ``cost_of_transport``,
+        ``flags``, ``notes`` and ``works`` (stable, clears the ground, the
+        stance knee locked with a positive torque and kept locked at
+        heelstrike: the "final" test of Table 2.1, and no flag raised).
+
+    Raises
+    ------
+    ValueError
+        ``model``: not a Walker2D; ``gait``: not a Gait.
     """
 
     if not isinstance(model, Walker2D):
@@ -202,7 +287,19 @@ def _cycle(gait: Any) -> list[FloatArray]:
 
 @dataclass(frozen=True)
 class Stage:
-    """One design stage: its label, the walker, its gait and characteristics."""
+    """One design stage (from :func:`redesign`).
+
+    Attributes
+    ----------
+    label : str
+        The stage's name ("start" for the first).
+    model : Walker2D
+        The walker at that stage.
+    gait : Gait
+        Its gait.
+    characteristics : dict
+        From :func:`characteristics`.
+    """
 
     label: str
     model: Any
@@ -218,13 +315,34 @@ def redesign(
 ) -> list[Stage]:
     """Walk a gait through a sequence of design changes.
 
-    ``stages`` is a list of ``(label, changes)``, ``changes`` a dict of
-    Walker2D parameters (segment fields as ``"thigh.mass"``) to set at that
-    stage. Between stages every changed parameter moves linearly in
-    ``substeps`` steps and the gait is followed by Newton's method from the
-    previous one (a continuation in the design). Returns the starting stage
-    ("start") and every stage with its characteristics. GaitNotFound is
-    raised, naming the stage, if the gait is lost on the way.
+    Between stages every changed parameter moves linearly in ``substeps`` steps
+    and the gait is followed by Newton's method from the previous one (a
+    continuation in the design).
+
+    Parameters
+    ----------
+    model : Walker2D
+        The starting walker.
+    gait : Gait
+        Its gait.
+    stages : list of (str, dict)
+        ``(label, changes)``, ``changes`` a dict of Walker2D parameters
+        (segment fields as ``"thigh.mass"``) to set at that stage.
+    substeps : int, optional
+        Steps between consecutive stages.
+
+    Returns
+    -------
+    list of Stage
+        The starting stage ("start") and every stage with its
+        characteristics.
+
+    Raises
+    ------
+    ValueError
+        ``stages``: a stage that changes nothing.
+    GaitNotFound
+        The gait is lost on the way (naming the stage).
     """
 
     substeps = v.positive_int(substeps, "substeps")
@@ -253,18 +371,32 @@ def redesign(
 
 
 def tune_kneed(model: Any) -> Any:
-    """The kneed walker ``model`` with its segments' fore-aft centre-of-mass
-    offsets set so that it is tuned (thesis ch. 4, fig. 4.7 (b)): standing on
-    level ground with the hip above the contact, the legs parallel, the stance
-    knee locked and the swing knee free, it is in equilibrium.
+    """A kneed walker with its centre-of-mass offsets set so that it is tuned.
 
-    With the leg line (hip to foot centre, at ``beta`` from the thigh axis)
-    vertical, the contact is below the foot centre and so below the hip; the
-    swing shank hangs still at its stop when its centre of mass is below the
-    knee, w_s = c_s tan(beta - knee_stop); the whole leg hangs still from the
-    hip when the leg's centre of mass is on the leg line, which sets w_t =
-    (c_t + l_t m_s / m_t) tan(beta). Masses, inertias, lengths and the foot are
-    unchanged.
+    Thesis ch. 4, fig. 4.7 (b): standing on level ground with the hip above the
+    contact, the legs parallel, the stance knee locked and the swing knee free,
+    it is in equilibrium. With the leg line (hip to foot centre, at ``beta``
+    from the thigh axis) vertical, the contact is below the foot centre and so
+    below the hip; the swing shank hangs still at its stop when its centre of
+    mass is below the knee, w_s = c_s tan(beta - knee_stop); the whole leg
+    hangs still from the hip when the leg's centre of mass is on the leg line,
+    which sets w_t = (c_t + l_t m_s / m_t) tan(beta). Masses, inertias, lengths
+    and the foot are unchanged.
+
+    Parameters
+    ----------
+    model : Walker2D
+        A kneed walker.
+
+    Returns
+    -------
+    Walker2D
+        The same walker with ``thigh.com_offset`` and ``shank.com_offset`` set.
+
+    Raises
+    ------
+    ValueError
+        ``model``: not a kneed Walker2D; ``thigh.mass``: a massless thigh.
     """
 
     if not isinstance(model, Walker2D) or not model.kneed:
