@@ -33,7 +33,7 @@ plugins:
         python:
           paths: [python]
           options:
-            docstring_style: sphinx
+            docstring_style: numpy
             show_source: false
             show_root_heading: true
             show_signature_annotations: true
