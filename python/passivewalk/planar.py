@@ -27,6 +27,7 @@ from .params import split_path
 from .results import HeelstrikeReport
 
 DEG = math.pi / 180.0
+"""One degree in radians (``pi / 180``), for presets given in degrees."""
 
 
 @dataclass(frozen=True)

@@ -64,9 +64,6 @@ STATE_NAMES = (
 )
 
 
-#: The gait of ``Walker3D.mcgeer()`` at its default parameters (h = 0.15,
-#: slope 0.032, R = 0.3), found by continuation in hip spacing from h = 0;
-#: period 2.6248061626, largest eigenvalue modulus 4.3627 (unstable).
 MCGEER_GAIT = (
     -0.413891662621,
     0.022890464647,
@@ -77,6 +74,10 @@ MCGEER_GAIT = (
     -0.359624542101,
     -0.252062341412,
 )
+"""The gait of ``Walker3D.mcgeer()`` at its default parameters (h = 0.15,
+slope 0.032, R = 0.3), found by continuation in hip spacing from h = 0: a
+section state, shape ``(8,)``, rad and rad per ``sqrt(l/g)``; period
+2.6248061626, largest eigenvalue modulus 4.3627 (unstable)."""
 
 
 def _rotation(axis: int, a: float) -> FloatArray:
