@@ -426,8 +426,8 @@ class Walker2D(Model):
         """Goswami, Thuilot & Espiau (1998) compass gait, SI, point feet.
 
         Legs of mass 5 kg (centre of mass 0.5 m from the hip, no inertia about it),
-        hip mass 10 kg, l = 1 m, g = 9.81; their published gait at 3 degrees is the
-        ``"reference"`` guess. Notes:
+        hip mass 10 kg, l = 1 m, g = 9.81; their published gait at 3 degrees,
+        converted from angles from the vertical, is the ``"reference"`` guess. Notes:
         [Goswami's compass gait](models/planar.md#goswamis-compass-gait).
 
         Parameters
