@@ -321,7 +321,7 @@ class Walker2D(Model):
         Returns
         -------
         Walker2D
-            The new walker (same ``source``).
+            The new walker (same ``source``; the reference gait is not kept).
 
         Raises
         ------
