@@ -68,17 +68,49 @@ def _numeric_leaves(node: Any, prefix: str) -> Iterator[tuple[str, float]]:
 
 
 def parameters(description: Mapping[str, Any]) -> dict[str, float]:
-    """Every numeric field of ``description`` by its dotted path, in order:
-    ``{"slope": ..., "bodies.stance_leg.mass": ..., "points.hip.local[2]": ...}``.
-    Items of lists are named by their ``name`` (held joints by their joint);
-    signs (leg swap, release and torque rules) are not parameters."""
+    """Every numeric field of a description, by its dotted path.
+
+    Items of lists are named by their ``name`` (held joints by their joint),
+    entries of vectors by ``[k]``; signs (leg swap, release and torque rules)
+    are not parameters.
+
+    Parameters
+    ----------
+    description : dict
+        A description (the layout of a TOML walker file).
+
+    Returns
+    -------
+    dict of str to float
+        In the description's order, e.g. ``{"slope": 0.02,
+        "bodies.stance_leg.mass": 0.1, "points.hip.local[2]": 1.0, ...}``
+        (units: the field's own, see ``docs/describe-a-walker.md``).
+    """
     return dict(_numeric_leaves(description, ""))
 
 
 def with_parameter(description: Mapping[str, Any], path: str, value: float) -> dict[str, Any]:
-    """A copy of ``description`` with the field at ``path`` (see
-    ``parameters``) set to ``value``; ValueError naming ``path`` if no such
-    numeric field exists."""
+    """A copy of a description with one numeric field changed.
+
+    Parameters
+    ----------
+    description : dict
+        A description (the layout of a TOML walker file).
+    path : str
+        The field's dotted path, one of ``parameters(description)``.
+    value : float
+        Its new value (the field's unit).
+
+    Returns
+    -------
+    dict
+        The changed copy; ``description`` is untouched.
+
+    Raises
+    ------
+    ValueError
+        ``param``: ``path`` is not a numeric field of the description.
+    """
     known = parameters(description)
     if path not in known:
         close = [p for p in known if p.endswith(path.rsplit(".", 1)[-1])][:6]
@@ -194,9 +226,25 @@ class DescribedWalker(Model):
         return str(self.description["name"])
 
     def replace(self, **changes: Any) -> DescribedWalker:
-        """A copy with numeric fields changed, by dotted path (see
-        ``parameters``): ``walker.replace(slope=0.02)``,
-        ``walker.replace(**{"bodies.swing_leg.mass": 0.5})``."""
+        """A copy with numeric fields changed, by dotted path.
+
+        Parameters
+        ----------
+        **changes : float
+            New values by dotted path (see ``parameters``):
+            ``walker.replace(slope=0.02)``,
+            ``walker.replace(**{"bodies.swing_leg.mass": 0.5})``.
+
+        Returns
+        -------
+        DescribedWalker
+            The changed walker, with this one's reference gait and source.
+
+        Raises
+        ------
+        ValueError
+            A path is not a numeric field, or the changed description is bad.
+        """
         d: dict[str, Any] = self.description
         for path, value in changes.items():
             d = with_parameter(d, path, v.finite(value, path))
@@ -220,6 +268,13 @@ class DescribedWalker(Model):
 
     # ----- geometry -------------------------------------------------------
     def total_mass(self) -> float:
+        """The walker's total mass.
+
+        Returns
+        -------
+        float
+            Bodies and point masses together (mass unit).
+        """
         return float(
             sum(
                 b["mass"] + sum(pm["mass"] for pm in b.get("point_masses", []))
@@ -228,6 +283,13 @@ class DescribedWalker(Model):
         )
 
     def gravity(self) -> float:
+        """The description's gravitational acceleration.
+
+        Returns
+        -------
+        float
+            1 for a nondimensional walker, else m/s^2.
+        """
         return float(self.description["gravity"])
 
     @property
@@ -235,24 +297,90 @@ class DescribedWalker(Model):
         return float(self.description["leg_length"])
 
     def point(self, x: Any, name: str) -> FloatArray:
-        """The named point at state ``x`` (section or internal), slope frame
-        (along the slope, downhill positive; normal to it)."""
+        """A named point of the walker.
+
+        Parameters
+        ----------
+        x : array_like, shape (dim,)
+            A state (rad, rad per time unit).
+        name : str
+            A point of the description's ``points``.
+
+        Returns
+        -------
+        ndarray, shape (2,)
+            Its position in the slope frame (along the slope, normal to it;
+            length unit).
+
+        Raises
+        ------
+        ValueError
+            ``name``: no such point.
+        """
         if name not in self._points:
             raise ValueError(f"name: no point named {name!r}; known: {sorted(self._points)}")
         return np.asarray(self._engine.named_points(self.internal_state(x)))[self._points[name]]
 
     def points(self, x: Any) -> dict[str, FloatArray]:
-        """Every named point at state ``x``, by name."""
+        """Every named point of the walker.
+
+        Parameters
+        ----------
+        x : array_like, shape (dim,)
+            A state (rad, rad per time unit).
+
+        Returns
+        -------
+        dict of str to ndarray, shape (2,)
+            Slope-frame positions by point name (length unit).
+        """
         p = np.asarray(self._engine.named_points(self.internal_state(x)))
         return {n: p[i] for n, i in self._points.items()}
 
     def contact_point(self, x: Any, contact: str) -> FloatArray:
-        """The lowest point of the contact ``contact`` at state ``x``."""
+        """The lowest point of a contact (a foot's point on the ground).
+
+        Parameters
+        ----------
+        x : array_like, shape (dim,)
+            A state (rad, rad per time unit).
+        contact : str
+            A contact of the description's ``contacts``.
+
+        Returns
+        -------
+        ndarray, shape (2,)
+            Slope-frame position (length unit).
+
+        Raises
+        ------
+        ValueError
+            ``contact``: no such contact.
+        """
         return np.asarray(self._engine.contact_point(self.internal_state(x), contact))
 
     def angular_momentum(self, x: Any, about: Any, bodies: list[str] | None = None) -> float:
-        """Angular momentum about the slope-frame point ``about`` of the
-        bodies named (the whole walker when None), at state ``x``."""
+        """Angular momentum of bodies of the walker about a point.
+
+        Parameters
+        ----------
+        x : array_like, shape (dim,)
+            A state (rad, rad per time unit).
+        about : array_like, shape (2,)
+            The point, slope frame (length unit).
+        bodies : list of str, optional
+            The bodies counted (all when None).
+
+        Returns
+        -------
+        float
+            Counter-clockwise angular momentum (mass length^2 per time unit).
+
+        Raises
+        ------
+        ValueError
+            ``bodies``: a name is not a body of the walker.
+        """
         a = v.as_vector(about, "about", 2)
         return float(
             self._engine.angular_momentum(
@@ -261,8 +389,20 @@ class DescribedWalker(Model):
         )
 
     def body_origins(self, x: Any) -> FloatArray:
-        """Each body's frame origin (its joint to the parent; the root's: the
-        stance contact's centre) at state ``x``, as an (n_bodies, 2) array."""
+        """Each body's frame origin: its joint to the parent.
+
+        The root's origin is the stance contact's centre.
+
+        Parameters
+        ----------
+        x : array_like, shape (dim,)
+            A state (rad, rad per time unit).
+
+        Returns
+        -------
+        ndarray, shape (n_bodies, 2)
+            Slope-frame positions in body order (length unit).
+        """
         xi = self.internal_state(x)
         d = self.description
         stance = self._contacts[d["stance"]]
@@ -275,9 +415,20 @@ class DescribedWalker(Model):
         return out
 
     def skeleton(self, x: FloatArray) -> list[FloatArray]:
-        """Polylines drawing the walker: each body from its origin through
-        its joints to children and its named points (in order along the
-        body), and an arc for each round foot."""
+        """Polylines drawing the walker.
+
+        Parameters
+        ----------
+        x : ndarray, shape (dim,)
+            A state (rad, rad per time unit).
+
+        Returns
+        -------
+        list of ndarray, shape (k, 2)
+            Each body from its origin through its joints to children and its
+            named points (in order along the body), then an arc for each
+            round foot; slope frame (length unit).
+        """
         xi = self.internal_state(x)
         d = self.description
         origins = self.body_origins(xi)
@@ -303,7 +454,18 @@ class DescribedWalker(Model):
         return lines
 
     def skeleton_masses(self, x: FloatArray) -> FloatArray:
-        """Where the point masses sit (drawn as dots), (k, 2)."""
+        """Where the point masses sit (drawn as dots).
+
+        Parameters
+        ----------
+        x : ndarray, shape (dim,)
+            A state (rad, rad per time unit).
+
+        Returns
+        -------
+        ndarray, shape (k, 2)
+            Slope-frame positions of the point masses with mass (length unit).
+        """
         xi = self.internal_state(x)
         origins = self.body_origins(xi)
         out = [
@@ -315,23 +477,64 @@ class DescribedWalker(Model):
         return np.array(out).reshape(-1, 2)
 
     def step_length(self, before_impact: FloatArray, start: FloatArray | None = None) -> float:
-        """Advance of the contact point over a step: from the stance contact
-        at the start (``start``; at heelstrike when omitted) to the landing
-        foot's contact at heelstrike, rolling included."""
+        """Advance of the contact point over a step, rolling included.
+
+        Parameters
+        ----------
+        before_impact : ndarray, shape (dim,)
+            The state just before heelstrike.
+        start : ndarray, shape (dim,), optional
+            The state the step started from (at heelstrike when omitted).
+
+        Returns
+        -------
+        float
+            From the stance contact at ``start`` to the landing foot's
+            contact at heelstrike (length unit).
+        """
         s = before_impact if start is None else start
         land = self.contact_point(before_impact, self._impact_contact)
         return float(land[0] - self.contact_point(s, self.description["stance"])[0])
 
     def contact_origin(self, start: FloatArray) -> float:
+        """Where the stance contact is at the start of a step.
+
+        Parameters
+        ----------
+        start : ndarray, shape (dim,)
+            The state at the start of the step.
+
+        Returns
+        -------
+        float
+            Its slope-frame coordinate along the slope (length unit).
+        """
         return float(self.contact_point(start, self.description["stance"])[0])
 
     # ----- gaits ------------------------------------------------------------
     def guess(self, gait: str = "long") -> FloatArray:
-        """A section state to start a gait search from: the walker file's
-        gait ("reference"), or the simplest walker's small-slope formulas
-        ("long", "short") for the stance angle and rate, scaled by
-        sqrt(g / leg length), every other body's rate ``rate cos(2 theta)``
-        (the swing leg just after heelstrike)."""
+        """A state to start a gait search from.
+
+        Parameters
+        ----------
+        gait : {"long", "short", "reference"}
+            "reference": the walker file's gait; "long", "short": the
+            simplest walker's small-slope formulas for the hip's angle about
+            the stance contact and its rate (scaled by sqrt(g / leg), leg
+            from the hip to the ground), every other body turning at
+            ``rate cos(2 theta)`` (the swing leg just after heelstrike).
+
+        Returns
+        -------
+        ndarray, shape (dim,)
+            A state on the section (rad, rad per time unit).
+
+        Raises
+        ------
+        ValueError
+            ``gait``: an unknown name, or no reference gait; ``slope``: not
+            positive (the formulas need a downhill slope).
+        """
         if gait == "reference":
             if self.reference_gait is None:
                 raise ValueError("gait: this walker has no reference gait")

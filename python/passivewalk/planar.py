@@ -312,11 +312,18 @@ class Walker2D(Model):
         )
 
     def describe(self) -> DescribedWalker:
-        """This walker as a description (data): a ``DescribedWalker`` that
-        walks the same gaits, with this walker's reference gait (in its own
-        section layout) and source. A place to start describing a walker of
-        one's own: ``walker.describe().description`` is a plain dict, and
-        ``walker.describe().to_toml()`` its walker file."""
+        """This walker as a description (data).
+
+        A place to start describing a walker of one's own:
+        ``walker.describe().description`` is a plain dict, and
+        ``walker.describe().to_toml()`` its walker file.
+
+        Returns
+        -------
+        DescribedWalker
+            The same walker (the same gaits), with this walker's reference
+            gait (in the description's state layout) and source.
+        """
         d = DescribedWalker(json.loads(self._engine.description()), source=self.source)
         if self.reference_gait is None:
             return d
