@@ -82,6 +82,16 @@ PARAM_QUANTITIES: dict[str, str] = {
     "steering_damping": "damping",
     "impulse": "momentum",
     "swings": "count",
+    # a described walker's fields (the last part of their dotted path)
+    "stiffness": "stiffness",
+    "damping": "damping",
+    "radius": "length",
+    "local": "length",
+    "origin": "length",
+    "at": "length",
+    "angle": "angle",
+    "stop": "angle",
+    "leg_length": "length",
 }
 
 
@@ -130,6 +140,11 @@ def state_quantity(model: Any, name: str) -> tuple[str, str]:
     """(description, unit) of the state entry ``name`` of ``model``, from
     :data:`STATE_QUANTITIES`. ValueError for a name the model does not have."""
     table = STATE_QUANTITIES.get(type(model).__name__, {})
+    if type(model).__name__ == "DescribedWalker" and name in model.state_names:
+        # a described walker's entries: each body's angle, then its rate
+        if name.endswith("_rate"):
+            return f"{name[:-5]} rate", unit_of(model, "rate")
+        return f"{name} angle", unit_of(model, "angle")
     if name not in table:
         raise ValueError(f"name: {name!r} is not a state entry of {type(model).__name__}")
     what, kind = table[name]
@@ -149,6 +164,10 @@ def param_label(model: Any, param: str) -> str:
     """An axis label for a model parameter: its name and unit (``slope
     [rad]``); the name alone for a parameter of no known kind."""
     kind = PARAM_QUANTITIES.get(split_path(param)[1] or param)
+    if kind is None:
+        # a described walker's field by its path: the field's own name
+        # (``bodies.swing_leg.mass`` -> mass; ``.joint.stiffness``, ``.radius``)
+        kind = PARAM_QUANTITIES.get(re.sub(r"\[\d+\]$", "", param.rsplit(".", 1)[-1]))
     return f"{param} [{unit_of(model, kind)}]" if kind else param
 
 
@@ -197,6 +216,9 @@ def describe_model(model: Any, swept: str | None = None, values: Any = None) -> 
             f"3-D walker, slope {val('slope', '.4g')}, hip spacing {val('hip_spacing', '.3g')}, "
             f"foot radius {val('foot_radius', '.3g')}"
         )
+    elif kind == "DescribedWalker":
+        name = getattr(model, "source", "") or f"described walker {model.name!r}"
+        text = f"{name}, slope {val('slope', '.6g')}"
     else:
         return repr(model)
     if swept is not None and swept not in shown:
