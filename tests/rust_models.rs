@@ -287,6 +287,11 @@ fn rimless_large_gyration_map_slope_tends_to_one() {
         assert!((w - limit).abs() < 2.0 / (r * r), "{r}: {w} vs {limit}");
     }
     assert!(last < 1e-5);
+    // the closed forms do not overflow for a huge gyration
+    let m = RimlessWheel::with_gyration(slope, a, 1e100).unwrap();
+    assert_eq!(m.map_slope(), 1.0);
+    let limit = -(slope.sin() / a.sin()).sqrt();
+    assert!((m.fixed_point_rate() - limit).abs() < 1e-15);
 }
 
 #[test]

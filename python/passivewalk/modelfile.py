@@ -49,7 +49,11 @@ _PARAM_NOTES: dict[str, dict[str, str]] = {
         "impulse": "push-off impulse, sqrt(g l) per unit hip mass",
         "hip_stiffness": "hip spring, M g l per rad",
     },
-    "RimlessWheel": {"slope": "rad", "half_angle": "rad, half the angle between spokes"},
+    "RimlessWheel": {
+        "slope": "rad",
+        "half_angle": "rad, half the angle between spokes",
+        "gyration": "{length}, the hub's radius of gyration (0: a point mass)",
+    },
     "Walker2D": {
         "slope": "rad",
         "hip_mass": "{mass}",

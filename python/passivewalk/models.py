@@ -338,33 +338,51 @@ class Simplest(Model):
 
 class RimlessWheel(Model):
     """The rimless wheel: spokes of unit length, half-angle ``half_angle``
-    between neighbours, a point mass at the hub (l = g = 1).
+    between neighbours, mass 1 at the hub with radius of gyration
+    ``gyration`` about it (in spoke lengths; 0, the default, is a point mass
+    at the hub), l = g = 1.
 
     State ``(theta, theta_dot)`` of the stance spoke; section coordinate
-    ``theta_dot`` (theta = half_angle just after a spoke lands).
+    ``theta_dot`` (theta = half_angle just after a spoke lands). Swing:
+    ``(1 + r^2) theta_ddot = sin(theta - slope)``; a landing spoke multiplies
+    the rate by ``eta = (cos 2a + r^2) / (1 + r^2)``.
     """
 
     state_names = ("theta", "theta_dot")
     section_names = ("theta_dot",)
 
-    def __init__(self, slope: float = 0.1, half_angle: float = math.pi / 8) -> None:
+    def __init__(
+        self, slope: float = 0.1, half_angle: float = math.pi / 8, gyration: float = 0.0
+    ) -> None:
         s = v.slope(slope)
         a = v.finite(half_angle, "half_angle")
-        self._params = {"slope": s, "half_angle": a}
-        self._engine = _core.Engine.rimless(s, a)
+        r = v.non_negative(gyration, "gyration")
+        self._params = {"slope": s, "half_angle": a, "gyration": r}
+        self._engine = _core.Engine.rimless(s, a, r)
 
     @property
     def half_angle(self) -> float:
         return float(self._params["half_angle"])
 
+    @property
+    def gyration(self) -> float:
+        """The hub's radius of gyration over the spoke length."""
+        return float(self._params["gyration"])
+
+    def impact_ratio(self) -> float:
+        """theta_dot+ / theta_dot- at a spoke's landing, (cos 2a + r^2) / (1 + r^2)."""
+        return float(self._engine.rimless_closed_form()[2])
+
     def rolling_rate(self) -> float:
-        """Closed-form fixed point: theta_dot* = -cot(2a) sqrt(4 sin a sin slope)."""
-        a = self.half_angle
-        return -math.sqrt(4 * math.sin(a) * math.sin(self.slope)) / math.tan(2 * a)
+        """Closed-form fixed point of the return map, theta_dot* =
+        -(cos 2a + r^2) sqrt(sin slope / ((1 + r^2) sin a (cos^2 a + r^2)))
+        (r = 0: -cot(2a) sqrt(4 sin a sin slope)); NaN for slope < 0."""
+        return float(self._engine.rimless_closed_form()[0])
 
     def map_slope(self) -> float:
-        """Closed-form slope of the return map at its fixed point, cos^2(2a)."""
-        return math.cos(2 * self.half_angle) ** 2
+        """Closed-form slope of the return map at its fixed point,
+        ((cos 2a + r^2) / (1 + r^2))^2 (r = 0: cos^2(2a))."""
+        return float(self._engine.rimless_closed_form()[1])
 
     def guess(self, gait: str = "rolling") -> FloatArray:
         if self.slope <= 0:

@@ -184,6 +184,8 @@ def describe_model(model: Any, swept: str | None = None, values: Any = None) -> 
         text = ", ".join(parts)
     elif kind == "RimlessWheel":
         text = f"rimless wheel, slope {val('slope', '.6g')}, half-angle {val('half_angle', '.4g')}"
+        if p.get("gyration") or swept == "gyration":
+            text += f", hub gyration {val('gyration', '.4g')}"
     elif kind == "Walker2D":
         name = getattr(model, "source", "") or (
             "kneed planar walker" if p.get("shank") is not None else "straight-legged planar walker"

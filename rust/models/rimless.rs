@@ -67,7 +67,7 @@ impl RimlessWheel {
         if !r2.is_finite() {
             return Err(CoreError::invalid(
                 "gyration",
-                format!("its square must be finite, got {gyration}"),
+                format!("must be small enough to square (below about 1e154), got {gyration:e}"),
             ));
         }
         let inertia = 1.0 + r2;
@@ -89,18 +89,19 @@ impl RimlessWheel {
 
     /// The closed-form rolling fixed point of the return map (theta_dot just
     /// after impact). Energy over a step gives
-    /// `w_end^2 = w_start^2 + 4 sin(alpha) sin(slope) / (1 + r^2)` and the
-    /// impact `w_next = eta w_end`, so `w*^2 = eta^2 k / (1 - eta^2)`, with
-    /// `1 - eta^2 = 4 sin^2(alpha) (cos^2(alpha) + r^2) / (1 + r^2)^2`:
-    /// `w* = -(cos 2 alpha + r^2) sqrt(sin(slope) / ((1 + r^2) sin(alpha) (cos^2(alpha) + r^2)))`
-    /// (r = 0: `-cot(2 alpha) sqrt(4 sin(alpha) sin(slope))`). NaN for a
-    /// slope <= 0, where the wheel has no steady rolling.
+    /// `w_end^2 = w_start^2 + k`, `k = 4 sin(alpha) sin(slope) / (1 + r^2)`,
+    /// and the impact `w_next = eta w_end`, so `w*^2 = eta^2 k / (1 - eta^2)`
+    /// with `1 - eta^2 = 4 sin^2(alpha) (cos^2(alpha) + r^2) / (1 + r^2)^2`:
+    /// `w* = -sqrt(eta (cos 2 alpha + r^2) / (cos^2 alpha + r^2) sin(slope) / sin(alpha))`
+    /// (r = 0: `-cot(2 alpha) sqrt(4 sin(alpha) sin(slope))`), written without
+    /// the cancellation in `1 - eta^2` or an overflow for large r. NaN for a
+    /// slope < 0, where the wheel has no steady rolling.
     pub fn fixed_point_rate(&self) -> f64 {
         let a = self.half_angle;
         let r2 = self.gyration * self.gyration;
         let c = a.cos();
-        -((2.0 * a).cos() + r2)
-            * (self.slope.sin() / (self.inertia * a.sin() * (c * c + r2))).sqrt()
+        let ratio = ((2.0 * a).cos() + r2) / (c * c + r2);
+        -(self.restitution * ratio * self.slope.sin() / a.sin()).sqrt()
     }
 
     /// The slope of the return map at its fixed point, eta^2 =

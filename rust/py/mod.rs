@@ -303,13 +303,29 @@ impl Engine {
         })
     }
 
-    /// The rimless wheel on slope `slope` with spoke half-angle `half_angle`.
+    /// The rimless wheel on slope `slope` with spoke half-angle `half_angle`
+    /// and the hub's radius of gyration `gyration` (spoke lengths).
     #[staticmethod]
-    fn rimless(slope: f64, half_angle: f64) -> PyResult<Self> {
+    #[pyo3(signature = (slope, half_angle, gyration=0.0))]
+    fn rimless(slope: f64, half_angle: f64, gyration: f64) -> PyResult<Self> {
         Ok(Engine {
-            family: Family::Rimless(RimlessWheel::new(slope, half_angle).map_err(to_py)?),
+            family: Family::Rimless(
+                RimlessWheel::with_gyration(slope, half_angle, gyration).map_err(to_py)?,
+            ),
             name: "rimless",
         })
+    }
+
+    /// The rimless wheel's closed forms: (rolling fixed point theta_dot*,
+    /// return-map slope there, impact rate ratio).
+    fn rimless_closed_form(&self) -> PyResult<(f64, f64, f64)> {
+        match &self.family {
+            Family::Rimless(m) => Ok((m.fixed_point_rate(), m.map_slope(), m.impact_ratio())),
+            _ => Err(PyValueError::new_err(format!(
+                "model: {} is not the rimless wheel",
+                self.name
+            ))),
+        }
     }
 
     /// A planar walker of linked rigid bodies. Segments are tuples
