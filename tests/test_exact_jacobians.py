@@ -73,6 +73,7 @@ MODELS: dict[str, Callable[[], pw.Model]] = {
     "simplest": lambda: pw.Simplest(0.009),
     "simplest-spring-impulse": lambda: pw.Simplest(0.009, impulse=0.002, hip_stiffness=0.05),
     "rimless": lambda: pw.RimlessWheel(0.1, 0.3),
+    "rimless-gyration": lambda: pw.RimlessWheel(0.1, 0.3, gyration=0.5),
     "compass-point-feet": pw.Walker2D.compass_goswami,
     "point-foot": pw.Walker2D.point_foot,
     "round-feet-no-hip-mass": planar_leg_walker,
@@ -111,6 +112,8 @@ def test_at_the_gait_and_near_it(key: str) -> None:
         ("mcgeer-straight-foot-offset", {"foot_offset": 0.0}),
         ("round-feet-no-hip-mass", {"foot_radius": 0.0}),
         ("round-feet-no-hip-mass", {"hip_stiffness": 0.0}),
+        ("rimless-gyration", {"gyration": 0.0}),
+        ("rimless-gyration", {"slope": 0.0}),
     ],
 )
 def test_at_degenerate_parameters(key: str, changes: dict[str, float]) -> None:

@@ -84,7 +84,21 @@ def test_slope(bad):
 def test_real_parameters(bad):
     _refused(lambda: pw.Simplest(0.009, impulse=bad), "impulse")
     _refused(lambda: pw.RimlessWheel(0.1, half_angle=bad), "half_angle")
+    _refused(lambda: pw.RimlessWheel(0.1, gyration=bad), "gyration")
     _refused(lambda: pw.Segment(mass=bad, gyration=0.1, length=1.0, com=0.5), "mass")
+
+
+@SETTINGS
+@given(
+    bad=st.one_of(
+        not_real,
+        not_finite,
+        st.floats(max_value=-1e-300),
+        st.floats(min_value=1e155, allow_infinity=False),
+    )
+)
+def test_gyration(bad):
+    _refused(lambda: pw.RimlessWheel(0.1, gyration=bad), "gyration")
 
 
 @SETTINGS
