@@ -754,11 +754,16 @@ class Simplest(Model):
 
 
 class RimlessWheel(Model):
-    """The rimless wheel: spokes of unit length around a point mass at the hub.
+    """The rimless wheel: spokes of unit length around a hub of mass 1.
 
-    Nondimensional (l = g = 1). State ``(theta, theta_dot)`` of the stance
-    spoke; section coordinate ``theta_dot`` (theta = half_angle just after a
-    spoke lands). Equations: [rimless wheel](models/rimless-wheel.md).
+    Half-angle ``half_angle`` between neighbours, radius of gyration
+    ``gyration`` of the hub about its centre (in spoke lengths; 0, the
+    default, is a point mass at the hub), l = g = 1. State ``(theta,
+    theta_dot)`` of the stance spoke; section coordinate ``theta_dot``
+    (theta = half_angle just after a spoke lands). Swing: ``(1 + r^2)
+    theta_ddot = sin(theta - slope)``; a landing spoke multiplies the rate by
+    ``eta = (cos 2a + r^2) / (1 + r^2)``. Equations:
+    [rimless wheel](models/rimless-wheel.md).
 
     Parameters
     ----------
@@ -766,25 +771,47 @@ class RimlessWheel(Model):
         Slope angle, rad, in ``(-pi/2, pi/2)``.
     half_angle : float, optional
         Half the angle between neighbouring spokes, rad.
+    gyration : float, optional
+        The hub's radius of gyration over the spoke length (>= 0).
 
     Raises
     ------
     ValueError
-        ``slope`` outside ``(-pi/2, pi/2)``; ``half_angle`` not finite.
+        ``slope`` outside ``(-pi/2, pi/2)``; ``half_angle`` not finite;
+        ``gyration`` negative or not finite.
     """
 
     state_names = ("theta", "theta_dot")
     section_names = ("theta_dot",)
 
-    def __init__(self, slope: float = 0.1, half_angle: float = math.pi / 8) -> None:
+    def __init__(
+        self, slope: float = 0.1, half_angle: float = math.pi / 8, gyration: float = 0.0
+    ) -> None:
         s = v.slope(slope)
         a = v.finite(half_angle, "half_angle")
-        self._params = {"slope": s, "half_angle": a}
-        self._engine = _core.Engine.rimless(s, a)
+        r = v.non_negative(gyration, "gyration")
+        self._params = {"slope": s, "half_angle": a, "gyration": r}
+        self._engine = _core.Engine.rimless(s, a, r)
 
     @property
     def half_angle(self) -> float:
         return float(self._params["half_angle"])
+
+    @property
+    def gyration(self) -> float:
+        """The hub's radius of gyration over the spoke length."""
+        return float(self._params["gyration"])
+
+    def impact_ratio(self) -> float:
+        """The rate ratio through a spoke's landing.
+
+        Returns
+        -------
+        float
+            ``theta_dot+ / theta_dot- = (cos 2a + r^2) / (1 + r^2)``
+            (angular momentum about the new contact conserved).
+        """
+        return float(self._engine.rimless_closed_form()[2])
 
     def rolling_rate(self) -> float:
         """Closed-form fixed point of the return map.
@@ -792,11 +819,11 @@ class RimlessWheel(Model):
         Returns
         -------
         float
-            ``theta_dot* = -cot(2a) sqrt(4 sin a sin slope)``, rad per
-            ``sqrt(l/g)``.
+            ``theta_dot* = -(cos 2a + r^2) sqrt(sin slope / ((1 + r^2) sin a
+            (cos^2 a + r^2)))`` (r = 0: ``-cot(2a) sqrt(4 sin a sin
+            slope)``), rad per ``sqrt(l/g)``; NaN for slope < 0.
         """
-        a = self.half_angle
-        return -math.sqrt(4 * math.sin(a) * math.sin(self.slope)) / math.tan(2 * a)
+        return float(self._engine.rimless_closed_form()[0])
 
     def map_slope(self) -> float:
         """Closed-form slope of the return map at its fixed point.
@@ -804,9 +831,10 @@ class RimlessWheel(Model):
         Returns
         -------
         float
-            ``cos^2(2a)`` (dimensionless).
+            ``((cos 2a + r^2) / (1 + r^2))^2`` (r = 0: ``cos^2(2a)``),
+            dimensionless.
         """
-        return math.cos(2 * self.half_angle) ** 2
+        return float(self._engine.rimless_closed_form()[1])
 
     def guess(self, gait: str = "rolling") -> FloatArray:
         """The steady rolling state.
