@@ -50,6 +50,7 @@ nav:
       - "Kneed walkers: the thesis's readings": kneed-walkers.md
       - 3-D walker: models/walker3d.md
       - "3-D walker: stability studies": stability-3d.md
+  - Describe your own walker: describe-a-walker.md
   - Multibody core: multibody.md
   - Analyses: analyses.md
   - Results and files: results.md

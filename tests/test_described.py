@@ -311,3 +311,27 @@ def test_describe_keeps_the_reference_gait():
     g = pw.find_gait(d, "reference")
     assert g.period == pytest.approx(pw.find_gait(w, "reference").period, rel=1e-10)
     assert json.loads(json.dumps(d.description)) == d.description
+
+
+def test_made_up_walker_stride_jacobian_equals_finite_differences():
+    """The exact (variational) stride Jacobian of a walker no preset has,
+    at a generic state and at a symmetric one (legs mirror images, the torso
+    upright and still: exact values where dual numbers can lose derivatives)."""
+    walker = torso_walker(0.5, 0.05)
+    g = pw.find_gait(walker)
+    z0 = walker.project(g.state)
+    symmetric = walker.project(walker.lift(np.array([0.2, 0.0, -0.2, -0.05, 0.0])))
+    for z in (z0 * np.linspace(0.98, 1.03, z0.size), symmetric):
+        x = walker.lift(z)
+        step = walker.stride(x, 1e-13, 1e-13, jacobian=True)
+        assert step.status == "ok"
+        exact = walker.project_jacobian(step.state) @ step.jacobian @ walker.lift_jacobian(z)
+        h = 1e-6
+        fd = np.empty_like(exact)
+        for j in range(z.size):
+            e = np.zeros(z.size)
+            e[j] = h
+            a = walker.stride(walker.lift(z + e), 1e-13, 1e-13)
+            b = walker.stride(walker.lift(z - e), 1e-13, 1e-13)
+            fd[:, j] = (walker.project(a.state) - walker.project(b.state)) / (2 * h)
+        np.testing.assert_allclose(exact, fd, atol=2e-6 * max(1.0, np.abs(exact).max()))
