@@ -5,6 +5,7 @@ and the physics checks with no package code written for it."""
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import pickle
@@ -335,3 +336,30 @@ def test_made_up_walker_stride_jacobian_equals_finite_differences():
             b = walker.stride(walker.lift(z - e), 1e-13, 1e-13)
             fd[:, j] = (walker.project(a.state) - walker.project(b.state)) / (2 * h)
         np.testing.assert_allclose(exact, fd, atol=2e-6 * max(1.0, np.abs(exact).max()))
+
+
+def test_named_parameters_set_both_legs():
+    """A description's named parameters set several fields at once (both
+    feet, both legs): a study in the feet's radius keeps the legs alike,
+    and each point of it is a gait of the walker with that radius."""
+    w = W.mcgeer_kneed().describe()
+    assert w.params["foot_radius"] == 0.2
+    r = w.replace(foot_radius=0.25)
+    radii = {c["name"]: c["radius"] for c in r.description["contacts"]}
+    assert radii == {"stance_foot": 0.25, "swing_foot": 0.25}
+    g = pw.find_gait(w)
+    study = pw.parameter_study(w, g, "foot_radius", 0.25)
+    end = w.replace(foot_radius=float(study.values[-1]))
+    x = (
+        end.lift(np.asarray(study.states[-1]))
+        if len(study.states[-1]) == end.section_dim
+        else study.states[-1]
+    )
+    s = end.stride(np.asarray(x), 1e-12, 1e-12)
+    np.testing.assert_allclose(end.project(s.state), end.project(np.asarray(x)), atol=1e-8)
+    # (only the radius: the feet's centres stay, so the legs get longer,
+    # unlike Walker2D.replace(foot_radius=...), which keeps the leg length)
+    bad = copy.deepcopy(w.description)
+    bad["parameters"]["foot_radius"] = ["contacts.left_foot.radius"]
+    with pytest.raises(ValueError, match="parameters.foot_radius: 'contacts.left_foot.radius'"):
+        DescribedWalker(bad)

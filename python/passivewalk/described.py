@@ -52,7 +52,7 @@ def _numeric_leaves(node: Any, prefix: str) -> Iterator[tuple[str, float]]:
         return
     if isinstance(node, Mapping):
         for k, val in node.items():
-            if k in _NOT_PARAMETERS or k == "swap":
+            if k in _NOT_PARAMETERS or k in ("swap", "parameters"):
                 continue
             yield from _numeric_leaves(val, f"{prefix}.{k}" if prefix else k)
         return
@@ -65,6 +65,31 @@ def _numeric_leaves(node: Any, prefix: str) -> Iterator[tuple[str, float]]:
                 yield from _numeric_leaves(item, f"{prefix}.{item['joint']}")
             else:
                 yield from _numeric_leaves(item, f"{prefix}[{i}]")
+
+
+def _links(description: Mapping[str, Any]) -> dict[str, list[str]]:
+    """The description's named parameters (``parameters = {foot_radius =
+    ["contacts.stance_foot.radius", "contacts.swing_foot.radius"]}``):
+    one value for several fields, checked."""
+    links = description.get("parameters", {})
+    if not isinstance(links, Mapping):
+        raise ValueError("parameters: must be a table of name = [dotted paths]")
+    fields = dict(_numeric_leaves({k: v for k, v in description.items() if k != "parameters"}, ""))
+    out: dict[str, list[str]] = {}
+    for name, paths in links.items():
+        if isinstance(paths, str):
+            paths = [paths]
+        if not isinstance(paths, list) or not paths or not all(isinstance(p, str) for p in paths):
+            raise ValueError(f"parameters.{name}: must be a list of dotted paths")
+        if name in fields:
+            raise ValueError(f"parameters.{name}: is already a field's path")
+        for p in paths:
+            if p not in fields:
+                raise ValueError(
+                    f"parameters.{name}: {p!r} is not a numeric field of the description"
+                )
+        out[str(name)] = list(paths)
+    return out
 
 
 def parameters(description: Mapping[str, Any]) -> dict[str, float]:
@@ -86,7 +111,9 @@ def parameters(description: Mapping[str, Any]) -> dict[str, float]:
         "bodies.stance_leg.mass": 0.1, "points.hip.local[2]": 1.0, ...}``
         (units: the field's own, see ``docs/describe-a-walker.md``).
     """
-    return dict(_numeric_leaves(description, ""))
+    fields = dict(_numeric_leaves(description, ""))
+    named = {name: fields[paths[0]] for name, paths in _links(description).items()}
+    return named | fields
 
 
 def with_parameter(description: Mapping[str, Any], path: str, value: float) -> dict[str, Any]:
@@ -111,6 +138,12 @@ def with_parameter(description: Mapping[str, Any], path: str, value: float) -> d
     ValueError
         ``param``: ``path`` is not a numeric field of the description.
     """
+    links = _links(description)
+    if path in links:
+        d = dict(description)
+        for p in links[path]:
+            d = with_parameter(d, p, value)
+        return d
     known = parameters(description)
     if path not in known:
         close = [p for p in known if p.endswith(path.rsplit(".", 1)[-1])][:6]
@@ -182,9 +215,23 @@ class DescribedWalker(Model):
         reference_gait: Any = None,
         source: str = "",
     ) -> None:
-        self._engine = _core.Engine.described(_to_json(description))
-        #: the description with every default written out
+        if isinstance(description, str):
+            try:
+                description = json.loads(description)
+            except json.JSONDecodeError as exc:
+                raise ValueError(f"description: not JSON ({exc})") from None
+        links = _links(description) if isinstance(description, Mapping) else {}
+        engine_part = (
+            {k: val for k, val in description.items() if k != "parameters"}
+            if isinstance(description, Mapping)
+            else description
+        )
+        self._engine = _core.Engine.described(_to_json(engine_part))
+        #: the description with every default written out (and its named
+        #: parameters, ``parameters``, when it has them)
         self.description: dict[str, Any] = json.loads(self._engine.description())
+        if links:
+            self.description["parameters"] = links
         self._params = parameters(self.description)
         if reference_gait is not None:
             g = v.as_vector(reference_gait, "reference_gait")

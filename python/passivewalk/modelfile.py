@@ -126,13 +126,20 @@ def _key(k: str) -> str:
 
 def _table(lines: list[str], prefix: str, table: dict[str, Any], sub: dict[str, str]) -> None:
     subtables = []
+    named: dict[str, Any] = {}
     for k, val in table.items():
         if k in _TABLE_LISTS and isinstance(val, list) and val:
             subtables.append((k, val))
             continue
+        if not prefix and k == "parameters" and isinstance(val, dict):
+            named = val  # a table of its own: one name = [paths] a line
+            continue
         text = f"{_key(k)} = {_inline(val)}"
         note = _DESCRIPTION_NOTES.get(k, "").format(**sub)
         lines.append(f"{text:<36} # {note}" if note else text)
+    if named:
+        lines += ["", "# named parameters: one value for several fields", "[parameters]"]
+        lines += [f"{_key(k)} = {_inline(paths)}" for k, paths in named.items()]
     for k, items in subtables:
         for item in items:
             lines += ["", f"[[{prefix}{k}]]"]

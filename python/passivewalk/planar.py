@@ -22,7 +22,7 @@ import numpy as np
 from . import _core, _hooks, asymptotics
 from . import _validate as v
 from ._validate import FloatArray
-from .described import DescribedWalker
+from .described import DescribedWalker, parameters
 from .inertia import combine
 from .models import Model
 from .params import split_path
@@ -324,7 +324,9 @@ class Walker2D(Model):
             The same walker (the same gaits), with this walker's reference
             gait (in the description's state layout) and source.
         """
-        d = DescribedWalker(json.loads(self._engine.description()), source=self.source)
+        description = json.loads(self._engine.description())
+        description["parameters"] = _described_links(description, self.kneed)
+        d = DescribedWalker(description, source=self.source)
         if self.reference_gait is None:
             return d
         x = self.internal_state(self.guess("reference"))
@@ -1260,6 +1262,28 @@ class Walker2D(Model):
 
     def _time_unit(self) -> float:
         return math.sqrt(self.leg_length / self.gravity())
+
+
+def _described_links(description: dict[str, Any], kneed: bool) -> dict[str, list[str]]:
+    """A planar walker's parameters that set several fields of its
+    description at once: both feet's radius, both legs' (segments') mass and
+    radius of gyration, the hip mass."""
+    from_fields = parameters(description)
+    segments = (("thigh", "thigh"), ("shank", "shank")) if kneed else (("leg", "leg"),)
+    links: dict[str, list[str]] = {
+        "foot_radius": ["contacts.stance_foot.radius", "contacts.swing_foot.radius"]
+    }
+    for name, body in segments:
+        for f in ("mass", "gyration"):
+            links[f"{name}.{f}"] = [f"bodies.stance_{body}.{f}", f"bodies.swing_{body}.{f}"]
+    hip = (
+        "bodies.stance_thigh.point_masses[0].mass"
+        if kneed
+        else "bodies.stance_leg.point_masses[0].mass"
+    )
+    if hip in from_fields:
+        links["hip_mass"] = [hip]
+    return {k: p for k, p in links.items() if all(x in from_fields for x in p)}
 
 
 def _described_state(x: FloatArray, kneed: bool, knee_stop: float) -> FloatArray:
