@@ -224,3 +224,64 @@ def test_cli_slope(value, capsys, tmp_path):
 def test_cli_dask_timeout(value, capsys, tmp_path):
     argv = ["basin", "--dask-timeout", value, "--out", str(tmp_path)]
     _cli_refuses(argv, "--dask-timeout", capsys)
+
+
+# ----- walker descriptions -------------------------------------------------------
+
+DESCRIPTION = pw.Walker2D.mcgeer_kneed().describe().description
+
+
+def _leaf_paths(node, prefix=()):
+    """Every (path, value) of a description's tree, lists by index."""
+    if isinstance(node, dict):
+        for k, val in node.items():
+            yield from _leaf_paths(val, (*prefix, k))
+    elif isinstance(node, list):
+        for i, val in enumerate(node):
+            yield from _leaf_paths(val, (*prefix, i))
+    yield prefix, node
+
+
+PATHS = [p for p, _ in _leaf_paths(DESCRIPTION) if p]
+
+#: anything a file or a program might put in a field
+any_value = st.one_of(
+    st.floats(),
+    st.integers(min_value=-(2**70), max_value=2**70),
+    st.booleans(),
+    st.text(max_size=8),
+    st.none(),
+    st.lists(st.floats(allow_nan=False), max_size=4),
+    st.dictionaries(st.text(max_size=4), st.integers(), max_size=2),
+)
+
+
+@SETTINGS
+@given(path=st.sampled_from(PATHS), value=any_value, drop=st.booleans())
+def test_a_changed_description_is_a_walker_or_a_value_error(path, value, drop):
+    """One field of a valid description changed to anything, or removed:
+    either a walker that strides (a result with a status) or a ValueError
+    naming where; never a panic, an EngineError or a silent NaN."""
+    import copy
+
+    d = copy.deepcopy(DESCRIPTION)
+    node = d
+    for key in path[:-1]:
+        node = node[key]
+    if drop and isinstance(node, dict):
+        del node[path[-1]]
+    else:
+        node[path[-1]] = value
+    try:
+        walker = pw.DescribedWalker(d)
+    except ValueError as exc:
+        text = str(exc)
+        assert text and ":" in text  # "where: what"
+        return
+    try:
+        x = walker.guess("reference" if walker.reference_gait else "long")
+    except ValueError as exc:
+        assert str(exc).startswith(("gait:", "slope:"))  # no such state, said so
+        return
+    step = walker.stride(x)
+    assert step.status in ("ok", "fell")

@@ -596,7 +596,7 @@ class DescribedWalker(Model):
         n = len(self._bodies)
         x = np.zeros(2 * n)
         x[0] = 0.2  # legs apart: with both upright a point foot's height is flat
-        x = self.lift(self.project(x))
+        x = self._on_section(x)
         # the stance angle is the hip's, about the stance contact's centre;
         # the leg's length from the hip to the ground
         removes = self._bodies.index(self.description["section"]["removes"])
@@ -610,7 +610,19 @@ class DescribedWalker(Model):
         x[0] = th - (hip_angle - 0.2)
         x[n] = rate
         x[n + 1 :] = rate * math.cos(2 * th)
-        return self.lift(self.project(x))
+        return self._on_section(x)
+
+    def _on_section(self, x: FloatArray) -> FloatArray:
+        """``x`` with the section's removed angle solved for, or ValueError."""
+        out = self.lift(self.project(x))
+        if not np.all(np.isfinite(out)):
+            sec = self.description["section"]
+            raise ValueError(
+                f"gait: contact {sec['contact']!r} does not reach the ground by turning "
+                f"{sec['removes']!r} from the guess's angles {x[: len(self._bodies)].round(4).tolist()} "
+                "(check the legs' geometry, or give a guess)"
+            )
+        return out
 
     def _time_unit(self) -> float:
         return math.sqrt(self.leg_length / self.gravity())
