@@ -33,3 +33,20 @@ def test_power_law_fit_recovers_a_known_law_and_rejects_bad_data():
         power_law_fit(x, -x)
     with pytest.raises(ValueError, match="slopes"):
         gait_scaling(pw.Simplest(0.009), "long", slopes=[0.001, math.nan])
+
+
+def test_default_slopes_work_beyond_the_simplest_walker():
+    """gait_scaling(model) with default arguments on walkers other than the
+    simplest: the gait family is followed down from the model's own slope,
+    above any fold. A point-foot compass walker keeps the simplest walker's
+    small-slope laws (step length ~ slope^(1/3), power ~ speed^4); the kneed
+    and 3-D presets, whose families fold at small slopes, get slopes above
+    the fold."""
+    compass = pw.gait_scaling(pw.Walker2D.compass_goswami())
+    assert compass.exponent("step_length") == pytest.approx(1 / 3, abs=0.01)
+    assert compass.exponent("power") == pytest.approx(4.0, abs=0.3)
+    for model in (pw.Walker2D.mcgeer_kneed(), pw.Walker3D.mcgeer()):
+        s = pw.gait_scaling(model)
+        assert s.slopes[-1] == pytest.approx(model.slope)
+        assert s.slopes[0] < model.slope / 4
+        assert np.all(np.isfinite([s.exponent(k) for k in ("step_length", "speed", "power")]))

@@ -12,6 +12,7 @@ import numpy as np
 
 from . import asymptotics
 from ._validate import FloatArray
+from .continuation import continuation
 from .gait import Gait, find_gait
 from .models import Model
 from .params import check_param, model_at
@@ -176,8 +177,11 @@ def gait_scaling(
         A guess name, or a section state, for the first gait.
     slopes : array_like, shape ``(m,)``, optional
         Values of ``param``, rad for slopes; at least two positive finite ones.
-        Default: 8 between 1e-5 and 1e-3, where the simplest walker's
-        small-slope laws hold (step length ~ slope^(1/3), power ~ speed^4).
+        Default: for the simplest walker 8 between 1e-5 and 1e-3, where its
+        small-slope laws hold (step length ~ slope^(1/3), power ~ speed^4);
+        for other walkers 8 from the model's own slope down to a thirtieth
+        of it, or to just above where the gait family folds or the walker
+        falls (followed by ``continuation``).
     param : str, optional
         The parameter swept (default the slope).
     progress : bool or callable, optional
@@ -199,18 +203,46 @@ def gait_scaling(
     """
     report = resolve_progress(progress, "gait scaling")
     param = check_param(model, param)
-    s = np.geomspace(1e-5, 1e-3, 8) if slopes is None else np.asarray(slopes, dtype=float)
+    downward = False
+    if slopes is not None:
+        s = np.asarray(slopes, dtype=float)
+    elif type(model).__name__ == "Simplest" or param != "slope":
+        s = np.geomspace(1e-5, 1e-3, 8)
+    else:
+        # other walkers: the gait family followed down in slope from the
+        # model's own (pseudo-arclength continuation), to a thirtieth of it
+        # or to where the family folds or falls; 8 slopes on that stretch,
+        # each gait started from the branch's nearest point
+        if not model.slope > 0:
+            raise ValueError(
+                f"slopes: the default needs the model on a downhill slope, got {model.slope}"
+            )
+        branch = continuation(
+            model, find_gait(model, gait), "slope", stop=model.slope / 30, progress=False
+        )
+        values = np.asarray(branch.values, dtype=float)
+        upper = np.concatenate([[True], np.diff(values) < 0])  # before any turn
+        upper = np.logical_and.accumulate(upper)
+        lo = max(model.slope / 30, 1.05 * float(values[upper].min()))
+        s = np.geomspace(lo, model.slope, 8)
+        near = [int(np.argmin(np.abs(values[upper] - x))) for x in s]
+        starts = [branch.states[i] for i in near]
+        downward = True
     if s.ndim != 1 or s.size < 2 or not np.all(np.isfinite(s)) or np.any(s <= 0):
         raise ValueError("slopes: must be at least two positive finite values")
     gaits: list[Gait] = []
     guess: Any = gait
-    for val in s:
+    for k, val in enumerate(s[::-1] if downward else s):
         m = model_at(model, param, float(val))
+        if downward:
+            guess = starts[len(s) - 1 - k]
         g = find_gait(m, guess)
         gaits.append(g)
         guess = g.state
         if report is not None:
             report(len(gaits), s.size)
+    if downward:
+        gaits.reverse()
     length = np.array([g.step_length for g in gaits])
     speed = np.array([g.speed for g in gaits])
     stance = np.array([abs(float(g.state[0])) for g in gaits])
