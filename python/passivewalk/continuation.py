@@ -12,12 +12,12 @@ import numpy as np
 
 from . import _validate as v
 from ._validate import FloatArray
+from .fixedpoint import SectionMap
 from .gait import Gait, GaitNotFound, check_gait, find_gait
 from .models import Model
 from .params import GAIT_RANGES, check_param, model_at, param_value, warn_outside_gaits
 from .progress import resolve as resolve_progress
 from .results import Result, sort_eigenvalues
-from .sectionmap import Fell, SectionMap
 
 
 @dataclass(frozen=True)
@@ -260,7 +260,7 @@ class _Problem:
             return None
         try:
             return m(z, jacobian)
-        except Fell:
+        except GaitNotFound:
             return None  # the corrector's convention: None where it cannot go
 
     def residual(self, u: FloatArray) -> FloatArray | None:

@@ -11,11 +11,11 @@ import numpy as np
 
 from . import _validate as v
 from ._validate import FloatArray
+from .fixedpoint import GaitNotFound, SectionMap
 from .gait import Gait, check_gait
 from .models import Model
 from .params import model_at
 from .results import Result, sort_eigenvalues
-from .sectionmap import Fell, SectionMap
 
 CONTROLS = ("impulse", "hip_stiffness")
 
@@ -293,7 +293,7 @@ def stabilize(
     try:
         rp = SectionMap(above, 1, rtol, atol)(z0)
         rm = SectionMap(below, 1, rtol, atol)(z0)
-    except Fell:
+    except GaitNotFound:
         raise ValueError(f"fd_step: the walker falls when {control} changes by {h}") from None
     b = (rp[0] - rm[0]) / (2 * h)
     gain = _ackermann(a, b, pl)

@@ -1,6 +1,8 @@
-"""Fixed points of the stride map: the map in the section's independent
-coordinates (Jacobians by the variational equations or central differences)
-and the damped Newton search that the gait search and the homotopy share."""
+"""Fixed points of the stride map: the section map (the n-fold stride map in
+the section's independent coordinates, Jacobians by the variational
+equations or central differences, one failure convention) and the one
+damped Newton search, shared by the gait search, the homotopy, the
+continuation and the stability studies."""
 
 from __future__ import annotations
 
@@ -10,10 +12,9 @@ from typing import Any
 
 import numpy as np
 
+from ._core import EngineError
 from ._validate import FloatArray
 from .models import Model
-from .sectionmap import Fell as Fell
-from .sectionmap import SectionMap
 
 METHODS = ("variational", "fd")
 
@@ -27,16 +28,19 @@ class GaitNotFound(RuntimeError):
     """The Newton search for a gait cycle failed.
 
     Raised by :func:`find_gait`, the continuation and the analyses that search
-    gaits (a ``RuntimeError``).
+    gaits (a ``RuntimeError``), and by every evaluation of the section map
+    that falls (``fixedpoint.SectionMap``).
 
     Attributes
     ----------
     reason : str
-        One of "fell", "singular", "no convergence", "fold".
+        One of "fell", "numerical failure" (the engine's integrator failed),
+        "singular", "no convergence", "fold".
     message : str
         What happened.
     residual : float
-        The last residual norm (``inf`` if the first stride fell).
+        The last residual norm (``inf`` if the first stride fell; NaN from
+        one evaluation of the section map).
     state : numpy.ndarray, shape ``(dim,)``, or None
         The last iterate, a full section state.
     where : str
@@ -64,47 +68,121 @@ class GaitNotFound(RuntimeError):
         return (type(self), (self.reason, self.message, self.residual, self.state, self.where))
 
 
-class StrideMapZ(SectionMap):
-    """The n-fold stride map in section coordinates, with Jacobians by the
-    variational method or central differences; a fall raises ``Fell`` (as
-    every section map)."""
+class SectionMap:
+    """The ``strides``-fold stride map of one model in the section's
+    independent coordinates, with its Jacobian: the one place the analyses
+    (gait search, homotopy, continuation, control, residual checks) run
+    strides from section coordinates.
+
+    Parameters
+    ----------
+    model : Model
+        The walker.
+    strides : int, optional
+        Strides per map (a period-``strides`` gait is a fixed point).
+    rtol, atol : float, optional
+        Tolerances of the strides.
+    method : {"variational", "fd"}, optional
+        How the Jacobian is computed: the variational equations (exact) or
+        central differences of step ``fd_step``.
+    fd_step : float, optional
+        The step of the central differences (relative above 1).
+    t_max : float, optional
+        Longest step to integrate (``None``: the model's own bound).
+
+    Notes
+    -----
+    One failure convention: an evaluation returns, or raises
+    :class:`GaitNotFound` with ``reason`` "fell" (the walker fell, or no
+    section state has the coordinates asked for; ``message`` says why) or
+    "numerical failure" (the engine's integrator failed: its ``EngineError``
+    is the cause), ``state`` the full section state it started from (or
+    None) and ``residual`` NaN. The Newton search halves a step that fails
+    this way; the callers that must go on (continuation, residual checks)
+    catch it.
+    """
 
     def __init__(
         self,
         model: Model,
-        strides: int,
-        rtol: float,
-        atol: float,
+        strides: int = 1,
+        rtol: float = 1e-12,
+        atol: float = 1e-12,
         method: str = "variational",
         fd_step: float = 1e-6,
         t_max: float | None = None,
     ) -> None:
-        super().__init__(model, strides, rtol, atol, t_max)
+        self.model = model
+        self.strides = strides
+        self.rtol = rtol
+        self.atol = atol
         self.method = method
         self.fd_step = fd_step
-        #: the period of the strides of the last ``section`` (at its ``z``)
+        self.t_max = t_max
+        #: the period of the strides of the last evaluation at section coordinates
         self.period = math.nan
 
-    def section(self, z: FloatArray, jacobian: bool) -> tuple[FloatArray, FloatArray | None]:
-        """z -> next z, and d(next z)/dz when asked (by the chosen method)."""
-        x0 = self.model.lift(z)
+    def run(
+        self, x0: FloatArray, jacobian: bool
+    ) -> tuple[FloatArray, list[Any], FloatArray | None]:
+        """(final full state, the steps, the full variational Jacobian or
+        None) of the strides from full section state ``x0``; raises
+        ``GaitNotFound`` (see the class) if the walker fell or the engine
+        failed."""
+        m = self.model
+        x = x0
+        steps = []
+        jac = np.eye(m.dim) if jacobian else None
+        for _ in range(self.strides):
+            try:
+                s = m.stride(x, self.rtol, self.atol, t_max=self.t_max, jacobian=jacobian)
+            except EngineError as exc:
+                raise GaitNotFound("numerical failure", str(exc), math.nan, x0) from exc
+            if not s.ok:
+                raise GaitNotFound("fell", s.reason, math.nan, x0)
+            if jac is not None:
+                assert s.jacobian is not None
+                jac = s.jacobian @ jac
+            steps.append(s)
+            x = s.state
+        return x, steps, jac
+
+    def __call__(
+        self, z: FloatArray, jacobian: bool = False
+    ) -> tuple[FloatArray, FloatArray | None, float, FloatArray]:
+        """(next z, d next z / dz by the chosen method or None, total period,
+        full end state) from section coordinates ``z``; raises
+        ``GaitNotFound`` (see the class)."""
+        m = self.model
+        x0 = m.lift(z)
         if not np.all(np.isfinite(x0)):
-            raise Fell("no state of the section has these coordinates (both feet cannot touch)")
+            raise GaitNotFound(
+                "fell",
+                "no state of the section has these coordinates (both feet cannot touch)",
+                math.nan,
+                None,
+            )
         use_var = jacobian and self.method == "variational"
         x1, steps, jx = self.run(x0, use_var)
         period = float(sum(s.period for s in steps))
-        self.period = period
-        z1 = self.model.project(x1)
-        if not jacobian:
-            return z1, None
+        z1 = m.project(x1)
+        jz = None
         if use_var:
             assert jx is not None
-            return z1, self.model.project_jacobian(x1) @ jx @ self.model.lift_jacobian(z)
-        jz = self._differences(lambda y: self.section(y, False)[0], z)
+            jz = m.project_jacobian(x1) @ jx @ m.lift_jacobian(z)
+        elif jacobian:
+            jz = self._differences(lambda y: self(y)[0], z)
         self.period = period  # the differences' strides overwrote it
+        return z1, jz, period, x1
+
+    def section(self, z: FloatArray, jacobian: bool) -> tuple[FloatArray, FloatArray | None]:
+        """z -> (next z, d next z / dz or None): the map without its period
+        and end state (kept in ``period``)."""
+        z1, jz, _, _ = self(z, jacobian)
         return z1, jz
 
     def full_jacobian(self, x0: FloatArray) -> FloatArray:
+        """The Jacobian of the strides in the full section state at ``x0``."""
         if self.method == "variational":
             _, _, j = self.run(x0, True)
             assert j is not None
@@ -129,6 +207,10 @@ class StrideMapZ(SectionMap):
         return FLOOR_FACTOR * max(self.rtol, self.atol) * scale
 
 
+#: the name the gait search and the homotopy knew the section map by
+StrideMapZ = SectionMap
+
+
 @dataclass(frozen=True)
 class NewtonResult:
     z: FloatArray
@@ -139,7 +221,7 @@ class NewtonResult:
     at_floor: bool = False
 
 
-def newton(fmap: StrideMapZ, z0: FloatArray, tol: float, max_iter: int) -> NewtonResult:
+def newton(fmap: SectionMap, z0: FloatArray, tol: float, max_iter: int) -> NewtonResult:
     """Damped Newton on g(z) = f(z) - z from ``z0``.
 
     Halves the step while the residual (max norm) grows. A residual that no
@@ -148,7 +230,7 @@ def newton(fmap: StrideMapZ, z0: FloatArray, tol: float, max_iter: int) -> Newto
 
     Parameters
     ----------
-    fmap : StrideMapZ
+    fmap : SectionMap
         The n-fold stride map in independent section coordinates.
     z0 : numpy.ndarray, shape ``(section_dim,)``
         Starting point, rad and rad per time unit.
@@ -167,17 +249,19 @@ def newton(fmap: StrideMapZ, z0: FloatArray, tol: float, max_iter: int) -> Newto
     Raises
     ------
     GaitNotFound
-        The walker fell, J - I was singular, or no convergence.
+        The walker fell (or the engine failed) from the guess or on every
+        damped step, J - I was singular, or no convergence.
     """
     z = np.array(z0, dtype=float)
     model = fmap.model
     k = z.shape[0]
     try:
         fz, jz = fmap.section(z, True)
-    except Fell as exc:
+    except GaitNotFound as exc:
+        what = "the walker fell" if exc.reason == "fell" else "the integrator failed"
         raise GaitNotFound(
-            "fell", f"the walker fell from the guess ({exc})", math.inf, _lift(model, z)
-        ) from None
+            exc.reason, f"{what} from the guess ({exc.message})", math.inf, _lift(model, z)
+        ) from exc.__cause__
     r = fz - z
     rn = float(np.max(np.abs(r)))
     it = 0
@@ -199,8 +283,8 @@ def newton(fmap: StrideMapZ, z0: FloatArray, tol: float, max_iter: int) -> Newto
             zt = z + lam * dz
             try:
                 ft, _ = fmap.section(zt, False)
-            except Fell as exc:
-                last_fall = str(exc)
+            except GaitNotFound as exc:  # a fall or an engine failure: a shorter step
+                last_fall = exc.message
                 lam *= 0.5
                 continue
             rt = float(np.max(np.abs(ft - zt)))
@@ -222,8 +306,8 @@ def newton(fmap: StrideMapZ, z0: FloatArray, tol: float, max_iter: int) -> Newto
         z = zt
         try:
             fz, jz = fmap.section(z, True)
-        except Fell as exc:  # pragma: no cover - the step above just succeeded
-            raise GaitNotFound("fell", str(exc), rn, model.lift(z)) from None
+        except GaitNotFound as exc:  # pragma: no cover - the step above just succeeded
+            raise GaitNotFound(exc.reason, exc.message, rn, model.lift(z)) from None
         r = fz - z
         rn = float(np.max(np.abs(r)))
     assert jz is not None
@@ -244,7 +328,7 @@ def fixed_point(
     convergence) or stops at the precision floor short of ``tol`` (the
     studies difference and continue these gaits, so they are converged to
     ``tol`` or not at all)."""
-    fmap = StrideMapZ(model, 1, rtol, atol)
+    fmap = SectionMap(model, 1, rtol, atol)
     try:
         r = newton(fmap, z0, tol, max_iter)
     except GaitNotFound:

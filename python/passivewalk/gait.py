@@ -12,10 +12,9 @@ import numpy as np
 from . import _validate as v
 from . import homotopy
 from ._validate import FloatArray
-from .fixedpoint import METHODS, GaitNotFound, NewtonResult, StrideMapZ, newton
+from .fixedpoint import METHODS, GaitNotFound, NewtonResult, SectionMap, newton
 from .models import Model, RimlessWheel
 from .results import Result, sort_eigenvalues
-from .sectionmap import Fell, SectionMap
 
 __all__ = ["METHODS", "Gait", "GaitNotFound", "find_gait"]
 
@@ -258,7 +257,7 @@ def find_gait(
     atol = v.tolerance(atol, "atol")
     tol = v.tolerance(tol, "tol")
     fd_step = v.tolerance(fd_step, "fd_step")
-    fmap = StrideMapZ(model, period, rtol, atol, method, fd_step, t_max)
+    fmap = SectionMap(model, period, rtol, atol, method, fd_step, t_max)
     if guess is None or isinstance(guess, str):
         res = _search_named(model, fmap, guess, tol, max_iter)
     else:
@@ -278,7 +277,7 @@ def find_gait(
 
 
 def _search_named(
-    model: Model, fmap: StrideMapZ, name: str | None, tol: float, max_iter: int
+    model: Model, fmap: SectionMap, name: str | None, tol: float, max_iter: int
 ) -> NewtonResult:
     """Newton from each start a guess name stands for, in turn (see find_gait)."""
     if name is None:
@@ -314,7 +313,7 @@ def _search_named(
 
 def _gait_at(
     model: Model,
-    fmap: StrideMapZ,
+    fmap: SectionMap,
     z: FloatArray,
     residual: float,
     iterations: int,
@@ -389,7 +388,7 @@ def gait_residual(model: Model, gait: Gait, rtol: float = 1e-12, atol: float = 1
     z = model.project(gait.state)
     try:
         r = SectionMap(model, gait.strides, rtol, atol)(z)
-    except Fell:
+    except GaitNotFound:
         return math.inf
     return float(np.max(np.abs(r[0] - z)))
 
