@@ -11,12 +11,12 @@ RANGES = ((0.17, 0.23), (-0.22, -0.18))
 
 @pytest.fixture(scope="module")
 def walker_basin(simplest, gaits):
-    return pw.basin(simplest, gaits["long"], ("theta", "theta_dot"), RANGES, (41, 31), 30)
+    return pw.basin(simplest, gaits["long"], ("theta", "theta_rate"), RANGES, (41, 31), 30)
 
 
 def test_basin_cells_agree_with_iterating_the_map_by_hand(simplest, gaits, walker_basin):
     b = walker_basin
-    assert b.codes.shape == (31, 41) and b.axes == ("theta", "theta_dot")
+    assert b.codes.shape == (31, 41) and b.axes == ("theta", "theta_rate")
     # a thin band around the cycle converges, most of the square falls
     assert 0.05 < b.fraction("converged") < 0.5 and b.fraction("fell") > 0.5
     g = gaits["long"]

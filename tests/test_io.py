@@ -43,7 +43,7 @@ def test_gait_json_round_trip_is_standard_json_and_rebuilds_the_model(long_gait,
     doc = strict_json(path)
     assert doc["type"] == "Gait" and doc["passivewalk_version"] == pw.__version__
     assert doc["model"]["kind"] == "Simplest" and doc["model"]["params"]["slope"] == 0.009
-    assert doc["model"]["state_names"] == ["theta", "theta_dot", "phi", "phi_dot"]
+    assert doc["model"]["state_names"] == ["theta", "theta_rate", "phi", "phi_rate"]
     assert doc["model"]["units"]["system"] == "nondimensional"
     assert doc["tolerances"] == {"rtol": 1e-12, "atol": 1e-12, "tol": 1e-11}
     assert "period" in doc["units"] and "state" in doc["fields"]

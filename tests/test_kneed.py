@@ -392,7 +392,7 @@ def garcia_released(garcia):
 def test_released_swing_knee_section_state_and_gait(garcia_released):
     w, g = garcia_released
     assert w.releases_swing_knee and w.dim == 5 and w.section_dim == 4
-    assert w.state_names[-1] == "rate_swing_shank"
+    assert w.state_names[-1] == "q_swing_shank_rate"
     # the knee was released: the new swing shank turns faster backward than
     # its thigh at the start of the step, so the step starts with the knee free
     assert g.state[4] < g.state[3] - 0.5

@@ -33,8 +33,7 @@ MODELS = [
 
 @pytest.mark.parametrize("model", MODELS, ids=lambda m: getattr(m, "source", "") or repr(m))
 def test_every_state_entry_has_a_quantity_and_unit(model):
-    rates = {"rate_stance", "rate_swing", "rate_swing_shank", "theta_dot", "phi_dot"}
-    rates |= {n for n in model.internal_names if n.endswith("_rate") or "_rate_" in n}
+    rates = {n for n in model.internal_names if n.endswith("_rate")}
     time = "s" if model.gravity() != 1.0 else r"$\sqrt{l/g}$"
     for name in model.internal_names:
         what, unit = plotting.state_quantity(model, name)
@@ -54,7 +53,7 @@ def test_3d_rates_are_rates_not_angles():
     # name-substring guessing labelled these rad
     m = pw.Walker3D.mcgeer()
     assert plotting.state_label(m, "heading_rate") == r"heading_rate [rad / $\sqrt{l/g}$]"
-    assert plotting.state_label(m, "pitch_rate_stance").endswith(r"[rad / $\sqrt{l/g}$]")
+    assert plotting.state_label(m, "pitch_stance_rate").endswith(r"[rad / $\sqrt{l/g}$]")
     assert plotting.param_label(m, "hip_spacing") == "hip_spacing [l]"
     assert plotting.param_label(pw.Walker2D.garcia_physical(), "leg.mass") == "leg.mass [kg]"
     assert plotting.param_label(m, "slope") == "slope [rad]"

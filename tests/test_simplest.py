@@ -12,15 +12,15 @@ from passivewalk import asymptotics
 PUBLISHED = {
     "long": dict(
         theta=0.200310900544,
-        theta_dot=-0.199832473004,
-        phi_dot=-0.0158229999,
+        theta_rate=-0.199832473004,
+        phi_rate=-0.0158229999,
         period=3.8824637,
         eig=[-0.19010 + 0.55760j, -0.19010 - 0.55760j],
     ),
     "short": dict(
         theta=0.193937369810,
-        theta_dot=-0.203866927442,
-        phi_dot=-0.0151442609,
+        theta_rate=-0.203866927442,
+        phi_rate=-0.0151442609,
         period=3.0961059,
         eig=[4.00386, 0.45959],
     ),
@@ -31,9 +31,9 @@ PUBLISHED = {
 def test_gait_cycles_match_the_published_values(gaits, name):
     g, p = gaits[name], PUBLISHED[name]
     assert abs(g.state[0] - p["theta"]) < 1e-9
-    assert abs(g.state[1] - p["theta_dot"]) < 1e-9
+    assert abs(g.state[1] - p["theta_rate"]) < 1e-9
     assert abs(g.state[2] - 2 * p["theta"]) < 2e-9
-    assert abs(g.state[3] - p["phi_dot"]) < 1e-9
+    assert abs(g.state[3] - p["phi_rate"]) < 1e-9
     # the published period is printed to 7 decimals
     assert abs(g.period - p["period"]) < 1e-7
     # the published eigenvalues carry five decimals

@@ -18,6 +18,7 @@ from ._validate import FloatArray, finite_range
 from .executors import run_chunks
 from .gait import Gait, GaitNotFound, check_gait, find_gait
 from .models import Model, orbit_sweep
+from .names import current_name
 from .params import check_param, model_at, warn_outside_gaits
 from .progress import Progress
 from .progress import resolve as resolve_progress
@@ -431,6 +432,7 @@ def _basin_chunk(
 
 
 def _axis(model: Model, a: Any) -> int:
+    a = current_name(model, a, "axes", stacklevel=4)
     if isinstance(a, str):
         if a not in model.section_names:
             raise ValueError(

@@ -3,7 +3,7 @@
 Garcia, Chatterjee, Ruina & Coleman (1998), appendix: as slope -> 0,
 
     theta*     ~ C1 slope^(1/3) + C2 slope
-    theta_dot* ~ alpha C1 slope^(1/3) + (alpha C2 + c1) slope
+    theta_rate* ~ alpha C1 slope^(1/3) + (alpha C2 + c1) slope
     tau        ~ tau0 + tau1 slope^(2/3) + tau2 slope^(4/3)
 
 with alpha = (1 + e^tau0) / (1 - e^tau0) and tau0 a root of
@@ -86,7 +86,7 @@ def stance_angle(slope: float, gait: str = "long") -> float:
 def stance_rate(slope: float, gait: str = "long") -> float:
     """The gait's stance rate at small slope.
 
-    theta_dot* ~ alpha C1 slope^(1/3) + (alpha C2 + c1) slope.
+    theta_rate* ~ alpha C1 slope^(1/3) + (alpha C2 + c1) slope.
 
     Parameters
     ----------
@@ -98,7 +98,7 @@ def stance_rate(slope: float, gait: str = "long") -> float:
     Returns
     -------
     float
-        theta_dot*, rad per ``sqrt(l/g)``.
+        theta_rate*, rad per ``sqrt(l/g)``.
 
     Raises
     ------

@@ -406,7 +406,7 @@ def add_commands(sub: Any) -> None:
         type=finite_float,
         nargs=2,
         default=None,
-        help="range of the second section coordinate (simplest: theta_dot -0.22 -0.18)",
+        help="range of the second section coordinate (simplest: theta_rate -0.22 -0.18)",
     )
     a.add_argument("--resolution", type=positive_int, default=200, help="grid points per axis")
     a.add_argument("--strides", type=positive_int, default=30, help="strides per cell at most")

@@ -44,6 +44,7 @@ from . import _hooks, analysis, chaos, control, gait, optimize, scaling, search,
 from ._core import __version__
 from .continuation import Branch  # noqa: F401
 from .models import Model
+from .names import renamed, warn_renamed
 from .registry import model_from_dict, model_to_dict
 from .results import Result
 from .tables import _find_model, _tolerances
@@ -542,6 +543,7 @@ def load(path: Any) -> Any:
         if type(obj).__name__ != doc["type"]:
             raise _Malformed("type", f"says {doc['type']!r}, the data is a {type(obj).__name__}")
         _check_shapes(obj)
+        _current_names(obj, path)
     except _Malformed as exc:
         raise ValueError(f"path: {str(path)!r}: {exc}") from None
     except RecursionError:
@@ -549,6 +551,30 @@ def load(path: Any) -> Any:
     except (ValueError, TypeError, KeyError, IndexError, AttributeError, OverflowError) as exc:
         raise ValueError(f"path: {str(path)!r}: malformed ({exc})") from None
     return obj
+
+
+#: fields that hold names of state entries
+_NAME_FIELDS = ("axes",)
+
+
+def _current_names(obj: Any, path: Any) -> None:
+    """A file of the previous release names some state entries by their old
+    names (``theta_dot``): they are read as the new ones (``theta_rate``),
+    with a DeprecationWarning, for one release."""
+    model = _find_model(obj)
+    if model is None or not dataclasses.is_dataclass(obj):
+        return
+    ren = renamed(model)
+    for name in _NAME_FIELDS:
+        val = getattr(obj, name, None)
+        if not ren or not isinstance(val, tuple):
+            continue
+        new = tuple(ren.get(x, x) if isinstance(x, str) else x for x in val)
+        for old, cur in zip(val, new, strict=True):
+            if old != cur:
+                warn_renamed(old, cur, f"path: {str(path)!r}: {name}", 3)
+        if new != val:
+            object.__setattr__(obj, name, new)
 
 
 #: fields whose last axis is a section state, an independent section

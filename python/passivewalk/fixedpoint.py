@@ -69,8 +69,10 @@ class GaitNotFound(RuntimeError):
 
 
 class SectionMap:
-    """The ``strides``-fold stride map of one model in the section's
-    independent coordinates, with its Jacobian: the one place the analyses
+    """The ``strides``-fold stride map of one model in section coordinates.
+
+    The map in the section's independent coordinates, with its Jacobian: the
+    one place the analyses
     (gait search, homotopy, continuation, control, residual checks) run
     strides from section coordinates.
 
@@ -125,10 +127,27 @@ class SectionMap:
     def run(
         self, x0: FloatArray, jacobian: bool
     ) -> tuple[FloatArray, list[Any], FloatArray | None]:
-        """(final full state, the steps, the full variational Jacobian or
-        None) of the strides from full section state ``x0``; raises
-        ``GaitNotFound`` (see the class) if the walker fell or the engine
-        failed."""
+        """The strides from a full section state.
+
+        Parameters
+        ----------
+        x0 : numpy.ndarray, shape ``(dim,)``
+            A full section state (``model.state_names``).
+        jacobian : bool
+            Also integrate the variational equations.
+
+        Returns
+        -------
+        tuple
+            (the full state after the strides, the ``Step`` of each stride,
+            the Jacobian of the strides in the full state, shape ``(dim,
+            dim)``, or None when not asked for).
+
+        Raises
+        ------
+        GaitNotFound
+            The walker fell or the engine failed (see the class).
+        """
         m = self.model
         x = x0
         steps = []
@@ -150,9 +169,28 @@ class SectionMap:
     def __call__(
         self, z: FloatArray, jacobian: bool = False
     ) -> tuple[FloatArray, FloatArray | None, float, FloatArray]:
-        """(next z, d next z / dz by the chosen method or None, total period,
-        full end state) from section coordinates ``z``; raises
-        ``GaitNotFound`` (see the class)."""
+        """The map at section coordinates ``z``.
+
+        Parameters
+        ----------
+        z : numpy.ndarray, shape ``(section_dim,)``
+            Independent section coordinates (``model.section_names``).
+        jacobian : bool, optional
+            Also the Jacobian, by the chosen ``method``.
+
+        Returns
+        -------
+        tuple
+            (the next ``z``; ``d next z / dz``, shape ``(section_dim,
+            section_dim)``, or None; the time of the strides; the full
+            section state after them).
+
+        Raises
+        ------
+        GaitNotFound
+            The walker fell, no section state has coordinates ``z``, or the
+            engine failed (see the class).
+        """
         m = self.model
         x0 = m.lift(z)
         if not np.all(np.isfinite(x0)):
@@ -176,13 +214,50 @@ class SectionMap:
         return z1, jz, period, x1
 
     def section(self, z: FloatArray, jacobian: bool) -> tuple[FloatArray, FloatArray | None]:
-        """z -> (next z, d next z / dz or None): the map without its period
-        and end state (kept in ``period``)."""
+        """The map without its period and end state.
+
+        The period is kept in ``period``.
+
+        Parameters
+        ----------
+        z : numpy.ndarray, shape ``(section_dim,)``
+            Independent section coordinates.
+        jacobian : bool
+            Also the Jacobian, by the chosen ``method``.
+
+        Returns
+        -------
+        tuple
+            (the next ``z``, ``d next z / dz`` or None).
+
+        Raises
+        ------
+        GaitNotFound
+            As the map itself.
+        """
         z1, jz, _, _ = self(z, jacobian)
         return z1, jz
 
     def full_jacobian(self, x0: FloatArray) -> FloatArray:
-        """The Jacobian of the strides in the full section state at ``x0``."""
+        """The Jacobian of the strides in the full section state.
+
+        By the chosen ``method``.
+
+        Parameters
+        ----------
+        x0 : numpy.ndarray, shape ``(dim,)``
+            A full section state.
+
+        Returns
+        -------
+        numpy.ndarray, shape ``(dim, dim)``
+            ``d x_after / d x0``.
+
+        Raises
+        ------
+        GaitNotFound
+            As the map itself.
+        """
         if self.method == "variational":
             _, _, j = self.run(x0, True)
             assert j is not None
@@ -202,7 +277,19 @@ class SectionMap:
         return j
 
     def floor(self, z: FloatArray) -> float:
-        """The residual below which the strides' own error hides any progress."""
+        """The residual below which the strides' own error hides any progress.
+
+        Parameters
+        ----------
+        z : numpy.ndarray, shape ``(section_dim,)``
+            Where the residual is taken.
+
+        Returns
+        -------
+        float
+            ``FLOOR_FACTOR`` times the larger tolerance, times the size of
+            ``z`` (at least 1).
+        """
         scale = max(1.0, float(np.max(np.abs(z)))) if z.size else 1.0
         return FLOOR_FACTOR * max(self.rtol, self.atol) * scale
 

@@ -615,9 +615,9 @@ class Simplest(Model):
 
     A point mass at the hip, infinitesimal point-mass feet, massless rigid
     legs of unit length (nondimensional: l = g = M = 1). State ``(theta,
-    theta_dot, phi, phi_dot)``: stance-leg angle from the slope normal and the
+    theta_rate, phi, phi_rate)``: stance-leg angle from the slope normal and the
     angle between the legs; independent section coordinates ``(theta,
-    theta_dot)``. Equations: [simplest walker](models/simplest.md).
+    theta_rate)``. Equations: [simplest walker](models/simplest.md).
 
     Parameters
     ----------
@@ -641,8 +641,8 @@ class Simplest(Model):
         not an integer in 1..16, ``impulse`` or ``hip_stiffness`` not finite.
     """
 
-    state_names = ("theta", "theta_dot", "phi", "phi_dot")
-    section_names = ("theta", "theta_dot")
+    state_names = ("theta", "theta_rate", "phi", "phi_rate")
+    section_names = ("theta", "theta_rate")
 
     def angle_names(self) -> tuple[str, ...]:
         """The angles of the state.
@@ -682,7 +682,7 @@ class Simplest(Model):
         Returns
         -------
         numpy.ndarray, shape ``(4,)``
-            Section state ``(theta, theta_dot, phi, phi_dot)``, rad and
+            Section state ``(theta, theta_rate, phi, phi_rate)``, rad and
             rad per ``sqrt(l/g)``.
 
         Raises
@@ -759,7 +759,7 @@ class RimlessWheel(Model):
     Half-angle ``half_angle`` between neighbours, radius of gyration
     ``gyration`` of the hub about its centre (in spoke lengths; 0, the
     default, is a point mass at the hub), l = g = 1. State ``(theta,
-    theta_dot)`` of the stance spoke; section coordinate ``theta_dot``
+    theta_rate)`` of the stance spoke; section coordinate ``theta_rate``
     (theta = half_angle just after a spoke lands). Swing: ``(1 + r^2)
     theta_ddot = sin(theta - slope)``; a landing spoke multiplies the rate by
     ``eta = (cos 2a + r^2) / (1 + r^2)``. Equations:
@@ -781,8 +781,8 @@ class RimlessWheel(Model):
         ``gyration`` negative or not finite.
     """
 
-    state_names = ("theta", "theta_dot")
-    section_names = ("theta_dot",)
+    state_names = ("theta", "theta_rate")
+    section_names = ("theta_rate",)
 
     def __init__(
         self, slope: float = 0.1, half_angle: float = math.pi / 8, gyration: float = 0.0
@@ -808,7 +808,7 @@ class RimlessWheel(Model):
         Returns
         -------
         float
-            ``theta_dot+ / theta_dot- = (cos 2a + r^2) / (1 + r^2)``
+            ``theta_rate+ / theta_rate- = (cos 2a + r^2) / (1 + r^2)``
             (angular momentum about the new contact conserved).
         """
         return float(self._engine.rimless_closed_form()[2])
@@ -819,7 +819,7 @@ class RimlessWheel(Model):
         Returns
         -------
         float
-            ``theta_dot* = -(cos 2a + r^2) sqrt(sin slope / ((1 + r^2) sin a
+            ``theta_rate* = -(cos 2a + r^2) sqrt(sin slope / ((1 + r^2) sin a
             (cos^2 a + r^2)))`` (r = 0: ``-cot(2a) sqrt(4 sin a sin
             slope)``), rad per ``sqrt(l/g)``; NaN for slope < 0.
         """

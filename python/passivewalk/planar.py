@@ -5,8 +5,8 @@ point-foot compass gait and Garcia's physical kneed walker. The equations of
 motion come from the engine's recursive Newton-Euler pass (docs/models/planar.md).
 
 Section state (just after heelstrike, both knees locked):
-``(q_stance, q_swing, rate_stance, rate_swing)``, absolute angles from the
-slope normal; independent coordinates ``(q_stance, rate_stance, rate_swing)``.
+``(q_stance, q_swing, q_stance_rate, q_swing_rate)``, absolute angles from the
+slope normal; independent coordinates ``(q_stance, q_stance_rate, q_swing_rate)``.
 """
 
 from __future__ import annotations
@@ -153,7 +153,7 @@ class Walker2D(Model):
     unlocking sign (the thesis's heelstrike, its fig. 2.12: the new swing
     shank keeps its angular momentum about the knee), and the next step may
     start with that knee already flexing. The section state then has a fifth
-    entry, the swing shank's rate (``rate_swing_shank``).
+    entry, the swing shank's rate (``q_swing_shank_rate``).
 
     Parameters
     ----------
@@ -195,9 +195,9 @@ class Walker2D(Model):
         bool, a ``source`` that is not a string.
     """
 
-    _STATE_NAMES = ("q_stance", "q_swing", "rate_stance", "rate_swing")
+    _STATE_NAMES = ("q_stance", "q_swing", "q_stance_rate", "q_swing_rate")
     _extras = ("reference_gait", "source")
-    _SECTION_NAMES = ("q_stance", "rate_stance", "rate_swing")
+    _SECTION_NAMES = ("q_stance", "q_stance_rate", "q_swing_rate")
 
     def __init__(
         self,
@@ -383,12 +383,12 @@ class Walker2D(Model):
 
     @property
     def state_names(self) -> tuple[str, ...]:  # type: ignore[override]
-        extra = ("rate_swing_shank",) if self.releases_swing_knee else ()
+        extra = ("q_swing_shank_rate",) if self.releases_swing_knee else ()
         return self._STATE_NAMES + extra
 
     @property
     def section_names(self) -> tuple[str, ...]:  # type: ignore[override]
-        extra = ("rate_swing_shank",) if self.releases_swing_knee else ()
+        extra = ("q_swing_shank_rate",) if self.releases_swing_knee else ()
         return self._SECTION_NAMES + extra
 
     @property
@@ -1140,9 +1140,9 @@ class Walker2D(Model):
                 "q_stance",
                 "q_swing",
                 "q_swing_shank",
-                "rate_stance",
-                "rate_swing",
-                "rate_swing_shank",
+                "q_stance_rate",
+                "q_swing_rate",
+                "q_swing_shank_rate",
             )
         return self._STATE_NAMES
 

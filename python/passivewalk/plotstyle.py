@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .names import current_name
 from .params import split_path
 from .results import Trajectory
 from .units import model_units
@@ -28,21 +29,21 @@ FIGURE_DPI = 120
 STATE_QUANTITIES: dict[str, dict[str, tuple[str, str]]] = {
     "Simplest": {
         "theta": ("stance leg angle", "angle"),
-        "theta_dot": ("stance leg rate", "rate"),
+        "theta_rate": ("stance leg rate", "rate"),
         "phi": ("angle between the legs", "angle"),
-        "phi_dot": ("rate of the angle between the legs", "rate"),
+        "phi_rate": ("rate of the angle between the legs", "rate"),
     },
     "RimlessWheel": {
         "theta": ("stance spoke angle", "angle"),
-        "theta_dot": ("stance spoke rate", "rate"),
+        "theta_rate": ("stance spoke rate", "rate"),
     },
     "Walker2D": {
         "q_stance": ("stance leg angle", "angle"),
         "q_swing": ("swing leg (thigh) angle", "angle"),
         "q_swing_shank": ("swing shank angle", "angle"),
-        "rate_stance": ("stance leg rate", "rate"),
-        "rate_swing": ("swing leg (thigh) rate", "rate"),
-        "rate_swing_shank": ("swing shank rate", "rate"),
+        "q_stance_rate": ("stance leg rate", "rate"),
+        "q_swing_rate": ("swing leg (thigh) rate", "rate"),
+        "q_swing_shank_rate": ("swing shank rate", "rate"),
     },
     "Walker3D": {
         "heading": ("heading", "angle"),
@@ -51,8 +52,8 @@ STATE_QUANTITIES: dict[str, dict[str, tuple[str, str]]] = {
         "pitch_swing": ("swing leg pitch", "angle"),
         "heading_rate": ("heading rate", "rate"),
         "bank_rate": ("bank rate", "rate"),
-        "pitch_rate_stance": ("stance leg pitch rate", "rate"),
-        "pitch_rate_swing": ("swing leg pitch rate", "rate"),
+        "pitch_stance_rate": ("stance leg pitch rate", "rate"),
+        "pitch_swing_rate": ("swing leg pitch rate", "rate"),
         "stance_disk_x": ("stance disk centre, downhill", "length"),
         "stance_disk_y": ("stance disk centre, to the left", "length"),
     },
@@ -138,7 +139,10 @@ def unit_of(model: Any, kind: str) -> str:
 
 def state_quantity(model: Any, name: str) -> tuple[str, str]:
     """(description, unit) of the state entry ``name`` of ``model``, from
-    :data:`STATE_QUANTITIES`. ValueError for a name the model does not have."""
+    :data:`STATE_QUANTITIES`. ValueError for a name the model does not have;
+    a name of the previous release (``theta_dot``) is taken with a
+    DeprecationWarning naming the new one (``theta_rate``)."""
+    name = current_name(model, name, "name")
     table = STATE_QUANTITIES.get(type(model).__name__, {})
     if type(model).__name__ == "DescribedWalker" and name in model.state_names:
         # a described walker's entries: each body's angle, then its rate
@@ -150,13 +154,15 @@ def state_quantity(model: Any, name: str) -> tuple[str, str]:
     what, kind = table[name]
     if name == "q_swing" and not getattr(model, "kneed", False):
         what = "swing leg angle"
-    if name == "rate_swing" and not getattr(model, "kneed", False):
+    if name == "q_swing_rate" and not getattr(model, "kneed", False):
         what = "swing leg rate"
     return what, unit_of(model, kind)
 
 
 def state_label(model: Any, name: str) -> str:
-    """An axis label for a state entry: its name and unit, ``theta [rad]``."""
+    """An axis label for a state entry: its name and unit, ``theta [rad]``
+    (an old name is taken as in :func:`state_quantity`, the label has the new)."""
+    name = current_name(model, name, "name")
     return f"{name} [{state_quantity(model, name)[1]}]"
 
 

@@ -25,7 +25,7 @@ from .models import Model
 from .params import check_param, model_at, param_value
 from .progress import resolve as resolve_progress
 from .results import Result, sort_eigenvalues
-from .tables import _cols, _eig_cols, _pandas
+from .tables import _cols, _eig_cols, _pandas, state_frame
 
 
 @dataclass(frozen=True)
@@ -104,7 +104,7 @@ class ParameterStudy(Result):
         d.update({"z1": self.z1, "z2": self.z2, "stability_ratio": self.stability_ratio})
         d["stable"] = self.stable
         d.update(_eig_cols(self.eigenvalues))
-        return pd.DataFrame(d)
+        return state_frame(pd.DataFrame(d), self.model)
 
     def __repr__(self) -> str:
         ok = np.isfinite(self.z1)

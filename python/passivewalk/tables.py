@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import html
 from typing import Any
 
@@ -9,6 +10,7 @@ import numpy as np
 
 from . import _hooks
 from .models import Model
+from .names import renamed, warn_renamed
 from .units import model_units
 
 
@@ -20,6 +22,66 @@ def _pandas() -> Any:
             "to_dataframe needs pandas: pip install pandas (or passivewalk[pandas])"
         ) from None
     return pd
+
+
+@functools.cache
+def _state_frame() -> type:
+    """The DataFrame of the tables: columns named after state entries also
+    answer to the previous release's names, for one release (with a
+    DeprecationWarning naming the new one)."""
+    pd = _pandas()
+
+    class StateFrame(pd.DataFrame):  # type: ignore[misc, name-defined]
+        """A pandas DataFrame whose state columns (``theta_rate``) answer to
+        their previous names (``theta_dot``) with a DeprecationWarning."""
+
+        _metadata = ["_renamed"]
+
+        @property
+        def _constructor(self) -> type:
+            return StateFrame
+
+        def _current(self, key: Any, level: int = 3) -> Any:
+            ren = self.__dict__.get("_renamed") or {}
+            if isinstance(key, str):
+                new = ren.get(key)
+                if new is not None and key not in self.columns and new in self.columns:
+                    warn_renamed(key, new, "column", level)
+                    return new
+                return key
+            if isinstance(key, list):
+                return [self._current(k, level + 2) for k in key]
+            return key
+
+        def __reduce__(self) -> Any:
+            # pickled as a plain frame and the names (the class is made on demand)
+            return (_rebuild_state_frame, (pd.DataFrame(self), self.__dict__.get("_renamed")))
+
+        def __getitem__(self, key: Any) -> Any:
+            return super().__getitem__(self._current(key))
+
+        def __getattr__(self, name: str) -> Any:
+            if not name.startswith("_"):
+                new = (self.__dict__.get("_renamed") or {}).get(name)
+                if new is not None and new in self.columns:
+                    warn_renamed(name, new, "column", 2)
+                    return self[new]
+            return super().__getattr__(name)
+
+    return StateFrame
+
+
+def _rebuild_state_frame(df: Any, ren: dict[str, str] | None) -> Any:
+    out = _state_frame()(df)
+    out._renamed = dict(ren or {})
+    return out
+
+
+def state_frame(df: Any, model: Any) -> Any:
+    """``df`` as a table whose state columns also answer to the previous
+    release's names of ``model``'s state entries (see ``passivewalk.names``)."""
+    ren = renamed(model) if model is not None else {}
+    return _rebuild_state_frame(df, ren) if ren else df
 
 
 def _cols(prefix: str, names: tuple[str, ...], a: np.ndarray) -> dict[str, Any]:
@@ -49,13 +111,19 @@ def to_dataframe(obj: Any) -> Any:
     -------
     pandas.DataFrame
         One row per point (per branch point, parameter value and kept stride,
-        grid cell, sample, ...).
+        grid cell, sample, ...). Columns named after state entries
+        (``theta_rate``) also answer, for one release, to the previous
+        release's names (``theta_dot``) with a DeprecationWarning.
 
     Raises
     ------
     ValueError
         ``to_dataframe``: not available for this kind of result.
     """
+    return state_frame(_to_dataframe(obj), _find_model(obj))
+
+
+def _to_dataframe(obj: Any) -> Any:
     pd = _pandas()
     kind = type(obj).__name__
     model = _find_model(obj)

@@ -23,7 +23,7 @@ rates change sign), so a symmetric gait is a fixed point of the one-step map.
 The heading's mode then shows an eigenvalue near -1.
 
 Section state, 8 numbers: ``(heading, bank, pitch_stance, pitch_swing,
-heading_rate, bank_rate, pitch_rate_stance, pitch_rate_swing)``. With zero
+heading_rate, bank_rate, pitch_stance_rate, pitch_swing_rate)``. With zero
 hip spacing, the planar gait ``(q, -q, w1, w2)`` of the same straight-legged
 walker is the 3-D state ``(0, 0, q, -q, 0, 0, w1, w2)``. The independent
 section coordinates are the state without ``pitch_swing``, which the two
@@ -59,8 +59,8 @@ STATE_NAMES = (
     "pitch_swing",
     "heading_rate",
     "bank_rate",
-    "pitch_rate_stance",
-    "pitch_rate_swing",
+    "pitch_stance_rate",
+    "pitch_swing_rate",
 )
 
 
