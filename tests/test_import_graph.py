@@ -211,3 +211,72 @@ def test_every_hook_is_provided_once_the_package_is_imported() -> None:
         and isinstance(node.args[0], ast.Constant)
     )
     assert set(hooked) <= set(_hooks._PROVIDED), hooked
+
+
+def _type_checking_names(tree: ast.Module) -> dict[str, int]:
+    """Names bound by the imports under a module-level ``if TYPE_CHECKING:``."""
+    out: dict[str, int] = {}
+    for node in tree.body:
+        if isinstance(node, ast.If) and _is_type_checking(node):
+            for sub in ast.walk(node):
+                if isinstance(sub, (ast.Import, ast.ImportFrom)):
+                    for a in sub.names:
+                        out[(a.asname or a.name).split(".")[0]] = sub.lineno
+    return out
+
+
+def _runtime_names(tree: ast.Module) -> set[str]:
+    """Every name a module reads when it runs: all but annotations and the
+    ``if TYPE_CHECKING:`` blocks."""
+    seen: set[str] = set()
+
+    def walk(node: ast.AST) -> None:
+        if isinstance(node, ast.If) and _is_type_checking(node):
+            for sub in node.orelse:
+                walk(sub)
+            return
+        if isinstance(node, ast.Name):
+            seen.add(node.id)
+        for name, child in ast.iter_fields(node):
+            if name in ("annotation", "returns"):
+                continue  # never evaluated under ``from __future__ import annotations``
+            for c in child if isinstance(child, list) else [child]:
+                if isinstance(c, ast.AST):
+                    walk(c)
+
+    walk(tree)
+    return seen
+
+
+def test_type_checking_imports_are_for_annotations_only() -> None:
+    """A model referenced under ``if TYPE_CHECKING:`` (results, swings) is no
+    edge of the graph only if the module never touches it when it runs: then
+    the reference is an annotation, not a circle dodged."""
+    problems = []
+    for path in MODULES.values():
+        if path.suffix != ".py":
+            continue
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        hidden = _type_checking_names(tree)
+        if not hidden:
+            continue
+        future = any(
+            isinstance(n, ast.ImportFrom)
+            and n.module == "__future__"
+            and any(a.name == "annotations" for a in n.names)
+            for n in tree.body
+        )
+        if not future:
+            problems.append(f"{path.name}: TYPE_CHECKING imports without postponed annotations")
+        for name in sorted(set(hidden) & _runtime_names(tree)):
+            problems.append(f"{path.name}:{hidden[name]}: {name} is used when the module runs")
+    assert not problems, "\n".join(problems)
+
+
+def test_results_and_swings_see_the_models_only_for_annotations() -> None:
+    edges, _, _ = _graph()
+    assert "models" not in edges["results"] and "models" not in edges["swings"]
+    assert {"results", "swings"} <= edges["models"]
+    for module in ("results", "swings"):
+        tree = ast.parse(MODULES[module].read_text(encoding="utf-8"))
+        assert "Model" in _type_checking_names(tree), module
