@@ -212,3 +212,17 @@ def long_gait_file(gaits, tmp_path):
     path = tmp_path / "old.json"
     path.write_text(json.dumps(old))
     return path, g
+
+
+def test_an_npz_file_of_the_previous_release_loads(simplest, gaits, tmp_path):
+    box = ((0.19, 0.21), (-0.21, -0.19))
+    b = pw.basin(simplest, gaits["long"], (0, 1), box, (3, 3), 3)
+    with np.load(b.save(tmp_path / "new.npz"), allow_pickle=False) as f:
+        arrays = {k: f[k] for k in f.files if k != "__meta__"}
+        meta = json.loads(str(f["__meta__"]))
+    old = _to_old_names(meta, names.RENAMED["Simplest"])
+    assert old["data"]["axes"] == ["theta", "theta_dot"]
+    np.savez_compressed(tmp_path / "old.npz", __meta__=np.array(json.dumps(old)), **arrays)
+    with pytest.warns(DeprecationWarning, match="axes: 'theta_dot'.*use 'theta_rate'"):
+        loaded = pw.load(tmp_path / "old.npz")
+    assert loaded.axes == ("theta", "theta_rate") and loaded == b
