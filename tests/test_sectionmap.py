@@ -11,8 +11,10 @@ import passivewalk as pw
 from passivewalk import fixedpoint
 
 
-def test_the_old_name_is_the_same_class():
-    assert fixedpoint.StrideMapZ is fixedpoint.SectionMap
+def test_there_is_one_section_map():
+    # the gait search, the homotopy and continuation share one class
+    assert not hasattr(fixedpoint, "StrideMapZ")
+    assert not hasattr(pw, "sectionmap")
 
 
 def test_an_evaluation_gives_the_next_point_its_jacobian_and_period(simplest, gaits):

@@ -294,10 +294,6 @@ class SectionMap:
         return FLOOR_FACTOR * max(self.rtol, self.atol) * scale
 
 
-#: the name the gait search and the homotopy knew the section map by
-StrideMapZ = SectionMap
-
-
 @dataclass(frozen=True)
 class NewtonResult:
     z: FloatArray

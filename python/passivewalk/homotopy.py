@@ -38,7 +38,7 @@ import numpy as np
 from . import asymptotics
 from ._validate import FloatArray
 from .described import DescribedWalker, parameters, with_parameter
-from .fixedpoint import GaitNotFound, NewtonResult, StrideMapZ, newton
+from .fixedpoint import GaitNotFound, NewtonResult, SectionMap, newton
 from .models import Model, RimlessWheel, Simplest
 
 #: the slope every planar and simplest-walker route starts from
@@ -78,7 +78,7 @@ class Options:
 
 
 def _solve(model: Model, z: FloatArray, opt: Options) -> NewtonResult:
-    fmap = StrideMapZ(model, opt.strides, opt.rtol, opt.atol)
+    fmap = SectionMap(model, opt.strides, opt.rtol, opt.atol)
     return newton(fmap, z, opt.tol, opt.max_iter)
 
 
