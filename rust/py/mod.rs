@@ -339,7 +339,7 @@ impl Engine {
         })
     }
 
-    /// The rimless wheel's closed forms: (rolling fixed point theta_dot*,
+    /// The rimless wheel's closed forms: (rolling fixed point theta_rate*,
     /// return-map slope there, impact rate ratio).
     fn rimless_closed_form(&self) -> PyResult<(f64, f64, f64)> {
         match &self.family {
