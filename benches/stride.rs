@@ -1,6 +1,9 @@
 //! Stride-map throughput: `cargo bench --features bench --bench stride`.
 //! Each walker's group times the plain stride and the stride with its
-//! Jacobian side by side, and prints their ratio (`ratio`).
+//! Jacobian side by side, and prints their ratio (`ratio`). The
+//! `described/<preset>` groups time each planar preset as `PlanarWalker`
+//! and as the `DescribedWalker` of its description side by side, and print
+//! the described walker's time over the planar one's (`versus`).
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
@@ -8,6 +11,9 @@ use _core::hybrid::HybridModel;
 use _core::hybrid::{StrideOptions, stride, strides};
 use _core::models::planar::{FREE, PlanarParams, PlanarWalker};
 use _core::models::simplest::Simplest;
+
+#[path = "common/planar_presets.rs"]
+mod planar_presets;
 
 const LONG: [f64; 4] = [
     0.200310900544,
@@ -170,5 +176,85 @@ fn mcgeer_3d(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, simplest, compass, mcgeer_kneed, mcgeer_3d);
+/// The fastest of 7 rounds of `count` strides of `model` from `gait`, per stride.
+fn fastest(model: &dyn HybridModel, gait: &[f64], opts: &StrideOptions, count: usize) -> f64 {
+    use std::time::Instant;
+    let mut best = f64::INFINITY;
+    for _ in 0..7 {
+        let t = Instant::now();
+        for _ in 0..count {
+            black_box(stride(model, black_box(gait), opts).unwrap());
+        }
+        best = best.min(t.elapsed().as_secs_f64() / count as f64);
+    }
+    best
+}
+
+/// The described walker's stride time over PlanarWalker's, plain and with
+/// the Jacobian, printed: rounds of each alternating (the machine's load
+/// moves both alike), the fastest round of each.
+fn versus(p: &planar_presets::Preset) {
+    let plain = StrideOptions::default();
+    let jac = StrideOptions {
+        jacobian: true,
+        ..plain
+    };
+    let mut line = format!("described/{}:", p.name);
+    for (what, o) in [("stride", &plain), ("jacobian stride", &jac)] {
+        let first = fastest(&p.planar, &p.planar_gait, o, 5);
+        // about 10 ms a round
+        let count = ((0.01 / first) as usize).clamp(5, 5_000);
+        let (mut a, mut b) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..3 {
+            a = a.min(fastest(&p.planar, &p.planar_gait, o, count));
+            b = b.min(fastest(&p.described, &p.described_gait, o, count));
+        }
+        line += &format!(
+            " {what} planar {:.1} us, described {:.1} us, ratio {:.2};",
+            a * 1e6,
+            b * 1e6,
+            b / a
+        );
+    }
+    println!("{line}");
+}
+
+/// Each planar preset through PlanarWalker and through DescribedWalker,
+/// plain strides and strides with the Jacobian (10 samples, short
+/// measurement: 24 timings), then the ratios (see [`versus`]).
+fn described(c: &mut Criterion) {
+    let plain = StrideOptions::default();
+    let jac = StrideOptions {
+        jacobian: true,
+        ..plain
+    };
+    for p in planar_presets::presets() {
+        let name = format!("described/{}", p.name);
+        let mut g = c.benchmark_group(&name);
+        g.sample_size(10)
+            .warm_up_time(std::time::Duration::from_millis(500))
+            .measurement_time(std::time::Duration::from_secs(2));
+        for (what, o) in [("stride", &plain), ("jacobian stride", &jac)] {
+            g.bench_function(format!("{what} planar"), |b| {
+                b.iter(|| stride(&p.planar, black_box(&p.planar_gait), o).unwrap())
+            });
+            g.bench_function(format!("{what} described"), |b| {
+                b.iter(|| stride(&p.described, black_box(&p.described_gait), o).unwrap())
+            });
+        }
+        g.finish();
+        if selected(&name) {
+            versus(&p);
+        }
+    }
+}
+
+criterion_group!(
+    benches,
+    simplest,
+    compass,
+    mcgeer_kneed,
+    mcgeer_3d,
+    described
+);
 criterion_main!(benches);

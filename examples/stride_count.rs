@@ -4,33 +4,62 @@
 //! (`plain`, `jac`; `rhs` and `rhsjac` time the vector field and its
 //! Jacobian alone; `time` prints the wall times and their ratio). A third
 //! argument `compass` or `kneed` strides the planar walkers of the benchmark
-//! instead (plain, jac, time).
+//! instead (plain, jac, time), or any preset of `benches/common/planar_presets.rs`
+//! (`compass`, `round_feet`, `mcgeer_kneed`, `mcgeer_released`,
+//! `mcgeer_locked`, `garcia_physical`); with `--described` (anywhere) its
+//! `DescribedWalker` instead of its `PlanarWalker`. Instructions per stride:
+//! `valgrind --tool=callgrind --toggle-collect='*strides_counted*' \
+//! target/release/examples/stride_count jac 20 mcgeer_kneed --described`,
+//! the total `Ir` over 20 (`benches/stride_instructions.sh` runs every preset).
 use _core::hybrid::{HybridModel, StrideOptions, stride};
-use _core::models::planar::{PlanarParams, PlanarWalker};
 use _core::models::walker3d::{MCGEER_GAIT, Walker3D, Walker3DParams};
 
+#[path = "../benches/common/planar_presets.rs"]
+mod planar_presets;
+
+/// `count` strides from `start` (its own function, for callgrind's
+/// `--toggle-collect`): the right-hand-side evaluations and a checksum.
+#[inline(never)]
+fn strides_counted(
+    model: &dyn HybridModel,
+    start: &[f64],
+    opts: &StrideOptions,
+    count: usize,
+) -> (usize, f64) {
+    let mut nfev = 0;
+    let mut acc = 0.0;
+    for _ in 0..count {
+        let o = stride(model, std::hint::black_box(start), opts).unwrap();
+        nfev += o.rhs_evaluations;
+        acc += o.state[0];
+    }
+    (nfev, acc)
+}
+
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
+    let all: Vec<String> = std::env::args().collect();
+    let described = all.iter().any(|a| a == "--described");
+    let args: Vec<String> = all.into_iter().filter(|a| a != "--described").collect();
     let jacobian = args.get(1).map(|s| s == "jac").unwrap_or(false);
     let count: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(10);
     let w = Walker3D::new(Walker3DParams::mcgeer()).unwrap();
     let gait = MCGEER_GAIT;
-    let deg = std::f64::consts::PI / 180.0;
     let (model, start): (Box<dyn HybridModel>, Vec<f64>) = match args.get(3).map(|s| s.as_str()) {
-        Some("compass") => (
-            Box::new(PlanarWalker::new(PlanarParams::compass_goswami(3.0 * deg)).unwrap()),
-            vec![
-                0.21867 + 3.0 * deg,
-                -0.32339 + 3.0 * deg,
-                -1.09238,
-                -0.37737,
-            ],
-        ),
-        Some("kneed") => (
-            Box::new(PlanarWalker::new(PlanarParams::mcgeer_kneed(0.04)).unwrap()),
-            vec![0.311762341, -0.411679133, -0.367128844, -0.174536353],
-        ),
-        _ => (Box::new(w.clone()), gait.to_vec()),
+        Some(name) => {
+            let name = if name == "kneed" {
+                "mcgeer_kneed"
+            } else {
+                name
+            };
+            let p = planar_presets::preset_named(name)
+                .unwrap_or_else(|| panic!("no planar preset named {name:?}"));
+            if described {
+                (Box::new(p.described), p.described_gait)
+            } else {
+                (Box::new(p.planar), p.planar_gait)
+            }
+        }
+        None => (Box::new(w.clone()), gait.to_vec()),
     };
     let x10 = [
         gait[0], gait[1], gait[2], gait[3], gait[4], gait[5], gait[6], gait[7], 0.0, 0.0,
@@ -82,12 +111,6 @@ fn main() {
         jacobian,
         ..StrideOptions::default()
     };
-    let mut nfev = 0;
-    let mut acc = 0.0;
-    for _ in 0..count {
-        let o = stride(&*model, std::hint::black_box(&start), &opts).unwrap();
-        nfev += o.rhs_evaluations;
-        acc += o.state[0];
-    }
+    let (nfev, acc) = strides_counted(&*model, &start, &opts, count);
     println!("{count} strides (jacobian: {jacobian}): {nfev} rhs evaluations, {acc}");
 }
