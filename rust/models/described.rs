@@ -42,11 +42,12 @@ use std::sync::Mutex;
 
 use crate::description::{
     Ahead, BodySpec, ContactSpec, Description, GuardKind, GuardOutcome, GuardSpec, HeldJoint,
-    ImpactSpec, JointSpec, ModeSpec, PointMass, PointSpec, Release, SectionSpec, SwapEntry,
+    ImpactSpec, JointSpec, MAX_DESCRIBED_BODIES, ModeSpec, PointMass, PointSpec, Release,
+    SectionSpec, SwapEntry,
 };
 use crate::dual::{self, Dual, Real, solve, solve2, solve3, tangent};
 use crate::error::CoreError;
-use crate::hybrid::{Direction, Guard, HybridModel, Transition};
+use crate::hybrid::{Direction, Guard, HybridModel, MAX_DIM, Transition};
 use crate::models::planar::PlanarParams;
 use crate::multibody::closed_form::{MAX_PLANAR_COORDS, PlanarClosedForm};
 use crate::multibody::dynamics::{Pose, chain_point, spring_energy};
@@ -182,6 +183,59 @@ fn mode_map(parents: &[usize], held: &[Option<f64>]) -> (CoordinateMap, Vec<usiz
         }
     }
     (map, ind)
+}
+
+/// The inverse of a K x K matrix (K <= 3 by its adjugate, else by
+/// elimination); None if it is singular.
+#[inline(always)]
+fn inverse<const K: usize>(a: &[[f64; K]; K]) -> Option<[[f64; K]; K]> {
+    let mut inv = [[0.0; K]; K];
+    match K {
+        1 => {
+            if a[0][0] == 0.0 || !a[0][0].is_finite() {
+                return None;
+            }
+            inv[0][0] = 1.0 / a[0][0];
+        }
+        2 => {
+            let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+            if det == 0.0 || !det.is_finite() {
+                return None;
+            }
+            inv[0][0] = a[1][1] / det;
+            inv[0][1] = -a[0][1] / det;
+            inv[1][0] = -a[1][0] / det;
+            inv[1][1] = a[0][0] / det;
+        }
+        3 => {
+            let c = |i: usize, j: usize| {
+                let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+                let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+                a[i1][j1] * a[i2][j2] - a[i1][j2] * a[i2][j1]
+            };
+            let det = a[0][0] * c(0, 0) + a[0][1] * c(0, 1) + a[0][2] * c(0, 2);
+            if det == 0.0 || !det.is_finite() {
+                return None;
+            }
+            for i in 0..3 {
+                for j in 0..3 {
+                    inv[i][j] = c(j, i) / det;
+                }
+            }
+        }
+        _ => {
+            let mut m = *a;
+            let mut id = [[0.0; K]; K];
+            for (i, row) in id.iter_mut().enumerate() {
+                row[i] = 1.0;
+            }
+            if !solve(m.as_flattened_mut(), id.as_flattened_mut(), K, K) {
+                return None;
+            }
+            inv = id;
+        }
+    }
+    Some(inv)
 }
 
 /// A walker run from its [`Description`].
@@ -500,32 +554,132 @@ impl DescribedWalker {
         x: &[T],
         qdd: &mut [T],
     ) -> bool {
-        let n = self.n;
         let md = &self.modes[mode];
-        let k = md.ind.len();
         let zero = T::cst(0.0);
-        let mut m = [zero; MAX_VARS * MAX_VARS];
-        let mut h = [zero; MAX_VARS];
-        let mut q = [zero; MAX_VARS];
-        let mut qd = [zero; MAX_VARS];
+        // the closed form in fixed sizes (the mass matrix kept for nothing here)
+        macro_rules! closed {
+            ($cf:expr, $K:literal) => {{
+                let mut m = [[zero; $K]; $K];
+                let (mut a, mut sn, mut cs) = ([zero; $K], [zero; $K], [zero; $K]);
+                let ok = self
+                    .closed_accelerations::<T, $K>($cf, md, x, &mut m, &mut a, &mut sn, &mut cs);
+                for (j, &i) in md.ind.iter().enumerate() {
+                    qdd[i] = a[j];
+                }
+                ok
+            }};
+        }
+        let ok = match md.closed.as_ref().filter(|_| closed) {
+            Some(cf) => match md.ind.len() {
+                1 => closed!(cf, 1),
+                2 => closed!(cf, 2),
+                3 => closed!(cf, 3),
+                _ => closed!(cf, 4),
+            },
+            None => self.recursive_accelerations(md, x, qdd),
+        };
+        self.follow_held(md, qdd);
+        ok
+    }
+
+    /// A held body's acceleration (or rate) is its parent's (in body order,
+    /// so a chain of held joints follows).
+    #[inline(always)]
+    fn follow_held<T: Copy>(&self, md: &CompiledMode, a: &mut [T]) {
+        for i in 1..self.n {
+            if md.held[i].is_some() {
+                a[i] = a[self.parents[i]];
+            }
+        }
+    }
+
+    /// The independent coordinates' accelerations `a` in mode `md` from its
+    /// closed form `cf` (K coordinates), the mass matrix `m` and the sines
+    /// `sn` and cosines `cs` of the coordinates; false if it is singular.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn closed_accelerations<T: Real + Send + Sync + 'static, const K: usize>(
+        &self,
+        cf: &PlanarClosedForm,
+        md: &CompiledMode,
+        x: &[T],
+        m: &mut [[T; K]; K],
+        a: &mut [T; K],
+        sn: &mut [T; K],
+        cs: &mut [T; K],
+    ) -> bool {
+        let n = self.n;
+        let zero = T::cst(0.0);
+        let mut q = [zero; K];
+        let mut qd = [zero; K];
         for (j, &i) in md.ind.iter().enumerate() {
             q[j] = x[i];
             qd[j] = x[n + i];
         }
-        match md.closed.as_ref().filter(|_| closed) {
-            Some(cf) => match k {
-                1 => cf.equations_of_motion::<T, 1>(&q[..1], &qd[..1], self.g_vec, &mut m, &mut h),
-                2 => cf.equations_of_motion::<T, 2>(&q[..2], &qd[..2], self.g_vec, &mut m, &mut h),
-                3 => cf.equations_of_motion::<T, 3>(&q[..3], &qd[..3], self.g_vec, &mut m, &mut h),
-                _ => cf.equations_of_motion::<T, 4>(&q[..4], &qd[..4], self.g_vec, &mut m, &mut h),
-            },
-            None => {
-                let pose = self.pose_only(x);
-                let g = (T::cst(self.g_vec.0), T::cst(self.g_vec.1));
-                equations_of_motion(&pose, &md.map, &qd[..k], g, &mut m[..k * k], &mut h[..k]);
+        for j in 0..K {
+            (sn[j], cs[j]) = q[j].sin_cos();
+        }
+        let mut h = [zero; K];
+        cf.equations_of_motion_trig::<T, K>(
+            sn,
+            cs,
+            &q,
+            &qd,
+            self.g_vec,
+            m.as_flattened_mut(),
+            &mut h,
+        );
+        for (aj, hj) in a.iter_mut().zip(&h) {
+            *aj = -*hj;
+        }
+        match K {
+            2 => {
+                let mut b2 = [a[0], a[1]];
+                let ok = solve2(&[m[0][0], m[0][1], m[1][0], m[1][1]], &mut b2);
+                a[..2].copy_from_slice(&b2);
+                ok
+            }
+            3 => solve3(m.as_flattened(), a),
+            _ => {
+                let mut mc = *m;
+                solve(mc.as_flattened_mut(), a, K, 1)
             }
         }
-        let mut b = [zero; MAX_VARS];
+    }
+
+    /// The independent coordinates' accelerations by the recursive passes
+    /// (written to their entries of `qdd`); false if the mass matrix is singular.
+    fn recursive_accelerations<T: Real + Send + Sync + 'static>(
+        &self,
+        md: &CompiledMode,
+        x: &[T],
+        qdd: &mut [T],
+    ) -> bool {
+        let pose = self.pose_only(x);
+        self.recursive_accelerations_at(&pose, md, x, qdd)
+    }
+
+    /// [`Self::recursive_accelerations`] at the pose of `x`.
+    fn recursive_accelerations_at<T: Real + Send + Sync + 'static>(
+        &self,
+        pose: &Pose<'_, Plane, T>,
+        md: &CompiledMode,
+        x: &[T],
+        qdd: &mut [T],
+    ) -> bool {
+        const B: usize = MAX_DESCRIBED_BODIES;
+        let n = self.n;
+        let k = md.ind.len();
+        let zero = T::cst(0.0);
+        let mut m = [zero; B * B];
+        let mut h = [zero; B];
+        let mut qd = [zero; B];
+        for (j, &i) in md.ind.iter().enumerate() {
+            qd[j] = x[n + i];
+        }
+        let g = (T::cst(self.g_vec.0), T::cst(self.g_vec.1));
+        equations_of_motion(pose, &md.map, &qd[..k], g, &mut m[..k * k], &mut h[..k]);
+        let mut b = [zero; B];
         for (bi, hi) in b.iter_mut().zip(&h[..k]) {
             *bi = -*hi;
         }
@@ -542,14 +696,96 @@ impl DescribedWalker {
         for (j, &i) in md.ind.iter().enumerate() {
             qdd[i] = b[j];
         }
-        for i in 1..n {
-            if md.held[i].is_some() {
-                qdd[i] = qdd[self.parents[i]];
-            }
-        }
         ok
     }
 
+    /// The vector field and its derivative along the `M` columns of `psi`
+    /// in a mode with a closed form of K coordinates: the accelerations as
+    /// [`Self::rhs`] computes them, their Jacobian from the closed form's
+    /// residual partials and the inverse mass matrix, then `dpsi = A psi`
+    /// with A's structure (rates copied, an acceleration depending on the
+    /// independent entries only, a held body's row its parent's).
+    #[inline(always)]
+    fn tangent_closed<const K: usize, const M: usize>(
+        &self,
+        cf: &PlanarClosedForm,
+        md: &CompiledMode,
+        x: &[f64],
+        psi: &[f64],
+        dx: &mut [f64],
+        dpsi: &mut [f64],
+    ) {
+        let n = self.n;
+        // the accelerations on dual numbers without derivative parts: the
+        // same values as the dual-number pass through the whole vector
+        // field gives (a quotient by the reciprocal, not f64 division)
+        type V = Dual<0>;
+        let mut xv = [V::constant(0.0); MAX_DIM];
+        for (v, &xi) in xv.iter_mut().zip(x) {
+            v.v = xi;
+        }
+        let z = V::constant(0.0);
+        let mut mv = [[z; K]; K];
+        let (mut av, mut sv, mut cv) = ([z; K], [z; K], [z; K]);
+        let ok = self.closed_accelerations::<V, K>(
+            cf,
+            md,
+            &xv[..2 * n],
+            &mut mv,
+            &mut av,
+            &mut sv,
+            &mut cv,
+        );
+        let mm: [[f64; K]; K] = mv.map(|row| row.map(|v| v.v));
+        let (a, sn, cs) = (av.map(|v| v.v), sv.map(|v| v.v), cv.map(|v| v.v));
+        let (psi_rows, _) = psi[..2 * n * M].as_chunks::<M>();
+        let (out_rows, _) = dpsi[..2 * n * M].as_chunks_mut::<M>();
+        dx[..n].copy_from_slice(&x[n..2 * n]);
+        out_rows[..n].copy_from_slice(&psi_rows[n..2 * n]);
+        let inv = if ok { inverse::<K>(&mm) } else { None };
+        let Some(inv) = inv else {
+            dx[n..2 * n].fill(f64::NAN);
+            for r in &mut out_rows[n..2 * n] {
+                *r = [if ok { f64::NAN } else { 0.0 }; M];
+            }
+            return;
+        };
+        for (j, &i) in md.ind.iter().enumerate() {
+            dx[n + i] = a[j];
+        }
+        self.follow_held(md, &mut dx[n..2 * n]);
+        // d a / d (q, qd) = -M^-1 [d res / d q, d res / d qd]
+        let mut qd = [0.0; K];
+        for (j, &i) in md.ind.iter().enumerate() {
+            qd[j] = x[n + i];
+        }
+        let mut pq = [[0.0; K]; K];
+        let mut pqd = [[0.0; K]; K];
+        cf.residual_partials::<K>(&sn, &cs, &qd, &a, self.g_vec, &mut pq, &mut pqd);
+        // the independent bodies' rows: sum over the coordinates c of
+        // (d a_j / d q_c) psi[q_c] + (d a_j / d qd_c) psi[qd_c]
+        for (j, &i) in md.ind.iter().enumerate() {
+            let mut acc = [0.0; M];
+            for (c, &ic) in md.ind.iter().enumerate() {
+                let mut fq = 0.0;
+                let mut fqd = 0.0;
+                for l in 0..K {
+                    fq -= inv[j][l] * pq[c][l];
+                    fqd -= inv[j][l] * pqd[c][l];
+                }
+                let (p1, p2) = (&psi_rows[ic], &psi_rows[n + ic]);
+                for e in 0..M {
+                    acc[e] += fq * p1[e] + fqd * p2[e];
+                }
+            }
+            out_rows[n + i] = acc;
+        }
+        for i in 1..n {
+            if md.held[i].is_some() {
+                out_rows[n + i] = out_rows[n + self.parents[i]];
+            }
+        }
+    }
     /// Accelerations at state `x` in the initial mode by the recursive
     /// passes and from the closed form (None if the description compiles to
     /// none), for the agreement test.
@@ -581,9 +817,9 @@ impl DescribedWalker {
 
     fn rhs_generic<T: Real + Send + Sync + 'static>(&self, mode: usize, x: &[T], dx: &mut [T]) {
         let n = self.n;
-        let mut qdd = [T::cst(0.0); MAX_VARS];
+        let mut qdd = [T::cst(0.0); MAX_DESCRIBED_BODIES];
         if !self.accelerations(mode, x, &mut qdd[..n]) {
-            qdd = [T::cst(f64::NAN); MAX_VARS];
+            qdd = [T::cst(f64::NAN); MAX_DESCRIBED_BODIES];
         }
         dx[..n].copy_from_slice(&x[n..2 * n]);
         dx[n..2 * n].copy_from_slice(&qdd[..n]);
@@ -940,6 +1176,27 @@ impl HybridModel for DescribedWalker {
         dx: &mut [f64],
         dpsi: &mut [f64],
     ) {
+        let md = &self.modes[mode];
+        if let Some(cf) = &md.closed {
+            // the closed form's tangent, for the driver's sizes (M = the state's)
+            macro_rules! closed {
+                ($M:literal) => {
+                    match md.ind.len() {
+                        1 => return self.tangent_closed::<1, $M>(cf, md, x, psi, dx, dpsi),
+                        2 => return self.tangent_closed::<2, $M>(cf, md, x, psi, dx, dpsi),
+                        3 => return self.tangent_closed::<3, $M>(cf, md, x, psi, dx, dpsi),
+                        _ => return self.tangent_closed::<4, $M>(cf, md, x, psi, dx, dpsi),
+                    }
+                };
+            }
+            match m {
+                4 => closed!(4),
+                6 => closed!(6),
+                8 => closed!(8),
+                10 => closed!(10),
+                _ => {}
+            }
+        }
         // one pass on duals seeded with the sensitivities' rows
         if m == self.dim() {
             with_size!(m, M => tangent::<M>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(mode, xd, o)))

@@ -220,7 +220,6 @@ impl PlanarClosedForm {
         m: &mut [T],
         h: &mut [T],
     ) {
-        debug_assert_eq!(N, self.n);
         let zero = T::cst(0.0);
         let mut sn = [zero; N];
         let mut cs = [zero; N];
@@ -229,6 +228,25 @@ impl PlanarClosedForm {
             sn[a] = s;
             cs[a] = c;
         }
+        self.equations_of_motion_trig::<T, N>(&sn, &cs, q, qd, g, m, h);
+    }
+
+    /// [`Self::equations_of_motion`] with the sines `sn` and cosines `cs`
+    /// of the coordinates already known.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub fn equations_of_motion_trig<T: Real, const N: usize>(
+        &self,
+        sn: &[T; N],
+        cs: &[T; N],
+        q: &[T],
+        qd: &[T],
+        g: (f64, f64),
+        m: &mut [T],
+        h: &mut [T],
+    ) {
+        debug_assert_eq!(N, self.n);
+        let zero = T::cst(0.0);
         // R(q_a) F_a and J R(q_a) F_a
         let mut rf = [(zero, zero); N];
         for a in 0..N {
@@ -285,6 +303,79 @@ impl PlanarClosedForm {
             let tau = s * sp.stiffness + sd * sp.damping;
             for &(c, f) in &sp.terms[..sp.nterms] {
                 h[c] = h[c] + tau * f;
+            }
+        }
+    }
+}
+
+impl PlanarClosedForm {
+    /// The partial derivatives of the residual `M(q) qdd + h(q, qd)` (see
+    /// [`Self::equations_of_motion`]) at fixed `qdd`: `dq[c][a]` =
+    /// d residual_a / d q_c and `dqd[c][a]` = d residual_a / d qd_c. At the
+    /// accelerations (residual 0) the vector field's Jacobian is
+    /// `d qdd / d q_c = -M^-1 dq[c]`, `d qdd / d qd_c = -M^-1 dqd[c]`: the
+    /// derivatives dual numbers would carry, at a fraction of their cost.
+    #[inline(always)]
+    /// `sn` and `cs` are the sines and cosines of the coordinates.
+    #[allow(clippy::too_many_arguments)]
+    pub fn residual_partials<const N: usize>(
+        &self,
+        sn: &[f64; N],
+        cs: &[f64; N],
+        qd: &[f64],
+        qdd: &[f64],
+        g: (f64, f64),
+        dq: &mut [[f64; N]; N],
+        dqd: &mut [[f64; N]; N],
+    ) {
+        debug_assert_eq!(N, self.n);
+        let mut rf = [(0.0, 0.0); N];
+        for a in 0..N {
+            let (fx, fz) = self.f[a];
+            rf[a] = (cs[a] * fx - sn[a] * fz, sn[a] * fx + cs[a] * fz);
+        }
+        *dq = [[0.0; N]; N];
+        *dqd = [[0.0; N]; N];
+        for a in 0..N {
+            // gravity: d (rf_a.1 g.0 - rf_a.0 g.1) / d q_a, d rf / d q = J rf
+            dq[a][a] += rf[a].0 * g.0 + rf[a].1 * g.1;
+            for b in 0..N {
+                if b == a {
+                    continue;
+                }
+                let cd = cs[b] * cs[a] + sn[b] * sn[a];
+                let sd = sn[b] * cs[a] - cs[b] * sn[a];
+                let (c, s) = (self.c[a][b], self.s[a][b]);
+                // M_ab qdd_b, M_ab = cd C - sd S, d/dq_b = -(sd C + cd S) = -d/dq_a
+                let p = -(sd * c + cd * s) * qdd[b];
+                dq[b][a] += p;
+                dq[a][a] -= p;
+                // -qd_b^2 (cd S + sd C)
+                let w = (cd * c - sd * s) * qd[b] * qd[b];
+                dq[b][a] -= w;
+                dq[a][a] += w;
+                dqd[b][a] -= 2.0 * qd[b] * (cd * s + sd * c);
+            }
+        }
+        let beta = self.beta;
+        if beta != 0.0 {
+            let r = self.root;
+            for b in 0..N {
+                // v_b = -beta rf_b.1 in M[r][b] and M[b][r]
+                let dv = -beta * rf[b].0;
+                dq[b][r] += dv * qdd[b];
+                dq[b][b] += dv * qdd[r];
+                // h_r -= qd_b^2 beta rf_b.0
+                dq[b][r] += qd[b] * qd[b] * beta * rf[b].1;
+                dqd[b][r] -= 2.0 * qd[b] * beta * rf[b].0;
+            }
+        }
+        for sp in &self.sprung[..self.nsprung] {
+            for &(c, f) in &sp.terms[..sp.nterms] {
+                for &(e, fe) in &sp.terms[..sp.nterms] {
+                    dq[e][c] += sp.stiffness * fe * f;
+                    dqd[e][c] += sp.damping * fe * f;
+                }
             }
         }
     }
