@@ -66,13 +66,7 @@ fn described_strides_match_the_reference() {
         for (a, b) in r.iter().zip(v) {
             let d = (a - b).abs() / a.abs().max(1.0);
             worst = worst.max(d);
-            if d > 1e-14 {
-                println!("{tag}: {a:e} vs {b:e} (difference {d:e})");
-            }
-            assert!(
-                d <= 1e-13 || std::env::var_os("SHOW").is_some(),
-                "{tag}: {a:e} vs {b:e} (difference {d:e})"
-            );
+            assert!(d <= 1e-13, "{tag}: {a:e} vs {b:e} (difference {d:e})");
         }
     }
     println!("worst scaled difference from the reference: {worst:.3e}");
