@@ -151,6 +151,11 @@ struct CompiledMode {
     held: Vec<Option<f64>>,
     /// The independent coordinates (bodies not held), in body order.
     ind: Vec<usize>,
+    /// The same in a fixed array (the vector field's gathers).
+    ind_at: [usize; MAX_DESCRIBED_BODIES],
+    /// Per body: the independent coordinate whose acceleration it has (its
+    /// own, or a held body's nearest free ancestor's).
+    acc_of: [usize; MAX_DESCRIBED_BODIES],
     /// Joint variables from the independent coordinates.
     map: CoordinateMap,
     /// The mode's equations of motion in closed form (None: the recursive passes).
@@ -428,11 +433,23 @@ impl DescribedWalker {
                         reset,
                     });
                 }
+                let mut ind_at = [0; MAX_DESCRIBED_BODIES];
+                ind_at[..ind.len()].copy_from_slice(&ind);
+                let mut acc_of = [0; MAX_DESCRIBED_BODIES];
+                for i in 0..n {
+                    let mut a = i;
+                    while held[a].is_some() {
+                        a = r.parents[a];
+                    }
+                    acc_of[i] = ind.iter().position(|&j| j == a).expect("a free body");
+                }
                 CompiledMode {
                     guards: intern_guards(guards),
                     specs,
                     held,
                     ind,
+                    ind_at,
+                    acc_of,
                     map: mmap,
                     closed,
                 }
@@ -612,11 +629,10 @@ impl DescribedWalker {
         let zero = T::cst(0.0);
         let mut q = [zero; K];
         let mut qd = [zero; K];
-        for (j, &i) in md.ind.iter().enumerate() {
+        for j in 0..K {
+            let i = md.ind_at[j];
             q[j] = x[i];
             qd[j] = x[n + i];
-        }
-        for j in 0..K {
             (sn[j], cs[j]) = q[j].sin_cos();
         }
         let mut h = [zero; K];
@@ -750,23 +766,23 @@ impl DescribedWalker {
             }
             return;
         };
-        for (j, &i) in md.ind.iter().enumerate() {
-            dx[n + i] = a[j];
+        for i in 0..n {
+            dx[n + i] = a[md.acc_of[i]];
         }
-        self.follow_held(md, &mut dx[n..2 * n]);
         // d a / d (q, qd) = -M^-1 [d res / d q, d res / d qd]
         let mut qd = [0.0; K];
-        for (j, &i) in md.ind.iter().enumerate() {
-            qd[j] = x[n + i];
+        for j in 0..K {
+            qd[j] = x[n + md.ind_at[j]];
         }
         let mut pq = [[0.0; K]; K];
         let mut pqd = [[0.0; K]; K];
         cf.residual_partials::<K>(&sn, &cs, &qd, &a, self.g_vec, &mut pq, &mut pqd);
         // the independent bodies' rows: sum over the coordinates c of
         // (d a_j / d q_c) psi[q_c] + (d a_j / d qd_c) psi[qd_c]
-        for (j, &i) in md.ind.iter().enumerate() {
-            let mut acc = [0.0; M];
-            for (c, &ic) in md.ind.iter().enumerate() {
+        let mut rows = [[0.0; M]; K];
+        for (j, acc) in rows.iter_mut().enumerate() {
+            for c in 0..K {
+                let ic = md.ind_at[c];
                 let mut fq = 0.0;
                 let mut fqd = 0.0;
                 for l in 0..K {
@@ -778,12 +794,9 @@ impl DescribedWalker {
                     acc[e] += fq * p1[e] + fqd * p2[e];
                 }
             }
-            out_rows[n + i] = acc;
         }
-        for i in 1..n {
-            if md.held[i].is_some() {
-                out_rows[n + i] = out_rows[n + self.parents[i]];
-            }
+        for i in 0..n {
+            out_rows[n + i] = rows[md.acc_of[i]];
         }
     }
     /// Accelerations at state `x` in the initial mode by the recursive
@@ -825,6 +838,28 @@ impl DescribedWalker {
         dx[n..2 * n].copy_from_slice(&qdd[..n]);
     }
 
+    /// [`HybridModel::rhs`] in a mode with a closed form of K coordinates
+    /// (the values of [`Self::rhs_generic`], without its scratch).
+    #[inline(always)]
+    fn rhs_closed<const K: usize>(
+        &self,
+        cf: &PlanarClosedForm,
+        md: &CompiledMode,
+        x: &[f64],
+        dx: &mut [f64],
+    ) {
+        let n = self.n;
+        let mut m = [[0.0; K]; K];
+        let (mut a, mut sn, mut cs) = ([0.0; K], [0.0; K], [0.0; K]);
+        if !self.closed_accelerations::<f64, K>(cf, md, x, &mut m, &mut a, &mut sn, &mut cs) {
+            a = [f64::NAN; K];
+        }
+        dx[..n].copy_from_slice(&x[n..2 * n]);
+        for i in 0..n {
+            dx[n + i] = a[md.acc_of[i]];
+        }
+    }
+
     /// The constraint torque (on the child) holding the joint of body `j` in
     /// `mode`: the joint's load from the backward Newton-Euler pass at the
     /// mode's accelerations, its spring and damper taken out.
@@ -836,9 +871,11 @@ impl DescribedWalker {
         x: &[T],
     ) -> T {
         let n = self.n;
-        let mut qdd = [T::cst(0.0); MAX_VARS];
-        self.accelerations_by(mode, false, x, &mut qdd[..n]);
+        let md = &self.modes[mode];
+        let mut qdd = [T::cst(0.0); MAX_DESCRIBED_BODIES];
         let (pose, sd) = self.pose(x);
+        self.recursive_accelerations_at(&pose, md, x, &mut qdd[..n]);
+        self.follow_held(md, &mut qdd[..n]);
         let sdd = self.map.apply(&qdd[..n], false);
         let g = (T::cst(self.g_vec.0), T::cst(self.g_vec.1));
         let loads = pose.inverse_dynamics(Some(&sd[..n]), &sdd[..n], Some(g));
@@ -1162,7 +1199,14 @@ impl HybridModel for DescribedWalker {
         mode
     }
     fn rhs(&self, mode: usize, x: &[f64], dx: &mut [f64]) {
-        self.rhs_generic(mode, x, dx);
+        let md = &self.modes[mode];
+        match (&md.closed, md.ind.len()) {
+            (Some(cf), 1) => self.rhs_closed::<1>(cf, md, x, dx),
+            (Some(cf), 2) => self.rhs_closed::<2>(cf, md, x, dx),
+            (Some(cf), 3) => self.rhs_closed::<3>(cf, md, x, dx),
+            (Some(cf), 4) => self.rhs_closed::<4>(cf, md, x, dx),
+            _ => self.rhs_generic(mode, x, dx),
+        }
     }
     fn rhs_jacobian(&self, mode: usize, x: &[f64], jac: &mut [f64]) {
         with_size!(2 * self.n, N => dual::jacobian::<N>(x, jac, |xd, o| self.rhs_generic(mode, xd, o)))
