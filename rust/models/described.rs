@@ -841,22 +841,28 @@ impl DescribedWalker {
     /// [`HybridModel::rhs`] in a mode with a closed form of K coordinates
     /// (the values of [`Self::rhs_generic`], without its scratch).
     #[inline(always)]
-    fn rhs_closed<const K: usize>(
+    fn rhs_closed<const K: usize, const N: usize>(
         &self,
         cf: &PlanarClosedForm,
         md: &CompiledMode,
         x: &[f64],
         dx: &mut [f64],
     ) {
-        let n = self.n;
+        let n = N;
+        let (x, dx) = (&x[..2 * N], &mut dx[..2 * N]);
         let mut m = [[0.0; K]; K];
         let (mut a, mut sn, mut cs) = ([0.0; K], [0.0; K], [0.0; K]);
         if !self.closed_accelerations::<f64, K>(cf, md, x, &mut m, &mut a, &mut sn, &mut cs) {
             a = [f64::NAN; K];
         }
         dx[..n].copy_from_slice(&x[n..2 * n]);
-        for i in 0..n {
-            dx[n + i] = a[md.acc_of[i]];
+        if K == N {
+            // nothing held: the accelerations are the coordinates'
+            dx[n..].copy_from_slice(&a[..N.min(K)]);
+        } else {
+            for i in 0..n {
+                dx[n + i] = a[md.acc_of[i]];
+            }
         }
     }
 
@@ -1200,13 +1206,33 @@ impl HybridModel for DescribedWalker {
     }
     fn rhs(&self, mode: usize, x: &[f64], dx: &mut [f64]) {
         let md = &self.modes[mode];
-        match (&md.closed, md.ind.len()) {
-            (Some(cf), 1) => self.rhs_closed::<1>(cf, md, x, dx),
-            (Some(cf), 2) => self.rhs_closed::<2>(cf, md, x, dx),
-            (Some(cf), 3) => self.rhs_closed::<3>(cf, md, x, dx),
-            (Some(cf), 4) => self.rhs_closed::<4>(cf, md, x, dx),
-            _ => self.rhs_generic(mode, x, dx),
+        let Some(cf) = &md.closed else {
+            return self.rhs_generic(mode, x, dx);
+        };
+        // K independent coordinates of N bodies, both known at compile time
+        macro_rules! sized {
+            ($(($K:literal, $N:literal)),*) => {
+                match (md.ind.len(), self.n) {
+                    $(($K, $N) => self.rhs_closed::<$K, $N>(cf, md, x, dx),)*
+                    _ => self.rhs_generic(mode, x, dx),
+                }
+            };
         }
+        sized!(
+            (1, 2),
+            (2, 2),
+            (1, 3),
+            (2, 3),
+            (3, 3),
+            (1, 4),
+            (2, 4),
+            (3, 4),
+            (4, 4),
+            (1, 5),
+            (2, 5),
+            (3, 5),
+            (4, 5)
+        )
     }
     fn rhs_jacobian(&self, mode: usize, x: &[f64], jac: &mut [f64]) {
         with_size!(2 * self.n, N => dual::jacobian::<N>(x, jac, |xd, o| self.rhs_generic(mode, xd, o)))
