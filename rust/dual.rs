@@ -305,7 +305,7 @@ pub fn solve2<T: Real>(a: &[T; 4], b: &mut [T; 2]) -> bool {
 }
 
 /// Solve the 3 x 3 system A x = b (row-major A) with the adjugate; false if singular.
-#[inline]
+#[inline(always)]
 pub fn solve3<T: Real>(a: &[T], b: &mut [T]) -> bool {
     let c00 = a[4] * a[8] - a[5] * a[7];
     let c01 = a[5] * a[6] - a[3] * a[8];

@@ -50,7 +50,7 @@ use crate::error::CoreError;
 use crate::hybrid::{Direction, Guard, HybridModel, MAX_DIM, Transition};
 use crate::models::planar::PlanarParams;
 use crate::multibody::closed_form::{MAX_PLANAR_COORDS, PlanarClosedForm};
-use crate::multibody::dynamics::{Pose, chain_point, spring_energy};
+use crate::multibody::dynamics::{Pose, spring_energy};
 use crate::multibody::impact::{contact_rows, extended_mass, free_tree, solve_impact};
 use crate::multibody::tree::{BaseKind, Body, CoordinateMap, Joint, MAX_VARS, Tree};
 use crate::multibody::{C3, Plane, equations_of_motion};
@@ -256,6 +256,8 @@ pub struct DescribedWalker {
     map: CoordinateMap,
     /// Parent of each body (the root: itself).
     parents: Vec<usize>,
+    /// Each body's joint point in its parent's frame, (x, z) (the root: 0).
+    joint_at: [(f64, f64); MAX_DESCRIBED_BODIES],
     /// Radius of the stance contact (the rolling base).
     radius: f64,
     g_vec: (f64, f64),
@@ -489,7 +491,13 @@ impl DescribedWalker {
             })
             .collect();
         let (gs, gc) = d.slope.sin_cos();
+        let mut joint_at = [(0.0, 0.0); MAX_DESCRIBED_BODIES];
+        for (i, b) in tree.bodies.iter().enumerate().skip(1) {
+            let o = b.joint.as_ref().expect("a joint").origin;
+            joint_at[i] = (o[0], o[2]);
+        }
         Ok(DescribedWalker {
+            joint_at,
             n,
             free: free_tree::<Plane, f64>(&tree),
             tree,
@@ -544,11 +552,32 @@ impl DescribedWalker {
         (self.pose_only(x), self.map.apply(&x[n..2 * n], false))
     }
 
-    /// World position of a fixed point at state `x` (walking its chain only).
+    /// World position of a fixed point at state `x`, walking its chain only:
+    /// the stance contact's centre plus, body by body from the root, the
+    /// vector to the next joint (then to the point) turned by the body's
+    /// angle, which is its coordinate (one sine and cosine per body).
+    #[inline]
     fn point_at<T: Real + Send + Sync + 'static>(&self, x: &[T], p: &Fixed) -> (T, T) {
-        let s = self.map.apply(&x[..self.n], true);
+        let mut path = [0usize; MAX_DESCRIBED_BODIES];
+        let mut len = 0;
+        let mut i = p.0;
+        while i != 0 {
+            path[len] = i;
+            len += 1;
+            i = self.parents[i];
+        }
         let r = self.radius;
-        chain_point::<Plane, T>(&self.tree, &s, (s[0] * (-r), T::cst(r)), p.0, &p.1)
+        let mut at = (x[0] * (-r), T::cst(r));
+        let turned = |b: usize, v: (f64, f64), at: (T, T)| {
+            let (s, c) = x[b].sin_cos();
+            (at.0 + (c * v.0 - s * v.1), at.1 + (s * v.0 + c * v.1))
+        };
+        let mut b = 0;
+        for &next in path[..len].iter().rev() {
+            at = turned(b, self.joint_at[next], at);
+            b = next;
+        }
+        turned(b, (p.1[0], p.1[2]), at)
     }
 
     /// Accelerations (of every angle) in `mode` at state `x`; false if the
