@@ -71,3 +71,44 @@ fn described_strides_match_the_reference() {
     }
     println!("worst scaled difference from the reference: {worst:.3e}");
 }
+
+/// The variational right-hand side from the closed form's partials
+/// (`rhs_tangent`) against the dual-number Jacobian times the seed, in every
+/// mode of every preset, at states off the section.
+#[test]
+fn the_closed_form_tangent_equals_the_dual_jacobian() {
+    use _core::hybrid::{HybridModel, tangent_from_jacobian};
+    for p in planar_presets::presets() {
+        let d = &p.described;
+        let n = d.dim();
+        let mut worst = 0.0f64;
+        for mode in 0..d.modes() {
+            for (k, x) in [
+                p.described_gait.clone(),
+                (0..n).map(|i| 0.3 * (i as f64 * 1.7).sin()).collect(),
+                (0..n)
+                    .map(|i| -0.4 * (i as f64 * 0.9 + 0.3).cos())
+                    .collect(),
+            ]
+            .iter()
+            .enumerate()
+            {
+                for m in [n, 4] {
+                    let psi: Vec<f64> = (0..n * m)
+                        .map(|i| 0.1 * (i as f64 * (1.3 + k as f64)).sin() - 0.05)
+                        .collect();
+                    let (mut dx1, mut dp1) = (vec![0.0; n], vec![0.0; n * m]);
+                    let (mut dx2, mut dp2) = (vec![0.0; n], vec![0.0; n * m]);
+                    d.rhs_tangent(mode, x, &psi, m, &mut dx1, &mut dp1);
+                    tangent_from_jacobian(d, mode, x, &psi, m, &mut dx2, &mut dp2);
+                    for (a, b) in dx1.iter().zip(&dx2).chain(dp1.iter().zip(&dp2)) {
+                        let e = (a - b).abs() / a.abs().max(1.0);
+                        worst = worst.max(e);
+                        assert!(e < 1e-12, "{}, mode {mode}: {a} vs {b}", p.name);
+                    }
+                }
+            }
+        }
+        println!("{}: worst {worst:.2e}", p.name);
+    }
+}
