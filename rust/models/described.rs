@@ -160,6 +160,20 @@ struct CompiledMode {
     map: CoordinateMap,
     /// The mode's equations of motion in closed form (None: the recursive passes).
     closed: Option<PlanarClosedForm>,
+    /// The (coordinates, bodies) pair of [`HybridModel::rhs`]'s compiled
+    /// closed forms: (1, 2), (2, 2), (1, 3), ..., (4, 5) numbered from 0.
+    size_index: usize,
+}
+
+/// The index of (k coordinates, n bodies) among the closed forms compiled
+/// per size (k <= 4, k <= n, 2 <= n <= 5), else past them.
+fn size_index(k: usize, n: usize) -> usize {
+    const FIRST: [usize; 6] = [usize::MAX, usize::MAX, 0, 2, 5, 9];
+    if (2..=5).contains(&n) && (1..=4).contains(&k) && k <= n {
+        FIRST[n] + k - 1
+    } else {
+        usize::MAX
+    }
 }
 
 /// The coordinate map of a mode holding `held`: s_0 = q_0; a held joint at
@@ -435,6 +449,7 @@ impl DescribedWalker {
                         reset,
                     });
                 }
+                let k = ind.len();
                 let mut ind_at = [0; MAX_DESCRIBED_BODIES];
                 ind_at[..ind.len()].copy_from_slice(&ind);
                 let mut acc_of = [0; MAX_DESCRIBED_BODIES];
@@ -453,6 +468,7 @@ impl DescribedWalker {
                     ind_at,
                     acc_of,
                     map: mmap,
+                    size_index: size_index(k, n),
                     closed,
                 }
             })
@@ -1239,28 +1255,29 @@ impl HybridModel for DescribedWalker {
             return self.rhs_generic(mode, x, dx);
         };
         // K independent coordinates of N bodies, both known at compile time
+        // (one dense index, one jump)
         macro_rules! sized {
-            ($(($K:literal, $N:literal)),*) => {
-                match (md.ind.len(), self.n) {
-                    $(($K, $N) => self.rhs_closed::<$K, $N>(cf, md, x, dx),)*
+            ($(($I:literal, $K:literal, $N:literal)),*) => {
+                match md.size_index {
+                    $($I => self.rhs_closed::<$K, $N>(cf, md, x, dx),)*
                     _ => self.rhs_generic(mode, x, dx),
                 }
             };
         }
         sized!(
-            (1, 2),
-            (2, 2),
-            (1, 3),
-            (2, 3),
-            (3, 3),
-            (1, 4),
-            (2, 4),
-            (3, 4),
-            (4, 4),
-            (1, 5),
-            (2, 5),
-            (3, 5),
-            (4, 5)
+            (0, 1, 2),
+            (1, 2, 2),
+            (2, 1, 3),
+            (3, 2, 3),
+            (4, 3, 3),
+            (5, 1, 4),
+            (6, 2, 4),
+            (7, 3, 4),
+            (8, 4, 4),
+            (9, 1, 5),
+            (10, 2, 5),
+            (11, 3, 5),
+            (12, 4, 5)
         )
     }
     fn rhs_jacobian(&self, mode: usize, x: &[f64], jac: &mut [f64]) {
