@@ -206,6 +206,8 @@ fn mode_map(parents: &[usize], held: &[Option<f64>]) -> (CoordinateMap, Vec<usiz
 
 /// The inverse of a K x K matrix (K <= 3 by its adjugate, else by
 /// elimination); None if it is singular.
+// the adjugate's index loops read like its formula
+#[allow(clippy::needless_range_loop)]
 #[inline(always)]
 fn inverse<const K: usize>(a: &[[f64; K]; K]) -> Option<[[f64; K]; K]> {
     let mut inv = [[0.0; K]; K];
@@ -453,12 +455,12 @@ impl DescribedWalker {
                 let mut ind_at = [0; MAX_DESCRIBED_BODIES];
                 ind_at[..ind.len()].copy_from_slice(&ind);
                 let mut acc_of = [0; MAX_DESCRIBED_BODIES];
-                for i in 0..n {
+                for (i, acc) in acc_of.iter_mut().enumerate().take(n) {
                     let mut a = i;
                     while held[a].is_some() {
                         a = r.parents[a];
                     }
-                    acc_of[i] = ind.iter().position(|&j| j == a).expect("a free body");
+                    *acc = ind.iter().position(|&j| j == a).expect("a free body");
                 }
                 CompiledMode {
                     guards: intern_guards(guards),
