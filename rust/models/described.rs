@@ -28,7 +28,20 @@
 //! - lift: Newton on the section contact's height for the removed angle,
 //!   the joints held on the section following; project: those left out;
 //! - every Jacobian from one pass on dual numbers (the lift's by the
-//!   implicit function theorem at the root).
+//!   implicit function theorem at the root), but the variational equations'
+//!   right-hand side in a mode with a closed form: the closed form's
+//!   residual partials times the inverse mass matrix, applied to the
+//!   sensitivities through the vector field's structure (see
+//!   `tangent_closed`; `tests/rust_described_reference.rs` checks it
+//!   against the dual numbers).
+//!
+//! Speed: everything that depends only on the description is compiled at
+//! construction (index tables of the independent coordinates and of each
+//! body's acceleration, the joints' points, the closed forms), the vector
+//! field runs monomorphised over its numbers of coordinates and bodies
+//! with no scratch beyond fixed arrays, and a fixed point is found from the
+//! bodies' own angles. `benches/stride.rs` (`described/<preset>`) and
+//! `benches/stride_instructions.sh` compare it with [`PlanarWalker`].
 //!
 //! [`straight_legged`] writes the straight-legged [`PlanarWalker`] (compass
 //! gait, round feet, foot offset, hip mass, hip spring and damper) as a
