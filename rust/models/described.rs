@@ -28,7 +28,20 @@
 //! - lift: Newton on the section contact's height for the removed angle,
 //!   the joints held on the section following; project: those left out;
 //! - every Jacobian from one pass on dual numbers (the lift's by the
-//!   implicit function theorem at the root).
+//!   implicit function theorem at the root), but the variational equations'
+//!   right-hand side in a mode with a closed form: the closed form's
+//!   residual partials times the inverse mass matrix, applied to the
+//!   sensitivities through the vector field's structure (see
+//!   `tangent_closed`; `tests/rust_described_reference.rs` checks it
+//!   against the dual numbers).
+//!
+//! Speed: everything that depends only on the description is compiled at
+//! construction (index tables of the independent coordinates and of each
+//! body's acceleration, the joints' points, the closed forms), the vector
+//! field runs monomorphised over its numbers of coordinates and bodies
+//! with no scratch beyond fixed arrays, and a fixed point is found from the
+//! bodies' own angles. `benches/stride.rs` (`described/<preset>`) and
+//! `benches/stride_instructions.sh` compare it with [`PlanarWalker`].
 //!
 //! [`straight_legged`] writes the straight-legged [`PlanarWalker`] (compass
 //! gait, round feet, foot offset, hip mass, hip spring and damper) as a
@@ -42,14 +55,15 @@ use std::sync::Mutex;
 
 use crate::description::{
     Ahead, BodySpec, ContactSpec, Description, GuardKind, GuardOutcome, GuardSpec, HeldJoint,
-    ImpactSpec, JointSpec, ModeSpec, PointMass, PointSpec, Release, SectionSpec, SwapEntry,
+    ImpactSpec, JointSpec, MAX_DESCRIBED_BODIES, ModeSpec, PointMass, PointSpec, Release,
+    SectionSpec, SwapEntry,
 };
 use crate::dual::{self, Dual, Real, solve, solve2, solve3, tangent};
 use crate::error::CoreError;
-use crate::hybrid::{Direction, Guard, HybridModel, Transition};
+use crate::hybrid::{Direction, Guard, HybridModel, MAX_DIM, Transition};
 use crate::models::planar::PlanarParams;
 use crate::multibody::closed_form::{MAX_PLANAR_COORDS, PlanarClosedForm};
-use crate::multibody::dynamics::{Pose, chain_point, spring_energy};
+use crate::multibody::dynamics::{Pose, spring_energy};
 use crate::multibody::impact::{contact_rows, extended_mass, free_tree, solve_impact};
 use crate::multibody::tree::{BaseKind, Body, CoordinateMap, Joint, MAX_VARS, Tree};
 use crate::multibody::{C3, Plane, equations_of_motion};
@@ -150,10 +164,29 @@ struct CompiledMode {
     held: Vec<Option<f64>>,
     /// The independent coordinates (bodies not held), in body order.
     ind: Vec<usize>,
+    /// The same in a fixed array (the vector field's gathers).
+    ind_at: [usize; MAX_DESCRIBED_BODIES],
+    /// Per body: the independent coordinate whose acceleration it has (its
+    /// own, or a held body's nearest free ancestor's).
+    acc_of: [usize; MAX_DESCRIBED_BODIES],
     /// Joint variables from the independent coordinates.
     map: CoordinateMap,
     /// The mode's equations of motion in closed form (None: the recursive passes).
     closed: Option<PlanarClosedForm>,
+    /// The (coordinates, bodies) pair of [`HybridModel::rhs`]'s compiled
+    /// closed forms: (1, 2), (2, 2), (1, 3), ..., (4, 5) numbered from 0.
+    size_index: usize,
+}
+
+/// The index of (k coordinates, n bodies) among the closed forms compiled
+/// per size (k <= 4, k <= n, 2 <= n <= 5), else past them.
+fn size_index(k: usize, n: usize) -> usize {
+    const FIRST: [usize; 6] = [usize::MAX, usize::MAX, 0, 2, 5, 9];
+    if (2..=5).contains(&n) && (1..=4).contains(&k) && k <= n {
+        FIRST[n] + k - 1
+    } else {
+        usize::MAX
+    }
 }
 
 /// The coordinate map of a mode holding `held`: s_0 = q_0; a held joint at
@@ -184,6 +217,61 @@ fn mode_map(parents: &[usize], held: &[Option<f64>]) -> (CoordinateMap, Vec<usiz
     (map, ind)
 }
 
+/// The inverse of a K x K matrix (K <= 3 by its adjugate, else by
+/// elimination); None if it is singular.
+// the adjugate's index loops read like its formula
+#[allow(clippy::needless_range_loop)]
+#[inline(always)]
+fn inverse<const K: usize>(a: &[[f64; K]; K]) -> Option<[[f64; K]; K]> {
+    let mut inv = [[0.0; K]; K];
+    match K {
+        1 => {
+            if a[0][0] == 0.0 || !a[0][0].is_finite() {
+                return None;
+            }
+            inv[0][0] = 1.0 / a[0][0];
+        }
+        2 => {
+            let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+            if det == 0.0 || !det.is_finite() {
+                return None;
+            }
+            inv[0][0] = a[1][1] / det;
+            inv[0][1] = -a[0][1] / det;
+            inv[1][0] = -a[1][0] / det;
+            inv[1][1] = a[0][0] / det;
+        }
+        3 => {
+            let c = |i: usize, j: usize| {
+                let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+                let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+                a[i1][j1] * a[i2][j2] - a[i1][j2] * a[i2][j1]
+            };
+            let det = a[0][0] * c(0, 0) + a[0][1] * c(0, 1) + a[0][2] * c(0, 2);
+            if det == 0.0 || !det.is_finite() {
+                return None;
+            }
+            for i in 0..3 {
+                for j in 0..3 {
+                    inv[i][j] = c(j, i) / det;
+                }
+            }
+        }
+        _ => {
+            let mut m = *a;
+            let mut id = [[0.0; K]; K];
+            for (i, row) in id.iter_mut().enumerate() {
+                row[i] = 1.0;
+            }
+            if !solve(m.as_flattened_mut(), id.as_flattened_mut(), K, K) {
+                return None;
+            }
+            inv = id;
+        }
+    }
+    Some(inv)
+}
+
 /// A walker run from its [`Description`].
 #[derive(Clone, Debug)]
 pub struct DescribedWalker {
@@ -197,6 +285,8 @@ pub struct DescribedWalker {
     map: CoordinateMap,
     /// Parent of each body (the root: itself).
     parents: Vec<usize>,
+    /// Each body's joint point in its parent's frame, (x, z) (the root: 0).
+    joint_at: [(f64, f64); MAX_DESCRIBED_BODIES],
     /// Radius of the stance contact (the rolling base).
     radius: f64,
     g_vec: (f64, f64),
@@ -374,12 +464,26 @@ impl DescribedWalker {
                         reset,
                     });
                 }
+                let k = ind.len();
+                let mut ind_at = [0; MAX_DESCRIBED_BODIES];
+                ind_at[..ind.len()].copy_from_slice(&ind);
+                let mut acc_of = [0; MAX_DESCRIBED_BODIES];
+                for (i, acc) in acc_of.iter_mut().enumerate().take(n) {
+                    let mut a = i;
+                    while held[a].is_some() {
+                        a = r.parents[a];
+                    }
+                    *acc = ind.iter().position(|&j| j == a).expect("a free body");
+                }
                 CompiledMode {
                     guards: intern_guards(guards),
                     specs,
                     held,
                     ind,
+                    ind_at,
+                    acc_of,
                     map: mmap,
+                    size_index: size_index(k, n),
                     closed,
                 }
             })
@@ -418,7 +522,13 @@ impl DescribedWalker {
             })
             .collect();
         let (gs, gc) = d.slope.sin_cos();
+        let mut joint_at = [(0.0, 0.0); MAX_DESCRIBED_BODIES];
+        for (i, b) in tree.bodies.iter().enumerate().skip(1) {
+            let o = b.joint.as_ref().expect("a joint").origin;
+            joint_at[i] = (o[0], o[2]);
+        }
         Ok(DescribedWalker {
+            joint_at,
             n,
             free: free_tree::<Plane, f64>(&tree),
             tree,
@@ -473,11 +583,32 @@ impl DescribedWalker {
         (self.pose_only(x), self.map.apply(&x[n..2 * n], false))
     }
 
-    /// World position of a fixed point at state `x` (walking its chain only).
+    /// World position of a fixed point at state `x`, walking its chain only:
+    /// the stance contact's centre plus, body by body from the root, the
+    /// vector to the next joint (then to the point) turned by the body's
+    /// angle, which is its coordinate (one sine and cosine per body).
+    #[inline]
     fn point_at<T: Real + Send + Sync + 'static>(&self, x: &[T], p: &Fixed) -> (T, T) {
-        let s = self.map.apply(&x[..self.n], true);
+        let mut path = [0usize; MAX_DESCRIBED_BODIES];
+        let mut len = 0;
+        let mut i = p.0;
+        while i != 0 {
+            path[len] = i;
+            len += 1;
+            i = self.parents[i];
+        }
         let r = self.radius;
-        chain_point::<Plane, T>(&self.tree, &s, (s[0] * (-r), T::cst(r)), p.0, &p.1)
+        let mut at = (x[0] * (-r), T::cst(r));
+        let turned = |b: usize, v: (f64, f64), at: (T, T)| {
+            let (s, c) = x[b].sin_cos();
+            (at.0 + (c * v.0 - s * v.1), at.1 + (s * v.0 + c * v.1))
+        };
+        let mut b = 0;
+        for &next in path[..len].iter().rev() {
+            at = turned(b, self.joint_at[next], at);
+            b = next;
+        }
+        turned(b, (p.1[0], p.1[2]), at)
     }
 
     /// Accelerations (of every angle) in `mode` at state `x`; false if the
@@ -500,32 +631,131 @@ impl DescribedWalker {
         x: &[T],
         qdd: &mut [T],
     ) -> bool {
-        let n = self.n;
         let md = &self.modes[mode];
-        let k = md.ind.len();
         let zero = T::cst(0.0);
-        let mut m = [zero; MAX_VARS * MAX_VARS];
-        let mut h = [zero; MAX_VARS];
-        let mut q = [zero; MAX_VARS];
-        let mut qd = [zero; MAX_VARS];
-        for (j, &i) in md.ind.iter().enumerate() {
-            q[j] = x[i];
-            qd[j] = x[n + i];
+        // the closed form in fixed sizes (the mass matrix kept for nothing here)
+        macro_rules! closed {
+            ($cf:expr, $K:literal) => {{
+                let mut m = [[zero; $K]; $K];
+                let (mut a, mut sn, mut cs) = ([zero; $K], [zero; $K], [zero; $K]);
+                let ok = self
+                    .closed_accelerations::<T, $K>($cf, md, x, &mut m, &mut a, &mut sn, &mut cs);
+                for (j, &i) in md.ind.iter().enumerate() {
+                    qdd[i] = a[j];
+                }
+                ok
+            }};
         }
-        match md.closed.as_ref().filter(|_| closed) {
-            Some(cf) => match k {
-                1 => cf.equations_of_motion::<T, 1>(&q[..1], &qd[..1], self.g_vec, &mut m, &mut h),
-                2 => cf.equations_of_motion::<T, 2>(&q[..2], &qd[..2], self.g_vec, &mut m, &mut h),
-                3 => cf.equations_of_motion::<T, 3>(&q[..3], &qd[..3], self.g_vec, &mut m, &mut h),
-                _ => cf.equations_of_motion::<T, 4>(&q[..4], &qd[..4], self.g_vec, &mut m, &mut h),
+        let ok = match md.closed.as_ref().filter(|_| closed) {
+            Some(cf) => match md.ind.len() {
+                1 => closed!(cf, 1),
+                2 => closed!(cf, 2),
+                3 => closed!(cf, 3),
+                _ => closed!(cf, 4),
             },
-            None => {
-                let pose = self.pose_only(x);
-                let g = (T::cst(self.g_vec.0), T::cst(self.g_vec.1));
-                equations_of_motion(&pose, &md.map, &qd[..k], g, &mut m[..k * k], &mut h[..k]);
+            None => self.recursive_accelerations(md, x, qdd),
+        };
+        self.follow_held(md, qdd);
+        ok
+    }
+
+    /// A held body's acceleration (or rate) is its parent's (in body order,
+    /// so a chain of held joints follows).
+    #[inline(always)]
+    fn follow_held<T: Copy>(&self, md: &CompiledMode, a: &mut [T]) {
+        for i in 1..self.n {
+            if md.held[i].is_some() {
+                a[i] = a[self.parents[i]];
             }
         }
-        let mut b = [zero; MAX_VARS];
+    }
+
+    /// The independent coordinates' accelerations `a` in mode `md` from its
+    /// closed form `cf` (K coordinates), the mass matrix `m` and the sines
+    /// `sn` and cosines `cs` of the coordinates; false if it is singular.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn closed_accelerations<T: Real + Send + Sync + 'static, const K: usize>(
+        &self,
+        cf: &PlanarClosedForm,
+        md: &CompiledMode,
+        x: &[T],
+        m: &mut [[T; K]; K],
+        a: &mut [T; K],
+        sn: &mut [T; K],
+        cs: &mut [T; K],
+    ) -> bool {
+        let n = self.n;
+        let zero = T::cst(0.0);
+        let mut q = [zero; K];
+        let mut qd = [zero; K];
+        for j in 0..K {
+            let i = md.ind_at[j];
+            q[j] = x[i];
+            qd[j] = x[n + i];
+            (sn[j], cs[j]) = q[j].sin_cos();
+        }
+        let mut h = [zero; K];
+        cf.equations_of_motion_trig::<T, K>(
+            sn,
+            cs,
+            &q,
+            &qd,
+            self.g_vec,
+            m.as_flattened_mut(),
+            &mut h,
+        );
+        for (aj, hj) in a.iter_mut().zip(&h) {
+            *aj = -*hj;
+        }
+        match K {
+            2 => {
+                let mut b2 = [a[0], a[1]];
+                let ok = solve2(&[m[0][0], m[0][1], m[1][0], m[1][1]], &mut b2);
+                a[..2].copy_from_slice(&b2);
+                ok
+            }
+            3 => solve3(m.as_flattened(), a),
+            _ => {
+                let mut mc = *m;
+                solve(mc.as_flattened_mut(), a, K, 1)
+            }
+        }
+    }
+
+    /// The independent coordinates' accelerations by the recursive passes
+    /// (written to their entries of `qdd`); false if the mass matrix is singular.
+    fn recursive_accelerations<T: Real + Send + Sync + 'static>(
+        &self,
+        md: &CompiledMode,
+        x: &[T],
+        qdd: &mut [T],
+    ) -> bool {
+        let pose = self.pose_only(x);
+        self.recursive_accelerations_at(&pose, md, x, qdd)
+    }
+
+    /// [`Self::recursive_accelerations`] at the pose of `x`.
+    fn recursive_accelerations_at<T: Real + Send + Sync + 'static>(
+        &self,
+        pose: &Pose<'_, Plane, T>,
+        md: &CompiledMode,
+        x: &[T],
+        qdd: &mut [T],
+    ) -> bool {
+        const B: usize = MAX_DESCRIBED_BODIES;
+        let n = self.n;
+        let k = md.ind.len();
+        let zero = T::cst(0.0);
+        let mut m = [zero; B * B];
+        let mut h = [zero; B];
+        let mut qd = [zero; B];
+        for (j, &i) in md.ind.iter().enumerate() {
+            qd[j] = x[n + i];
+        }
+        let g = (T::cst(self.g_vec.0), T::cst(self.g_vec.1));
+        equations_of_motion(pose, &md.map, &qd[..k], g, &mut m[..k * k], &mut h[..k]);
+        let mut b = [zero; B];
         for (bi, hi) in b.iter_mut().zip(&h[..k]) {
             *bi = -*hi;
         }
@@ -542,14 +772,93 @@ impl DescribedWalker {
         for (j, &i) in md.ind.iter().enumerate() {
             qdd[i] = b[j];
         }
-        for i in 1..n {
-            if md.held[i].is_some() {
-                qdd[i] = qdd[self.parents[i]];
-            }
-        }
         ok
     }
 
+    /// The vector field and its derivative along the `M` columns of `psi`
+    /// in a mode with a closed form of K coordinates: the accelerations as
+    /// [`Self::rhs`] computes them, their Jacobian from the closed form's
+    /// residual partials and the inverse mass matrix, then `dpsi = A psi`
+    /// with A's structure (rates copied, an acceleration depending on the
+    /// independent entries only, a held body's row its parent's).
+    #[inline(always)]
+    fn tangent_closed<const K: usize, const M: usize>(
+        &self,
+        cf: &PlanarClosedForm,
+        md: &CompiledMode,
+        x: &[f64],
+        psi: &[f64],
+        dx: &mut [f64],
+        dpsi: &mut [f64],
+    ) {
+        let n = self.n;
+        // the accelerations on dual numbers without derivative parts: the
+        // same values as the dual-number pass through the whole vector
+        // field gives (a quotient by the reciprocal, not f64 division)
+        type V = Dual<0>;
+        let mut xv = [V::constant(0.0); MAX_DIM];
+        for (v, &xi) in xv.iter_mut().zip(x) {
+            v.v = xi;
+        }
+        let z = V::constant(0.0);
+        let mut mv = [[z; K]; K];
+        let (mut av, mut sv, mut cv) = ([z; K], [z; K], [z; K]);
+        let ok = self.closed_accelerations::<V, K>(
+            cf,
+            md,
+            &xv[..2 * n],
+            &mut mv,
+            &mut av,
+            &mut sv,
+            &mut cv,
+        );
+        let mm: [[f64; K]; K] = mv.map(|row| row.map(|v| v.v));
+        let (a, sn, cs) = (av.map(|v| v.v), sv.map(|v| v.v), cv.map(|v| v.v));
+        let (psi_rows, _) = psi[..2 * n * M].as_chunks::<M>();
+        let (out_rows, _) = dpsi[..2 * n * M].as_chunks_mut::<M>();
+        dx[..n].copy_from_slice(&x[n..2 * n]);
+        out_rows[..n].copy_from_slice(&psi_rows[n..2 * n]);
+        let inv = if ok { inverse::<K>(&mm) } else { None };
+        let Some(inv) = inv else {
+            dx[n..2 * n].fill(f64::NAN);
+            for r in &mut out_rows[n..2 * n] {
+                *r = [if ok { f64::NAN } else { 0.0 }; M];
+            }
+            return;
+        };
+        for i in 0..n {
+            dx[n + i] = a[md.acc_of[i]];
+        }
+        // d a / d (q, qd) = -M^-1 [d res / d q, d res / d qd]
+        let mut qd = [0.0; K];
+        for j in 0..K {
+            qd[j] = x[n + md.ind_at[j]];
+        }
+        let mut pq = [[0.0; K]; K];
+        let mut pqd = [[0.0; K]; K];
+        cf.residual_partials::<K>(&sn, &cs, &qd, &a, self.g_vec, &mut pq, &mut pqd);
+        // the independent bodies' rows: sum over the coordinates c of
+        // (d a_j / d q_c) psi[q_c] + (d a_j / d qd_c) psi[qd_c]
+        let mut rows = [[0.0; M]; K];
+        for (j, acc) in rows.iter_mut().enumerate() {
+            for c in 0..K {
+                let ic = md.ind_at[c];
+                let mut fq = 0.0;
+                let mut fqd = 0.0;
+                for l in 0..K {
+                    fq -= inv[j][l] * pq[c][l];
+                    fqd -= inv[j][l] * pqd[c][l];
+                }
+                let (p1, p2) = (&psi_rows[ic], &psi_rows[n + ic]);
+                for e in 0..M {
+                    acc[e] += fq * p1[e] + fqd * p2[e];
+                }
+            }
+        }
+        for i in 0..n {
+            out_rows[n + i] = rows[md.acc_of[i]];
+        }
+    }
     /// Accelerations at state `x` in the initial mode by the recursive
     /// passes and from the closed form (None if the description compiles to
     /// none), for the agreement test.
@@ -581,12 +890,40 @@ impl DescribedWalker {
 
     fn rhs_generic<T: Real + Send + Sync + 'static>(&self, mode: usize, x: &[T], dx: &mut [T]) {
         let n = self.n;
-        let mut qdd = [T::cst(0.0); MAX_VARS];
+        let mut qdd = [T::cst(0.0); MAX_DESCRIBED_BODIES];
         if !self.accelerations(mode, x, &mut qdd[..n]) {
-            qdd = [T::cst(f64::NAN); MAX_VARS];
+            qdd = [T::cst(f64::NAN); MAX_DESCRIBED_BODIES];
         }
         dx[..n].copy_from_slice(&x[n..2 * n]);
         dx[n..2 * n].copy_from_slice(&qdd[..n]);
+    }
+
+    /// [`HybridModel::rhs`] in a mode with a closed form of K coordinates
+    /// (the values of [`Self::rhs_generic`], without its scratch).
+    #[inline(always)]
+    fn rhs_closed<const K: usize, const N: usize>(
+        &self,
+        cf: &PlanarClosedForm,
+        md: &CompiledMode,
+        x: &[f64],
+        dx: &mut [f64],
+    ) {
+        let n = N;
+        let (x, dx) = (&x[..2 * N], &mut dx[..2 * N]);
+        let mut m = [[0.0; K]; K];
+        let (mut a, mut sn, mut cs) = ([0.0; K], [0.0; K], [0.0; K]);
+        if !self.closed_accelerations::<f64, K>(cf, md, x, &mut m, &mut a, &mut sn, &mut cs) {
+            a = [f64::NAN; K];
+        }
+        dx[..n].copy_from_slice(&x[n..2 * n]);
+        if K == N {
+            // nothing held: the accelerations are the coordinates'
+            dx[n..].copy_from_slice(&a[..N.min(K)]);
+        } else {
+            for i in 0..n {
+                dx[n + i] = a[md.acc_of[i]];
+            }
+        }
     }
 
     /// The constraint torque (on the child) holding the joint of body `j` in
@@ -600,9 +937,11 @@ impl DescribedWalker {
         x: &[T],
     ) -> T {
         let n = self.n;
-        let mut qdd = [T::cst(0.0); MAX_VARS];
-        self.accelerations_by(mode, false, x, &mut qdd[..n]);
+        let md = &self.modes[mode];
+        let mut qdd = [T::cst(0.0); MAX_DESCRIBED_BODIES];
         let (pose, sd) = self.pose(x);
+        self.recursive_accelerations_at(&pose, md, x, &mut qdd[..n]);
+        self.follow_held(md, &mut qdd[..n]);
         let sdd = self.map.apply(&qdd[..n], false);
         let g = (T::cst(self.g_vec.0), T::cst(self.g_vec.1));
         let loads = pose.inverse_dynamics(Some(&sd[..n]), &sdd[..n], Some(g));
@@ -926,7 +1265,35 @@ impl HybridModel for DescribedWalker {
         mode
     }
     fn rhs(&self, mode: usize, x: &[f64], dx: &mut [f64]) {
-        self.rhs_generic(mode, x, dx);
+        let md = &self.modes[mode];
+        let Some(cf) = &md.closed else {
+            return self.rhs_generic(mode, x, dx);
+        };
+        // K independent coordinates of N bodies, both known at compile time
+        // (one dense index, one jump)
+        macro_rules! sized {
+            ($(($I:literal, $K:literal, $N:literal)),*) => {
+                match md.size_index {
+                    $($I => self.rhs_closed::<$K, $N>(cf, md, x, dx),)*
+                    _ => self.rhs_generic(mode, x, dx),
+                }
+            };
+        }
+        sized!(
+            (0, 1, 2),
+            (1, 2, 2),
+            (2, 1, 3),
+            (3, 2, 3),
+            (4, 3, 3),
+            (5, 1, 4),
+            (6, 2, 4),
+            (7, 3, 4),
+            (8, 4, 4),
+            (9, 1, 5),
+            (10, 2, 5),
+            (11, 3, 5),
+            (12, 4, 5)
+        )
     }
     fn rhs_jacobian(&self, mode: usize, x: &[f64], jac: &mut [f64]) {
         with_size!(2 * self.n, N => dual::jacobian::<N>(x, jac, |xd, o| self.rhs_generic(mode, xd, o)))
@@ -940,6 +1307,27 @@ impl HybridModel for DescribedWalker {
         dx: &mut [f64],
         dpsi: &mut [f64],
     ) {
+        let md = &self.modes[mode];
+        if let Some(cf) = &md.closed {
+            // the closed form's tangent, for the driver's sizes (M = the state's)
+            macro_rules! closed {
+                ($M:literal) => {
+                    match md.ind.len() {
+                        1 => return self.tangent_closed::<1, $M>(cf, md, x, psi, dx, dpsi),
+                        2 => return self.tangent_closed::<2, $M>(cf, md, x, psi, dx, dpsi),
+                        3 => return self.tangent_closed::<3, $M>(cf, md, x, psi, dx, dpsi),
+                        _ => return self.tangent_closed::<4, $M>(cf, md, x, psi, dx, dpsi),
+                    }
+                };
+            }
+            match m {
+                4 => closed!(4),
+                6 => closed!(6),
+                8 => closed!(8),
+                10 => closed!(10),
+                _ => {}
+            }
+        }
         // one pass on duals seeded with the sensitivities' rows
         if m == self.dim() {
             with_size!(m, M => tangent::<M>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(mode, xd, o)))
