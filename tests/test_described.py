@@ -394,3 +394,16 @@ def test_default_search_finds_gaits_of_walkers_a_user_builds(preset, n, need):
         np.testing.assert_allclose(walker.project(s.state), walker.project(g.state), atol=1e-8)
         found += 1
     assert found >= need
+
+
+def test_cli_describe_writes_a_walker_file_that_walks_like_the_preset(tmp_path, capsys):
+    from passivewalk import cli
+
+    out = tmp_path / "kneed.toml"
+    assert cli.main(["describe", "--model", "mcgeer-kneed", "--out", str(out)]) == 0
+    walker = pw.load_model(out)
+    assert walker == W.mcgeer_kneed().describe()
+    assert cli.main(["describe", "--model", str(out)]) == 0  # a walker file: itself
+    assert capsys.readouterr().out.count("[[bodies]]") == 4
+    assert cli.main(["describe", "--model", "simplest"]) == 2
+    assert "not a planar walker of bodies" in capsys.readouterr().err

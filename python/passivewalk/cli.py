@@ -1,5 +1,6 @@
-"""Command line: ``passivewalk demo``, ``gait``, and the analyses ``continue``,
-``bifurcate``, ``basin``.
+"""Command line: ``passivewalk demo``, ``gait``, ``describe`` (a planar walker
+as a walker file to edit), and the analyses ``continue``, ``bifurcate``,
+``basin``.
 
 Every subcommand takes ``--model NAME`` (a preset, see ``MODEL_NAMES``) or
 ``--model FILE.toml`` (a model file, see ``passivewalk.modelfile``), and
@@ -39,6 +40,7 @@ from .cli_options import positive_float as positive_float
 from .cli_options import positive_int as positive_int
 from .cli_options import start_of as start_of
 from .cli_options import working_guesses as working_guesses
+from .described import DescribedWalker
 from .files import header, json_safe
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model, Simplest
@@ -188,6 +190,27 @@ def _demo_3d(model: Any, rows: list[tuple[str, Gait]], out: Path) -> int:
     return 0
 
 
+def cmd_describe(args: argparse.Namespace) -> int:
+    """Write the model's walker description as TOML: to ``--out`` or stdout."""
+    model = model_from_args(args)
+    describe = getattr(model, "describe", None)
+    if isinstance(model, DescribedWalker):
+        text = model.to_toml()
+    elif callable(describe):
+        text = describe().to_toml()
+    else:
+        raise ValueError(
+            f"model: {type(model).__name__} is not a planar walker of bodies "
+            "(describe takes Walker2D presets, their model files and walker files)"
+        )
+    if args.out is None:
+        sys.stdout.write(text)
+    else:
+        Path(args.out).write_text(text, encoding="utf-8")
+        print(f"wrote {args.out} (load with passivewalk.load_model, or --model {args.out})")
+    return 0
+
+
 def _time_unit(model: Model) -> float:
     unit = getattr(model, "_time_unit", None)
     return float(unit()) if callable(unit) else 1.0
@@ -225,6 +248,14 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--save", default=None, metavar="DIR", help="also save each gait as JSON here")
     add_version(g)
     g.set_defaults(func=cmd_gait)
+    w = sub.add_parser(
+        "describe",
+        help="write a planar walker as a description (a TOML walker file to edit)",
+    )
+    add_model_options(w)
+    w.add_argument("--out", default=None, metavar="FILE.toml", help="the file (default: stdout)")
+    add_version(w)
+    w.set_defaults(func=cmd_describe)
     cli_analysis.add_commands(sub)
     return p
 
