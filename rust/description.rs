@@ -34,6 +34,23 @@
 //!   joints held in the initial mode their angles and rates (but the rates
 //!   listed in [`SectionSpec::free_rates`]).
 //!
+//! - the **space** ([`Description::space`]): 2 (planar, the default) or 3.
+//!   A 3-D description rolls its root on a [`ContactKind::RollingDisk`]
+//!   (heading, bank, pitch: nonholonomic), its bodies may carry a full
+//!   inertia matrix ([`BodySpec::inertia`]) and their joints an axis
+//!   ([`JointSpec::axis`]); its coordinates are the heading and the bank,
+//!   then one per body (the root's pitch, and for every other body its
+//!   parent's coordinate plus its joint's angle: its absolute pitch when the
+//!   joints turn about the planar axis); its state ends with the stance disk
+//!   centre's position (x, y), integrated from its rolling velocity. The leg
+//!   swap may be followed by a left-right mirror ([`Description::mirror`]),
+//!   and a guard may watch the heading ([`GuardKind::Turned`]).
+//!   [`crate::models::described3d::DescribedWalker3D`] runs it.
+//!
+//! Every 3-D field has a default that leaves a planar description as it
+//! was (and is left out of its JSON), so planar descriptions read and
+//! write exactly as before.
+//!
 //! [`Description::validate`] checks it and names the offending field in the
 //! error (e.g. `bodies[1].parent`, `modes[0].guards[1].kind.point`); it never
 //! panics. [`crate::models::described::DescribedWalker`] runs it.
@@ -54,12 +71,16 @@ pub struct PointMass {
     pub at: C3,
 }
 
-/// A planar revolute joint to the parent (axis: the plane's normal).
+/// A revolute joint to the parent (planar: about the plane's normal).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JointSpec {
     /// Joint point in the parent frame.
     pub origin: C3,
+    /// The joint's unit axis in the parent frame (3-D); None: the planar
+    /// axis [`PLANAR_AXIS`], (0, -1, 0), counter-clockwise in the x-z plane.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axis: Option<C3>,
     /// Torsional spring and damper on the joint angle (torque -k s - c s').
     #[serde(default)]
     pub stiffness: f64,
@@ -82,6 +103,11 @@ pub struct BodySpec {
     /// Radius of gyration about the centre of mass.
     #[serde(default)]
     pub gyration: f64,
+    /// The full inertia matrix about the centre of mass in the body frame
+    /// (3-D; symmetric, with `gyration` left 0). None: m gyration^2 about
+    /// every axis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia: Option<[C3; 3]>,
     /// Centre of mass in the body frame.
     pub com: C3,
     /// Point masses lumped into the body (a hip mass).
@@ -108,8 +134,9 @@ impl PointSpec {
     }
 }
 
-/// A rolling arc: a planar round foot of radius `radius` (0: a point foot)
-/// centred at the named point `centre`, fixed on `body`.
+/// A contact: a round foot of radius `radius` (0: a point foot) centred at
+/// the named point `centre`, fixed on `body`, of kind `kind` (a planar
+/// rolling arc by default).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ContactSpec {
@@ -118,16 +145,52 @@ pub struct ContactSpec {
     pub centre: String,
     #[serde(default)]
     pub radius: f64,
+    #[serde(default, skip_serializing_if = "ContactKind::is_rolling_arc")]
+    pub kind: ContactKind,
 }
 
 impl ContactSpec {
+    /// A rolling arc (planar).
     pub fn new(name: &str, body: &str, centre: &str, radius: f64) -> Self {
         ContactSpec {
             name: name.to_string(),
             body: body.to_string(),
             centre: centre.to_string(),
             radius,
+            kind: ContactKind::RollingArc,
         }
+    }
+
+    /// A rolling disk (3-D) with steering damping `steering_damping`.
+    pub fn disk(name: &str, body: &str, centre: &str, radius: f64, steering_damping: f64) -> Self {
+        ContactSpec {
+            kind: ContactKind::RollingDisk { steering_damping },
+            ..ContactSpec::new(name, body, centre, radius)
+        }
+    }
+}
+
+/// How a contact rolls on the slope.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ContactKind {
+    /// A planar round foot in the body's x-z plane rolling without slip
+    /// (space 2).
+    #[default]
+    RollingArc,
+    /// A disk in the body's x-z plane rolling on the slope without slip or
+    /// spin about the normal being resisted but by `steering_damping`
+    /// (torque -c psi' on the heading while it is the stance contact):
+    /// the 3-D base (space 3), nonholonomic.
+    RollingDisk {
+        #[serde(default)]
+        steering_damping: f64,
+    },
+}
+
+impl ContactKind {
+    pub fn is_rolling_arc(&self) -> bool {
+        matches!(self, ContactKind::RollingArc)
     }
 }
 
@@ -157,10 +220,13 @@ pub enum GuardKind {
     /// bounds the joint's angle from above, it is positive while the stop
     /// pushes; its zero is the knee unlocking.
     HoldingTorque { joint: String, sign: f64 },
+    /// The cosine of the heading (3-D): zero when the walker has turned
+    /// through a right angle from downhill.
+    Turned,
 }
 
 /// An acceptance condition: `point` is ahead of `of` along the slope
-/// (downhill). Points are named points; a contact's centre is one.
+/// (downhill; in 3-D along the walker's heading, (cos psi, sin psi, 0)). Points are named points; a contact's centre is one.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ahead {
@@ -271,6 +337,18 @@ pub struct SwapEntry {
     pub sign: f64,
 }
 
+/// The left-right mirror that follows a 3-D leg swap (y -> -y): the heading
+/// and the bank and their rates change sign, and so do the coordinates of
+/// the bodies named in `coordinates` (a pitch does not: a mirror keeps the
+/// x-z plane); the disk centre's y too. A symmetric gait is then a fixed
+/// point of one step.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MirrorSpec {
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub coordinates: Vec<String>,
+}
+
 /// The Poincare section: `contact` on the ground (with the stance contact)
 /// determines the angle of body `removes`, which the section's independent
 /// coordinates leave out.
@@ -294,6 +372,9 @@ pub struct SectionSpec {
 #[serde(deny_unknown_fields)]
 pub struct Description {
     pub name: String,
+    /// 2 (planar) or 3 (see the module doc).
+    #[serde(default = "planar_space", skip_serializing_if = "is_planar_space")]
+    pub space: u8,
     pub slope: f64,
     #[serde(default = "one")]
     pub gravity: f64,
@@ -311,10 +392,19 @@ pub struct Description {
     pub initial_mode: String,
     #[serde(default)]
     pub impacts: Vec<ImpactSpec>,
-    /// The leg swap: one entry per coordinate (body order).
+    /// The leg swap: one entry per body (body order; in 3-D the heading
+    /// and the bank stay).
     pub swap: Vec<SwapEntry>,
+    /// 3-D: the left-right mirror after the leg swap (None: no mirror).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mirror: Option<MirrorSpec>,
     pub section: SectionSpec,
 }
+
+/// Most bodies a 3-D description may have: its state (heading, bank, one
+/// coordinate per body, their rates, the disk centre's (x, y)) must fit the
+/// hybrid driver's [`MAX_DIM`].
+pub const MAX_DESCRIBED_BODIES_3D: usize = (MAX_DIM - 2) / 2 - 2;
 
 /// Most bodies a description may have: one coordinate per body, and the
 /// state (angles and rates) must fit the hybrid driver's [`MAX_DIM`].
@@ -334,6 +424,17 @@ pub const MAX_DESCRIBED_BODIES: usize = {
 
 fn yes() -> bool {
     true
+}
+
+/// The joint axis of a planar description (and the default in 3-D).
+pub const PLANAR_AXIS: C3 = [0.0, -1.0, 0.0];
+
+fn planar_space() -> u8 {
+    2
+}
+
+fn is_planar_space(s: &u8) -> bool {
+    *s == 2
 }
 
 fn one() -> f64 {
@@ -372,6 +473,8 @@ pub struct Resolved {
     /// Section: the free rates' (body, the mode where it is free, the
     /// direction of that mode's guard at its stop).
     pub free_rates: Vec<(usize, usize, Direction)>,
+    /// 3-D: the bodies whose coordinates the mirror turns (None: no mirror).
+    pub mirror: Option<Vec<usize>>,
 }
 
 fn finite3(name: &str, v: &C3) -> Result<(), CoreError> {
@@ -423,9 +526,15 @@ fn find(names: &[&String], name: &str, field: &str, what: &str) -> Result<usize,
 }
 
 impl Description {
-    /// Number of coordinates (one absolute angle per body).
+    /// Number of coordinates (one absolute angle per body; in 3-D the
+    /// heading and the bank first).
     pub fn ncoords(&self) -> usize {
-        self.bodies.len()
+        self.bodies.len() + if self.space == 3 { 2 } else { 0 }
+    }
+
+    /// Whether the description is three-dimensional.
+    pub fn is_3d(&self) -> bool {
+        self.space == 3
     }
 
     /// A description from JSON (the layout of a TOML walker file), checked
@@ -448,14 +557,204 @@ impl Description {
         serde_json::to_string(self).unwrap_or_else(|e| unreachable!("description to JSON: {e}"))
     }
 
+    /// The checks of the space (2 or 3) and of the 3-D fields, after the
+    /// rest: the mirror's bodies when there is a mirror. A 3-D description
+    /// may not (yet) hold joints: [`crate::models::described3d`] runs
+    /// straight legs on rolling disks.
+    fn check_space(
+        &self,
+        body_names: &[&String],
+        stance: usize,
+    ) -> Result<Option<Vec<usize>>, CoreError> {
+        let space3 = self.space == 3;
+        let swaps = self.impacts.iter().any(|m| m.swap_legs);
+        for (i, b) in self.bodies.iter().enumerate() {
+            let f = |s: &str| format!("bodies[{i}].{s}");
+            if let Some(inertia) = &b.inertia {
+                if !space3 {
+                    return Err(CoreError::invalid(
+                        f("inertia"),
+                        "a full inertia matrix needs space 3 (planar bodies give gyration)",
+                    ));
+                }
+                if b.gyration != 0.0 {
+                    return Err(CoreError::invalid(
+                        f("gyration"),
+                        "give either gyration or inertia, not both",
+                    ));
+                }
+                for (r, row) in inertia.iter().enumerate() {
+                    finite3(&f("inertia"), row)?;
+                    for (c, v) in row.iter().enumerate() {
+                        if (v - inertia[c][r]).abs() > 1e-12 * (1.0 + v.abs()) {
+                            return Err(CoreError::invalid(f("inertia"), "must be symmetric"));
+                        }
+                    }
+                    if row[r] < 0.0 {
+                        return Err(CoreError::invalid(
+                            f("inertia"),
+                            "moments of inertia must not be negative",
+                        ));
+                    }
+                }
+            }
+            let Some(j) = &b.joint else { continue };
+            let axis = j.axis.unwrap_or(PLANAR_AXIS);
+            finite3(&f("joint.axis"), &axis)?;
+            if !space3 && axis != PLANAR_AXIS {
+                return Err(CoreError::invalid(
+                    f("joint.axis"),
+                    format!(
+                        "a planar joint turns about {PLANAR_AXIS:?}; other axes need space 3, got {axis:?}"
+                    ),
+                ));
+            }
+            let norm = axis.iter().map(|a| a * a).sum::<f64>().sqrt();
+            if (norm - 1.0).abs() > 1e-12 {
+                return Err(CoreError::invalid(
+                    f("joint.axis"),
+                    format!("must be a unit vector, got {axis:?} (length {norm})"),
+                ));
+            }
+            if space3 && swaps && axis != PLANAR_AXIS {
+                return Err(CoreError::invalid(
+                    f("joint.axis"),
+                    format!(
+                        "a 3-D leg swap needs the joints about {PLANAR_AXIS:?} (the legs then \
+                         share heading and bank), got {axis:?}"
+                    ),
+                ));
+            }
+        }
+        for (i, c) in self.contacts.iter().enumerate() {
+            let f = format!("contacts[{i}].kind");
+            match (&c.kind, space3) {
+                (ContactKind::RollingArc, true) => {
+                    return Err(CoreError::invalid(
+                        f,
+                        "in space 3 contacts are rolling disks (type \"rolling_disk\")",
+                    ));
+                }
+                (ContactKind::RollingDisk { .. }, false) => {
+                    return Err(CoreError::invalid(f, "a rolling disk needs space 3"));
+                }
+                (ContactKind::RollingDisk { steering_damping }, true) => {
+                    crate::error::non_negative(
+                        &format!("{f}.steering_damping"),
+                        *steering_damping,
+                    )?;
+                }
+                (ContactKind::RollingArc, false) => {}
+            }
+        }
+        for (i, m) in self.impacts.iter().enumerate() {
+            let c = self.contacts.iter().position(|c| c.name == m.contact);
+            if let Some(c) = c
+                && m.swap_legs
+                && self.contacts[c].kind != self.contacts[stance].kind
+            {
+                return Err(CoreError::invalid(
+                    format!("impacts[{i}].contact"),
+                    format!(
+                        "kind {:?} differs from the stance contact's {:?}: after the leg swap \
+                         it rolls as the stance foot",
+                        self.contacts[c].kind, self.contacts[stance].kind
+                    ),
+                ));
+            }
+            if space3 && !m.swap_legs {
+                return Err(CoreError::invalid(
+                    format!("impacts[{i}].swap_legs"),
+                    "a 3-D impact swaps the legs (its contact becomes the rolling base)",
+                ));
+            }
+            if space3 && !m.held.is_empty() {
+                return Err(CoreError::invalid(
+                    format!("impacts[{i}].held"),
+                    "3-D descriptions do not hold joints (yet)",
+                ));
+            }
+        }
+        for (i, m) in self.modes.iter().enumerate() {
+            if space3 && !m.held.is_empty() {
+                return Err(CoreError::invalid(
+                    format!("modes[{i}].held"),
+                    "3-D descriptions do not hold joints (yet)",
+                ));
+            }
+            for (j, g) in m.guards.iter().enumerate() {
+                let f = |s: &str| format!("modes[{i}].guards[{j}].{s}");
+                match (&g.kind, space3) {
+                    (GuardKind::Turned, false) => {
+                        return Err(CoreError::invalid(f("kind"), "the heading needs space 3"));
+                    }
+                    (GuardKind::HoldingTorque { .. }, true) => {
+                        return Err(CoreError::invalid(
+                            f("kind"),
+                            "3-D descriptions do not hold joints (yet)",
+                        ));
+                    }
+                    _ => {}
+                }
+                if let (GuardOutcome::Continue { lock: Some(_), .. }, true) = (&g.outcome, space3) {
+                    return Err(CoreError::invalid(
+                        f("outcome.lock"),
+                        "3-D descriptions do not lock joints (yet)",
+                    ));
+                }
+            }
+        }
+        if space3 && !self.section.free_rates.is_empty() {
+            return Err(CoreError::invalid(
+                "section.free_rates",
+                "3-D descriptions do not hold joints (yet)",
+            ));
+        }
+        let Some(mirror) = &self.mirror else {
+            return Ok(None);
+        };
+        if !space3 {
+            return Err(CoreError::invalid(
+                "mirror",
+                "a left-right mirror needs space 3",
+            ));
+        }
+        let mut bodies = Vec::with_capacity(mirror.coordinates.len());
+        for (k, name) in mirror.coordinates.iter().enumerate() {
+            let f = format!("mirror.coordinates[{k}]");
+            let b = find(body_names, name, &f, "body")?;
+            if bodies.contains(&b) {
+                return Err(CoreError::invalid(f, format!("{name:?} is named twice")));
+            }
+            bodies.push(b);
+        }
+        Ok(Some(bodies))
+    }
+
     /// Check the description and resolve its names to indices. The error
     /// names the field at fault.
     pub fn validate(&self) -> Result<Resolved, CoreError> {
         crate::error::slope(self.slope)?;
         crate::error::positive("gravity", self.gravity)?;
         crate::error::positive("leg_length", self.leg_length)?;
+        if self.space != 2 && self.space != 3 {
+            return Err(CoreError::invalid(
+                "space",
+                format!("must be 2 (planar) or 3, got {}", self.space),
+            ));
+        }
         // capacity
         let nb = self.bodies.len();
+        if self.space == 3 && nb > MAX_DESCRIBED_BODIES_3D {
+            return Err(CoreError::invalid(
+                "bodies",
+                format!(
+                    "a 3-D walker has at most {MAX_DESCRIBED_BODIES_3D} bodies (its state, the \
+                     heading, the bank, one coordinate per body, their rates and the disk \
+                     centre's (x, y), must fit MAX_DIM = {MAX_DIM}), got {nb}"
+                ),
+            ));
+        }
         if nb < 2 {
             return Err(CoreError::invalid(
                 "bodies",
@@ -695,6 +994,7 @@ impl Description {
                             ));
                         }
                     }
+                    GuardKind::Turned => {}
                 }
                 for (k, a) in g.accept.iter().enumerate() {
                     find(
@@ -911,6 +1211,7 @@ impl Description {
                 ),
             ));
         }
+        let mirror = self.check_space(&body_names, stance)?;
         Ok(Resolved {
             parents,
             point_bodies,
@@ -920,6 +1221,7 @@ impl Description {
             swap,
             section: (sc, removes),
             free_rates,
+            mirror,
         })
     }
 }

@@ -321,6 +321,7 @@ fn a_bad_description_names_the_field() {
         body: "stance_leg".into(),
         centre: "hip".into(),
         radius: 0.0,
+        kind: Default::default(),
     });
     d.section.contact = "heel".into();
     let heel = d.clone();
@@ -385,11 +386,13 @@ fn beyond_planar(arms: bool) -> DescribedWalker {
             parent: Some(parent.into()),
             joint: Some(JointSpec {
                 origin: at,
+                axis: None,
                 stiffness: k,
                 damping: 0.0,
             }),
             mass,
             gyration: 0.15,
+            inertia: None,
             com,
             point_masses: Vec::new(),
         };

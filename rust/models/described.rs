@@ -260,6 +260,12 @@ impl DescribedWalker {
     /// Validate `description` and compile it (see the module doc).
     pub fn new(description: Description) -> Result<Self, CoreError> {
         let r = description.validate()?;
+        if description.is_3d() {
+            return Err(CoreError::invalid(
+                "space",
+                "a 3-D description: DescribedWalker3D runs it",
+            ));
+        }
         let d = &description;
         let n = d.ncoords();
         let radius = d.contacts[r.stance].radius;
@@ -345,6 +351,7 @@ impl DescribedWalker {
                                 damping: spec.damping,
                             }
                         }
+                        GuardKind::Turned => unreachable!("validated: a planar description"),
                     };
                     let (transition, reset) = match &g.outcome {
                         GuardOutcome::Impact { impact } => {
@@ -1147,6 +1154,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
         joint,
         mass: leg.mass,
         gyration: leg.gyration,
+        inertia: None,
         com,
         point_masses: Vec::new(),
     };
@@ -1165,6 +1173,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
         Some("stance_leg"),
         Some(JointSpec {
             origin: hip,
+            axis: None,
             stiffness: p.hip_stiffness,
             damping: p.hip_damping,
         }),
@@ -1175,6 +1184,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
         |name: &str, body: &str, centre: &str| ContactSpec::new(name, body, centre, p.foot_radius);
     Ok(Description {
         name: s("straight_legged"),
+        space: 2,
         slope: p.slope,
         gravity: p.gravity,
         leg_length: leg.length,
@@ -1212,6 +1222,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
                 sign: 1.0,
             },
         ],
+        mirror: None,
         section: SectionSpec {
             contact: s("swing_foot"),
             removes: s("swing_leg"),
@@ -1263,11 +1274,13 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
         joint,
         mass: seg.mass,
         gyration: seg.gyration,
+        inertia: None,
         com,
         point_masses: Vec::new(),
     };
     let plain = |origin: C3| JointSpec {
         origin,
+        axis: None,
         stiffness: 0.0,
         damping: 0.0,
     };
@@ -1294,6 +1307,7 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
         Some("stance_thigh"),
         Some(JointSpec {
             origin: [0.0, 0.0, th.length],
+            axis: None,
             stiffness: p.hip_stiffness,
             damping: p.hip_damping,
         }),
@@ -1403,6 +1417,7 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
     };
     Ok(Description {
         name: s("kneed"),
+        space: 2,
         slope: p.slope,
         gravity: p.gravity,
         leg_length: th.length + sh.length,
@@ -1437,6 +1452,7 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
             swap("stance_thigh"),
             swap("stance_shank"),
         ],
+        mirror: None,
         section: SectionSpec {
             contact: s("swing_foot"),
             removes: s("swing_thigh"),

@@ -1,0 +1,617 @@
+//! McGeer's 3-D walker as a description (`described3d::walker3d`) run by
+//! `DescribedWalker3D` against the hand-built `Walker3D`: vector field,
+//! guards, heelstrike, lift and project, whole strides and their Jacobians;
+//! physics checks (energy, momentum through heelstrike) and the exact
+//! Jacobians against central differences, also at a symmetric state.
+mod common;
+use common::{check, fd_check};
+
+use _core::description::{ContactKind, Description, GuardKind, MirrorSpec};
+use _core::hybrid::{HybridModel, StrideOptions, stride};
+use _core::models::described::DescribedWalker;
+use _core::models::described3d::{DescribedWalker3D, walker3d};
+use _core::models::walker3d::{MCGEER_GAIT, Walker3D, Walker3DParams};
+
+const SWING: usize = 0;
+const HEELSTRIKE: usize = 0;
+
+/// The parameter sets: McGeer's walker, hip spacing 0 with the centre of
+/// mass offset outward and a hip mass, a hip spring and damper with
+/// steering damping (and the legs crossed: negative spacing).
+fn params() -> Vec<(&'static str, Walker3DParams)> {
+    let m = Walker3DParams::mcgeer();
+    let mut flat = m.clone();
+    flat.hip_spacing = 0.0;
+    flat.leg.com_outward = 0.03;
+    flat.hip_mass = 0.5;
+    let mut sprung = m.clone();
+    sprung.hip_stiffness = 0.3;
+    sprung.hip_damping = 0.05;
+    sprung.steering_damping = 0.1;
+    sprung.hip_mass = 0.2;
+    let mut crossed = sprung.clone();
+    crossed.hip_spacing = -0.1;
+    crossed.leg.com_outward = -0.02;
+    vec![
+        ("mcgeer", m),
+        ("spacing 0, outward com", flat),
+        ("hip spring and damper, steering damping", sprung),
+        ("crossed legs", crossed),
+    ]
+}
+
+/// (hand-built, described with the banked form, described by the recursive passes)
+fn walkers(p: &Walker3DParams) -> (Walker3D, DescribedWalker3D, DescribedWalker3D) {
+    let d = walker3d(p).unwrap();
+    let fast = DescribedWalker3D::new(d.clone()).unwrap();
+    assert!(fast.has_banked_form(), "the banked form applies");
+    let slow = DescribedWalker3D::recursive(d).unwrap();
+    assert!(!slow.has_banked_form());
+    (Walker3D::new(p.clone()).unwrap(), fast, slow)
+}
+
+/// Internal states to compare at: generic ones and the gait entered.
+fn states() -> Vec<[f64; 10]> {
+    let mut g = [0.0; 10];
+    g[..8].copy_from_slice(&MCGEER_GAIT);
+    vec![
+        [0.05, 0.04, -0.2, 0.22, 0.1, -0.2, -0.9, -0.5, 0.1, -0.02],
+        [-0.3, -0.07, 0.25, -0.1, 0.3, 0.1, -0.4, 0.6, -0.5, 0.3],
+        [0.0, 0.0, 0.1, -0.1, 0.0, 0.0, -0.5, 0.5, 0.0, 0.0],
+        g,
+    ]
+}
+
+/// `x` with the swing pitch moved onto the heelstrike surface.
+fn on_heelstrike(w: &Walker3D, mut x: [f64; 10]) -> [f64; 10] {
+    for _ in 0..50 {
+        let g = w.guard(SWING, HEELSTRIKE, &x);
+        let mut grad = [0.0; 10];
+        w.guard_gradient(SWING, HEELSTRIKE, &x, &mut grad);
+        x[3] -= g / grad[3];
+    }
+    x
+}
+
+#[test]
+fn the_description_is_valid_and_reads_back() {
+    for (name, p) in params() {
+        let d = walker3d(&p).unwrap();
+        let text = d.to_json();
+        let back = Description::from_json(&text).unwrap();
+        assert_eq!(back, d, "{name}");
+        assert_eq!(back.to_json(), text, "{name}");
+        assert_eq!(d.ncoords(), 4);
+    }
+}
+
+#[test]
+fn vector_field_agrees() {
+    for (name, p) in params() {
+        let (w, fast, slow) = walkers(&p);
+        for x in states() {
+            let mut a = [0.0; 10];
+            let mut b = [0.0; 10];
+            let mut c = [0.0; 10];
+            w.rhs(SWING, &x, &mut a);
+            fast.rhs(SWING, &x, &mut b);
+            slow.rhs(SWING, &x, &mut c);
+            check(&format!("{name}: rhs (banked)"), &b, &a, 1e-13);
+            check(&format!("{name}: rhs (recursive)"), &c, &a, 1e-13);
+            let (rec, banked) = fast.accelerations_both(&x);
+            check(
+                &format!("{name}: both paths"),
+                &rec,
+                &banked.unwrap(),
+                1e-13,
+            );
+            let mut ja = vec![0.0; 100];
+            let mut jb = vec![0.0; 100];
+            let mut jc = vec![0.0; 100];
+            w.rhs_jacobian(SWING, &x, &mut ja);
+            fast.rhs_jacobian(SWING, &x, &mut jb);
+            slow.rhs_jacobian(SWING, &x, &mut jc);
+            check(&format!("{name}: rhs Jacobian (banked)"), &jb, &ja, 1e-13);
+            check(
+                &format!("{name}: rhs Jacobian (recursive)"),
+                &jc,
+                &ja,
+                1e-12,
+            );
+            // the tangent along arbitrary columns, and the full dual pass
+            let psi: Vec<f64> = (0..80)
+                .map(|k| ((k * 7919) % 23) as f64 / 11.0 - 1.0)
+                .collect();
+            let (mut da, mut pa) = (vec![0.0; 10], vec![0.0; 80]);
+            let (mut db, mut pb) = (vec![0.0; 10], vec![0.0; 80]);
+            let (mut dc, mut pc) = (vec![0.0; 10], vec![0.0; 80]);
+            w.rhs_tangent(SWING, &x, &psi, 8, &mut da, &mut pa);
+            fast.rhs_tangent(SWING, &x, &psi, 8, &mut db, &mut pb);
+            fast.rhs_tangent_duals(&x, &psi, &mut dc, &mut pc);
+            check(&format!("{name}: tangent"), &pb, &pa, 1e-13);
+            check(&format!("{name}: tangent (full duals)"), &pc, &pa, 1e-12);
+        }
+    }
+}
+
+#[test]
+fn guards_agree() {
+    for (name, p) in params() {
+        let (w, fast, slow) = walkers(&p);
+        assert_eq!(w.guards(SWING).len(), fast.guards(SWING).len());
+        for (ga, gb) in w.guards(SWING).iter().zip(fast.guards(SWING)) {
+            assert_eq!(
+                (ga.id, ga.direction, ga.kind),
+                (gb.id, gb.direction, gb.kind)
+            );
+            assert_eq!(w.transition(SWING, ga.id), fast.transition(SWING, gb.id));
+        }
+        for x in states() {
+            for id in 0..3 {
+                let a = w.guard(SWING, id, &x);
+                for (path, m) in [("banked", &fast), ("recursive", &slow)] {
+                    let b = m.guard(SWING, id, &x);
+                    assert!(
+                        (a - b).abs() < 1e-13,
+                        "{name} {path} guard {id}: {a} vs {b}"
+                    );
+                    let (mut ga, mut gb) = ([0.0; 10], [0.0; 10]);
+                    w.guard_gradient(SWING, id, &x, &mut ga);
+                    m.guard_gradient(SWING, id, &x, &mut gb);
+                    check(
+                        &format!("{name} {path}: guard {id} gradient"),
+                        &gb,
+                        &ga,
+                        1e-13,
+                    );
+                    assert_eq!(
+                        w.guard_accepts(SWING, id, &x),
+                        m.guard_accepts(SWING, id, &x),
+                        "{name} {path} guard {id} acceptance"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn heelstrike_agrees() {
+    for (name, p) in params() {
+        let (w, fast, slow) = walkers(&p);
+        let mut xs: Vec<[f64; 10]> = states();
+        xs.push(on_heelstrike(&w, states()[0]));
+        for x in xs {
+            let mut a = [0.0; 10];
+            w.reset(SWING, HEELSTRIKE, &x, &mut a);
+            let mut ja = vec![0.0; 100];
+            w.reset_jacobian(SWING, HEELSTRIKE, &x, &mut ja);
+            for (path, m) in [("banked", &fast), ("recursive", &slow)] {
+                let mut b = [0.0; 10];
+                m.reset(SWING, HEELSTRIKE, &x, &mut b);
+                check(&format!("{name} {path}: heelstrike"), &b, &a, 1e-13);
+                let mut jb = vec![0.0; 100];
+                m.reset_jacobian(SWING, HEELSTRIKE, &x, &mut jb);
+                check(
+                    &format!("{name} {path}: heelstrike Jacobian"),
+                    &jb,
+                    &ja,
+                    1e-13,
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn lift_and_project_agree() {
+    for (name, p) in params() {
+        let (w, fast, slow) = walkers(&p);
+        assert_eq!(
+            (w.state_dim(), w.section_dim(), w.dim()),
+            (fast.state_dim(), fast.section_dim(), fast.dim())
+        );
+        let mut z0 = [0.0; 7];
+        w.project(&MCGEER_GAIT, &mut z0);
+        let zs = [z0, [0.1, -0.03, 0.25, 0.05, 0.02, -0.4, -0.2]];
+        for z in zs {
+            let mut a = [0.0; 8];
+            w.lift(&z, &mut a);
+            let mut ja = vec![0.0; 56];
+            w.lift_jacobian(&z, &mut ja);
+            for (path, m) in [("banked", &fast), ("recursive", &slow)] {
+                let mut b = [0.0; 8];
+                m.lift(&z, &mut b);
+                check(&format!("{name} {path}: lift"), &b, &a, 1e-13);
+                let mut jb = vec![0.0; 56];
+                m.lift_jacobian(&z, &mut jb);
+                check(&format!("{name} {path}: lift Jacobian"), &jb, &ja, 1e-13);
+                let (mut za, mut zb) = ([0.0; 7], [0.0; 7]);
+                w.project(&a, &mut za);
+                m.project(&b, &mut zb);
+                check(&format!("{name} {path}: project"), &zb, &za, 1e-13);
+                let (mut pa, mut pb) = (vec![0.0; 56], vec![0.0; 56]);
+                w.project_jacobian(&a, &mut pa);
+                m.project_jacobian(&b, &mut pb);
+                assert_eq!(pa, pb);
+                // on the section: both disks touch
+                let mut xi = [0.0; 10];
+                m.enter(&b, &mut xi);
+                assert!(m.guard(SWING, HEELSTRIKE, &xi).abs() < 1e-14);
+            }
+        }
+    }
+}
+
+#[test]
+fn strides_and_their_jacobians_agree() {
+    let opts = StrideOptions {
+        jacobian: true,
+        ..StrideOptions::default()
+    };
+    for (name, p) in params() {
+        let (w, fast, slow) = walkers(&p);
+        // from McGeer's gait, and from it with the section constraint met
+        let mut z = [0.0; 7];
+        w.project(&MCGEER_GAIT, &mut z);
+        let mut lifted = [0.0; 8];
+        w.lift(&z, &mut lifted);
+        for x0 in [MCGEER_GAIT, lifted] {
+            let a = stride(&w, &x0, &opts).unwrap();
+            for (path, m) in [("banked", &fast), ("recursive", &slow)] {
+                let b = stride(m, &x0, &opts).unwrap();
+                assert_eq!(a.status, b.status, "{name} {path}");
+                assert_eq!(a.events.len(), b.events.len(), "{name} {path}");
+                check(&format!("{name} {path}: stride"), &b.state, &a.state, 1e-12);
+                assert!((a.period - b.period).abs() < 1e-12, "{name} {path}: period");
+                if let (Some(ja), Some(jb)) = (&a.jacobian, &b.jacobian) {
+                    check(&format!("{name} {path}: stride Jacobian"), jb, ja, 1e-10);
+                    let (ga, gb) = (
+                        a.period_gradient.as_ref().unwrap(),
+                        b.period_gradient.as_ref().unwrap(),
+                    );
+                    check(&format!("{name} {path}: period gradient"), gb, ga, 1e-10);
+                } else {
+                    assert_eq!(a.jacobian.is_some(), b.jacobian.is_some());
+                }
+            }
+        }
+    }
+}
+
+/// McGeer's gait is a fixed point of the described walker's stride too.
+#[test]
+fn mcgeer_gait_is_a_gait_of_the_description() {
+    let d = walker3d(&Walker3DParams::mcgeer()).unwrap();
+    let m = DescribedWalker3D::new(d).unwrap();
+    let out = stride(&m, &MCGEER_GAIT, &StrideOptions::default()).unwrap();
+    check("McGeer gait after a stride", &out.state, &MCGEER_GAIT, 1e-8);
+}
+
+#[test]
+fn energy_is_conserved_during_swing() {
+    let mut p = Walker3DParams::mcgeer();
+    p.hip_stiffness = 0.2;
+    p.hip_mass = 0.3;
+    let m = DescribedWalker3D::new(walker3d(&p).unwrap()).unwrap();
+    let opts = StrideOptions {
+        rtol: 1e-12,
+        atol: 1e-12,
+        record: true,
+        ..StrideOptions::default()
+    };
+    let out = stride(&m, &MCGEER_GAIT, &opts).unwrap();
+    let n = m.dim();
+    let mut x = vec![0.0; n];
+    m.enter(&MCGEER_GAIT, &mut x);
+    let e0 = m.energy(SWING, &x);
+    let rows: Vec<&[f64]> = out.states.chunks(n).collect();
+    assert!(rows.len() > 5);
+    let worst = rows[..rows.len() - 1]
+        .iter()
+        .map(|r| (m.energy(SWING, r) - e0).abs())
+        .fold(0.0, f64::max);
+    println!("energy drift over the swing: {worst:.3e}");
+    assert!(worst < 1e-10, "energy drift {worst}");
+    assert!(rows[rows.len() - 2][8].abs() > 1e-3, "the disk rolled");
+}
+
+#[test]
+fn heelstrike_conserves_angular_momentum_about_the_new_contact() {
+    for (name, p) in params() {
+        let (w, fast, _) = walkers(&p);
+        let x = on_heelstrike(&w, states()[0]);
+        let contact = fast.contact_point(&x, "swing_foot").unwrap();
+        let before = fast.angular_momentum(&x, contact);
+        let mut after = [0.0; 10];
+        fast.reset(SWING, HEELSTRIKE, &x, &mut after);
+        // the new state is mirrored: its stance contact is the old swing
+        // contact mirrored, and its momentum the mirror image
+        let new_contact = fast.contact_point(&after, "stance_foot").unwrap();
+        check(
+            &format!("{name}: contact point mirrored"),
+            &new_contact,
+            &[contact[0], -contact[1], contact[2]],
+            1e-13,
+        );
+        let h = fast.angular_momentum(&after, new_contact);
+        let mirrored = [-h[0], h[1], -h[2]];
+        check(
+            &format!("{name}: angular momentum"),
+            &mirrored,
+            &before,
+            1e-12,
+        );
+        assert!(fast.kinetic_energy(SWING, &after) < fast.kinetic_energy(SWING, &x));
+    }
+}
+
+fn fd_all(name: &str, m: &DescribedWalker3D, x: &[f64; 10], tol: f64) {
+    let mut j = vec![0.0; 100];
+    m.rhs_jacobian(SWING, x, &mut j);
+    fd_check(|a, o| m.rhs(SWING, a, o), &j, x, 10, tol);
+    m.reset_jacobian(SWING, HEELSTRIKE, x, &mut j);
+    fd_check(|a, o| m.reset(SWING, HEELSTRIKE, a, o), &j, x, 10, tol);
+    for id in 0..3 {
+        let mut g = [0.0; 10];
+        m.guard_gradient(SWING, id, x, &mut g);
+        for k in 0..10 {
+            let (mut xp, mut xm) = (*x, *x);
+            xp[k] += 1e-6;
+            xm[k] -= 1e-6;
+            let d = (m.guard(SWING, id, &xp) - m.guard(SWING, id, &xm)) / 2e-6;
+            assert!(
+                (d - g[k]).abs() < tol,
+                "{name}: guard {id} d/dx{k}: {} vs {d}",
+                g[k]
+            );
+        }
+    }
+    // the lift's Jacobian at the projected state
+    let mut z = [0.0; 7];
+    m.project(&x[..8], &mut z);
+    let mut jl = vec![0.0; 56];
+    m.lift_jacobian(&z, &mut jl);
+    for c in 0..7 {
+        let (mut zp, mut zm) = (z, z);
+        zp[c] += 1e-6;
+        zm[c] -= 1e-6;
+        let (mut a, mut b) = ([0.0; 8], [0.0; 8]);
+        m.lift(&zp, &mut a);
+        m.lift(&zm, &mut b);
+        for i in 0..8 {
+            let d = (a[i] - b[i]) / 2e-6;
+            assert!((d - jl[i * 7 + c]).abs() < tol, "{name}: lift J[{i},{c}]");
+        }
+    }
+}
+
+#[test]
+fn exact_jacobians_match_finite_differences() {
+    for (name, p) in params() {
+        let (w, fast, slow) = walkers(&p);
+        let x = on_heelstrike(&w, states()[0]);
+        fd_all(name, &fast, &x, 1e-7);
+        fd_all(name, &slow, &x, 1e-7);
+    }
+}
+
+/// A symmetric walker at a symmetric state (heading = bank = 0, no lateral
+/// rates, the legs mirror images on the heelstrike surface): lateral terms
+/// are exactly zero there, their derivatives not; the dual numbers must
+/// keep them through every exact-value branch (pivots, solves).
+#[test]
+fn exact_jacobians_at_a_symmetric_state() {
+    let mut p = Walker3DParams::mcgeer();
+    p.hip_spacing = 0.0;
+    p.leg.com_outward = 0.0;
+    p.leg.com_forward = 0.0;
+    p.leg.inertia = [[0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.006]];
+    let (w, fast, slow) = walkers(&p);
+    let x = on_heelstrike(&w, [0.0, 0.0, -0.3, 0.3, 0.0, 0.0, -1.2, -0.9, 0.0, 0.0]);
+    assert!((x[3] - 0.3).abs() < 1e-12, "legs mirror images");
+    for (path, m) in [("banked", &fast), ("recursive", &slow)] {
+        fd_all(path, m, &x, 1e-7);
+        let mut j = vec![0.0; 100];
+        m.reset_jacobian(SWING, HEELSTRIKE, &x, &mut j);
+        let lateral: f64 = (0..10).map(|c| j[40 + c].abs() + j[50 + c].abs()).sum();
+        assert!(
+            lateral > 1e-3,
+            "{path}: heading and bank rate rows vanished"
+        );
+        let mut jw = vec![0.0; 100];
+        w.reset_jacobian(SWING, HEELSTRIKE, &x, &mut jw);
+        check(
+            &format!("symmetric {path}: heelstrike Jacobian"),
+            &j,
+            &jw,
+            1e-13,
+        );
+    }
+    // the stride Jacobian from a symmetric section state
+    let opts = StrideOptions {
+        jacobian: true,
+        ..StrideOptions::default()
+    };
+    let mut x0 = [0.0, 0.0, 0.29, -0.29, 0.0, 0.0, -0.36, -0.25];
+    let mut z = [0.0; 7];
+    w.project(&x0, &mut z);
+    w.lift(&z, &mut x0);
+    let a = stride(&w, &x0, &opts).unwrap();
+    let b = stride(&fast, &x0, &opts).unwrap();
+    assert_eq!(b.status, _core::hybrid::Status::Ok, "a step");
+    check("symmetric: stride", &b.state, &a.state, 1e-12);
+    let jb = b.jacobian.unwrap();
+    check(
+        "symmetric: stride Jacobian",
+        &jb,
+        &a.jacobian.unwrap(),
+        1e-10,
+    );
+    // and against central differences of whole strides
+    let plain = StrideOptions {
+        rtol: 1e-12,
+        atol: 1e-12,
+        ..StrideOptions::default()
+    };
+    for c in 0..8 {
+        let (mut xp, mut xm) = (x0, x0);
+        xp[c] += 1e-5;
+        xm[c] -= 1e-5;
+        let sp = stride(&fast, &xp, &plain).unwrap().state;
+        let sm = stride(&fast, &xm, &plain).unwrap().state;
+        for i in 0..8 {
+            let d = (sp[i] - sm[i]) / 2e-5;
+            assert!(
+                (d - jb[i * 8 + c]).abs() < 2e-5,
+                "stride J[{i},{c}] = {} vs fd {d}",
+                jb[i * 8 + c]
+            );
+        }
+    }
+}
+
+fn expect_err(d: Description, field: &str) {
+    match DescribedWalker3D::new(d) {
+        Err(e) => assert!(
+            e.to_string().contains(field),
+            "expected an error naming {field}, got {e}"
+        ),
+        Ok(_) => panic!("expected an error naming {field}"),
+    }
+}
+
+#[test]
+fn bad_3d_descriptions_name_the_field() {
+    let good = walker3d(&Walker3DParams::mcgeer()).unwrap();
+    let mut d = good.clone();
+    d.space = 4;
+    expect_err(d, "space");
+    let mut d = good.clone();
+    d.contacts[0].kind = ContactKind::RollingArc;
+    expect_err(d, "contacts[0].kind");
+    let mut d = good.clone();
+    d.contacts[1].kind = ContactKind::RollingDisk {
+        steering_damping: -1.0,
+    };
+    expect_err(d, "contacts[1].kind.steering_damping");
+    let mut d = good.clone();
+    d.contacts[1].kind = ContactKind::RollingDisk {
+        steering_damping: 0.5,
+    };
+    expect_err(d, "impacts[0].contact");
+    let mut d = good.clone();
+    if let Some(j) = d.bodies[1].joint.as_mut() {
+        j.axis = Some([0.0, -2.0, 0.0]);
+    }
+    expect_err(d, "bodies[1].joint.axis");
+    let mut d = good.clone();
+    if let Some(j) = d.bodies[1].joint.as_mut() {
+        j.axis = Some([1.0, 0.0, 0.0]);
+    }
+    expect_err(d, "bodies[1].joint.axis");
+    let mut d = good.clone();
+    if let Some(i) = d.bodies[0].inertia.as_mut() {
+        i[0][1] = 0.5;
+    }
+    expect_err(d, "bodies[0].inertia");
+    let mut d = good.clone();
+    d.bodies[0].gyration = 0.3;
+    expect_err(d, "bodies[0].gyration");
+    let mut d = good.clone();
+    d.mirror = Some(MirrorSpec {
+        coordinates: vec!["nobody".into()],
+    });
+    expect_err(d, "mirror.coordinates[0]");
+    let mut d = good.clone();
+    d.impacts[0].swap_legs = false;
+    expect_err(d, "impacts[0]");
+    let mut d = good.clone();
+    d.bodies.push(d.bodies[1].clone());
+    d.bodies[2].name = "third".into();
+    expect_err(d, "bodies");
+    let mut d = good.clone();
+    d.space = 2;
+    expect_err(d, "bodies[0].inertia");
+    // the planar walker refuses a 3-D description and the other way round
+    match DescribedWalker::new(good.clone()) {
+        Err(e) => assert!(e.to_string().contains("space"), "{e}"),
+        Ok(_) => panic!("a planar walker from a 3-D description"),
+    }
+    let planar = _core::models::described::straight_legged(
+        &_core::models::planar::PlanarParams::mcgeer_kneed(0.0),
+    );
+    assert!(planar.is_err(), "kneed params are not straight-legged");
+    // JSON: a 3-D field in a planar description names it
+    let (_, pp, _) = common::straight_walkers().remove(0);
+    let mut flat = _core::models::described::planar(&pp).unwrap();
+    flat.modes[0].guards[0].kind = GuardKind::Turned;
+    match Description::from_json(&flat.to_json()) {
+        Err(e) => assert!(e.to_string().contains("modes[0].guards[0].kind"), "{e}"),
+        Ok(_) => panic!("a planar description watching the heading"),
+    }
+    let mut flat = _core::models::described::planar(&pp).unwrap();
+    flat.mirror = Some(MirrorSpec::default());
+    assert!(Description::from_json(&flat.to_json()).is_err());
+    let bad = good.to_json().replace("\"space\":3", "\"space\":-3");
+    match Description::from_json(&bad) {
+        Err(e) => assert!(e.to_string().contains("space"), "{e}"),
+        Ok(_) => panic!("space -3"),
+    }
+    // bad parameters: named as Walker3D names them
+    let mut p = Walker3DParams::mcgeer();
+    p.foot_radius = 2.0;
+    match walker3d(&p) {
+        Err(e) => assert!(e.to_string().contains("foot_radius"), "{e}"),
+        Ok(_) => panic!("a foot longer than the leg"),
+    }
+}
+
+/// The vector field's cost, described against hand-built (run with
+/// `--ignored --nocapture`, best in release).
+#[test]
+#[ignore]
+fn rhs_timing() {
+    let p = Walker3DParams::mcgeer();
+    let (w, fast, slow) = walkers(&p);
+    let mut x = [0.0; 10];
+    x[..8].copy_from_slice(&MCGEER_GAIT);
+    let n = 2_000_000;
+    let time = |name: &str, f: &dyn Fn(&[f64], &mut [f64])| {
+        let mut dx = [0.0; 10];
+        let mut xs = x;
+        let t = std::time::Instant::now();
+        for k in 0..n {
+            xs[2] = x[2] + (k % 7) as f64 * 1e-9;
+            f(std::hint::black_box(&xs), &mut dx);
+            std::hint::black_box(&dx);
+        }
+        let ns = t.elapsed().as_nanos() as f64 / n as f64;
+        println!("{name}: {ns:.1} ns per call");
+        ns
+    };
+    let a = time("Walker3D rhs", &|x, o| w.rhs(SWING, x, o));
+    let b = time("DescribedWalker3D rhs (banked)", &|x, o| {
+        fast.rhs(SWING, x, o)
+    });
+    let c = time("DescribedWalker3D rhs (recursive)", &|x, o| {
+        slow.rhs(SWING, x, o)
+    });
+    let psi: Vec<f64> = (0..80)
+        .map(|k| if k % 9 == 0 { 1.0 } else { 0.0 })
+        .collect();
+    let mut dpsi = vec![0.0; 80];
+    let d = time("Walker3D rhs_tangent", &|x, o| {
+        w.rhs_tangent(SWING, x, &psi, 8, o, &mut dpsi.clone())
+    });
+    let e = time("DescribedWalker3D rhs_tangent", &|x, o| {
+        fast.rhs_tangent(SWING, x, &psi, 8, o, &mut dpsi.clone())
+    });
+    dpsi[0] = 0.0;
+    println!(
+        "ratios: rhs {:.3} (recursive {:.2}), tangent {:.3}",
+        b / a,
+        c / a,
+        e / d
+    );
+}
