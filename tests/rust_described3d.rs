@@ -615,3 +615,82 @@ fn rhs_timing() {
         e / d
     );
 }
+
+/// Planar descriptions write no 3-D field: their JSON is as before.
+#[test]
+fn planar_json_has_no_3d_fields() {
+    for (name, p, _) in common::straight_walkers() {
+        let text = _core::models::described::planar(&p).unwrap().to_json();
+        for key in [
+            "\"space\"",
+            "rolling_",
+            "\"axis\"",
+            "\"inertia\"",
+            "\"mirror\"",
+        ] {
+            assert!(!text.contains(key), "{name}: {key} in {text}");
+        }
+    }
+}
+
+/// A hip axis tilted off the legs' y axis: no banked form, the bodies no
+/// longer share the bank (the disk's lowest point from its own normal). Its
+/// swing (the heelstrike made a fall: a 3-D leg swap needs the planar axis)
+/// conserves energy, and its exact Jacobians match differences.
+#[test]
+fn a_tilted_hip_axis_runs_on_the_recursive_passes() {
+    let mut d = walker3d(&Walker3DParams::mcgeer()).unwrap();
+    let t: f64 = 0.1;
+    if let Some(j) = d.bodies[1].joint.as_mut() {
+        j.axis = Some([0.0, -t.cos(), t.sin()]);
+    }
+    d.impacts.clear();
+    d.modes[0].guards[0].outcome = _core::description::GuardOutcome::Fall {
+        reason: "heelstrike".into(),
+    };
+    let m = DescribedWalker3D::new(d).unwrap();
+    assert!(!m.has_banked_form());
+    let opts = StrideOptions {
+        rtol: 1e-12,
+        atol: 1e-12,
+        record: true,
+        ..StrideOptions::default()
+    };
+    let out = stride(&m, &MCGEER_GAIT, &opts).unwrap();
+    let n = m.dim();
+    let mut x = vec![0.0; n];
+    m.enter(&MCGEER_GAIT, &mut x);
+    let e0 = m.energy(SWING, &x);
+    let rows: Vec<&[f64]> = out.states.chunks(n).collect();
+    assert!(rows.len() > 5);
+    let worst = rows
+        .iter()
+        .map(|r| (m.energy(SWING, r) - e0).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-10, "energy drift {worst}");
+    let x = [0.05, 0.04, -0.2, 0.22, 0.1, -0.2, -0.9, -0.5, 0.1, -0.02];
+    let mut j = vec![0.0; 100];
+    m.rhs_jacobian(SWING, &x, &mut j);
+    fd_check(|a, o| m.rhs(SWING, a, o), &j, &x, 10, 1e-7);
+    let mut g = [0.0; 10];
+    m.guard_gradient(SWING, HEELSTRIKE, &x, &mut g);
+    for k in 0..10 {
+        let (mut xp, mut xm) = (x, x);
+        xp[k] += 1e-6;
+        xm[k] -= 1e-6;
+        let d = (m.guard(SWING, HEELSTRIKE, &xp) - m.guard(SWING, HEELSTRIKE, &xm)) / 2e-6;
+        assert!((d - g[k]).abs() < 1e-8, "d/dx{k}: {} vs {d}", g[k]);
+    }
+    // the swing disk's lowest point: the contact point is on the slope at a root
+    let xs = {
+        let mut xs = x;
+        for _ in 0..50 {
+            let mut grad = [0.0; 10];
+            m.guard_gradient(SWING, HEELSTRIKE, &xs, &mut grad);
+            xs[3] -= m.guard(SWING, HEELSTRIKE, &xs) / grad[3];
+        }
+        xs
+    };
+    let c = m.contact_point(&xs, "swing_foot").unwrap();
+    assert!(c[2].abs() < 1e-13, "contact height {}", c[2]);
+}
