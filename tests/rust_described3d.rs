@@ -82,6 +82,14 @@ fn the_description_is_valid_and_reads_back() {
         assert_eq!(back, d, "{name}");
         assert_eq!(back.to_json(), text, "{name}");
         assert_eq!(d.ncoords(), 4);
+        // a walker file is the JSON layout written as TOML
+        let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let parsed: serde_json::Value = toml::from_str(&toml::to_string(&value).unwrap()).unwrap();
+        assert_eq!(
+            Description::from_json(&parsed.to_string()).unwrap(),
+            d,
+            "{name}"
+        );
     }
 }
 
