@@ -4,10 +4,8 @@
 //! (`plain`, `jac`; `rhs` and `rhsjac` time the vector field and its
 //! Jacobian alone; `time` prints the wall times and their ratio). A third
 //! argument `compass` or `kneed` strides the planar walkers of the benchmark
-//! instead (plain, jac, time); `described3d` runs the same 3-D walker from
-//! its description (`DescribedWalker3D`; every mode).
+//! instead (plain, jac, time).
 use _core::hybrid::{HybridModel, StrideOptions, stride};
-use _core::models::described3d::{DescribedWalker3D, walker3d};
 use _core::models::planar::{PlanarParams, PlanarWalker};
 use _core::models::walker3d::{MCGEER_GAIT, Walker3D, Walker3DParams};
 
@@ -32,10 +30,6 @@ fn main() {
             Box::new(PlanarWalker::new(PlanarParams::mcgeer_kneed(0.04)).unwrap()),
             vec![0.311762341, -0.411679133, -0.367128844, -0.174536353],
         ),
-        Some("described3d") => (
-            Box::new(DescribedWalker3D::new(walker3d(&Walker3DParams::mcgeer()).unwrap()).unwrap()),
-            gait.to_vec(),
-        ),
         _ => (Box::new(w.clone()), gait.to_vec()),
     };
     let x10 = [
@@ -45,14 +39,11 @@ fn main() {
     if let Some(what @ ("rhs" | "rhsjac")) = args.get(1).map(|s| s.as_str()) {
         let mut out = [0.0; 100];
         let mut acc = 0.0;
-        // the 3-D walker's field: hand-built (a direct call), or described
-        let described = args.get(3).map(|s| s == "described3d").unwrap_or(false);
         for _ in 0..count {
-            match (what == "rhs", described) {
-                (true, false) => w.rhs(0, std::hint::black_box(&x10), &mut out[..10]),
-                (true, true) => model.rhs(0, std::hint::black_box(&x10), &mut out[..10]),
-                (false, false) => w.rhs_jacobian(0, std::hint::black_box(&x10), &mut out),
-                (false, true) => model.rhs_jacobian(0, std::hint::black_box(&x10), &mut out),
+            if what == "rhs" {
+                w.rhs(0, std::hint::black_box(&x10), &mut out[..10]);
+            } else {
+                w.rhs_jacobian(0, std::hint::black_box(&x10), &mut out);
             }
             acc += out[5];
         }
