@@ -350,6 +350,12 @@ impl DescribedWalker {
     /// Validate `description` and compile it (see the module doc).
     pub fn new(description: Description) -> Result<Self, CoreError> {
         let r = description.validate()?;
+        if description.is_3d() {
+            return Err(CoreError::invalid(
+                "space",
+                "a 3-D description: DescribedWalker3D runs it",
+            ));
+        }
         let d = &description;
         let n = d.ncoords();
         let radius = d.contacts[r.stance].radius;
@@ -435,6 +441,7 @@ impl DescribedWalker {
                                 damping: spec.damping,
                             }
                         }
+                        GuardKind::Turned => unreachable!("validated: a planar description"),
                     };
                     let (transition, reset) = match &g.outcome {
                         GuardOutcome::Impact { impact } => {
@@ -1535,6 +1542,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
         joint,
         mass: leg.mass,
         gyration: leg.gyration,
+        inertia: None,
         com,
         point_masses: Vec::new(),
     };
@@ -1553,6 +1561,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
         Some("stance_leg"),
         Some(JointSpec {
             origin: hip,
+            axis: None,
             stiffness: p.hip_stiffness,
             damping: p.hip_damping,
         }),
@@ -1563,6 +1572,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
         |name: &str, body: &str, centre: &str| ContactSpec::new(name, body, centre, p.foot_radius);
     Ok(Description {
         name: s("straight_legged"),
+        space: 2,
         slope: p.slope,
         gravity: p.gravity,
         leg_length: leg.length,
@@ -1600,6 +1610,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
                 sign: 1.0,
             },
         ],
+        mirror: None,
         section: SectionSpec {
             contact: s("swing_foot"),
             removes: s("swing_leg"),
@@ -1651,11 +1662,13 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
         joint,
         mass: seg.mass,
         gyration: seg.gyration,
+        inertia: None,
         com,
         point_masses: Vec::new(),
     };
     let plain = |origin: C3| JointSpec {
         origin,
+        axis: None,
         stiffness: 0.0,
         damping: 0.0,
     };
@@ -1682,6 +1695,7 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
         Some("stance_thigh"),
         Some(JointSpec {
             origin: [0.0, 0.0, th.length],
+            axis: None,
             stiffness: p.hip_stiffness,
             damping: p.hip_damping,
         }),
@@ -1791,6 +1805,7 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
     };
     Ok(Description {
         name: s("kneed"),
+        space: 2,
         slope: p.slope,
         gravity: p.gravity,
         leg_length: th.length + sh.length,
@@ -1825,6 +1840,7 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
             swap("stance_thigh"),
             swap("stance_shank"),
         ],
+        mirror: None,
         section: SectionSpec {
             contact: s("swing_foot"),
             removes: s("swing_thigh"),
