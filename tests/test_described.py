@@ -151,6 +151,7 @@ def test_walker_files_reproduce_the_presets():
     for file, preset in (
         ("compass.toml", W.compass_goswami),
         ("mcgeer_kneed.toml", W.mcgeer_kneed),
+        ("mcgeer_3d.toml", pw.Walker3D.mcgeer),
     ):
         model = pw.load_model(EXAMPLES / file)
         assert isinstance(model, DescribedWalker)
@@ -407,3 +408,36 @@ def test_cli_describe_writes_a_walker_file_that_walks_like_the_preset(tmp_path, 
     assert capsys.readouterr().out.count("[[bodies]]") == 4
     assert cli.main(["describe", "--model", "simplest"]) == 2
     assert "not a planar walker of bodies" in capsys.readouterr().err
+
+
+def test_described_3d_walker_is_the_3d_preset():
+    """McGeer's 3-D walker as a description (space = 3): the same strides
+    and Jacobians as Walker3D; energy constant in the swing; the walker's
+    angular momentum about the new contact kept through heelstrike,
+    left-right mirrored (heading and bank change sign, so the momentum's x
+    and z components do); a study in a named parameter."""
+    w = pw.Walker3D.mcgeer()
+    d = w.describe()
+    assert d.space == 3 and d.state_names[:2] == ("heading", "bank")
+    g = pw.find_gait(w)
+    x = g.state * np.linspace(0.98, 1.02, g.state.size)
+    a = w.stride(x, 1e-12, 1e-12, jacobian=True)
+    b = d.stride(x, 1e-12, 1e-12, jacobian=True)
+    np.testing.assert_allclose(b.state, a.state, atol=1e-12)
+    np.testing.assert_allclose(b.jacobian, a.jacobian, atol=1e-10)
+    traj = d.simulate(x, steps=1, rtol=1e-12, atol=1e-12, dt=0.02)
+    end = traj.event_times[0]
+    e = np.array([d.energy(s) for t, s in zip(traj.times, traj.states, strict=True) if t < end])
+    assert np.ptp(e) < 1e-9
+    s = d.stride(g.state, 1e-12, 1e-12)
+    before = d.internal_state(s.before_impact)
+    h_before = d.angular_momentum(before, d.contact_point(before, "swing_foot"))
+    after = d.internal_state(s.state)
+    h_after = d.angular_momentum(after, d.contact_point(after, "stance_foot"))
+    np.testing.assert_allclose(h_after, h_before * np.array([-1.0, 1.0, -1.0]), atol=1e-12)
+    study = pw.parameter_study(d, pw.find_gait(d), "foot_radius", w.params["foot_radius"] * 1.05)
+    end = d.replace(foot_radius=float(study.values[-1]))
+    z = np.asarray(study.states[-1])
+    xe = end.lift(z) if z.size == end.section_dim else z
+    se = end.stride(xe, 1e-12, 1e-12)
+    np.testing.assert_allclose(end.project(se.state), end.project(xe), atol=1e-8)

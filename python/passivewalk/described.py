@@ -246,6 +246,9 @@ class DescribedWalker(Model):
             raise ValueError(f"source: must be a string, got {source!r}")
         self.source = source
         d = self.description
+        #: 2 (planar) or 3; in 3-D the coordinates start with heading and bank
+        self.space = int(d.get("space", 2))
+        self._base = ("heading", "bank") if self.space == 3 else ()
         self._bodies = [b["name"] for b in d["bodies"]]
         self._parent = [
             self._bodies.index(b["parent"]) if "parent" in b else -1 for b in d["bodies"]
@@ -302,7 +305,25 @@ class DescribedWalker(Model):
     def state_names(self) -> tuple[str, ...]:  # type: ignore[override]
         """Each body's absolute angle from the slope normal (by body name),
         then its rate (``<body>_rate``)."""
-        return tuple(self._bodies) + tuple(f"{b}_rate" for b in self._bodies)
+        coords = (*self._base, *self._bodies)
+        return coords + tuple(f"{c}_rate" for c in coords)
+
+    @property
+    def internal_names(self) -> tuple[str, ...]:
+        """The state; in 3-D then the stance disk centre's position (x
+        downhill, y to the left), integrated for drawing."""
+        extra = ("stance_disk_x", "stance_disk_y") if self.space == 3 else ()
+        return self.state_names + extra
+
+    def angle_names(self) -> tuple[str, ...]:
+        """The angles of the state.
+
+        Returns
+        -------
+        tuple of str
+            Heading and bank (3-D), then one per body.
+        """
+        return (*self._base, *self._bodies)
 
     @property
     def section_names(self) -> tuple[str, ...]:  # type: ignore[override]
@@ -428,12 +449,9 @@ class DescribedWalker(Model):
         ValueError
             ``bodies``: a name is not a body of the walker.
         """
-        a = v.as_vector(about, "about", 2)
-        return float(
-            self._engine.angular_momentum(
-                self.internal_state(x), (float(a[0]), float(a[1])), bodies
-            )
-        )
+        a = v.as_vector(about, "about", self.space)
+        h = self._engine.angular_momentum(self.internal_state(x), [float(c) for c in a], bodies)
+        return float(h[0]) if self.space == 2 else np.asarray(h)  # type: ignore[return-value]
 
     def body_origins(self, x: Any) -> FloatArray:
         """Each body's frame origin: its joint to the parent.
@@ -452,6 +470,8 @@ class DescribedWalker(Model):
         """
         xi = self.internal_state(x)
         d = self.description
+        if self.space == 3:
+            raise ValueError("model: body origins are drawn for planar walkers only")
         stance = self._contacts[d["stance"]]
         out = np.zeros((len(self._bodies), 2))
         out[0] = self.point(xi, stance["centre"])
@@ -478,6 +498,17 @@ class DescribedWalker(Model):
         """
         xi = self.internal_state(x)
         d = self.description
+        if self.space == 3:
+            # each body through its named points, in order along the body
+            named = self.points(xi)
+            lines3: list[FloatArray] = []
+            for b in d["bodies"]:
+                on = sorted(
+                    (p for p in d["points"] if p["body"] == b["name"]), key=lambda p: p["local"][2]
+                )
+                if len(on) > 1:
+                    lines3.append(np.array([named[p["name"]] for p in on]))
+            return lines3
         origins = self.body_origins(xi)
         lines = []
         for i, b in enumerate(d["bodies"]):
@@ -514,6 +545,8 @@ class DescribedWalker(Model):
             Slope-frame positions of the point masses with mass (length unit).
         """
         xi = self.internal_state(x)
+        if self.space == 3:
+            return np.zeros((0, 3))
         origins = self.body_origins(xi)
         out = [
             origins[i] + _rotate(xi[i], pm["at"][0], pm["at"][2])
@@ -539,6 +572,17 @@ class DescribedWalker(Model):
             From the stance contact at ``start`` to the landing foot's
             contact at heelstrike (length unit).
         """
+        if self.space == 3 and start is not None:
+            # rolling in 3-D is not a function of the angles: simulate the
+            # step; the last row is just after the impact (the new stance
+            # contact, mirrored left-right, its downhill position unchanged)
+            x0 = v.as_vector(start, "start", self.dim)
+            traj = self.simulate(x0, steps=1)
+            if traj.status != "ok" or not len(traj.periods):
+                raise ValueError("start: the step from this state does not end in an impact")
+            after = np.asarray(traj.states[-1])
+            stance = self.description["stance"]
+            return float(self.contact_point(after, stance)[0] - self.contact_point(x0, stance)[0])
         s = before_impact if start is None else start
         land = self.contact_point(before_impact, self._impact_contact)
         return float(land[0] - self.contact_point(s, self.description["stance"])[0])
@@ -593,6 +637,8 @@ class DescribedWalker(Model):
         if s <= 0:
             raise ValueError(f"slope: the small-slope formulas need slope > 0, got {s}")
         th = asymptotics.stance_angle(s, gait)
+        if self.space == 3:
+            return self._guess3d(th, asymptotics.stance_rate(s, gait))
         n = len(self._bodies)
         x = np.zeros(2 * n)
         x[0] = 0.2  # legs apart: with both upright a point foot's height is flat
@@ -612,6 +658,17 @@ class DescribedWalker(Model):
         x[n + 1 :] = rate * math.cos(2 * th)
         return self._on_section(x)
 
+    def _guess3d(self, th: float, rate: float) -> FloatArray:
+        """The small-slope guess in 3-D: no heading or bank, the stance pitch
+        and rates as in the plane (scaled by sqrt(g / leg_length))."""
+        nc = 2 + len(self._bodies)
+        x = np.zeros(2 * nc)
+        w = rate * math.sqrt(self.gravity() / self.leg_length)
+        x[2] = th
+        x[nc + 2] = w
+        x[nc + 3 :] = w * math.cos(2 * th)
+        return self._on_section(x)
+
     def _on_section(self, x: FloatArray) -> FloatArray:
         """``x`` with the section's removed angle solved for, or ValueError."""
         out = self.lift(self.project(x))
@@ -619,7 +676,7 @@ class DescribedWalker(Model):
             sec = self.description["section"]
             raise ValueError(
                 f"gait: contact {sec['contact']!r} does not reach the ground by turning "
-                f"{sec['removes']!r} from the guess's angles {x[: len(self._bodies)].round(4).tolist()} "
+                f"{sec['removes']!r} from the guess's angles {x[: len(self.angle_names())].round(4).tolist()} "
                 "(check the legs' geometry, or give a guess)"
             )
         return out

@@ -37,6 +37,7 @@ work, and time is in whatever sqrt(length / gravity) makes it.
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -46,6 +47,7 @@ import numpy as np
 from . import _core
 from . import _validate as v
 from ._validate import FloatArray
+from .described import DescribedWalker, parameters
 from .gait import find_gait
 from .models import Model
 from .params import split_path
@@ -369,6 +371,26 @@ class Walker3D(Model):
         )
 
     # ----- construction ------------------------------------------------
+    def describe(self) -> DescribedWalker:
+        """This walker as a description (data, ``space = 3``).
+
+        Returns
+        -------
+        DescribedWalker
+            The same walker (bit for bit the same strides), with this
+            walker's reference gait and source, and the named parameters
+            ``foot_radius`` and ``leg.mass`` (both legs).
+        """
+        description = json.loads(self._engine.description())
+        fields = parameters(description)
+        links = {
+            "foot_radius": ["contacts.stance_foot.radius", "contacts.swing_foot.radius"],
+            "leg.mass": ["bodies.stance_leg.mass", "bodies.swing_leg.mass"],
+        }
+        description["parameters"] = {k: p for k, p in links.items() if all(x in fields for x in p)}
+        ref = None if self.reference_gait is None else self.guess("reference")
+        return DescribedWalker(description, ref, self.source)
+
     def replace(self, **changes: Any) -> Walker3D:
         """A copy with parameters changed.
 

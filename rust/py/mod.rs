@@ -14,6 +14,7 @@ use crate::error::CoreError;
 use crate::hybrid::{self, HybridModel, StrideOptions};
 use crate::integrator::Method;
 use crate::models::described::{self, DescribedWalker};
+use crate::models::described3d::{self, DescribedWalker3D};
 use crate::models::planar::{PlanarParams, PlanarWalker, Segment};
 use crate::models::rimless::RimlessWheel;
 use crate::models::simplest::Simplest;
@@ -188,6 +189,7 @@ enum Family {
     Planar(Box<PlanarWalker>),
     Walker3D(Box<Walker3D>),
     Described(Box<DescribedWalker>),
+    Described3D(Box<DescribedWalker3D>),
 }
 
 /// A walker model held by the engine.
@@ -233,6 +235,7 @@ impl Engine {
             Family::Planar(m) => &**m,
             Family::Walker3D(m) => &**m,
             Family::Described(m) => &**m,
+            Family::Described3D(m) => &**m,
         }
     }
 
@@ -439,22 +442,30 @@ impl Engine {
     }
 
     /// A walker from its description, as JSON (the layout of a TOML walker
-    /// file; see `Description`). ValueError naming the field at fault.
+    /// file; see `Description`): planar, or 3-D with `space = 3`.
+    /// ValueError naming the field at fault.
     #[staticmethod]
     fn described(description: &str) -> PyResult<Self> {
         let d = Description::from_json(description).map_err(to_py)?;
+        let family = if d.space == 3 {
+            Family::Described3D(Box::new(DescribedWalker3D::new(d).map_err(to_py)?))
+        } else {
+            Family::Described(Box::new(DescribedWalker::new(d).map_err(to_py)?))
+        };
         Ok(Engine {
-            family: Family::Described(Box::new(DescribedWalker::new(d).map_err(to_py)?)),
+            family,
             name: "described",
         })
     }
 
     /// The walker's description as JSON: a described walker's own, a planar
-    /// walker's as the builders write it (every default filled in).
+    /// or 3-D walker's as the builders write it (every default filled in).
     fn description(&self) -> PyResult<String> {
         match &self.family {
             Family::Described(w) => Ok(w.description().to_json()),
+            Family::Described3D(w) => Ok(w.description().to_json()),
             Family::Planar(w) => Ok(described::planar(&w.p).map_err(to_py)?.to_json()),
+            Family::Walker3D(w) => Ok(described3d::walker3d(&w.p).map_err(to_py)?.to_json()),
             _ => Err(PyValueError::new_err(format!(
                 "model: {} has no description",
                 self.name
@@ -463,53 +474,99 @@ impl Engine {
     }
 
     /// Described walkers: the named points (in the description's order) at
-    /// internal state `x`, slope frame (along, normal), as an (n, 2) array.
+    /// internal state `x`, as an (n, 2) array (planar: along the slope,
+    /// normal) or (n, 3) (3-D: ground frame).
     fn named_points<'py>(
         &self,
         py: Python<'py>,
         x: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        let (w, x) = self.described_state(&x)?;
-        let v: Vec<f64> = w
-            .description()
-            .points
-            .iter()
-            .flat_map(|p| {
-                let (a, b) = w.point(x, &p.name).unwrap_or((f64::NAN, f64::NAN));
-                [a, b]
-            })
-            .collect();
-        let n = v.len() / 2;
-        Ok(Array2::from_shape_vec((n, 2), v)
+        let (v, cols) = match &self.family {
+            Family::Described3D(w) => {
+                let x = state(&x, w.dim(), "x")?;
+                let v: Vec<f64> = w
+                    .description()
+                    .points
+                    .iter()
+                    .flat_map(|p| w.point(x, &p.name).unwrap_or([f64::NAN; 3]))
+                    .collect();
+                (v, 3)
+            }
+            _ => {
+                let (w, x) = self.described_state(&x)?;
+                let v: Vec<f64> = w
+                    .description()
+                    .points
+                    .iter()
+                    .flat_map(|p| {
+                        let (a, b) = w.point(x, &p.name).unwrap_or((f64::NAN, f64::NAN));
+                        [a, b]
+                    })
+                    .collect();
+                (v, 2)
+            }
+        };
+        let n = v.len() / cols;
+        Ok(Array2::from_shape_vec((n, cols), v)
             .map_err(|e| EngineError::new_err(e.to_string()))?
             .into_pyarray(py))
     }
 
     /// Described walkers: the lowest point of the contact `contact` at
-    /// internal state `x` (slope frame).
-    fn contact_point(&self, x: PyReadonlyArray1<'_, f64>, contact: &str) -> PyResult<(f64, f64)> {
-        let (w, x) = self.described_state(&x)?;
-        w.contact_point(x, contact)
-            .ok_or_else(|| PyValueError::new_err(format!("contact: no contact named {contact:?}")))
+    /// internal state `x` (2 or 3 coordinates, as `named_points`).
+    fn contact_point(&self, x: PyReadonlyArray1<'_, f64>, contact: &str) -> PyResult<Vec<f64>> {
+        let missing = || PyValueError::new_err(format!("contact: no contact named {contact:?}"));
+        match &self.family {
+            Family::Described3D(w) => {
+                let x = state(&x, w.dim(), "x")?;
+                Ok(w.contact_point(x, contact).ok_or_else(missing)?.to_vec())
+            }
+            _ => {
+                let (w, x) = self.described_state(&x)?;
+                let (a, b) = w.contact_point(x, contact).ok_or_else(missing)?;
+                Ok(vec![a, b])
+            }
+        }
     }
 
-    /// Described walkers: angular momentum about the slope-frame point
-    /// `about` of the bodies named (all of them when None).
+    /// Described walkers: angular momentum about the point `about` (2 or 3
+    /// coordinates) of the bodies named (all of them when None; 3-D: all
+    /// only): one entry planar, three in 3-D.
     #[pyo3(signature = (x, about, bodies=None))]
     fn angular_momentum(
         &self,
         x: PyReadonlyArray1<'_, f64>,
-        about: (f64, f64),
+        about: Vec<f64>,
         bodies: Option<Vec<String>>,
-    ) -> PyResult<f64> {
+    ) -> PyResult<Vec<f64>> {
+        if let Family::Described3D(w) = &self.family {
+            let x = state(&x, w.dim(), "x")?;
+            if bodies.is_some() {
+                return Err(PyValueError::new_err(
+                    "bodies: a 3-D walker's momentum is of the whole walker (bodies=None)",
+                ));
+            }
+            let a: [f64; 3] = about.as_slice().try_into().map_err(|_| {
+                PyValueError::new_err(format!("about: must have 3 entries, got {}", about.len()))
+            })?;
+            return Ok(w.angular_momentum(x, a).to_vec());
+        }
         let (w, x) = self.described_state(&x)?;
+        let [a0, a1] = about.as_slice() else {
+            return Err(PyValueError::new_err(format!(
+                "about: must have 2 entries, got {}",
+                about.len()
+            )));
+        };
+        let about = (*a0, *a1);
         match bodies {
-            None => Ok(w.angular_momentum(x, about)),
+            None => Ok(vec![w.angular_momentum(x, about)]),
             Some(b) => {
                 let names: Vec<&str> = b.iter().map(String::as_str).collect();
-                w.angular_momentum_of(x, about, &names).ok_or_else(|| {
+                let h = w.angular_momentum_of(x, about, &names).ok_or_else(|| {
                     PyValueError::new_err(format!("bodies: not all bodies of the walker: {b:?}"))
-                })
+                })?;
+                Ok(vec![h])
             }
         }
     }
