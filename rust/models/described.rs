@@ -71,7 +71,7 @@ use crate::multibody::{C3, Plane, equations_of_motion};
 /// The driver's guard tables and event names are `&'static`; a
 /// description's are interned once per distinct value (a few bytes for the
 /// life of the process, however many walkers are built).
-fn intern(s: &str) -> &'static str {
+pub(crate) fn intern(s: &str) -> &'static str {
     static NAMES: Mutex<Vec<&'static str>> = Mutex::new(Vec::new());
     let mut names = NAMES.lock().unwrap_or_else(|e| e.into_inner());
     if let Some(n) = names.iter().find(|n| **n == s) {
@@ -82,7 +82,7 @@ fn intern(s: &str) -> &'static str {
     n
 }
 
-fn intern_guards(guards: Vec<Guard>) -> &'static [Guard] {
+pub(crate) fn intern_guards(guards: Vec<Guard>) -> &'static [Guard] {
     static TABLES: Mutex<Vec<&'static [Guard]>> = Mutex::new(Vec::new());
     let same = |a: &[Guard], b: &[Guard]| {
         a.len() == b.len()

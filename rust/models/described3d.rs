@@ -43,8 +43,6 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use std::sync::Mutex;
-
 use crate::description::{
     Ahead, BodySpec, ContactKind, ContactSpec, Description, GuardKind, GuardOutcome, GuardSpec,
     ImpactSpec, JointSpec, MirrorSpec, ModeSpec, PLANAR_AXIS, PointMass, PointSpec, SectionSpec,
@@ -53,6 +51,7 @@ use crate::description::{
 use crate::dual::{Dual, Real, factor_spd, solve_spd, solve3, substitute_spd, tangent};
 use crate::error::CoreError;
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
+use crate::models::described::{intern, intern_guards};
 use crate::models::walker3d::{Walker3D, Walker3DParams};
 use crate::multibody::banked_form::BankedForm;
 use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion, spring_energy};
@@ -69,36 +68,6 @@ const NS: usize = 2 * NC;
 const NX: usize = NS + 2;
 /// Extended (free-base) velocities: the root's linear and angular, one per joint.
 const NE: usize = 6 + NC - 3;
-
-/// The driver's guard tables and event names are `&'static`: interned once
-/// per distinct value (as the planar described walker does).
-fn intern(s: &str) -> &'static str {
-    static NAMES: Mutex<Vec<&'static str>> = Mutex::new(Vec::new());
-    let mut names = NAMES.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(n) = names.iter().find(|n| **n == s) {
-        return n;
-    }
-    let n: &'static str = Box::leak(s.to_owned().into_boxed_str());
-    names.push(n);
-    n
-}
-
-fn intern_guards(guards: Vec<Guard>) -> &'static [Guard] {
-    static TABLES: Mutex<Vec<&'static [Guard]>> = Mutex::new(Vec::new());
-    let same = |a: &[Guard], b: &[Guard]| {
-        a.len() == b.len()
-            && a.iter()
-                .zip(b)
-                .all(|(x, y)| x.id == y.id && x.direction == y.direction && x.kind == y.kind)
-    };
-    let mut tables = TABLES.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(t) = tables.iter().find(|t| same(t, &guards)) {
-        return t;
-    }
-    let t: &'static [Guard] = Box::leak(guards.into_boxed_slice());
-    tables.push(t);
-    t
-}
 
 /// A point fixed on a body: (body, body-frame position).
 type Fixed = (usize, C3);
