@@ -441,3 +441,28 @@ def test_described_3d_walker_is_the_3d_preset():
     xe = end.lift(z) if z.size == end.section_dim else z
     se = end.stride(xe, 1e-12, 1e-12)
     np.testing.assert_allclose(end.project(se.state), end.project(xe), atol=1e-8)
+
+
+def test_strobe_of_a_3d_description_keeps_the_landing_foot_in_place():
+    """The side-view strobe of a described 3-D walker: the landing foot's
+    contact just before heelstrike, the new stance contact just after it
+    (still in the old step's frame) and at the new step's start are one
+    point on the slope, for a walk of two steps and for one that ends at
+    the heelstrike."""
+    from passivewalk.plotting import _Placement
+
+    d = pw.Walker3D.mcgeer().describe()
+    g = pw.find_gait(d)
+    for steps in (1, 2):
+        traj = d.simulate(g.state, steps=steps, dt=0.25)
+        place = _Placement(traj)
+        t_hs = traj.event_times[0]
+        at = np.nonzero(traj.times == t_hs)[0]
+        before = at[0]
+
+        def ground_x(i, contact, place=place, traj=traj):
+            return place.origin(int(i))[0] + d.contact_point(traj.states[i], contact)[0]
+
+        landing = ground_x(before, "swing_foot")
+        for i in at[1:]:
+            assert ground_x(i, "stance_foot") == pytest.approx(landing, abs=1e-9)

@@ -494,20 +494,37 @@ class DescribedWalker(Model):
         list of ndarray, shape (k, 2)
             Each body from its origin through its joints to children and its
             named points (in order along the body), then an arc for each
-            round foot; slope frame (length unit).
+            round foot; slope frame (length unit). In 3-D the side view
+            (along the slope and normal to it) of each body through its
+            named points.
         """
         xi = self.internal_state(x)
         d = self.description
         if self.space == 3:
-            # each body through its named points, in order along the body
-            named = self.points(xi)
+            # the side view (along the slope, normal to it): each body
+            # through its named points, in order along the body
+            named = {k: p[[0, 2]] for k, p in self.points(xi).items()}
             lines3: list[FloatArray] = []
             for b in d["bodies"]:
                 on = sorted(
                     (p for p in d["points"] if p["body"] == b["name"]), key=lambda p: p["local"][2]
                 )
-                if len(on) > 1:
-                    lines3.append(np.array([named[p["name"]] for p in on]))
+                line = [named[p["name"]] for p in on]
+                if "joint" in b:
+                    # the joint, seen from the side: a named point of the
+                    # parent there (the hip, whatever the spacing)
+                    o = b["joint"]["origin"]
+                    at = [
+                        p["name"]
+                        for p in d["points"]
+                        if p["body"] == b["parent"]
+                        and abs(p["local"][0] - o[0]) < 1e-12
+                        and abs(p["local"][2] - o[2]) < 1e-12
+                    ]
+                    if at:
+                        line.append(named[at[0]])
+                if len(line) > 1:
+                    lines3.append(np.array(line))
             return lines3
         origins = self.body_origins(xi)
         lines = []
@@ -546,7 +563,7 @@ class DescribedWalker(Model):
         """
         xi = self.internal_state(x)
         if self.space == 3:
-            return np.zeros((0, 3))
+            return np.zeros((0, 2))
         origins = self.body_origins(xi)
         out = [
             origins[i] + _rotate(xi[i], pm["at"][0], pm["at"][2])

@@ -366,13 +366,23 @@ def _step_indices(traj: Trajectory, ends: np.ndarray | None = None) -> np.ndarra
     """The step each sample belongs to. Steps end at their heelstrikes
     (``ends``, from :func:`_step_ends`); several samples share a heelstrike's
     time: the first, just before the impact, belongs to the old step, the
-    others, after it, to the new one."""
+    others, after it, to the new one; but for a described 3-D walker, whose
+    sample just after the impact is still in the old step's frame (the new
+    stance disk where it landed), only the last (the new step's start), and
+    none at the end of the walk."""
     t = np.asarray(traj.times)
     ends = _step_ends(traj) if ends is None else ends
     k = np.searchsorted(ends, t, side="right")
     if t.size:
         first = np.r_[True, t[1:] != t[:-1]]
-        repeated = np.r_[t[1:] == t[:-1], False]
+        repeated = np.r_[t[1:] == t[:-1], False]  # a later sample shares the time
         at_end = (k > 0) & (t == ends[np.maximum(k - 1, 0)]) if ends.size else np.zeros_like(first)
-        k = k - (at_end & first & repeated)
+        if getattr(traj.model, "space", 2) == 3:
+            # after the impact still in the old frame; the last sample of a
+            # walk that ends at a heelstrike has no new step
+            old_frame = repeated.copy()
+            old_frame[-1] = True
+        else:
+            old_frame = first & repeated
+        k = k - (at_end & old_frame)
     return np.asarray(k, dtype=int)
