@@ -466,3 +466,19 @@ def test_strobe_of_a_3d_description_keeps_the_landing_foot_in_place():
         landing = ground_x(before, "swing_foot")
         for i in at[1:]:
             assert ground_x(i, "stance_foot") == pytest.approx(landing, abs=1e-9)
+
+
+def test_3d_description_without_a_guess_finds_its_gait_from_the_plane():
+    """find_gait on a 3-D description with no [gait] guess: its planar
+    description's gait (from the side: no lateral offsets, the pitch
+    inertia), placed in the plane, continued out of it. McGeer's 3-D gait,
+    and that of a variant with heavier legs and larger feet."""
+    w = pw.Walker3D.mcgeer()
+    bare = DescribedWalker(w.describe().description)
+    assert bare.reference_gait is None
+    g = pw.find_gait(bare)
+    assert g.period == pytest.approx(pw.find_gait(w).period, rel=1e-10)
+    variant = bare.replace(**{"leg.mass": 1.2, "foot_radius": 0.32})
+    gv = pw.find_gait(variant)
+    s = variant.stride(gv.state, 1e-12, 1e-12)
+    np.testing.assert_allclose(variant.project(s.state), variant.project(gv.state), atol=1e-8)

@@ -40,7 +40,7 @@ from .models import Model
 _NAMED_LISTS = ("bodies", "points", "contacts", "modes", "guards", "impacts")
 #: numeric fields that are not parameters (signs of permutations and rules)
 _NOT_PARAMETERS = ("sign",)
-_INDEX = re.compile(r"^(.*)\[(\d+)\]$")
+_INDICES = re.compile(r"\[(\d+)\]")
 
 
 def _numeric_leaves(node: Any, prefix: str) -> Iterator[tuple[str, float]]:
@@ -154,22 +154,26 @@ def with_parameter(description: Mapping[str, Any], path: str, value: float) -> d
     parts = path.split(".")
     for i, part in enumerate(parts):
         last = i == len(parts) - 1
-        m = _INDEX.match(part)
-        key, index = (m.group(1), int(m.group(2))) if m else (part, None)
+        # a key, then its indices: "local[2]", "inertia[0][1]"
+        key = part.split("[", 1)[0]
+        indices = [int(k) for k in _INDICES.findall(part[len(key) :])]
         if isinstance(node, list):
             # an item named by its name (or a held joint by its joint)
             node = next(it for it in node if it.get("name", it.get("joint")) == key)
             continue
-        if index is None:
+        if not indices:
             if last:
                 node[key] = float(value)
             else:
                 node = node[key]
+            continue
+        target = node[key]
+        for k in indices[:-1]:
+            target = target[k]
+        if last:
+            target[indices[-1]] = float(value)
         else:
-            if last:
-                node[key][index] = float(value)
-            else:
-                node = node[key][index]
+            node = target[indices[-1]]
     return d
 
 

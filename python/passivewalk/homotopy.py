@@ -464,6 +464,84 @@ def described_route(
     return w0, z0, stretches
 
 
+def planar_description(d: dict[str, Any]) -> dict[str, Any]:
+    """The planar walker a 3-D description is when seen from the side: the
+    lateral (y) offsets dropped, each body's radius of gyration from its
+    inertia about the pitch axis, disks as round feet, no heading guard or
+    mirror. A 3-D walker with no lateral offsets and no products of inertia
+    walks its gaits straight downhill."""
+    out = copy.deepcopy(d)
+    out["space"] = 2
+    out.pop("mirror", None)
+    out.pop("parameters", None)
+    flat = lambda v: [float(v[0]), 0.0, float(v[2])]  # noqa: E731
+    for b in out["bodies"]:
+        inertia = b.pop("inertia", None)
+        if inertia is not None and b["mass"] > 0:
+            b["gyration"] = math.sqrt(max(float(inertia[1][1]), 0.0) / b["mass"])
+        b["com"] = flat(b["com"])
+        for pm in b.get("point_masses", []):
+            pm["at"] = flat(pm["at"])
+        if "joint" in b:
+            b["joint"]["origin"] = flat(b["joint"]["origin"])
+            b["joint"].pop("axis", None)
+    for p in out["points"]:
+        p["local"] = flat(p["local"])
+    for c in out["contacts"]:
+        c.pop("kind", None)
+    for m in out["modes"]:
+        m["guards"] = [g for g in m["guards"] if g["kind"]["type"] != "turned"]
+    return out
+
+
+def _flat_3d(d: dict[str, Any]) -> dict[str, Any]:
+    """``d`` (3-D) with no lateral offsets and a diagonal inertia: the walker
+    whose straight gait is its planar description's."""
+    out = copy.deepcopy(d)
+    for b in out["bodies"]:
+        b["com"][1] = 0.0
+        for pm in b.get("point_masses", []):
+            pm["at"][1] = 0.0
+        if "joint" in b:
+            b["joint"]["origin"][1] = 0.0
+        if b.get("inertia") is not None:
+            b["inertia"] = [
+                [float(b["inertia"][i][j]) if i == j else 0.0 for j in range(3)] for i in range(3)
+            ]
+    for p in out["points"]:
+        p["local"][1] = 0.0
+    return out
+
+
+def described3d_route(model: DescribedWalker, family: str) -> Route:
+    """(start walker, its gait, the stretch) to a 3-D described walker: its
+    planar description's gait (by the planar route), placed in the plane on
+    the flat 3-D walker (no lateral offsets, no products of inertia), then
+    the lateral offsets and the full inertia together."""
+    planar = DescribedWalker(planar_description(model.description))
+    z2 = gait_state(planar, family)
+    x2 = planar.lift(z2)
+    n = len(model.body_names)
+    x3 = np.zeros(2 * (n + 2))
+    x3[2 : 2 + n] = x2[:n]
+    x3[n + 4 :] = x2[n:]
+    target = copy.deepcopy(model.description)
+    flat = _flat_3d(target)
+    w_flat = DescribedWalker(flat, source=model.source)
+    z0 = w_flat.project(x3)
+    pa, pb = parameters(flat), parameters(target)
+    changed = tuple(k for k in pa if pa[k] != pb[k])
+
+    def at(t: float) -> Model:
+        d = flat
+        for k in changed:
+            d = with_parameter(d, k, pb[k] if t >= 1.0 else (1.0 - t) * pa[k] + t * pb[k])
+        return DescribedWalker(d, source=model.source)
+
+    stretches = [Stretch("out of the plane", at, changed)] if changed else []
+    return w_flat, z0, stretches
+
+
 def _settled(model: Model, x: FloatArray, strides: int = 10) -> FloatArray:
     """Section coordinates after letting ``model`` walk up to ``strides``
     steps from ``x`` (towards a stable gait; the last state that walked)."""
@@ -504,6 +582,8 @@ def routes(model: Model, family: str) -> list[Callable[[], Route]]:
             functools.partial(walker3d_route, model, family, o, planar_state)
             for o in WALKER3D_ORDERS
         ]
+    if isinstance(model, DescribedWalker) and model.space == 3:
+        return [functools.partial(described3d_route, model, family)]
     if isinstance(model, DescribedWalker):
         return [functools.partial(described_route, model, family, o) for o in DESCRIBED_ORDERS]
     if hasattr(model, "kneed") and "thigh" in model.params:
