@@ -407,7 +407,10 @@ def test_cli_describe_writes_a_walker_file_that_walks_like_the_preset(tmp_path, 
     assert cli.main(["describe", "--model", str(out)]) == 0  # a walker file: itself
     assert capsys.readouterr().out.count("[[bodies]]") == 4
     assert cli.main(["describe", "--model", "simplest"]) == 2
-    assert "not a planar walker of bodies" in capsys.readouterr().err
+    assert "not a walker of bodies" in capsys.readouterr().err
+    out3 = tmp_path / "walker3d.toml"
+    assert cli.main(["describe", "--model", "mcgeer-3d", "--out", str(out3)]) == 0
+    assert pw.load_model(out3) == pw.Walker3D.mcgeer().describe()
 
 
 def test_described_3d_walker_is_the_3d_preset():

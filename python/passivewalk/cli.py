@@ -1,5 +1,5 @@
-"""Command line: ``passivewalk demo``, ``gait``, ``describe`` (a planar walker
-as a walker file to edit), and the analyses ``continue``, ``bifurcate``,
+"""Command line: ``passivewalk demo``, ``gait``, ``describe`` (a walker as a
+walker file to edit), and the analyses ``continue``, ``bifurcate``,
 ``basin``.
 
 Every subcommand takes ``--model NAME`` (a preset, see ``MODEL_NAMES``) or
@@ -200,8 +200,8 @@ def cmd_describe(args: argparse.Namespace) -> int:
         text = describe().to_toml()
     else:
         raise ValueError(
-            f"model: {type(model).__name__} is not a planar walker of bodies "
-            "(describe takes Walker2D presets, their model files and walker files)"
+            f"model: {type(model).__name__} is not a walker of bodies "
+            "(describe takes the planar and 3-D presets, their model files and walker files)"
         )
     if args.out is None:
         sys.stdout.write(text)
@@ -250,7 +250,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.set_defaults(func=cmd_gait)
     w = sub.add_parser(
         "describe",
-        help="write a planar walker as a description (a TOML walker file to edit)",
+        help="write a planar or 3-D walker as a description (a TOML walker file to edit)",
     )
     add_model_options(w)
     w.add_argument("--out", default=None, metavar="FILE.toml", help="the file (default: stdout)")
