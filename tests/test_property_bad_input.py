@@ -7,6 +7,7 @@ property, well under a minute in all."""
 
 from __future__ import annotations
 
+import copy
 import math
 
 import pytest
@@ -228,7 +229,11 @@ def test_cli_dask_timeout(value, capsys, tmp_path):
 
 # ----- walker descriptions -------------------------------------------------------
 
-DESCRIPTION = pw.Walker2D.mcgeer_kneed().describe().description
+#: a planar (kneed) and a 3-D description to change
+DESCRIPTIONS = {
+    "kneed": pw.Walker2D.mcgeer_kneed().describe().description,
+    "3d": pw.Walker3D.mcgeer().describe().description,
+}
 
 
 def _leaf_paths(node, prefix=()):
@@ -242,7 +247,7 @@ def _leaf_paths(node, prefix=()):
     yield prefix, node
 
 
-PATHS = [p for p, _ in _leaf_paths(DESCRIPTION) if p]
+PATHS = [(k, p) for k, d in DESCRIPTIONS.items() for p, _ in _leaf_paths(d) if p]
 
 #: anything a file or a program might put in a field
 any_value = st.one_of(
@@ -257,14 +262,13 @@ any_value = st.one_of(
 
 
 @SETTINGS
-@given(path=st.sampled_from(PATHS), value=any_value, drop=st.booleans())
-def test_a_changed_description_is_a_walker_or_a_value_error(path, value, drop):
+@given(where=st.sampled_from(PATHS), value=any_value, drop=st.booleans())
+def test_a_changed_description_is_a_walker_or_a_value_error(where, value, drop):
     """One field of a valid description changed to anything, or removed:
     either a walker that strides (a result with a status) or a ValueError
     naming where; never a panic, an EngineError or a silent NaN."""
-    import copy
-
-    d = copy.deepcopy(DESCRIPTION)
+    base, path = where
+    d = copy.deepcopy(DESCRIPTIONS[base])
     node = d
     for key in path[:-1]:
         node = node[key]
