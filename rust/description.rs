@@ -477,6 +477,43 @@ pub struct Resolved {
     pub mirror: Option<Vec<usize>>,
 }
 
+/// How far, in leg lengths, a description's lengths may reach: beyond it
+/// the integrator's steps underflow (a centre of mass 1e16 leg lengths
+/// away), which is bad input, not a numerical failure.
+pub const MAX_REACH: f64 = 1e6;
+/// The largest mass a body or point mass may have.
+pub const MAX_MASS: f64 = 1e12;
+
+/// A finite vector within [`MAX_REACH`] leg lengths.
+fn length3(name: &str, v: &C3, leg: f64) -> Result<(), CoreError> {
+    finite3(name, v)?;
+    if v.iter().any(|x| x.abs() > MAX_REACH * leg) {
+        return Err(CoreError::invalid(
+            name,
+            format!("must lie within {MAX_REACH:e} leg lengths ({leg}), got {v:?}"),
+        ));
+    }
+    Ok(())
+}
+
+/// A non-negative length within [`MAX_REACH`] leg lengths.
+fn length(name: &str, v: f64, leg: f64) -> Result<(), CoreError> {
+    crate::error::non_negative(name, v)?;
+    length3(name, &[v, 0.0, 0.0], leg)
+}
+
+/// A non-negative mass of at most [`MAX_MASS`].
+fn mass(name: &str, v: f64) -> Result<(), CoreError> {
+    crate::error::non_negative(name, v)?;
+    if v > MAX_MASS {
+        return Err(CoreError::invalid(
+            name,
+            format!("must be at most {MAX_MASS:e}, got {v}"),
+        ));
+    }
+    Ok(())
+}
+
 fn finite3(name: &str, v: &C3) -> Result<(), CoreError> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
@@ -736,6 +773,12 @@ impl Description {
     pub fn validate(&self) -> Result<Resolved, CoreError> {
         crate::error::slope(self.slope)?;
         crate::error::positive("gravity", self.gravity)?;
+        if self.gravity > 1e6 {
+            return Err(CoreError::invalid(
+                "gravity",
+                format!("must be at most 1e6 (a million g), got {}", self.gravity),
+            ));
+        }
         crate::error::positive("leg_length", self.leg_length)?;
         if self.space != 2 && self.space != 3 {
             return Err(CoreError::invalid(
@@ -777,13 +820,17 @@ impl Description {
         let mut total_mass = 0.0;
         for (i, b) in self.bodies.iter().enumerate() {
             let f = |s: &str| format!("bodies[{i}].{s}");
-            crate::error::non_negative(&f("mass"), b.mass)?;
-            crate::error::non_negative(&f("gyration"), b.gyration)?;
-            finite3(&f("com"), &b.com)?;
+            mass(&f("mass"), b.mass)?;
+            length(&f("gyration"), b.gyration, self.leg_length)?;
+            length3(&f("com"), &b.com, self.leg_length)?;
             total_mass += b.mass;
             for (k, pm) in b.point_masses.iter().enumerate() {
-                crate::error::non_negative(&f(&format!("point_masses[{k}].mass")), pm.mass)?;
-                finite3(&f(&format!("point_masses[{k}].at")), &pm.at)?;
+                mass(&f(&format!("point_masses[{k}].mass")), pm.mass)?;
+                length3(
+                    &f(&format!("point_masses[{k}].at")),
+                    &pm.at,
+                    self.leg_length,
+                )?;
                 total_mass += pm.mass;
             }
             match (i, &b.parent, &b.joint) {
@@ -820,7 +867,7 @@ impl Description {
                             format!("{p:?} must be listed before {:?}", b.name),
                         ));
                     }
-                    finite3(&f("joint.origin"), &j.origin)?;
+                    length3(&f("joint.origin"), &j.origin, self.leg_length)?;
                     crate::error::non_negative(&f("joint.stiffness"), j.stiffness)?;
                     crate::error::non_negative(&f("joint.damping"), j.damping)?;
                     parents.push(k);
@@ -840,7 +887,7 @@ impl Description {
                 &format!("points[{i}].body"),
                 "body",
             )?);
-            finite3(&format!("points[{i}].local"), &p.local)?;
+            length3(&format!("points[{i}].local"), &p.local, self.leg_length)?;
         }
         // contacts
         let contact_names = unique("contacts", self.contacts.iter().map(|c| &c.name))?;
@@ -859,7 +906,7 @@ impl Description {
                     format!("point {:?} is not on body {:?}", c.centre, c.body),
                 ));
             }
-            crate::error::non_negative(&format!("contacts[{i}].radius"), c.radius)?;
+            length(&format!("contacts[{i}].radius"), c.radius, self.leg_length)?;
             contacts.push((body, centre));
         }
         let stance = find(&contact_names, &self.stance, "stance", "contact")?;
