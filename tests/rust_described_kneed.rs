@@ -10,40 +10,13 @@ mod common;
 use _core::description::{GuardKind, GuardOutcome, HeldJoint};
 use _core::hybrid::{HybridModel, Status, StrideOptions, StrideOutcome, stride};
 use _core::models::described::{DescribedWalker, kneed, planar, straight_legged};
-use _core::models::planar::{FREE, LOCKED, LOCKED_PRE, PlanarParams, PlanarWalker, Segment};
+use _core::models::planar::{FREE, LOCKED, LOCKED_PRE, PlanarParams, PlanarWalker};
 use common::check;
 
 /// Garcia's physical walker in the "lowest-point" reading (bent knee stop
 /// k = 0.1708 rad, the foot centre offset forward; SI units, no hip mass).
 fn garcia_like() -> PlanarParams {
-    let (lt, ls, r, eps): (f64, f64, f64, f64) = (0.35, 0.46, 0.2, 0.097);
-    let k = eps + (lt * eps.sin() / ls).asin();
-    PlanarParams {
-        slope: 0.036,
-        gravity: 9.81,
-        hip_mass: 0.0,
-        thigh: Segment {
-            mass: 2.345,
-            gyration: 0.099,
-            length: lt,
-            com: 0.091,
-            com_offset: 0.0,
-        },
-        shank: Some(Segment {
-            mass: 1.013,
-            gyration: 0.197,
-            length: ls - r * (k - eps).cos() + r,
-            com: 0.17,
-            com_offset: -0.025,
-        }),
-        foot_radius: r,
-        foot_offset: r * (k - eps).sin(),
-        knee_stop: k,
-        hip_stiffness: 0.0,
-        hip_damping: 0.0,
-        lock_knees: false,
-        release_swing_knee: false,
-    }
+    PlanarParams::garcia_physical()
 }
 
 /// The walkers compared, each with its period-one gait (PlanarWalker's

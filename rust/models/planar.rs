@@ -156,6 +156,41 @@ impl PlanarParams {
         }
     }
 
+    /// Garcia's physical kneed walker as `Walker2D.garcia_physical()` builds
+    /// it (the "lowest-point" reading: bent knee stop k = 0.1708 rad, the
+    /// foot centre offset forward; SI units, no hip mass). For the Rust
+    /// tests and benchmarks.
+    pub fn garcia_physical() -> Self {
+        let (lt, ls, r, eps): (f64, f64, f64, f64) = (0.35, 0.46, 0.2, 0.097);
+        let k = eps + (lt * eps.sin() / ls).asin();
+        PlanarParams {
+            slope: 0.036,
+            gravity: 9.81,
+            hip_mass: 0.0,
+            thigh: Segment {
+                mass: 2.345,
+                gyration: 0.099,
+                length: lt,
+                com: 0.091,
+                com_offset: 0.0,
+            },
+            shank: Some(Segment {
+                mass: 1.013,
+                gyration: 0.197,
+                length: ls - r * (k - eps).cos() + r,
+                com: 0.17,
+                com_offset: -0.025,
+            }),
+            foot_radius: r,
+            foot_offset: r * (k - eps).sin(),
+            knee_stop: k,
+            hip_stiffness: 0.0,
+            hip_damping: 0.0,
+            lock_knees: false,
+            release_swing_knee: false,
+        }
+    }
+
     /// McGeer's (1990) nominal kneed walker (l = g = 1); the foot-centre offset
     /// is not printed in the paper (the Python preset documents the choice).
     pub fn mcgeer_kneed(foot_offset: f64) -> Self {
