@@ -337,6 +337,40 @@ macro_rules! with_size {
     };
 }
 
+/// The mode a stride from `x` starts in: from `initial`, through every
+/// mode change without a reset (`plain(mode, guard)`: no impact, no lock)
+/// whose guard is already past its zero (at or below it for a falling
+/// guard, at or above for a rising one) and accepted.
+pub(crate) fn settled_mode<M: HybridModel + ?Sized>(
+    model: &M,
+    initial: usize,
+    x: &[f64],
+    plain: impl Fn(usize, usize) -> bool,
+) -> usize {
+    let mut mode = initial;
+    for _ in 0..model.modes() {
+        let next = model
+            .guards(mode)
+            .iter()
+            .find_map(|g| match model.transition(mode, g.id) {
+                Transition::Continue { mode: m } if plain(mode, g.id) => {
+                    let v = model.guard(mode, g.id, x);
+                    let past = match g.direction {
+                        Direction::Falling => v <= 0.0,
+                        Direction::Rising => v >= 0.0,
+                    };
+                    (past && model.guard_accepts(mode, g.id, x)).then_some(m)
+                }
+                _ => None,
+            });
+        match next {
+            Some(m) => mode = m,
+            None => break,
+        }
+    }
+    mode
+}
+
 /// The index of the item called `name` (a validated description names only
 /// items it has; `what` says which kind, should that ever fail).
 fn named<T>(items: &[T], name: &str, key: impl Fn(&T) -> &String, what: &str) -> usize {
@@ -1247,29 +1281,9 @@ impl HybridModel for DescribedWalker {
         }
         // the initial mode, or where a mode change without impact is
         // already past its zero (the knee already unlocking)
-        let mut mode = self.initial_mode;
-        for _ in 0..self.modes.len() {
-            let next = self.modes[mode]
-                .specs
-                .iter()
-                .enumerate()
-                .find_map(|(id, g)| match (g.transition, g.reset) {
-                    (Transition::Continue { mode: m }, Reset::Identity) => {
-                        let v = self.guard_generic(mode, id, x);
-                        let past = match self.modes[mode].guards[id].direction {
-                            Direction::Falling => v <= 0.0,
-                            Direction::Rising => v >= 0.0,
-                        };
-                        (past && self.guard_accepts(mode, id, x)).then_some(m)
-                    }
-                    _ => None,
-                });
-            match next {
-                Some(m) => mode = m,
-                None => break,
-            }
-        }
-        mode
+        settled_mode(self, self.initial_mode, x, |mode, id| {
+            matches!(self.modes[mode].specs[id].reset, Reset::Identity)
+        })
     }
     fn rhs(&self, mode: usize, x: &[f64], dx: &mut [f64]) {
         let md = &self.modes[mode];

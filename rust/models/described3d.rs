@@ -51,7 +51,7 @@ use crate::description::{
 use crate::dual::{Dual, Real, factor_spd, solve_spd, solve3, substitute_spd, tangent};
 use crate::error::CoreError;
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
-use crate::models::described::{intern, intern_guards};
+use crate::models::described::{intern, intern_guards, settled_mode};
 use crate::models::walker3d::{Walker3D, Walker3DParams};
 use crate::multibody::banked_form::BankedForm;
 use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion, spring_energy};
@@ -804,29 +804,9 @@ impl HybridModel for DescribedWalker3D {
     }
     fn initial_mode(&self, x: &[f64]) -> usize {
         // the initial mode, or where a mode change is already past its zero
-        let mut mode = self.initial_mode;
-        for _ in 0..self.modes.len() {
-            let next = self.modes[mode]
-                .specs
-                .iter()
-                .enumerate()
-                .find_map(|(id, g)| match (g.transition, g.impact) {
-                    (Transition::Continue { mode: m }, None) => {
-                        let v = self.guard_generic(mode, id, x);
-                        let past = match self.modes[mode].guards[id].direction {
-                            Direction::Falling => v <= 0.0,
-                            Direction::Rising => v >= 0.0,
-                        };
-                        (past && self.guard_accepts(mode, id, x)).then_some(m)
-                    }
-                    _ => None,
-                });
-            match next {
-                Some(m) => mode = m,
-                None => break,
-            }
-        }
-        mode
+        settled_mode(self, self.initial_mode, x, |mode, id| {
+            self.modes[mode].specs[id].impact.is_none()
+        })
     }
     fn rhs(&self, _mode: usize, x: &[f64], dx: &mut [f64]) {
         self.rhs_generic(x, dx);
