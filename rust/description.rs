@@ -186,6 +186,11 @@ pub enum ContactKind {
         #[serde(default)]
         steering_damping: f64,
     },
+    /// A point (a spoke's tip, a point foot) pivoting on the slope without
+    /// slip: in space 3 a ball joint with the ground while it is the stance
+    /// contact (heading, bank and pitch free), in the plane a rolling arc of
+    /// radius 0. Its `radius` must be 0.
+    PointPivot,
 }
 
 impl ContactKind {
@@ -328,13 +333,18 @@ pub struct Release {
 }
 
 /// One entry of the leg swap: the new coordinate is `sign` times the old
-/// coordinate of body `from` (angles and rates alike).
+/// coordinate of body `from` plus `shift` (rates: `sign` times the old
+/// rate). A shift relabels a body's frame: a rimless wheel's next spoke
+/// becomes the stance spoke, its pitch the old one plus the angle between
+/// spokes.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SwapEntry {
     pub from: String,
     #[serde(default = "one")]
     pub sign: f64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub shift: f64,
 }
 
 /// The left-right mirror that follows a 3-D leg swap (y -> -y): the heading
@@ -437,6 +447,10 @@ fn is_planar_space(s: &u8) -> bool {
     *s == 2
 }
 
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
 fn one() -> f64 {
     1.0
 }
@@ -468,6 +482,8 @@ pub struct Resolved {
     pub initial_mode: usize,
     /// Swap: (old coordinate, sign) per new coordinate.
     pub swap: Vec<(usize, f64)>,
+    /// Swap: the shift added to each new angle.
+    pub swap_shift: Vec<f64>,
     /// Section: (contact, removed coordinate).
     pub section: (usize, usize),
     /// Section: the free rates' (body, the mode where it is free, the
@@ -669,7 +685,8 @@ impl Description {
                 (ContactKind::RollingArc, true) => {
                     return Err(CoreError::invalid(
                         f,
-                        "in space 3 contacts are rolling disks (type \"rolling_disk\")",
+                        "in space 3 contacts are rolling disks (type \"rolling_disk\") or point \
+                         pivots (type \"point_pivot\")",
                     ));
                 }
                 (ContactKind::RollingDisk { .. }, false) => {
@@ -682,6 +699,14 @@ impl Description {
                     )?;
                 }
                 (ContactKind::RollingArc, false) => {}
+                (ContactKind::PointPivot, _) => {
+                    if c.radius != 0.0 {
+                        return Err(CoreError::invalid(
+                            format!("contacts[{i}].radius"),
+                            format!("a point pivot has radius 0, got {}", c.radius),
+                        ));
+                    }
+                }
             }
         }
         for (i, m) in self.impacts.iter().enumerate() {
@@ -798,10 +823,13 @@ impl Description {
                 ),
             ));
         }
-        if nb < 2 {
+        if nb < 2 && !(self.space == 3 && nb == 1) {
             return Err(CoreError::invalid(
                 "bodies",
-                format!("a walker needs at least 2 bodies (two legs), got {nb}"),
+                format!(
+                    "a planar walker needs at least 2 bodies (two legs), a 3-D one at least 1 \
+                     (a wheel), got {nb}"
+                ),
             ));
         }
         if nb > MAX_DESCRIBED_BODIES {
@@ -1146,6 +1174,7 @@ impl Description {
                     format!("must be 1 or -1, got {}", e.sign),
                 ));
             }
+            crate::error::finite(&format!("swap[{i}].shift"), e.shift)?;
             swap.push((from, e.sign));
         }
         // an impact that swaps the legs pivots on the body the swap makes the root
@@ -1180,7 +1209,9 @@ impl Description {
             "section.removes",
             "body",
         )?;
-        if removes == 0 {
+        // (a 3-D section contact on the root itself, a wheel's last spoke,
+        // fixes the root's pitch)
+        if removes == 0 && !(self.space == 3 && contacts[sc].0 == 0) {
             return Err(CoreError::invalid(
                 "section.removes",
                 "the stance angle stays a section coordinate; name the swing body",
@@ -1266,6 +1297,7 @@ impl Description {
             stance,
             initial_mode,
             swap,
+            swap_shift: self.swap.iter().map(|e| e.shift).collect(),
             section: (sc, removes),
             free_rates,
             mirror,

@@ -412,6 +412,7 @@ fn beyond_planar(arms: bool) -> DescribedWalker {
     let keep = |name: &str| SwapEntry {
         from: name.into(),
         sign: 1.0,
+        shift: 0.0,
     };
     d.swap.push(keep("torso"));
     if arms {

@@ -20,7 +20,7 @@ from .chaos import (
 )
 from .continuation import BifurcationPoint, Branch, continuation
 from .control import ControlledWalk, Controller, stabilize
-from .described import DescribedWalker
+from .described import DescribedWalker, rimless_wheel_3d
 from .gait import Gait, GaitNotFound, find_gait
 from .io import load
 from .modelfile import load_model
@@ -93,6 +93,7 @@ __all__ = [
     "Trajectory",
     "Walker2D",
     "DescribedWalker",
+    "rimless_wheel_3d",
     "combine_segments",
     "find_gait",
     "load",

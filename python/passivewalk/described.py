@@ -711,3 +711,51 @@ def _rotate(angle: float, forward: float, up: float) -> FloatArray:
     normal, in the slope frame (along, normal)."""
     c, s = math.cos(angle), math.sin(angle)
     return np.array([forward * c - up * s, forward * s + up * c])
+
+
+def rimless_wheel_3d(spokes: int = 8, slope: float = 0.1, gyration: float = 0.6) -> DescribedWalker:
+    """The 3-D rimless wheel (Coleman, Chatterjee and Ruina 1997) as a description.
+
+    One rigid body: ``spokes`` spokes of unit length in its plane, mass 1 at
+    the hub with moment of inertia ``gyration**2`` about the axle and half
+    that about the two axes in its plane (a flat wheel), l = g = 1. The
+    stance spoke's tip pivots on the slope without slip (a ball joint:
+    heading, bank and pitch free); the next spoke's tip landing is a plastic
+    impact after which it is the stance spoke. Section state: heading, bank,
+    their rates and the pitch rate (the last spoke's tip on the slope fixes
+    the pitch). Rolling straight downhill it is
+    ``RimlessWheel(slope, pi / spokes, gyration)``.
+
+    Parameters
+    ----------
+    spokes : int, optional
+        Number of spokes, 5 to 1000.
+    slope : float, optional
+        Slope angle, rad, in ``(-pi/2, pi/2)``.
+    gyration : float, optional
+        The wheel's radius of gyration about its axle over the spoke length,
+        in ``(0, 1e3]``.
+
+    Returns
+    -------
+    DescribedWalker
+        The wheel, its reference gait the planar wheel's steady rolling
+        (no heading or bank), when the slope is positive.
+
+    Raises
+    ------
+    ValueError
+        ``spokes`` not a whole number in range; ``slope`` or ``gyration`` out
+        of range.
+    """
+    n = v.positive_int(spokes, "spokes")
+    if not 5 <= n <= 1000:
+        # (the planar wheel's half-angle pi / n must be below pi / 4)
+        raise ValueError(f"spokes: must be 5 to 1000, got {n}")
+    wheel = _core.Engine.rimless(v.slope(slope), math.pi / n, v.finite(gyration, "gyration"))
+    d = json.loads(wheel.description())
+    rate = wheel.rimless_closed_form()[0]
+    gait = [0.0, 0.0, 0.0, 0.0, rate] if math.isfinite(rate) else None
+    return DescribedWalker(
+        d, gait, source=f"3-D rimless wheel, {n} spokes (Coleman, Chatterjee and Ruina 1997)"
+    )

@@ -309,7 +309,10 @@ def newton(fmap: SectionMap, z0: FloatArray, tol: float, max_iter: int) -> Newto
 
     Halves the step while the residual (max norm) grows. A residual that no
     step reduces is a success when it is at the precision floor of the strides
-    (``fmap.floor``).
+    (``fmap.floor``). Where J - I is singular (a family of gaits, an
+    eigenvalue 1: a rimless wheel rolls steadily at any heading) the step is
+    the least-squares one of least norm, towards the nearest gait of the
+    family.
 
     Parameters
     ----------
@@ -333,7 +336,7 @@ def newton(fmap: SectionMap, z0: FloatArray, tol: float, max_iter: int) -> Newto
     ------
     GaitNotFound
         The walker fell (or the engine failed) from the guess or on every
-        damped step, J - I was singular, or no convergence.
+        damped step, J - I was not finite, or no convergence.
     """
     z = np.array(z0, dtype=float)
     model = fmap.model
@@ -356,9 +359,15 @@ def newton(fmap: SectionMap, z0: FloatArray, tol: float, max_iter: int) -> Newto
         it += 1
         assert jz is not None
         a = jz - np.eye(k)
-        if not np.all(np.isfinite(a)) or np.linalg.cond(a) > 1e14:
+        if not np.all(np.isfinite(a)):
             raise GaitNotFound("singular", "the Newton matrix J - I is singular", rn, model.lift(z))
-        dz = np.linalg.solve(a, -r)
+        if np.linalg.cond(a) > 1e14:
+            # a family of gaits (an eigenvalue 1, e.g. a wheel's heading
+            # across the slope): the least-squares step of least norm, to
+            # the nearest gait of the family
+            dz = np.linalg.lstsq(a, -r, rcond=1e-12)[0]
+        else:
+            dz = np.linalg.solve(a, -r)
         lam = 1.0
         accepted = False
         last_fall = ""

@@ -156,8 +156,7 @@ def _description_toml(model: Model, d: dict[str, Any], sub: dict[str, str]) -> l
         lines.append(f"source = {_value(d['source'])}")
     _table(lines, "", d["description"], sub)
     if "reference_gait" in d:
-        names = ", ".join(model.state_names)
-        lines += ["", "[gait]", _line("guess", d["reference_gait"], f"({names})")]
+        lines += _gait_lines(model, d["reference_gait"])
     return lines
 
 
@@ -183,6 +182,13 @@ def _value(x: Any) -> str:
 def _line(key: str, val: Any, note: str) -> str:
     text = f"{key} = {_value(val)}"
     return f"{text:<28} # {note}" if note else text
+
+
+def _gait_lines(model: Model, guess: Any) -> list[str]:
+    """The ``[gait]`` table: the guess, its entries named (a full state's or
+    the section's independent coordinates)."""
+    names = model.state_names if len(guess) == model.dim else model.section_names
+    return ["", "[gait]", _line("guess", guess, f"({', '.join(names)})")]
 
 
 def to_toml(model: Model) -> str:
@@ -218,8 +224,7 @@ def to_toml(model: Model) -> str:
         for k, val in seg.items():
             lines.append(_line(k, val, table_notes.get(k, "").format(**sub)))
     if "reference_gait" in d:
-        names = ", ".join(model.state_names)
-        lines += ["", "[gait]", _line("guess", d["reference_gait"], f"({names})")]
+        lines += _gait_lines(model, d["reference_gait"])
     return "\n".join(lines) + "\n"
 
 

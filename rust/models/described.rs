@@ -295,6 +295,8 @@ pub struct DescribedWalker {
     impacts: Vec<CompiledImpact>,
     /// (old coordinate, sign) per new coordinate.
     swap: Vec<(usize, f64)>,
+    /// The shift added to each new angle by the swap.
+    shift: Vec<f64>,
     /// The section contact (centre, radius) and the coordinate it removes.
     section_centre: Fixed,
     section_radius: f64,
@@ -581,6 +583,7 @@ impl DescribedWalker {
             initial_mode: r.initial_mode,
             impacts,
             swap: r.swap,
+            shift: r.swap_shift,
             section_centre: fixed(r.contacts[sc].1),
             section_radius: d.contacts[sc].radius,
             removed,
@@ -1144,8 +1147,12 @@ impl DescribedWalker {
             angle[i] = angle[self.tree.bodies[i].parent] + pose.s[i];
         }
         for i in 0..n {
-            let (from, sign) = if imp.swap { self.swap[i] } else { (i, 1.0) };
-            out[i] = angle[from] * sign;
+            let (from, sign, shift) = if imp.swap {
+                (self.swap[i].0, self.swap[i].1, self.shift[i])
+            } else {
+                (i, 1.0, 0.0)
+            };
+            out[i] = angle[from] * sign + shift;
             out[n + i] = after.w[from] * sign;
         }
     }
@@ -1411,7 +1418,7 @@ impl HybridModel for DescribedWalker {
         // Newton on the section contact's height, from the mirror image
         // (about the slope normal) of the angle the leg swap brings in
         let (from, sign) = self.swap[r];
-        x[r] = -sign * x[from];
+        x[r] = -sign * x[from] + 0.5 * self.shift[r];
         let mut ok = false;
         for _ in 0..50 {
             let mut xd = [Dual::<1>::constant(0.0); 10];
@@ -1618,10 +1625,12 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
             SwapEntry {
                 from: s("swing_leg"),
                 sign: 1.0,
+                shift: 0.0,
             },
             SwapEntry {
                 from: s("stance_leg"),
                 sign: 1.0,
+                shift: 0.0,
             },
         ],
         mirror: None,
@@ -1816,6 +1825,7 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
     let swap = |from: &str| SwapEntry {
         from: s(from),
         sign: 1.0,
+        shift: 0.0,
     };
     Ok(Description {
         name: s("kneed"),

@@ -1,8 +1,10 @@
 //! A 3-D walker run from its [`Description`] (`space = 3`).
 //!
 //! [`DescribedWalker3D::new`] validates the description and compiles it
-//! once: the bodies into a multibody [`Tree`] on a rolling disk (the stance
-//! contact: heading psi, bank phi, the root's pitch), the coordinates into a
+//! once: the bodies (one, a wheel, or two) into a multibody [`Tree`] on a
+//! rolling disk (the stance contact: heading psi, bank phi, the root's
+//! pitch; a point pivot is a disk of radius 0, a ball joint with the slope),
+//! the coordinates into a
 //! [`CoordinateMap`] (the heading, the bank, the root's pitch, then each
 //! joint's angle as a body's coordinate less its parent's), and, when the
 //! tree is a leg pair hinged on the root's axle, its equations of motion
@@ -23,7 +25,8 @@
 //!   pitch rates from its angular velocity; the leg swap (a signed
 //!   permutation of the bodies' coordinates), then the left-right mirror
 //!   (heading, bank, the named coordinates, their rates and the centre's y
-//!   change sign);
+//!   change sign); a swap's shift relabels the root's frame (a rimless
+//!   wheel's next spoke becomes the stance spoke);
 //! - lift: Newton on the section contact's lowest point for the removed
 //!   coordinate; project: the rest;
 //! - every Jacobian from dual numbers (the vector field's, with the banked
@@ -59,14 +62,16 @@ use crate::multibody::impact::{contact_rows, extended_mass, free_tree, solve_imp
 use crate::multibody::tree::{BaseKind, Body, CoordinateMap, Joint, MAX_VARS, Tree};
 use crate::multibody::{C3, Geometry, Space};
 
-/// Coordinates of a 3-D description: heading, bank and one per body; the
-/// state must fit `MAX_DIM` (see [`crate::description::MAX_DESCRIBED_BODIES_3D`]).
-const NC: usize = 4;
-/// The state on the section (coordinates and rates).
+/// Most coordinates of a 3-D description: heading, bank and one per body;
+/// the state must fit `MAX_DIM` (see
+/// [`crate::description::MAX_DESCRIBED_BODIES_3D`]).
+const NC: usize = 2 + crate::description::MAX_DESCRIBED_BODIES_3D;
+/// Most entries of the state on the section (coordinates and rates).
 const NS: usize = 2 * NC;
-/// The internal state (with the disk centre's position).
+/// Most entries of the internal state (with the disk centre's position).
 const NX: usize = NS + 2;
-/// Extended (free-base) velocities: the root's linear and angular, one per joint.
+/// Most extended (free-base) velocities: the root's linear and angular, one
+/// per joint.
 const NE: usize = 6 + NC - 3;
 
 /// A point fixed on a body: (body, body-frame position).
@@ -123,14 +128,23 @@ pub struct DescribedWalker3D {
     /// heading and bank, and a disk's normal is the banked y axis.
     shared_bank: bool,
     gravity: C3,
-    /// Radius of the stance disk.
+    /// Radius of the stance disk (0: a point pivot).
     radius: f64,
+    /// Coordinates (heading, bank, one per body), the section state's
+    /// entries (`2 nc`), the internal state's (`2 nc + 2`) and the extended
+    /// velocities (`nc + 3`).
+    nc: usize,
+    ns: usize,
+    nx: usize,
+    ne: usize,
     parents: Vec<usize>,
     modes: Vec<CompiledMode>,
     initial_mode: usize,
     impacts: Vec<CompiledImpact>,
     /// (old body, sign) per new body.
     swap: Vec<(usize, f64)>,
+    /// The shift added to each new body's angle by the swap.
+    shift: Vec<f64>,
     /// The bodies whose coordinates the mirror turns (None: no mirror).
     mirror: Option<Vec<usize>>,
     section_centre: Fixed,
@@ -175,16 +189,14 @@ impl DescribedWalker3D {
                 "a planar description: DescribedWalker runs it",
             ));
         }
-        if d.bodies.len() != NC - 2 {
-            return Err(CoreError::invalid(
-                "bodies",
-                format!("a 3-D walker has {} bodies, got {}", NC - 2, d.bodies.len()),
-            ));
-        }
+        let nb = d.bodies.len();
+        let nc = nb + 2;
         let stance = &d.contacts[r.stance];
         let radius = stance.radius;
         let steering_damping = match stance.kind {
             ContactKind::RollingDisk { steering_damping } => steering_damping,
+            // a ball joint: a disk of radius 0 whose centre cannot move
+            ContactKind::PointPivot => 0.0,
             ContactKind::RollingArc => unreachable!("validated: 3-D contacts are disks"),
         };
         let body = |b: &BodySpec| {
@@ -218,11 +230,11 @@ impl DescribedWalker3D {
             );
         }
         // s = (psi, phi, theta_root, then each joint: q_i - q_parent(i))
-        let mut map = CoordinateMap::new(NC, NC);
+        let mut map = CoordinateMap::new(nc, nc);
         map.set(0, &[(0, 1.0)], 0.0)
             .set(1, &[(1, 1.0)], 0.0)
             .set(2, &[(2, 1.0)], 0.0);
-        for i in 1..NC - 2 {
+        for i in 1..nb {
             map.set(2 + i, &[(2 + i, 1.0), (2 + r.parents[i], -1.0)], 0.0);
         }
         let form = if fast {
@@ -314,7 +326,8 @@ impl DescribedWalker3D {
             .collect();
         let (sc, removes) = r.section;
         let removed = 2 + removes;
-        let kept = (0..NS).filter(|&i| i != removed).collect();
+        let ns = 2 * nc;
+        let kept = (0..ns).filter(|&i| i != removed).collect();
         let (gs, gc) = d.slope.sin_cos();
         Ok(DescribedWalker3D {
             free: free_tree::<Space, f64>(&tree),
@@ -324,11 +337,16 @@ impl DescribedWalker3D {
             shared_bank,
             gravity: [d.gravity * gs, 0.0, -d.gravity * gc],
             radius,
+            nc,
+            ns,
+            nx: ns + 2,
+            ne: nc + 3,
             parents: r.parents,
             modes,
             initial_mode: r.initial_mode,
             impacts,
             swap: r.swap,
+            shift: r.swap_shift,
             mirror: r.mirror,
             section_centre: fixed(r.contacts[sc].1),
             section_radius: d.contacts[sc].radius,
@@ -358,9 +376,10 @@ impl DescribedWalker3D {
     /// The pose at state `x` (the disk centre at (x[8], x[9]) when the
     /// state has them, else over the origin).
     fn pose<T: Real + Send + Sync + 'static>(&self, x: &[T]) -> Pose<'_, Space, T> {
-        let s = self.map.apply(&x[..NC], true);
-        let (cx, cy) = if x.len() >= NX {
-            (x[NS], x[NS + 1])
+        let (nc, ns) = (self.nc, self.ns);
+        let s = self.map.apply(&x[..nc], true);
+        let (cx, cy) = if x.len() >= self.nx {
+            (x[ns], x[ns + 1])
         } else {
             (T::cst(0.0), T::cst(0.0))
         };
@@ -369,7 +388,7 @@ impl DescribedWalker3D {
 
     /// A fixed point's world position, the disk centre over the origin.
     fn point_at<T: Real + Send + Sync + 'static>(&self, x: &[T], p: &Fixed) -> [T; 3] {
-        let s = self.map.apply(&x[..NC], true);
+        let s = self.map.apply(&x[..self.nc], true);
         let zero = T::cst(0.0);
         chain_point::<Space, T>(
             &self.tree,
@@ -383,7 +402,7 @@ impl DescribedWalker3D {
     /// The height of a fixed point over the slope.
     fn height<T: Real + Send + Sync + 'static>(&self, x: &[T], p: &Fixed) -> T {
         match &self.form {
-            Some(f) => f.height(&x[..NC], p.0, &p.1),
+            Some(f) => f.height(&x[..self.nc], p.0, &p.1),
             None => self.point_at(x, p)[2],
         }
     }
@@ -456,6 +475,7 @@ impl DescribedWalker3D {
 
     fn rhs_recursive<T: Real + Send + Sync + 'static>(&self, x: &[T], dx: &mut [T]) {
         let zero = T::cst(0.0);
+        let (nc, ns) = (self.nc, self.ns);
         let pose = self.pose(x);
         let mut m = [zero; NC * NC];
         let mut h = [zero; NC];
@@ -464,25 +484,32 @@ impl DescribedWalker3D {
             T::cst(self.gravity[1]),
             T::cst(self.gravity[2]),
         ];
-        equations_of_motion(&pose, &self.map, &x[NC..NS], g, &mut m, &mut h);
+        let (m, h) = (&mut m[..nc * nc], &mut h[..nc]);
+        equations_of_motion(&pose, &self.map, &x[nc..ns], g, m, h);
         let mut b = [zero; NC];
-        for (bi, hi) in b.iter_mut().zip(h) {
-            *bi = -hi;
+        let b = &mut b[..nc];
+        for (bi, hi) in b.iter_mut().zip(h.iter()) {
+            *bi = -*hi;
         }
-        if !solve_spd::<T, NC>(&mut m, &mut b) {
-            b = [T::cst(f64::NAN); NC];
+        let solved = match nc {
+            3 => solve_spd::<T, 3>(m, b),
+            4 => solve_spd::<T, 4>(m, b),
+            _ => unreachable!("validated: at most {NC} coordinates"),
+        };
+        if !solved {
+            b.fill(T::cst(f64::NAN));
         }
-        let sd = self.map.apply(&x[NC..NS], false);
+        let sd = self.map.apply(&x[nc..ns], false);
         let mut v = [zero; 3];
         for k in 0..3 {
             for (i, vi) in v.iter_mut().enumerate() {
                 *vi = *vi + pose.base_v[k][i] * sd[k];
             }
         }
-        dx[..NC].copy_from_slice(&x[NC..NS]);
-        dx[NC..NS].copy_from_slice(&b);
-        dx[NS] = v[0];
-        dx[NS + 1] = v[1];
+        dx[..nc].copy_from_slice(&x[nc..ns]);
+        dx[nc..ns].copy_from_slice(b);
+        dx[ns] = v[0];
+        dx[ns + 1] = v[1];
     }
 
     fn rhs_generic<T: Real + Send + Sync + 'static>(&self, x: &[T], dx: &mut [T]) {
@@ -495,15 +522,16 @@ impl DescribedWalker3D {
     /// The accelerations and the disk centre's velocity at internal state
     /// `x` by the recursive passes and from the banked form (None if the
     /// description compiles to none), for the agreement tests.
-    pub fn accelerations_both(&self, x: &[f64]) -> ([f64; 6], Option<[f64; 6]>) {
+    pub fn accelerations_both(&self, x: &[f64]) -> (Vec<f64>, Option<Vec<f64>>) {
+        let (nc, nx) = (self.nc, self.nx);
         let mut a = [0.0; NX];
-        self.rhs_recursive(x, &mut a);
+        self.rhs_recursive(x, &mut a[..nx]);
         let b = self.form.as_ref().map(|f| {
             let mut b = [0.0; NX];
-            self.rhs_banked(f, x, &mut b);
-            [b[4], b[5], b[6], b[7], b[8], b[9]]
+            self.rhs_banked(f, x, &mut b[..nx]);
+            b[nc..nx].to_vec()
         });
-        ([a[4], a[5], a[6], a[7], a[8], a[9]], b)
+        (a[nc..nx].to_vec(), b)
     }
 
     /// The banked form's tangent with the accelerations held (as
@@ -600,13 +628,14 @@ impl DescribedWalker3D {
         self.tangent_held(form, x, psi, dx, dpsi);
     }
 
-    /// The vector field and its derivative along the 8 columns of `psi`
-    /// (10 x 8): the held-accelerations pass with the banked form, else one
+    /// The vector field and its derivative along the `ns` columns of `psi`
+    /// (nx x ns): the held-accelerations pass with the banked form, else one
     /// dual pass through the recursive field.
-    fn tangent8(&self, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
-        match &self.form {
-            Some(f) => self.tangent_held_dispatch(f, x, psi, dx, dpsi),
-            None => tangent::<8>(x, psi, dx, dpsi, |xd, o| self.rhs_recursive(xd, o)),
+    fn tangent_section(&self, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
+        match (&self.form, self.ns) {
+            (Some(f), _) => self.tangent_held_dispatch(f, x, psi, dx, dpsi),
+            (None, 8) => tangent::<8>(x, psi, dx, dpsi, |xd, o| self.rhs_recursive(xd, o)),
+            (None, _) => tangent::<6>(x, psi, dx, dpsi, |xd, o| self.rhs_recursive(xd, o)),
         }
     }
 
@@ -614,7 +643,10 @@ impl DescribedWalker3D {
     /// (solve included), whichever path it takes: the reference for
     /// [`HybridModel::rhs_tangent`].
     pub fn rhs_tangent_duals(&self, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
-        tangent::<8>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(xd, o));
+        match self.ns {
+            8 => tangent::<8>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(xd, o)),
+            _ => tangent::<6>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(xd, o)),
+        }
     }
 
     fn guard_generic<T: Real + Send + Sync + 'static>(&self, mode: usize, id: usize, x: &[T]) -> T {
@@ -644,25 +676,30 @@ impl DescribedWalker3D {
                 *o = T::cst(f64::NAN);
             }
         };
+        let (nc, ns, ne) = (self.nc, self.ns, self.ne);
         let pose = self.pose(x);
         let ext = pose.extended(&self.free);
         let mut me = [zero; NE * NE];
-        extended_mass(&ext, &mut me);
-        let sd = self.map.apply(&x[NC..NS], false);
+        let me = &mut me[..ne * ne];
+        extended_mass(&ext, me);
+        let sd = self.map.apply(&x[nc..ns], false);
         let mut u = [zero; NE];
-        pose.extended_velocity(&sd, &mut u);
+        let u = &mut u[..ne];
+        pose.extended_velocity(&sd, u);
         let (cb, cl) = imp.centre;
         let centre = pose.point(cb, &cl);
         let up = self.disk_up(&pose, x, cb, imp.radius);
         let mut g = [zero; 3 * NE];
-        contact_rows(&ext, cb, sub3(centre, up), &mut g);
+        let g = &mut g[..3 * ne];
+        contact_rows(&ext, cb, sub3(centre, up), g);
         let mut after_u = [zero; NE];
+        let after_u = &mut after_u[..ne];
         let mut lam = [zero; 3];
-        if !solve_impact(&me, &g, 3, &u, &mut after_u, &mut lam) {
+        if !solve_impact(me, g, 3, u, after_u, &mut lam) {
             nan(out);
             return;
         }
-        let after = ext.motion(&after_u);
+        let after = ext.motion(after_u);
         // the new stance body's rates: w = psi' z + phi' x' + theta' (pitch axis)
         let bw = &pose.base_w;
         let a = [
@@ -676,7 +713,7 @@ impl DescribedWalker3D {
         }
         // every body's coordinate rate: the new stance body's pitch rate,
         // the others along the chain by their joints' rates
-        let nb = NC - 2;
+        let nb = nc - 2;
         let joint_rate = |i: usize| after_u[6 + i - 1];
         let mut rate = [zero; MAX_VARS];
         let mut r0 = rates[2];
@@ -693,26 +730,26 @@ impl DescribedWalker3D {
                 rate[self.parents[i]] + joint_rate(i)
             };
         }
-        // the leg swap (heading and bank stay)
+        // the leg swap (heading and bank stay; a shift relabels a frame)
         out[0] = x[0];
         out[1] = x[1];
-        out[NC] = rates[0];
-        out[NC + 1] = rates[1];
+        out[nc] = rates[0];
+        out[nc + 1] = rates[1];
         for i in 0..nb {
             let (from, sign) = self.swap[i];
-            out[2 + i] = x[2 + from] * sign;
-            out[NC + 2 + i] = rate[from] * sign;
+            out[2 + i] = x[2 + from] * sign + self.shift[i];
+            out[nc + 2 + i] = rate[from] * sign;
         }
-        out[NS] = centre[0];
-        out[NS + 1] = centre[1];
+        out[ns] = centre[0];
+        out[ns + 1] = centre[1];
         // the left-right mirror
         if let Some(bodies) = &self.mirror {
-            for k in [0, 1, NC, NC + 1, NS + 1] {
+            for k in [0, 1, nc, nc + 1, ns + 1] {
                 out[k] = -out[k];
             }
             for &b in bodies {
                 out[2 + b] = -out[2 + b];
-                out[NC + 2 + b] = -out[NC + 2 + b];
+                out[nc + 2 + b] = -out[nc + 2 + b];
             }
         }
     }
@@ -726,9 +763,9 @@ impl DescribedWalker3D {
     /// point `about` at internal state `x`.
     pub fn angular_momentum(&self, x: &[f64], about: C3) -> C3 {
         let pose = self.pose(x);
-        let sd = self.map.apply(&x[NC..NS], false);
+        let sd = self.map.apply(&x[self.nc..self.ns], false);
         let all: Vec<usize> = (0..self.tree.bodies.len()).collect();
-        pose.angular_momentum(&sd[..NC], about, &all)
+        pose.angular_momentum(&sd[..self.nc], about, &all)
     }
 
     /// A named point's world position at internal state `x`.
@@ -750,53 +787,115 @@ impl DescribedWalker3D {
         Some(sub3(centre, self.disk_up(&pose, x, b, c.radius)))
     }
 
-    /// An 8-input dual Jacobian (10 x 10, the position columns left 0).
-    fn jacobian8(&self, x: &[f64], jac: &mut [f64], f: impl Fn(&[Dual<8>], &mut [Dual<8>])) {
-        let mut xd = [Dual::<8>::constant(0.0); NX];
-        for i in 0..NX {
-            xd[i] = if i < NS {
+    /// The internal state `x` on `K` = `ns` dual inputs (the position
+    /// entries constant).
+    fn seeded<const K: usize>(&self, x: &[f64]) -> [Dual<K>; NX] {
+        let mut xd = [Dual::<K>::constant(0.0); NX];
+        for i in 0..self.nx {
+            xd[i] = if i < self.ns {
                 Dual::variable(x[i], i)
             } else {
                 Dual::constant(x[i])
             };
         }
-        let mut out = [Dual::<8>::constant(0.0); NX];
-        f(&xd, &mut out);
+        xd
+    }
+
+    /// A `K` = `ns`-input dual Jacobian (nx x nx, the position columns
+    /// left 0).
+    fn jacobian_k<const K: usize>(
+        &self,
+        x: &[f64],
+        jac: &mut [f64],
+        f: impl Fn(&[Dual<K>], &mut [Dual<K>]),
+    ) {
+        let (ns, nx) = (self.ns, self.nx);
+        let xd = self.seeded::<K>(x);
+        let mut out = [Dual::<K>::constant(0.0); NX];
+        f(&xd[..nx], &mut out[..nx]);
         jac.fill(0.0);
-        for i in 0..NX {
-            jac[i * NX..i * NX + NS].copy_from_slice(&out[i].d);
+        for i in 0..nx {
+            jac[i * nx..i * nx + ns].copy_from_slice(&out[i].d[..ns]);
+        }
+    }
+
+    /// The Jacobian of the impact `imp` (nx x nx, the position columns 0).
+    fn impact_jacobian(&self, imp: &CompiledImpact, x: &[f64], jac: &mut [f64]) {
+        match self.ns {
+            8 => self.jacobian_k::<8>(x, jac, |xd, o| self.impact_generic(imp, xd, o)),
+            _ => self.jacobian_k::<6>(x, jac, |xd, o| self.impact_generic(imp, xd, o)),
+        }
+    }
+
+    /// The gradient of guard `id` of `mode` (the position entries 0).
+    fn guard_gradient_k<const K: usize>(
+        &self,
+        mode: usize,
+        id: usize,
+        x: &[f64],
+        grad: &mut [f64],
+    ) {
+        let xd = self.seeded::<K>(x);
+        let g = self.guard_generic(mode, id, &xd[..self.nx]);
+        grad.fill(0.0);
+        grad[..self.ns].copy_from_slice(&g.d[..self.ns]);
+    }
+
+    /// The lift's Jacobian by the implicit function theorem on `K` = `ns`
+    /// dual inputs.
+    fn lift_jacobian_k<const K: usize>(&self, z: &[f64], jac: &mut [f64]) {
+        // the kept entries copied; the removed one by the implicit function
+        // theorem, d q_r / d z_c = -(dh/dz_c) / (dh/dq_r), q_r seeded last
+        let (ns, r) = (self.ns, self.removed);
+        let k = ns - 1;
+        let mut x = [0.0; NS];
+        self.lift(z, &mut x[..ns]);
+        let mut xd = [Dual::<K>::constant(0.0); NS];
+        for (d, &v) in xd.iter_mut().zip(&x) {
+            d.v = v;
+        }
+        for (c, &i) in self.kept.iter().enumerate() {
+            xd[i] = Dual::variable(x[i], c);
+        }
+        xd[r] = Dual::variable(x[r], k);
+        let h = self.section_height(&xd[..ns]);
+        for i in 0..ns {
+            for c in 0..k {
+                jac[i * k + c] = xd[i].d[c] + xd[i].d[k] * (-h.d[c] / h.d[k]);
+            }
         }
     }
 }
 
 impl HybridModel for DescribedWalker3D {
     fn dim(&self) -> usize {
-        NX
+        self.nx
     }
     fn state_dim(&self) -> usize {
-        NS
+        self.ns
     }
     fn section_dim(&self) -> usize {
-        NS - 1
+        self.ns - 1
     }
     fn enter(&self, x: &[f64], out: &mut [f64]) {
-        out[..NS].copy_from_slice(&x[..NS]);
-        out[NS] = 0.0;
-        out[NS + 1] = 0.0;
+        let ns = self.ns;
+        out[..ns].copy_from_slice(&x[..ns]);
+        out[ns] = 0.0;
+        out[ns + 1] = 0.0;
     }
     fn enter_jacobian(&self, _x: &[f64], jac: &mut [f64]) {
         jac.fill(0.0);
-        for i in 0..NS {
-            jac[i * NS + i] = 1.0;
+        for i in 0..self.ns {
+            jac[i * self.ns + i] = 1.0;
         }
     }
     fn leave(&self, x: &[f64], out: &mut [f64]) {
-        out[..NS].copy_from_slice(&x[..NS]);
+        out[..self.ns].copy_from_slice(&x[..self.ns]);
     }
     fn leave_jacobian(&self, _x: &[f64], jac: &mut [f64]) {
         jac.fill(0.0);
-        for i in 0..NS {
-            jac[i * NX + i] = 1.0;
+        for i in 0..self.ns {
+            jac[i * self.nx + i] = 1.0;
         }
     }
     fn modes(&self) -> usize {
@@ -813,18 +912,19 @@ impl HybridModel for DescribedWalker3D {
     }
     fn rhs_jacobian(&self, _mode: usize, x: &[f64], jac: &mut [f64]) {
         // nothing depends on the centre's position: the tangent along the
-        // first 8 unit vectors, the last two columns zero
+        // first ns unit vectors, the last two columns zero
+        let (ns, nx) = (self.ns, self.nx);
         let mut eye = [0.0; NX * NS];
-        for i in 0..NS {
-            eye[i * NS + i] = 1.0;
+        for i in 0..ns {
+            eye[i * ns + i] = 1.0;
         }
         let mut dx = [0.0; NX];
         let mut d = [0.0; NX * NS];
-        self.tangent8(x, &eye, &mut dx, &mut d);
-        for i in 0..NX {
-            jac[i * NX..i * NX + NS].copy_from_slice(&d[i * NS..(i + 1) * NS]);
-            jac[i * NX + NS] = 0.0;
-            jac[i * NX + NS + 1] = 0.0;
+        self.tangent_section(x, &eye[..nx * ns], &mut dx[..nx], &mut d[..nx * ns]);
+        for i in 0..nx {
+            jac[i * nx..i * nx + ns].copy_from_slice(&d[i * ns..(i + 1) * ns]);
+            jac[i * nx + ns] = 0.0;
+            jac[i * nx + ns + 1] = 0.0;
         }
     }
     fn rhs_tangent(
@@ -836,11 +936,11 @@ impl HybridModel for DescribedWalker3D {
         dx: &mut [f64],
         dpsi: &mut [f64],
     ) {
-        if m != NS {
+        if m != self.ns {
             crate::hybrid::tangent_from_jacobian(self, mode, x, psi, m, dx, dpsi);
             return;
         }
-        self.tangent8(x, psi, dx, dpsi);
+        self.tangent_section(x, psi, dx, dpsi);
     }
     fn guards(&self, mode: usize) -> &'static [Guard] {
         self.modes[mode].guards
@@ -849,17 +949,10 @@ impl HybridModel for DescribedWalker3D {
         self.guard_generic(mode, id, x)
     }
     fn guard_gradient(&self, mode: usize, id: usize, x: &[f64], grad: &mut [f64]) {
-        let mut xd = [Dual::<8>::constant(0.0); NX];
-        for i in 0..NX {
-            xd[i] = if i < NS {
-                Dual::variable(x[i], i)
-            } else {
-                Dual::constant(x[i])
-            };
+        match self.ns {
+            8 => self.guard_gradient_k::<8>(mode, id, x, grad),
+            _ => self.guard_gradient_k::<6>(mode, id, x, grad),
         }
-        let g = self.guard_generic(mode, id, &xd);
-        grad.fill(0.0);
-        grad[..NS].copy_from_slice(&g.d);
     }
     fn guard_accepts(&self, mode: usize, id: usize, x: &[f64]) -> bool {
         // ahead along the heading (cos psi, sin psi, 0)
@@ -883,29 +976,30 @@ impl HybridModel for DescribedWalker3D {
             Some(k) => {
                 // the disk centre's position only translates the walker:
                 // the new centre moves with it (mirrored: y -> -y)
-                let imp = &self.impacts[k];
-                self.jacobian8(x, jac, |xd, o| self.impact_generic(imp, xd, o));
-                jac[NS * NX + NS] = 1.0;
-                jac[(NS + 1) * NX + NS + 1] = if self.mirror.is_some() { -1.0 } else { 1.0 };
+                let (ns, nx) = (self.ns, self.nx);
+                self.impact_jacobian(&self.impacts[k], x, jac);
+                jac[ns * nx + ns] = 1.0;
+                jac[(ns + 1) * nx + ns + 1] = if self.mirror.is_some() { -1.0 } else { 1.0 };
             }
             None => {
                 jac.fill(0.0);
-                for i in 0..NX {
-                    jac[i * NX + i] = 1.0;
+                for i in 0..self.nx {
+                    jac[i * self.nx + i] = 1.0;
                 }
             }
         }
     }
     /// Newton on the section contact's lowest point for the removed
-    /// coordinate, from the mirror image of the one the leg swap brings in.
+    /// coordinate, from the mirror image of the one the leg swap brings in
+    /// (about half its shift: a wheel's spokes either side of the normal).
     fn lift(&self, z: &[f64], x: &mut [f64]) {
-        let r = self.removed;
-        x[..NS].fill(0.0);
+        let (ns, r) = (self.ns, self.removed);
+        x[..ns].fill(0.0);
         for (&i, &v) in self.kept.iter().zip(z) {
             x[i] = v;
         }
         let (from, sign) = self.swap[r - 2];
-        x[r] = -sign * x[2 + from];
+        x[r] = -sign * x[2 + from] + 0.5 * self.shift[r - 2];
         let mut ok = false;
         for _ in 0..50 {
             let mut xd = [Dual::<1>::constant(0.0); NS];
@@ -913,7 +1007,7 @@ impl HybridModel for DescribedWalker3D {
                 d.v = v;
             }
             xd[r] = Dual::variable(x[r], 0);
-            let h = self.section_height(&xd);
+            let h = self.section_height(&xd[..ns]);
             if !(h.d[0].is_finite() && h.d[0] != 0.0 && h.v.is_finite()) {
                 break;
             }
@@ -936,41 +1030,28 @@ impl HybridModel for DescribedWalker3D {
         }
     }
     fn lift_jacobian(&self, z: &[f64], jac: &mut [f64]) {
-        // the kept entries copied; the removed one by the implicit function
-        // theorem, d q_r / d z_c = -(dh/dz_c) / (dh/dq_r), q_r seeded last
-        let (k, r) = (NS - 1, self.removed);
-        let mut x = [0.0; NS];
-        self.lift(z, &mut x);
-        let mut xd = [Dual::<NS>::constant(0.0); NS];
-        for (d, &v) in xd.iter_mut().zip(&x) {
-            d.v = v;
-        }
-        for (c, &i) in self.kept.iter().enumerate() {
-            xd[i] = Dual::variable(x[i], c);
-        }
-        xd[r] = Dual::variable(x[r], k);
-        let h = self.section_height(&xd);
-        for i in 0..NS {
-            for c in 0..k {
-                jac[i * k + c] = xd[i].d[c] + xd[i].d[k] * (-h.d[c] / h.d[k]);
-            }
+        match self.ns {
+            8 => self.lift_jacobian_k::<8>(z, jac),
+            _ => self.lift_jacobian_k::<6>(z, jac),
         }
     }
     fn project_jacobian(&self, _x: &[f64], jac: &mut [f64]) {
         jac.fill(0.0);
         for (c, &i) in self.kept.iter().enumerate() {
-            jac[c * NS + i] = 1.0;
+            jac[c * self.ns + i] = 1.0;
         }
     }
     fn energy(&self, _mode: usize, x: &[f64]) -> f64 {
         let pose = self.pose(x);
-        let sd = self.map.apply(&x[NC..NS], false);
-        pose.kinetic_energy(&sd[..NC]) + pose.potential_energy(self.gravity) + spring_energy(&pose)
+        let sd = self.map.apply(&x[self.nc..self.ns], false);
+        pose.kinetic_energy(&sd[..self.nc])
+            + pose.potential_energy(self.gravity)
+            + spring_energy(&pose)
     }
     fn kinetic_energy(&self, _mode: usize, x: &[f64]) -> f64 {
         let pose = self.pose(x);
-        let sd = self.map.apply(&x[NC..NS], false);
-        pose.kinetic_energy(&sd[..NC])
+        let sd = self.map.apply(&x[self.nc..self.ns], false);
+        pose.kinetic_energy(&sd[..self.nc])
     }
     fn default_t_max(&self) -> f64 {
         let d = &self.description;
@@ -1104,10 +1185,12 @@ pub fn walker3d(p: &Walker3DParams) -> Result<Description, CoreError> {
             SwapEntry {
                 from: s("swing_leg"),
                 sign: 1.0,
+                shift: 0.0,
             },
             SwapEntry {
                 from: s("stance_leg"),
                 sign: 1.0,
+                shift: 0.0,
             },
         ],
         mirror: Some(MirrorSpec::default()),

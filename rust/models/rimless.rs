@@ -104,6 +104,25 @@ impl RimlessWheel {
         -(self.restitution * ratio * self.slope.sin() / a.sin()).sqrt()
     }
 
+    /// This wheel in 3-D ([`rimless_wheel3d`], a flat wheel with this
+    /// gyration about its axle): its straight downhill rolling is this
+    /// wheel's motion. The half-angle must be pi over a whole number of
+    /// spokes and the gyration positive.
+    pub fn description3d(&self) -> Result<crate::description::Description, CoreError> {
+        let n = std::f64::consts::PI / self.half_angle;
+        let spokes = n.round();
+        if (n - spokes).abs() > 1e-9 * n {
+            return Err(CoreError::invalid(
+                "half_angle",
+                format!(
+                    "a 3-D wheel has a whole number of spokes: pi / half_angle = {n}, not a whole \
+                     number"
+                ),
+            ));
+        }
+        rimless_wheel3d(spokes as usize, self.slope, self.gyration)
+    }
+
     /// The slope of the return map at its fixed point, eta^2 =
     /// ((cos 2 alpha + r^2) / (1 + r^2))^2 (cos^2(2 alpha) for r = 0; it
     /// tends to 1 as r grows).
@@ -190,4 +209,159 @@ impl HybridModel for RimlessWheel {
     fn default_t_max(&self) -> f64 {
         50.0
     }
+}
+
+/// The 3-D rimless wheel (Coleman, Chatterjee and Ruina 1997) as a
+/// description: one rigid body, `spokes` spokes of unit length in its x-z
+/// plane, mass 1 at the hub with moments of inertia `gyration^2` about the
+/// axle (the body's y axis) and half that about the two axes in its plane (a
+/// flat wheel); its root frame on the stance spoke's tip, z up the spoke. The
+/// stance tip is a point pivot (a ball joint with the slope: heading, bank and
+/// pitch free); the step ends when the next spoke's tip (ahead, at
+/// 2 pi / spokes) reaches the slope, a plastic no-slip impact after which
+/// that spoke is the stance spoke: the swap keeps heading and bank and
+/// shifts the pitch by the angle between spokes. On the section the last
+/// spoke's tip touches the slope, which fixes the pitch; the section state
+/// is (heading, bank, their rates, the pitch rate). Rolling straight
+/// downhill (heading, bank and their rates 0) it is the planar
+/// [`RimlessWheel`] with half-angle pi / spokes.
+pub fn rimless_wheel3d(
+    spokes: usize,
+    slope_angle: f64,
+    gyration: f64,
+) -> Result<crate::description::Description, CoreError> {
+    use crate::description::{
+        Ahead, BodySpec, ContactKind, ContactSpec, Description, GuardKind, GuardOutcome, GuardSpec,
+        ImpactSpec, ModeSpec, PointSpec, SectionSpec, SwapEntry,
+    };
+    if !(5..=1000).contains(&spokes) {
+        return Err(CoreError::invalid(
+            "spokes",
+            format!("must be 5 to 1000 (a half-angle below pi/4), got {spokes}"),
+        ));
+    }
+    let slope = slope(slope_angle)?;
+    let gyration = non_negative("gyration", gyration)?;
+    if !(gyration > 0.0 && gyration <= 1e3) {
+        return Err(CoreError::invalid(
+            "gyration",
+            format!(
+                "must be in (0, 1e3] spoke lengths (at 0 nothing resists a spin about the \
+                 stance spoke), got {gyration}"
+            ),
+        ));
+    }
+    let beta = 2.0 * std::f64::consts::PI / spokes as f64;
+    let (sb, cb) = beta.sin_cos();
+    let i_axle = gyration * gyration;
+    let s = |v: &str| v.to_string();
+    let pivot = |name: &str, centre: &str| ContactSpec {
+        kind: ContactKind::PointPivot,
+        ..ContactSpec::new(name, "wheel", centre, 0.0)
+    };
+    let guard = |name: &str, kind: GuardKind, direction, accept: Vec<Ahead>, outcome| GuardSpec {
+        name: s(name),
+        kind,
+        direction,
+        accept,
+        outcome,
+    };
+    Ok(Description {
+        name: s("rimless_wheel_3d"),
+        space: 3,
+        slope,
+        gravity: 1.0,
+        leg_length: 1.0,
+        bodies: vec![BodySpec {
+            name: s("wheel"),
+            parent: None,
+            joint: None,
+            mass: 1.0,
+            gyration: 0.0,
+            inertia: Some([
+                [0.5 * i_axle, 0.0, 0.0],
+                [0.0, i_axle, 0.0],
+                [0.0, 0.0, 0.5 * i_axle],
+            ]),
+            com: [0.0, 0.0, 1.0],
+            point_masses: vec![],
+        }],
+        points: vec![
+            PointSpec::new("stance_tip", "wheel", [0.0, 0.0, 0.0]),
+            PointSpec::new("hub", "wheel", [0.0, 0.0, 1.0]),
+            PointSpec::new("next_tip", "wheel", [sb, 0.0, 1.0 - cb]),
+            PointSpec::new("last_tip", "wheel", [-sb, 0.0, 1.0 - cb]),
+        ],
+        contacts: vec![
+            pivot("stance_spoke", "stance_tip"),
+            pivot("next_spoke", "next_tip"),
+            pivot("last_spoke", "last_tip"),
+        ],
+        stance: s("stance_spoke"),
+        modes: vec![ModeSpec {
+            name: s("rolling"),
+            held: vec![],
+            guards: vec![
+                guard(
+                    "heelstrike",
+                    GuardKind::ContactHeight {
+                        contact: s("next_spoke"),
+                    },
+                    Direction::Falling,
+                    vec![Ahead::new("next_tip", "stance_tip")],
+                    GuardOutcome::Impact {
+                        impact: s("spoke_strike"),
+                    },
+                ),
+                guard(
+                    "stopped",
+                    GuardKind::ContactHeight {
+                        contact: s("last_spoke"),
+                    },
+                    Direction::Falling,
+                    vec![],
+                    GuardOutcome::Fall {
+                        reason: s("stopped and rolled back"),
+                    },
+                ),
+                guard(
+                    "fell over",
+                    GuardKind::PointHeight { point: s("hub") },
+                    Direction::Falling,
+                    vec![],
+                    GuardOutcome::Fall {
+                        reason: s("fell over (the hub reached the slope)"),
+                    },
+                ),
+                guard(
+                    "turned",
+                    GuardKind::Turned,
+                    Direction::Falling,
+                    vec![],
+                    GuardOutcome::Fall {
+                        reason: s("turned across the slope"),
+                    },
+                ),
+            ],
+        }],
+        initial_mode: s("rolling"),
+        impacts: vec![ImpactSpec {
+            name: s("spoke_strike"),
+            contact: s("next_spoke"),
+            swap_legs: true,
+            held: vec![],
+            release: None,
+        }],
+        swap: vec![SwapEntry {
+            from: s("wheel"),
+            sign: 1.0,
+            shift: beta,
+        }],
+        mirror: None,
+        section: SectionSpec {
+            contact: s("last_spoke"),
+            removes: s("wheel"),
+            free_rates: vec![],
+        },
+    })
 }

@@ -459,13 +459,15 @@ impl Engine {
     }
 
     /// The walker's description as JSON: a described walker's own, a planar
-    /// or 3-D walker's as the builders write it (every default filled in).
+    /// or 3-D walker's as the builders write it (every default filled in), a
+    /// rimless wheel's in 3-D.
     fn description(&self) -> PyResult<String> {
         match &self.family {
             Family::Described(w) => Ok(w.description().to_json()),
             Family::Described3D(w) => Ok(w.description().to_json()),
             Family::Planar(w) => Ok(described::planar(&w.p).map_err(to_py)?.to_json()),
             Family::Walker3D(w) => Ok(described3d::walker3d(&w.p).map_err(to_py)?.to_json()),
+            Family::Rimless(w) => Ok(w.description3d().map_err(to_py)?.to_json()),
             _ => Err(PyValueError::new_err(format!(
                 "model: {} has no description",
                 self.name
