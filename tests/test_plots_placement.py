@@ -2,6 +2,8 @@
 on only at heelstrikes, never at a kneestrike or at a guard crossing that a
 multiple-swing step passes through."""
 
+from pathlib import Path
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -103,3 +105,50 @@ def test_3d_stance_disk_moves_only_at_heelstrikes():
             # the sample after the impact is drawn in the new step, on the new foot
             np.testing.assert_allclose(stance[i + 1], swing[i], atol=1e-9)
             assert place.step[i + 1] == place.step[i] + 1
+
+
+def test_described_3d_bodies_drawn_where_the_engine_puts_them():
+    """A described 3-D walker's strobe computes each body's frame from its
+    angles: its named points there are the engine's (hip spacing, disk feet,
+    mirrored steps), the stance contact stays put within a step and the next
+    step starts where the landing foot touched down."""
+    from passivewalk.plotting3d import _DescribedPlacement3D
+
+    root = Path(__file__).resolve().parents[1]
+    m = pw.load_model(root / "examples" / "walkers" / "mcgeer_3d.toml")
+    g = pw.find_gait(m)
+    traj = m.simulate(g.state, steps=3, dt=0.05)
+    place = _DescribedPlacement3D(traj)
+    d = m.description
+    names = [b["name"] for b in d["bodies"]]
+    for i in range(0, len(traj.times), 7):
+        x = traj.states[i]
+        rot, origin = place.frames(x)
+        for p in d["points"]:
+            j = names.index(p["body"])
+            mine = origin[j] + rot[j] @ np.asarray(p["local"])
+            np.testing.assert_allclose(mine, m.point(x, p["name"]), atol=1e-12)
+    # the footprints: each the landing foot's contact of the step before
+    hs = _heelstrike_rows(traj)
+    for k, i in enumerate(hs[: len(place.footprints) - 1]):
+        land = place.world(k, m.contact_point(traj.states[i], "swing_foot"))
+        np.testing.assert_allclose(place.footprints[k + 1], land, atol=1e-9)
+    # the legs keep their colours: the roles swap every step
+    assert place.physical[1] == [1, 0] and place.physical[2] == [0, 1]
+
+
+def test_rimless_wheel_3d_rolls_a_spoke_length_chord_a_step():
+    from passivewalk.plotting3d import _DescribedPlacement3D, plot_strobe_3d
+
+    w = pw.rimless_wheel_3d(8, 0.2, 0.6)
+    g = pw.find_gait(w)
+    traj = w.simulate(g.state, steps=3, dt=0.1)
+    place = _DescribedPlacement3D(traj)
+    f = np.array(place.footprints)
+    np.testing.assert_allclose(np.diff(f[:, 0]), 2 * np.sin(np.pi / 8), atol=1e-9)
+    np.testing.assert_allclose(f[:, 1:], 0.0, atol=1e-12)
+    ax = plot_strobe_3d(traj, frames=8)
+    assert ax.get_legend() is not None
+    import matplotlib.pyplot as plt
+
+    plt.close("all")

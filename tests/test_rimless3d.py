@@ -64,14 +64,22 @@ def test_the_planar_wheel_is_the_3d_wheel_at_other_sizes(spokes: int) -> None:
         assert abs(step.period - flat.period) < 1e-10
 
 
-def test_steady_rolling_across_the_slope() -> None:
+@pytest.mark.parametrize("guess", [[0.3, 0.0, 0.0, 0.0, -0.6], [0.05, 0.02, 0.0, 0.0, -0.5]])
+def test_steady_rolling_across_the_slope(guess: list[float]) -> None:
     """The family the paper names: from a guess turned across the slope the
-    search finds a steady rolling at a heading, leaning into the slope."""
+    search finds a steady rolling at a heading: the wheel's plane vertical
+    (tan bank = -tan(slope) sin(heading)), it rolls as the planar wheel on
+    the line of the slope along its heading, sin(slope') = sin(slope)
+    cos(heading)."""
     wheel = pw.rimless_wheel_3d(8, 0.2, 0.6)
-    gait = pw.find_gait(wheel, guess=[0.3, 0.0, 0.0, 0.0, -0.6], **TIGHT)
+    gait = pw.find_gait(wheel, guess=guess, **TIGHT)
     heading, bank, heading_rate, bank_rate, rate = wheel.project(gait.state)
     assert abs(heading) > 0.05 and abs(bank) > 1e-3
     assert abs(heading_rate) < 1e-10 and abs(bank_rate) < 1e-10
+    assert abs(bank + math.atan(math.tan(0.2) * math.sin(heading))) < 1e-10
+    along = math.asin(math.sin(0.2) * math.cos(heading))
+    planar = pw.RimlessWheel(slope=along, half_angle=math.pi / 8, gyration=0.6)
+    assert abs(rate - planar.rolling_rate()) < 1e-10
     # a fixed point: one more stride returns to it
     again = wheel.stride(gait.state, rtol=1e-13, atol=1e-13)
     assert np.max(np.abs(wheel.project(again.state) - wheel.project(gait.state))) < 1e-11

@@ -8,13 +8,15 @@ modes decide its stability. One eigenvalue is 1 (it rolls steadily at any
 heading: a family); the largest other |eigenvalue| is drawn against the
 slope for several numbers of spokes, the unit line marked. As the paper
 reports: stable above a least slope, which falls as spokes are added; and
-neutral (|lambda| -> 1) as the spokes become a disk.
+neutral (|lambda| -> 1) as the spokes become a disk. Last, a strobe of the
+wheel rolling steadily across the slope, another gait of the family.
 """
 
 import matplotlib.pyplot as plt
 import numpy as np
 
 import passivewalk as pw
+from passivewalk.plotting3d import plot_strobe_3d
 
 
 def lateral(gait: pw.Gait) -> float:
@@ -48,3 +50,14 @@ ax.set(
 )
 ax.legend()
 fig.tight_layout()
+
+# one of the family: from a guess turned across the slope, a steady rolling at
+# a heading, the wheel's plane vertical (banked against the slope's tilt)
+
+wheel = pw.rimless_wheel_3d(8, 0.2, 0.6)
+across = pw.find_gait(wheel, guess=[0.3, 0.0, 0.0, 0.0, -0.6])
+heading, bank = wheel.project(across.state)[:2]
+print(f"rolling across the slope: heading {heading:.4f}, bank {bank:.4f} rad")
+walk = wheel.simulate(across.state, steps=4, dt=0.05)
+ax = plot_strobe_3d(walk, frames=14)
+ax.figure.tight_layout()

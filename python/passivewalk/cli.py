@@ -134,7 +134,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     else:
         print(f"{model!r}: its gait cycles")
     print(gait_table(rows))
-    if isinstance(model, Walker3D):
+    if isinstance(model, Walker3D) or getattr(model, "space", 2) == 3:
         return _demo_3d(model, rows, out)
     label = describe_model(model)
     for name, g in rows:

@@ -303,7 +303,7 @@ def animate(
     ValueError
         ``traj``: fewer than two samples or no model; ``frames``: fewer than 2.
     """
-    if isinstance(traj.model, Walker3D):
+    if isinstance(traj.model, Walker3D) or getattr(traj.model, "space", 2) == 3:
         return animate_3d(traj, path, fps=fps, frames=frames, title=title)
     import matplotlib.pyplot as plt
     from matplotlib import animation

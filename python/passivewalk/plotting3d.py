@@ -1,5 +1,10 @@
 """Pictures of the 3-D walker: a strobe of the walker on the slope (legs, disk
-feet, hip axle, footprints), its animation, and its angles over time.
+feet, hip axle, footprints), its animation, and its angles over time; of a
+described 3-D walker (``pw.DescribedWalker`` with ``space = 3``, a rimless
+wheel, ``examples/walkers/*.toml``) the same drawn from its description:
+each body a star from its centre of mass to its named points and joints,
+disk contacts as circles, each physical body in its own colour through the
+swaps.
 
 Everything is drawn in the slope frame: x downhill, y to the walker's left,
 z the slope normal. Each step of a trajectory is stored in its own frame: the
@@ -15,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from .described import DescribedWalker
 from .plotstyle import (
     _legend,
     _mark_events,
@@ -49,7 +55,9 @@ class _Placement3D:
     def __init__(self, traj: Trajectory) -> None:
         model = traj.model
         if not isinstance(model, Walker3D):
-            raise ValueError("traj: needs a trajectory of a passivewalk.Walker3D")
+            raise ValueError(
+                "traj: needs a trajectory of a passivewalk.Walker3D or a 3-D DescribedWalker"
+            )
         if traj.times.size < 2:
             raise ValueError("traj: needs at least two samples")
         self.traj = traj
@@ -107,6 +115,160 @@ class _Placement3D:
         return out
 
 
+def _is_described3d(model: Any) -> bool:
+    return isinstance(model, DescribedWalker) and model.space == 3
+
+
+class _DescribedPlacement3D:
+    """World positions of a described 3-D walker's bodies at every sample,
+    steps laid end to end (mirrored back where the description mirrors)."""
+
+    def __init__(self, traj: Trajectory) -> None:
+        model = traj.model
+        if not _is_described3d(model):
+            raise ValueError("traj: needs a trajectory of a 3-D DescribedWalker")
+        assert isinstance(model, DescribedWalker)
+        if traj.times.size < 2:
+            raise ValueError("traj: needs at least two samples")
+        d = model.description
+        for b in d["bodies"]:
+            axis = b.get("joint", {}).get("axis", [0.0, -1.0, 0.0])
+            if not np.allclose(axis, [0.0, -1.0, 0.0], rtol=0.0, atol=1e-12):
+                raise ValueError(
+                    f"traj: body {b['name']!r} turns about {axis}: a 3-D strobe needs every "
+                    "joint about the planar axis (0, -1, 0); plot_strobe draws its side view"
+                )
+        self.traj = traj
+        self.model = model
+        self.d = d
+        self.ns = model.dim
+        self.mirror = "mirror" in d
+        self.step = _step_indices(traj)
+        steps = int(self.step.max()) + 1
+        ended = len(traj.periods)
+        stance = d["stance"]
+        land = next(c for c in d["contacts"] if c["name"] == model._impact_contact)
+        # a step that ended keeps two samples at its impact: before it, and
+        # after it (still about the old step's origin): that one is not drawn
+        self.drawn = np.ones(traj.times.size, dtype=bool)
+        self.offset = np.zeros((steps + 1, 3))
+        self.footprints: list[np.ndarray] = []
+        for k in range(steps):
+            rows = np.nonzero(self.step == k)[0]
+            self.footprints.append(self.world(k, model.contact_point(traj.states[rows[0]], stance)))
+            if k < ended and rows.size >= 2:
+                self.drawn[rows[-1]] = False
+                c = model.point(traj.states[rows[-2]], land["centre"])
+                self.offset[k + 1] = self.offset[k] + self.sign(k) * np.array([c[0], c[1], 0.0])
+        # which physical body plays each role: role i of step k + 1 is the
+        # body that played role ``from`` of step k
+        names = [b["name"] for b in d["bodies"]]
+        frm = [names.index(e["from"]) for e in d["swap"]]
+        self.physical = [list(range(len(names)))]
+        for _ in range(steps):
+            prev = self.physical[-1]
+            self.physical.append([prev[f] for f in frm])
+        self.names = names
+
+    def sign(self, k: int) -> np.ndarray:
+        return _MIRROR if (self.mirror and k % 2) else np.ones(3)
+
+    def world(self, k: int, p: np.ndarray) -> np.ndarray:
+        return self.offset[k] + self.sign(k) * np.asarray(p)
+
+    def frames(self, x: np.ndarray) -> tuple[list[np.ndarray], list[np.ndarray]]:
+        """Each body's rotation and frame origin at internal state ``x``, in
+        its step's frame (the root's origin the stance contact's centre)."""
+        d, m = self.d, self.model
+        rot = [
+            _leg_frame(float(x[0]), float(x[1]), float(x[2 + i])) for i in range(len(d["bodies"]))
+        ]
+        centre = next(c for c in d["contacts"] if c["name"] == d["stance"])["centre"]
+        origin = [m.point(x, centre)]
+        for b in d["bodies"][1:]:
+            p = self.names.index(b["parent"])
+            origin.append(origin[p] + rot[p] @ np.asarray(b["joint"]["origin"]))
+        return rot, origin
+
+    def skeleton(self, i: int) -> dict[str, Any]:
+        """Of sample ``i``: per role, its physical body's index, the star
+        (centre of mass to its named points and joints) and its disks; the
+        centres of mass; in the world."""
+        k = int(self.step[i])
+        x = self.traj.states[i]
+        d = self.d
+        rot, origin = self.frames(x)
+        pts = self.model.points(x)
+        bodies = []
+        for j, b in enumerate(d["bodies"]):
+            com = origin[j] + rot[j] @ np.asarray(b["com"])
+            ends = [pts[p["name"]] for p in d["points"] if p["body"] == b["name"]]
+            if "joint" in b:
+                ends.append(origin[j])
+            ends += [origin[c] for c, o in enumerate(d["bodies"]) if o.get("parent") == b["name"]]
+            star = np.array([q for e in ends for q in (com, e)]) if ends else com[None, :]
+            disks = []
+            for c in d["contacts"]:
+                if c["body"] == b["name"] and c["radius"] > 0:
+                    a = np.linspace(0.0, 2 * math.pi, 41)
+                    circle = pts[c["centre"]] + c["radius"] * (
+                        np.outer(np.cos(a), rot[j][:, 0]) + np.outer(np.sin(a), rot[j][:, 2])
+                    )
+                    disks.append(self.world(k, circle))
+            bodies.append(
+                {
+                    "body": self.physical[k][j],
+                    "star": self.world(k, star),
+                    "disks": disks,
+                    "com": self.world(k, com),
+                }
+            )
+        return {"bodies": bodies}
+
+
+_BODY_MAPS = ("Blues", "Oranges", "Greens", "Purples", "Reds", "Greys")
+
+
+def _draw_described(ax: Any, s: dict[str, Any], shade: float, disks: float = 1.0) -> list[Any]:
+    """The bodies of one sample of a described 3-D walker: each physical body
+    in its own colour, its centre of mass a dot."""
+    import matplotlib
+
+    arts = []
+    for b in s["bodies"]:
+        color = matplotlib.colormaps[_BODY_MAPS[b["body"] % len(_BODY_MAPS)]](shade)
+        w = b["star"]
+        arts += ax.plot(w[:, 0], w[:, 1], w[:, 2], color=color, lw=2)
+        if disks > 0:
+            for dk in b["disks"]:
+                arts += ax.plot(dk[:, 0], dk[:, 1], dk[:, 2], color=color, lw=0.8, alpha=disks)
+        c = b["com"]
+        arts += ax.plot([c[0]], [c[1]], [c[2]], "o", color=color, ms=4)
+    return arts
+
+
+def _described_points(s: dict[str, Any]) -> np.ndarray:
+    return np.vstack([b["star"] for b in s["bodies"]])
+
+
+def _described_key(place: _DescribedPlacement3D) -> list[Any]:
+    import matplotlib
+    from matplotlib.lines import Line2D
+
+    key = [
+        Line2D(
+            [],
+            [],
+            color=matplotlib.colormaps[_BODY_MAPS[i % len(_BODY_MAPS)]](0.8),
+            lw=2,
+            label=f"{name} (first step)" if len(place.names) > 1 else name,
+        )
+        for i, name in enumerate(place.names)
+    ]
+    key.append(Line2D([], [], ls="", marker="s", color="k", ms=5, label="footprints"))
+    return key
+
+
 def _axes3d(ax: Any) -> Any:
     import matplotlib.pyplot as plt
 
@@ -125,7 +287,7 @@ def _units(traj: Trajectory) -> tuple[str, str]:
     return unit_of(traj.model, "length"), unit_of(traj.model, "time")
 
 
-def _ground(ax: Any, place: _Placement3D, pts: np.ndarray) -> None:
+def _ground(ax: Any, place: Any, pts: np.ndarray) -> None:
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     pad = 0.2
     xs = np.linspace(lo[0] - pad, hi[0] + pad, 2)
@@ -181,13 +343,16 @@ def plot_strobe_3d(
     The two legs have their own colours (blue: the first step's stance leg,
     orange: the other), shaded from light (early) to dark (late). The disk feet
     are drawn faintly, the footprints (where each step's stance disk touched
-    down) as black squares; the hip axle grey, the hip centre red. Axes in the
-    model's length unit.
+    down) as black squares; the hip axle grey, the hip centre red. A described
+    3-D walker: each body a star from its centre of mass (a dot) to its named
+    points and joints, in its own colour (kept through the swaps), disk
+    contacts as faint circles. Axes in the model's length unit.
 
     Parameters
     ----------
     traj : Trajectory
-        From ``Walker3D.simulate``, at least two samples.
+        From ``Walker3D.simulate`` or a 3-D ``DescribedWalker``'s, at least
+        two samples.
     ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
         3-D axes to draw on; ``None``: a new figure.
     frames : int, optional
@@ -203,11 +368,15 @@ def plot_strobe_3d(
     Raises
     ------
     ValueError
-        ``traj``: not a trajectory of a Walker3D, or fewer than two samples.
+        ``traj``: not a trajectory of a Walker3D or a 3-D DescribedWalker
+        (whose joints all turn about the planar axis), or fewer than two
+        samples.
     """
     import matplotlib
     from matplotlib.lines import Line2D
 
+    if _is_described3d(traj.model):
+        return _strobe_described(traj, ax, frames, title)
     ax = _axes3d(ax)
     place = _Placement3D(traj)
     n = len(traj.times)
@@ -238,6 +407,30 @@ def plot_strobe_3d(
         traj,
         f"strobe, t = {t0:.2f} to {t1:.2f} {time} (light to dark)",
     )
+    return ax
+
+
+def _strobe_described(traj: Trajectory, ax: Any, frames: int, title: str | None) -> Any:
+    """:func:`plot_strobe_3d` of a described 3-D walker."""
+    place = _DescribedPlacement3D(traj)
+    ax = _axes3d(ax)
+    drawable = np.nonzero(place.drawn)[0]
+    picks = drawable[
+        np.unique(np.linspace(0, drawable.size - 1, max(frames, 2)).round().astype(int))
+    ]
+    t0, t1 = float(traj.times[0]), float(traj.times[-1])
+    pts = []
+    for i in picks:
+        s = place.skeleton(int(i))
+        shade = 0.35 + 0.65 * (float(traj.times[i]) - t0) / ((t1 - t0) or 1.0)
+        _draw_described(ax, s, shade, disks=0.25)
+        pts.append(_described_points(s))
+    allp = np.vstack(pts)
+    length, time = _units(traj)
+    _ground(ax, place, allp)
+    _equal(ax, allp, length)
+    ax.legend(handles=_described_key(place), loc="upper left", fontsize=8, framealpha=0.85)
+    _title(ax, title, traj, f"strobe, t = {t0:.2f} to {t1:.2f} {time} (light to dark)")
     return ax
 
 
@@ -297,7 +490,8 @@ def animate_3d(
     Parameters
     ----------
     traj : Trajectory
-        From ``Walker3D.simulate``, at least two samples.
+        From ``Walker3D.simulate`` or a 3-D ``DescribedWalker``'s, at least
+        two samples.
     path : str, optional
         Save to this file (.gif with Pillow).
     fps : int, optional
@@ -315,21 +509,30 @@ def animate_3d(
     Raises
     ------
     ValueError
-        ``traj``: not of a Walker3D or too short; ``frames``: fewer than 2.
+        ``traj``: not of a Walker3D or a 3-D DescribedWalker, or too short;
+        ``frames``: fewer than 2.
     """
     import matplotlib.pyplot as plt
     from matplotlib import animation
 
-    place = _Placement3D(traj)
+    described = _is_described3d(traj.model)
+    place: Any = _DescribedPlacement3D(traj) if described else _Placement3D(traj)
     t = traj.times
     n = frames if frames is not None else max(2, int(round((t[-1] - t[0]) * fps)) + 1)
     if n < 2:
         raise ValueError(f"frames: must be at least 2, got {n}")
-    picks = [int(i) for i in np.searchsorted(t, np.linspace(t[0], t[-1], n)).clip(0, len(t) - 1)]
+    # (a described walker's sample after an impact, about the old origin, is
+    # not drawn: the one at the same time about the new origin is)
+    ok = np.nonzero(place.drawn)[0] if described else np.arange(len(t))
+    at = np.searchsorted(t[ok], np.linspace(t[0], t[-1], n)).clip(0, ok.size - 1)
+    picks = [int(ok[i]) for i in at]
     fig = plt.figure(figsize=(7, 5))
     ax = fig.add_subplot(projection="3d")
     sk = [place.skeleton(i) for i in picks]
-    allp = np.vstack([np.vstack([s["stance"], s["swing"]]) for s in sk])
+    if described:
+        allp = np.vstack([_described_points(s) for s in sk])
+    else:
+        allp = np.vstack([np.vstack([s["stance"], s["swing"]]) for s in sk])
     length, time = _units(traj)
     _ground(ax, place, allp)
     _equal(ax, allp, length)
@@ -343,6 +546,9 @@ def animate_3d(
         Line2D([], [], color=maps[1](0.8), lw=2, label="leg 2 (swing first)"),
         Line2D([], [], ls="", marker="s", color="k", ms=5, label="footprints"),
     ]
+    if described:
+        key = _described_key(place)
+    draw = _draw_described if described else _draw
     ax.legend(handles=key, loc="upper left", fontsize=8, framealpha=0.85)
     clock = ax.text2D(0.99, 0.97, "", transform=ax.transAxes, ha="right", va="top", fontsize=9)
     drawn: list[Any] = []
@@ -351,7 +557,7 @@ def animate_3d(
         for a in drawn:
             a.remove()
         drawn.clear()
-        drawn.extend(_draw(ax, sk[j], 0.8, disks=0.6))
+        drawn.extend(draw(ax, sk[j], 0.8, disks=0.6))
         clock.set_text(f"t = {t[picks[j]]:.2f} {time}")
         return [*drawn, clock]
 
