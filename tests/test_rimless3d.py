@@ -114,3 +114,32 @@ def test_bad_wheels_name_the_argument() -> None:
     ]:
         with pytest.raises(ValueError, match=name):
             pw.rimless_wheel_3d(**kwargs)
+
+
+def test_continuation_holds_the_family_and_follows_the_closed_form() -> None:
+    """Continuation in the slope on a family (J - I singular all along) keeps
+    rolling straight downhill: every point is the planar closed form, no
+    spurious folds; stability leaves the heading's eigenvalue 1 out."""
+    wheel = pw.rimless_wheel_3d(8, 0.15, 0.6)
+    gait = pw.find_gait(wheel)
+    assert gait.family == 1
+    branch = pw.continuation(wheel, gait, "slope", stop=0.3)
+    assert branch.end_reason == "reached stop"
+    # the lean mode turns stable through +1 while the branch goes on: a
+    # branch point (symmetry breaking), not a fold
+    assert branch.period_doublings == []
+    assert [f.kind for f in branch.folds] == ["branch point"]
+    at = branch.folds[0]
+    assert 0.15 < at.value < 0.3
+    lam = np.sort(np.abs(np.asarray(at.eigenvalues) - 1.0))
+    # (a double eigenvalue 1 there: the family's and the lean mode's)
+    assert lam[1] < 1e-6
+    for value, state, stable in zip(branch.values, branch.states, branch.stable, strict=True):
+        z = wheel.replace(slope=float(value)).project(state)
+        assert np.max(np.abs(z[:4])) < 1e-12
+        planar = pw.RimlessWheel(slope=float(value), half_angle=math.pi / 8, gyration=0.6)
+        assert abs(z[4] - planar.rolling_rate()) < 1e-9
+        lam = lateral(pw.find_gait(wheel.replace(slope=float(value)), state))
+        assert stable == (lam < 1.0)
+    # it crosses into stable rolling on the way (0.224 rad for 8 spokes)
+    assert not branch.stable[0] and branch.stable[-1]

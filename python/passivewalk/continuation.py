@@ -17,7 +17,7 @@ from .gait import Gait, GaitNotFound, check_gait, find_gait
 from .models import Model
 from .params import GAIT_RANGES, check_param, model_at, param_value, warn_outside_gaits
 from .progress import resolve as resolve_progress
-from .results import Result, sort_eigenvalues
+from .results import FAMILY_TOL, Result, asymptotically_stable, sort_eigenvalues
 
 
 @dataclass(frozen=True)
@@ -74,9 +74,14 @@ class Branch(Result):
     eigenvalues : numpy.ndarray of complex, shape ``(n, section_dim)``
         The section eigenvalues, sorted by modulus.
     stable : numpy.ndarray of bool, shape ``(n,)``
-        Whether every section eigenvalue is inside the unit circle.
+        Whether every section eigenvalue is inside the unit circle (but a
+        gait family's eigenvalues 1, see :func:`continuation`).
     folds, period_doublings : list of BifurcationPoint
-        The bifurcations located on the branch.
+        The bifurcations located on the branch. ``folds``: where a real
+        eigenvalue crosses +1, a fold (kind "fold", the branch turns back in
+        the parameter) or, where the branch goes on, a branch point (kind
+        "branch point": a symmetry-breaking pitchfork, e.g. a wheel's lean
+        mode turning stable).
     strides : int
         Steps per cycle.
     end_reason : str
@@ -243,6 +248,26 @@ class _Problem:
         self.strides = strides
         self.rtol = rtol
         self.atol = atol
+        #: phase conditions (m x k) holding a gait family's position
+        #: (``neutral``): rows e with e.(z - anchor) = 0
+        self.phase = np.zeros((0, 0))
+        self.anchor = np.zeros(0)
+
+    def hold_families(self, z: FloatArray, jz: FloatArray) -> None:
+        """Where the start gait is one of a family (eigenvalues 1 of J: a
+        wheel rolls steadily at any heading), hold its place in the family:
+        a phase condition along each neutral direction."""
+        self.phase = neutral_directions(jz)
+        self.anchor = np.array(z, dtype=float)
+
+    def phase_rows(self, k: int) -> FloatArray:
+        """The phase conditions' rows in u = (z, p)."""
+        return np.hstack([self.phase, np.zeros((self.phase.shape[0], 1))]).reshape(-1, k + 1)
+
+    def phase_residual(self, u: FloatArray) -> FloatArray:
+        if not self.phase.size:
+            return np.zeros(0)
+        return np.asarray(self.phase @ (u[:-1] - self.anchor))
 
     def map(self, p: float) -> SectionMap | None:
         """The section map at parameter value ``p``; None where the model
@@ -302,9 +327,32 @@ class _Point:
     tangent: FloatArray
 
 
+def neutral_directions(jz: FloatArray, tol: float = FAMILY_TOL) -> FloatArray:
+    """The directions of a gait family at a gait: real right eigenvectors of
+    the stride Jacobian ``jz`` for eigenvalues within ``tol`` of 1.
+
+    Parameters
+    ----------
+    jz : numpy.ndarray, shape (k, k)
+        The stride Jacobian on the section.
+    tol : float, optional
+        How near 1 an eigenvalue is a family's.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, k)
+        One unit row per neutral direction (m = 0 for an isolated gait).
+    """
+    w, vecs = np.linalg.eig(jz)
+    near = [i for i in range(w.shape[0]) if abs(w[i] - 1.0) < tol]
+    rows = np.real(vecs[:, near]).T
+    return np.asarray(rows / np.linalg.norm(rows, axis=1, keepdims=True)) if near else rows
+
+
 def _tangent(d: FloatArray, previous: FloatArray | None, direction: float) -> FloatArray:
-    """Unit null vector of the k x (k+1) matrix d, oriented along ``previous``
-    (or with sign(dp) = direction for the first point)."""
+    """Unit null vector of the k x (k+1) matrix d (with any phase rows),
+    oriented along ``previous`` (or with sign(dp) = direction for the first
+    point)."""
     _, _, vh = np.linalg.svd(d)
     t = vh[-1]
     if previous is not None:
@@ -319,19 +367,33 @@ def _correct(
     prob: _Problem, u_pred: FloatArray, t: FloatArray | None, tol: float, max_iter: int = 10
 ) -> tuple[FloatArray, tuple[FloatArray, FloatArray, FloatArray, float], int] | None:
     """Newton on F = 0 with the arclength condition t.(u - u_pred) = 0 (or
-    with the parameter held when t is None)."""
+    with the parameter held when t is None); on a gait family with its phase
+    conditions too, by least squares (F's rows are then dependent)."""
     u = u_pred.copy()
     for it in range(max_iter + 1):
         j = prob.jacobian(u)
         if j is None:
             return None
         f, d, _, _ = j
-        if float(np.max(np.abs(f))) <= tol:
+        g = prob.phase_residual(u)
+        if float(np.max(np.abs(f))) <= tol and (not g.size or float(np.max(np.abs(g))) <= tol):
             return u, j, it
         if it == max_iter:
             return None
         k = f.shape[0]
-        if t is None:
+        if g.size:
+            rows = [d, prob.phase_rows(k)]
+            rhs = [-f, -g]
+            if t is None:
+                rows.append(np.eye(1, k + 1, k))  # the parameter held
+            else:
+                rows.append(t[None, :])
+            rhs.append(np.zeros(1))
+            a = np.vstack(rows)
+            if not np.all(np.isfinite(a)):
+                return None
+            du = np.linalg.lstsq(a, np.concatenate(rhs), rcond=1e-12)[0]
+        elif t is None:
             a = d[:, :k]
             if np.linalg.cond(a) > 1e14:
                 return None
@@ -347,10 +409,17 @@ def _correct(
     return None
 
 
-def _tests(jz: FloatArray) -> tuple[float, float]:
-    """Test functions: det(J - I) (fold) and det(J + I) (period doubling)."""
+def _tests(jz: FloatArray, families: int = 0) -> tuple[float, float]:
+    """Test functions: det(J - I) (fold) and det(J + I) (period doubling); on
+    a gait family of ``families`` neutral directions, the fold's is the
+    product of (lambda - 1) over the eigenvalues but those nearest 1."""
     k = jz.shape[0]
-    return float(np.linalg.det(jz - np.eye(k))), float(np.linalg.det(jz + np.eye(k)))
+    doubling = float(np.linalg.det(jz + np.eye(k)))
+    if not families:
+        return float(np.linalg.det(jz - np.eye(k))), doubling
+    w = np.linalg.eigvals(jz)
+    rest = w[np.argsort(np.abs(w - 1.0))[families:]]
+    return float(np.real(np.prod(rest - 1.0))), doubling
 
 
 def _locate(
@@ -372,11 +441,12 @@ def _locate(
         if r is None:
             return None
         u, j, _ = r
-        return _tests(j[2])[which], u, j[2]
+        return _tests(j[2], m)[which], u, j[2]
 
+    m = prob.phase.shape[0]
     lo, hi = 0.0, s_b
-    f_lo = _tests(a.jz)[which]
-    f_hi = _tests(b.jz)[which]
+    f_lo = _tests(a.jz, m)[which]
+    f_hi = _tests(b.jz, m)[which]
     best = (b.u, b.jz)
     side = 0
     for _ in range(60):
@@ -425,7 +495,11 @@ def continuation(
     adapted between ``min_step`` and ``max_step``. Every point is a fixed point
     to ``tol``, with its eigenvalues and stability; folds and period doublings
     are located on the branch by regula falsi on det(J - I) and det(J + I).
-    See [analyses](analyses.md).
+    See [analyses](analyses.md). When the gait is one of a family (eigenvalues 1
+    of its stride Jacobian: a rimless wheel rolls steadily at any heading) the
+    branch holds its place in the family by a phase condition along each
+    neutral direction (the equations solved by least squares), and the fold
+    test leaves those eigenvalues out.
 
     Parameters
     ----------
@@ -493,11 +567,14 @@ def continuation(
     prob = _Problem(base, param, gait.strides, rtol, atol)
     direction = 1.0 if stop >= p0 else -1.0
     z0 = start_model.project(gait.state)
+    prob.hold_families(z0, np.asarray(gait.section_jacobian))
     first = _correct(prob, np.append(z0, p0), None, tol)
     if first is None:
         raise ValueError(f"gait: Newton on the given gait failed at {param} = {p0}")
     u, j, _ = first
-    t = _tangent(j[1], None, direction)
+    prob.hold_families(u[:-1], j[2])
+    k0 = u.shape[0] - 1
+    t = _tangent(np.vstack([j[1], prob.phase_rows(k0)]), None, direction)
     points = [_Point(u, j[2], j[3], t)]
     folds: list[BifurcationPoint] = []
     doublings: list[BifurcationPoint] = []
@@ -532,10 +609,14 @@ def continuation(
             rs = _correct(prob, guess, None, tol)
             if rs is not None:
                 u, j, its = rs
-        tn = _tangent(j[1], a.tangent, direction)
+        tn = _tangent(np.vstack([j[1], prob.phase_rows(k0)]), a.tangent, direction)
         b = _Point(u, j[2], j[3], tn)
-        fa, fb = _tests(a.jz), _tests(b.jz)
-        for which, kind, store in ((0, "fold", folds), (1, "period doubling", doublings)):
+        fa, fb = _tests(a.jz, prob.phase.shape[0]), _tests(b.jz, prob.phase.shape[0])
+        # a real eigenvalue through +1 where the branch goes on (its parameter
+        # does not turn back) is a branch point: a symmetry-breaking pitchfork
+        turned = a.tangent[-1] * tn[-1] < 0
+        fold = "fold" if turned else "branch point"
+        for which, kind, store in ((0, fold, folds), (1, "period doubling", doublings)):
             if fa[which] * fb[which] < 0:
                 loc = _locate(prob, a, b, which, tol)
                 if loc is not None:
@@ -558,7 +639,7 @@ def continuation(
         states=states,
         periods=np.array([pt.period for pt in points]),
         eigenvalues=eig,
-        stable=np.max(np.abs(eig), axis=1) < 1.0,
+        stable=np.array([asymptotically_stable(e) for e in eig], dtype=bool),
         folds=folds,
         period_doublings=doublings,
         strides=gait.strides,

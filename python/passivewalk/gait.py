@@ -14,7 +14,7 @@ from . import homotopy
 from ._validate import FloatArray
 from .fixedpoint import METHODS, GaitNotFound, NewtonResult, SectionMap, newton
 from .models import Model, RimlessWheel
-from .results import Result, sort_eigenvalues
+from .results import Result, asymptotically_stable, family_size, sort_eigenvalues
 
 __all__ = ["METHODS", "Gait", "GaitNotFound", "find_gait"]
 
@@ -117,7 +117,16 @@ class Gait(Result):
 
     @property
     def stable(self) -> bool:
-        return self.max_abs_eigenvalue < 1.0
+        """Every eigenvalue modulus below 1; for one of a family of gaits
+        (``family`` > 0) every one but the family's eigenvalues 1."""
+        return asymptotically_stable(self.section_eigenvalues)
+
+    @property
+    def family(self) -> int:
+        """The dimension of the family of gaits this gait is one of (its
+        eigenvalues 1: a rimless wheel rolls steadily at any heading); 0 for
+        an isolated gait."""
+        return family_size(self.section_eigenvalues)
 
     @property
     def section_state(self) -> FloatArray:

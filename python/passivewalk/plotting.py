@@ -473,7 +473,7 @@ def plot_branch(
     for p in branch.period_doublings:
         ax.axvline(p.value, color="C3", lw=0.8, ls=":", label=_once(ax, "period doubling"))
     for p in branch.folds:
-        ax.axvline(p.value, color="C2", lw=0.8, ls="-.", label=_once(ax, "fold"))
+        ax.axvline(p.value, color="C2", lw=0.8, ls="-.", label=_once(ax, p.kind))
     ax.set_xlabel(param_label(branch.model, branch.param))
     ax.set_ylabel(label)
     _style(ax)

@@ -335,6 +335,47 @@ def step_from_result(r: Any) -> Step:
     return step
 
 
+#: How near 1 an eigenvalue of a family of gaits is (a symmetry, such as a
+#: wheel's heading across the slope: 1 to about 1e-14 from the variational
+#: equations).
+FAMILY_TOL = 1e-9
+
+
+def family_size(ev: Any) -> int:
+    """How many directions of a family of gaits a gait's eigenvalues show.
+
+    Parameters
+    ----------
+    ev : array_like of complex
+        The eigenvalues of a stride Jacobian on the section.
+
+    Returns
+    -------
+    int
+        The number within ``FAMILY_TOL`` of 1 (0: an isolated gait).
+    """
+    return int(np.sum(np.abs(np.asarray(ev, dtype=complex) - 1.0) < FAMILY_TOL))
+
+
+def asymptotically_stable(ev: Any) -> bool:
+    """Whether a gait attracts (within its family, when it is one of a family).
+
+    Parameters
+    ----------
+    ev : array_like of complex
+        The eigenvalues of a stride Jacobian on the section.
+
+    Returns
+    -------
+    bool
+        Every modulus below 1 but the eigenvalues 1 of a family's directions
+        (``family_size``), along which a nearby start stays on a neighbour.
+    """
+    ev = np.asarray(ev, dtype=complex)
+    rest = ev[np.argsort(np.abs(ev - 1.0))[family_size(ev) :]]
+    return bool(rest.size == 0 or np.max(np.abs(rest)) < 1.0)
+
+
 def sort_eigenvalues(ev: Any) -> np.ndarray:
     """Eigenvalues in the one order every result uses: by modulus, largest
     first; ties by real part, then imaginary part, largest first (so a
