@@ -6,7 +6,7 @@
 //! contact through them; the exact Jacobians match central differences at
 //! a generic state and at the symmetric (straight-rolling) one.
 mod common;
-use common::{check, fd_check};
+use common::{check, fd_hybrid};
 
 use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
 use _core::models::described3d::DescribedWalker3D;
@@ -221,42 +221,9 @@ fn the_spoke_strike_conserves_angular_momentum_about_the_new_contact() {
 }
 
 fn fd_all(name: &str, w: &DescribedWalker3D, x: &[f64; 8], tol: f64) {
-    let mut j = vec![0.0; 64];
-    w.rhs_jacobian(ROLLING, x, &mut j);
-    fd_check(|a, o| w.rhs(ROLLING, a, o), &j, x, 6, tol);
-    w.reset_jacobian(ROLLING, STRIKE, x, &mut j);
-    fd_check(|a, o| w.reset(ROLLING, STRIKE, a, o), &j, x, 8, tol);
-    for id in 0..4 {
-        let mut g = [0.0; 8];
-        w.guard_gradient(ROLLING, id, x, &mut g);
-        for k in 0..8 {
-            let (mut xp, mut xm) = (*x, *x);
-            xp[k] += 1e-6;
-            xm[k] -= 1e-6;
-            let d = (w.guard(ROLLING, id, &xp) - w.guard(ROLLING, id, &xm)) / 2e-6;
-            assert!(
-                (d - g[k]).abs() < tol,
-                "{name}: guard {id} d/dx{k}: {} vs {d}",
-                g[k]
-            );
-        }
-    }
+    fd_hybrid(name, w, ROLLING, STRIKE, x, tol);
     let mut z = [0.0; 5];
     w.project(&x[..6], &mut z);
-    let mut jl = vec![0.0; 30];
-    w.lift_jacobian(&z, &mut jl);
-    for c in 0..5 {
-        let (mut zp, mut zm) = (z, z);
-        zp[c] += 1e-6;
-        zm[c] -= 1e-6;
-        let (mut a, mut b) = ([0.0; 6], [0.0; 6]);
-        w.lift(&zp, &mut a);
-        w.lift(&zm, &mut b);
-        for i in 0..6 {
-            let d = (a[i] - b[i]) / 2e-6;
-            assert!((d - jl[i * 5 + c]).abs() < tol, "{name}: lift J[{i},{c}]");
-        }
-    }
     // the whole stride's Jacobian (from the section state)
     let opts = StrideOptions {
         jacobian: true,

@@ -103,3 +103,56 @@ pub fn check(what: &str, a: &[f64], b: &[f64], tol: f64) {
         "{what}: {a:?} vs {b:?} (difference {d:e} > {tol:e})"
     );
 }
+
+/// Every exact Jacobian of a hybrid model's `mode` at internal state `x`
+/// against central differences (step 1e-6) to `tol`: the vector field's
+/// (the state's `state_dim` columns: the rest, a position, enters nothing),
+/// the reset of guard `impact`, every guard's gradient, and the lift's at
+/// the projected state.
+pub fn fd_hybrid(
+    name: &str,
+    m: &dyn _core::hybrid::HybridModel,
+    mode: usize,
+    impact: usize,
+    x: &[f64],
+    tol: f64,
+) {
+    let (n, ns, k) = (m.dim(), m.state_dim(), m.section_dim());
+    assert_eq!(x.len(), n);
+    let mut j = vec![0.0; n * n];
+    m.rhs_jacobian(mode, x, &mut j);
+    fd_check(|a, o| m.rhs(mode, a, o), &j, x, ns, tol);
+    m.reset_jacobian(mode, impact, x, &mut j);
+    fd_check(|a, o| m.reset(mode, impact, a, o), &j, x, n, tol);
+    for id in 0..m.guards(mode).len() {
+        let mut g = vec![0.0; n];
+        m.guard_gradient(mode, id, x, &mut g);
+        for c in 0..n {
+            let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
+            xp[c] += 1e-6;
+            xm[c] -= 1e-6;
+            let d = (m.guard(mode, id, &xp) - m.guard(mode, id, &xm)) / 2e-6;
+            assert!(
+                (d - g[c]).abs() < tol,
+                "{name}: guard {id} d/dx{c}: {} vs {d}",
+                g[c]
+            );
+        }
+    }
+    let mut z = vec![0.0; k];
+    m.project(&x[..ns], &mut z);
+    let mut jl = vec![0.0; ns * k];
+    m.lift_jacobian(&z, &mut jl);
+    for c in 0..k {
+        let (mut zp, mut zm) = (z.clone(), z.clone());
+        zp[c] += 1e-6;
+        zm[c] -= 1e-6;
+        let (mut a, mut b) = (vec![0.0; ns], vec![0.0; ns]);
+        m.lift(&zp, &mut a);
+        m.lift(&zm, &mut b);
+        for i in 0..ns {
+            let d = (a[i] - b[i]) / 2e-6;
+            assert!((d - jl[i * k + c]).abs() < tol, "{name}: lift J[{i},{c}]");
+        }
+    }
+}
