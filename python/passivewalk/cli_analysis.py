@@ -191,7 +191,7 @@ def cmd_continue(args: argparse.Namespace) -> int:
         for p in b.period_doublings:
             print(f"period {b.strides}: period doubling at {args.param} {p.value:.10f}")
         for p in b.folds:
-            print(f"period {b.strides}: fold at {args.param} {p.value:.10f}")
+            print(f"period {b.strides}: {p.kind} at {args.param} {p.value:.10f}")
     doc = {"model": repr(model), "branches": [branch_dict(b) for b in branches]}
     (out / "branch.json").write_text(json.dumps(json_safe(doc), indent=1, allow_nan=False))
     for i, b in enumerate(branches):

@@ -12,6 +12,7 @@ from typing import Any, NoReturn
 
 from ._core import __version__
 from ._validate import check_size as size
+from .described import rimless_wheel_3d
 from .files import load
 from .gait import Gait, GaitNotFound, find_gait
 from .modelfile import load_model
@@ -38,6 +39,7 @@ MODEL_NAMES: dict[str, Callable[..., Model]] = {
     "hsu-chen": _planar("hsu_chen_kneed"),
     "garcia-physical": _planar("garcia_physical"),
     "mcgeer-3d": lambda **kw: _walker3d().mcgeer(**kw),
+    "rimless-3d": rimless_wheel_3d,
 }
 
 

@@ -328,8 +328,10 @@ class _Point:
 
 
 def neutral_directions(jz: FloatArray, tol: float = FAMILY_TOL) -> FloatArray:
-    """The directions of a gait family at a gait: real right eigenvectors of
-    the stride Jacobian ``jz`` for eigenvalues within ``tol`` of 1.
+    """The directions of the family of gaits through a gait.
+
+    Real right eigenvectors of the stride Jacobian ``jz`` for eigenvalues
+    within ``tol`` of 1.
 
     Parameters
     ----------
