@@ -143,3 +143,16 @@ def test_continuation_holds_the_family_and_follows_the_closed_form() -> None:
         assert stable == (lam < 1.0)
     # it crosses into stable rolling on the way (0.224 rad for 8 spokes)
     assert not branch.stable[0] and branch.stable[-1]
+
+
+def test_optimize_stability_leaves_the_family_out() -> None:
+    """Minimizing the largest eigenvalue modulus: the heading's 1 (no
+    parameter moves it) is left out, so the slope climbs into stable rolling."""
+    wheel = pw.rimless_wheel_3d(8, 0.1, 0.6)
+    gait = pw.find_gait(wheel)
+    best = pw.optimize_stability(wheel, gait, ["slope"], bounds={"slope": (0.05, 0.4)}, max_iter=8)
+    assert best.params["slope"] > 0.2
+    assert best.max_abs_eigenvalue < 1.0 and best.stable
+    assert abs(best.max_abs_eigenvalue - lateral(best.gait)) < 1e-9
+    value, grad = pw.stability_gradient(wheel, gait, ["slope"])
+    assert abs(value - lateral(gait)) < 1e-9 and grad[0] < 0

@@ -18,18 +18,32 @@ from .gait import Gait, check_gait, find_gait
 from .models import Model
 from .params import check_param, param_value
 from .progress import resolve as resolve_progress
-from .results import Result
+from .results import Result, family_size
 from .tables import _pandas
 
 
+def _off_family(lam: np.ndarray) -> np.ndarray:
+    """Indices of the eigenvalues but a gait family's (those 1 along it: a
+    wheel's heading), which no parameter moves."""
+    m = family_size(lam)
+    return np.sort(np.argsort(np.abs(lam - 1.0))[m:])
+
+
+def _objective(jz: FloatArray) -> float:
+    """The largest eigenvalue modulus, a gait family's eigenvalues 1 left out."""
+    lam = np.linalg.eigvals(jz)
+    return float(np.max(np.abs(lam[_off_family(lam)])))
+
+
 def _dominant(jz: FloatArray) -> tuple[complex, np.ndarray, np.ndarray]:
-    """(lambda of largest modulus, right eigenvector v, left eigenvector w:
-    w^H J = lambda w^H)."""
+    """(lambda of largest modulus but a family's, right eigenvector v, left
+    eigenvector w: w^H J = lambda w^H)."""
     lam, vr = np.linalg.eig(jz)
-    i = int(np.argmax(np.abs(lam)))
+    keep = _off_family(lam)
+    i = int(keep[np.argmax(np.abs(lam[keep]))])
     # among a complex pair, the one with positive imaginary part (either gives
     # the same derivative of the modulus)
-    pair = np.nonzero(np.isclose(np.abs(lam), abs(lam[i]), rtol=1e-12, atol=0))[0]
+    pair = keep[np.isclose(np.abs(lam[keep]), abs(lam[i]), rtol=1e-12, atol=0)]
     i = int(pair[np.argmax(lam[pair].imag)])
     lt, vl = np.linalg.eig(jz.T)  # J^T w = conj(lambda) w for a real J
     j = int(np.argmin(np.abs(lt - np.conj(lam[i]))))
@@ -37,7 +51,11 @@ def _dominant(jz: FloatArray) -> tuple[complex, np.ndarray, np.ndarray]:
 
 
 def _cond(jz: FloatArray) -> float:
-    return float(np.linalg.cond(jz - np.eye(jz.shape[0])))
+    """The condition number of J - I, a gait family's null directions (its
+    eigenvalues 1) left out."""
+    sv = np.linalg.svd(jz - np.eye(jz.shape[0]), compute_uv=False)
+    m = family_size(np.linalg.eigvals(jz))
+    return float(sv[0] / sv[-1 - m]) if sv[-1 - m] > 0 else math.inf
 
 
 class _Family:
@@ -155,7 +173,7 @@ def stability_gradient(
     g = _gradient(fam, p, z, jz, fd_step * np.maximum(np.abs(p), 0.1))
     if g is None:
         raise ValueError("params: the gait family cannot be followed around this gait")
-    return float(np.max(np.abs(np.linalg.eigvals(jz)))), g
+    return _objective(jz), g
 
 
 @dataclass(frozen=True)
@@ -174,7 +192,8 @@ class StabilityOptimum(Result):
     params : dict of str to float
         The parameters reached, in their units.
     max_abs_eigenvalue : float
-        The gait's largest section eigenvalue modulus.
+        The gait's largest section eigenvalue modulus (but a gait family's
+        eigenvalues 1, which no parameter moves: a wheel's heading).
     gradient : numpy.ndarray, shape ``(k,)``
         Its gradient in the named parameters there, per the parameters' units.
     history : dict of str to numpy.ndarray
@@ -404,7 +423,7 @@ def optimize_stability(
     if first is None:
         raise ValueError("gait: Newton on the given gait failed")
     z, jz, _ = first
-    f = float(np.max(np.abs(np.linalg.eigvals(jz))))
+    f = _objective(jz)
     g = _gradient(fam, p, z, jz, h)
     if g is None:
         raise ValueError("params: the gait family cannot be followed around the start")
@@ -459,7 +478,7 @@ def optimize_stability(
             else:
                 zt, jt, _ = r
                 ct = _cond(jt)
-                ft = float(np.max(np.abs(np.linalg.eigvals(jt))))
+                ft = _objective(jt)
                 if ct > max_condition:
                     refused_by_condition = True
                 elif ft < f:
@@ -505,7 +524,7 @@ def optimize_stability(
         model=m,
         gait=final,
         params={n: float(x) for n, x in zip(names, p, strict=True)},
-        max_abs_eigenvalue=final.max_abs_eigenvalue,
+        max_abs_eigenvalue=_objective(final.section_jacobian),
         gradient=g,
         history={k: np.array(val, dtype=float) for k, val in hist.items()},
         reason=reason,
