@@ -156,3 +156,21 @@ def test_optimize_stability_leaves_the_family_out() -> None:
     assert abs(best.max_abs_eigenvalue - lateral(best.gait)) < 1e-9
     value, grad = pw.stability_gradient(wheel, gait, ["slope"])
     assert abs(value - lateral(gait)) < 1e-9 and grad[0] < 0
+
+
+def test_parameter_study_and_search_leave_the_family_out() -> None:
+    """z1 of a parameter study and the search's moduli are the lean and
+    pitch modes', not the heading's 1."""
+    wheel = pw.rimless_wheel_3d(8, 0.2, 0.6)
+    gait = pw.find_gait(wheel)
+    # (linspace gives 0.19999999999999998 for the model's 0.2: not a spacing)
+    study = pw.parameter_study(wheel, gait, "slope", np.linspace(0.15, 0.3, 4))
+    for value, z1 in zip(study.values, study.z1, strict=True):
+        assert abs(z1 - lateral(pw.find_gait(wheel.replace(slope=float(value))))) < 1e-8
+    assert study.z1[0] > 1.0 > study.z1[-1]
+    found = pw.search_stable_gaits(wheel, gait, {"slope": (0.15, 0.35)}, 4, refine=0)
+    ok = np.nonzero(np.isfinite(found.max_abs_eigenvalue))[0]
+    assert ok.size
+    for i in ok:
+        here = pw.find_gait(wheel.replace(slope=float(found.samples[i, 0])))
+        assert abs(found.max_abs_eigenvalue[i] - lateral(here)) < 1e-7

@@ -18,7 +18,7 @@ from .gait import Gait, check_gait, find_gait
 from .models import Model
 from .params import check_param, param_value
 from .progress import resolve as resolve_progress
-from .results import Result, family_size
+from .results import Result, family_size, off_family_moduli
 from .tables import _pandas
 
 
@@ -31,8 +31,7 @@ def _off_family(lam: np.ndarray) -> np.ndarray:
 
 def _objective(jz: FloatArray) -> float:
     """The largest eigenvalue modulus, a gait family's eigenvalues 1 left out."""
-    lam = np.linalg.eigvals(jz)
-    return float(np.max(np.abs(lam[_off_family(lam)])))
+    return float(off_family_moduli(np.linalg.eigvals(jz))[0])
 
 
 def _dominant(jz: FloatArray) -> tuple[complex, np.ndarray, np.ndarray]:

@@ -357,6 +357,26 @@ def family_size(ev: Any) -> int:
     return int(np.sum(np.abs(np.asarray(ev, dtype=complex) - 1.0) < FAMILY_TOL))
 
 
+def off_family_moduli(ev: Any) -> FloatArray:
+    """The eigenvalue moduli that decide stability, largest first.
+
+    Parameters
+    ----------
+    ev : array_like of complex
+        The eigenvalues of a stride Jacobian on the section.
+
+    Returns
+    -------
+    numpy.ndarray
+        Every modulus but those of a gait family's eigenvalues 1
+        (``family_size``: a wheel's heading, which no perturbation or
+        parameter moves off 1), sorted largest first.
+    """
+    ev = np.asarray(ev, dtype=complex)
+    rest = ev[np.argsort(np.abs(ev - 1.0))[family_size(ev) :]]
+    return np.sort(np.abs(rest))[::-1]
+
+
 def asymptotically_stable(ev: Any) -> bool:
     """Whether a gait attracts (within its family, when it is one of a family).
 
@@ -371,9 +391,8 @@ def asymptotically_stable(ev: Any) -> bool:
         Every modulus below 1 but the eigenvalues 1 of a family's directions
         (``family_size``), along which a nearby start stays on a neighbour.
     """
-    ev = np.asarray(ev, dtype=complex)
-    rest = ev[np.argsort(np.abs(ev - 1.0))[family_size(ev) :]]
-    return bool(rest.size == 0 or np.max(np.abs(rest)) < 1.0)
+    rest = off_family_moduli(ev)
+    return bool(rest.size == 0 or rest[0] < 1.0)
 
 
 def sort_eigenvalues(ev: Any) -> np.ndarray:

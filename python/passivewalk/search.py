@@ -22,7 +22,7 @@ from .models import Model
 from .optimize import StabilityOptimum, _Family, optimize_stability
 from .params import check_param, param_value
 from .progress import resolve as resolve_progress
-from .results import Result, sort_eigenvalues
+from .results import Result, off_family_moduli, sort_eigenvalues
 from .tables import _pandas
 
 SAMPLERS = ("lhs", "sobol")
@@ -120,7 +120,7 @@ class StableGaitSearch(Result):
         The parameter sets, in the order of ``names``.
     max_abs_eigenvalue : numpy.ndarray, shape ``(n,)``
         The largest section eigenvalue modulus of the gait found at each
-        sample (NaN: none found).
+        sample (but a gait family's eigenvalues 1; NaN: none found).
     eigenvalues : numpy.ndarray of complex, shape ``(n, section_dim)``
         All of them, sorted by modulus.
     states : numpy.ndarray, shape ``(n, dim)``
@@ -464,7 +464,9 @@ def search_stable_gaits(
             finished(i, part)
     eig = np.concatenate([done[i][0] for i in range(len(bounds_list))], axis=0)
     states = np.concatenate([done[i][1] for i in range(len(bounds_list))], axis=0)
-    mods = np.max(np.abs(eig), axis=1)
+    mods = np.array(
+        [off_family_moduli(e)[0] if np.all(np.isfinite(e)) and e.size else np.nan for e in eig]
+    )
     order = [int(i) for i in np.argsort(np.where(np.isfinite(mods), mods, np.inf))]
     picks = [i for i in order if np.isfinite(mods[i])][:refine]
     bdict = {k: (float(a), float(b)) for k, a, b in zip(names, lows, highs, strict=True)}

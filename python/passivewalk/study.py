@@ -24,7 +24,7 @@ from .gait import Gait, check_gait
 from .models import Model
 from .params import check_param, model_at, param_value
 from .progress import resolve as resolve_progress
-from .results import Result, sort_eigenvalues
+from .results import Result, off_family_moduli, sort_eigenvalues
 from .tables import _cols, _eig_cols, _pandas, state_frame
 
 
@@ -56,7 +56,8 @@ class ParameterStudy(Result):
         Every eigenvalue of the section Jacobian, sorted by modulus, largest
         first.
     z1, z2 : numpy.ndarray, shape ``(n,)``
-        The largest and second-largest moduli.
+        The largest and second-largest moduli (but a gait family's
+        eigenvalues 1: a wheel's heading).
     stability_ratio : numpy.ndarray, shape ``(n,)``
         ``z1 / z2``.
     folds : list of BifurcationPoint
@@ -117,9 +118,19 @@ class ParameterStudy(Result):
 
 
 def _moduli(eig: np.ndarray) -> tuple[FloatArray, FloatArray]:
-    m = np.sort(np.abs(eig), axis=1)[:, ::-1]
-    z2 = m[:, 1] if m.shape[1] > 1 else np.full(m.shape[0], np.nan)
-    return np.ascontiguousarray(m[:, 0]), np.ascontiguousarray(z2)
+    """z1, z2 of each row (a gait family's eigenvalues 1 left out); NaN
+    where missing."""
+    z1 = np.full(eig.shape[0], np.nan)
+    z2 = np.full(eig.shape[0], np.nan)
+    for i, row in enumerate(eig):
+        if not np.all(np.isfinite(row)):
+            continue
+        m = off_family_moduli(row)
+        if m.size:
+            z1[i] = m[0]
+        if m.size > 1:
+            z2[i] = m[1]
+    return z1, z2
 
 
 def parameter_study(
@@ -246,7 +257,10 @@ def parameter_study(
     done = 0
     # no jump longer than the grid's spacing (from the model's value to the
     # first value, too): Newton must stay on this gait's family
+    # (a value that is the model's but for rounding, 0.2 against
+    # linspace's 0.19999999999999998, is no spacing)
     spacing = np.diff(np.unique(np.append(vals, p0)))
+    spacing = spacing[spacing > 1e-12 * max(1.0, float(np.max(np.abs(vals))), abs(p0))]
     jump = float(np.min(spacing)) if spacing.size else 1.0
     for side in (order_up, order_down):
         z = z_start
