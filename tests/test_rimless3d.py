@@ -174,3 +174,22 @@ def test_parameter_study_and_search_leave_the_family_out() -> None:
     for i in ok:
         here = pw.find_gait(wheel.replace(slope=float(found.samples[i, 0])))
         assert abs(found.max_abs_eigenvalue[i] - lateral(here)) < 1e-7
+
+
+def test_basin_of_a_family_counts_any_gait_of_it() -> None:
+    """Started turned (heading) and with a bank rate, the wheel settles on a
+    steady rolling at another heading: converged, a gait of the family."""
+    wheel = pw.rimless_wheel_3d(8, 0.3, 0.6)
+    gait = pw.find_gait(wheel)
+    b = pw.basin(wheel, gait, ("heading", "bank_rate"), ((-0.01, 0.01), (-0.01, 0.01)), 4, 300)
+    assert b.fraction("converged") == 1.0
+    # a turned start ends rolling steadily at another heading, not downhill
+    start = wheel.project(gait.state)
+    start[0] = 0.01
+    x = wheel.lift(start)
+    for _ in range(400):
+        x = wheel.stride(x).state
+    heading, bank = wheel.project(x)[:2]
+    assert np.max(np.abs(wheel.project(wheel.stride(x).state) - wheel.project(x))) < 1e-8
+    assert abs(heading) > 1e-3
+    assert abs(bank + math.atan(math.tan(0.3) * math.sin(heading))) < 1e-8

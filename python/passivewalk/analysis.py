@@ -399,9 +399,11 @@ def _basin_chunk(
     tol: float,
     rtol: float,
     atol: float,
+    family: bool = False,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Iterate every row of ``states`` stride by stride (one parallel batch per
-    stride over the rows still undecided)."""
+    stride over the rows still undecided); on a gait ``family`` a row has
+    converged when its stride returns it (a gait of the family)."""
     rows = states.shape[0]
     codes = np.zeros(rows, dtype=np.int8)
     when = np.full(rows, max_strides, dtype=np.int32)
@@ -421,9 +423,13 @@ def _basin_chunk(
         fell = ~ok
         codes[active[fell]] = FELL
         when[active[fell]] = k
+        before = x[ok]
         x = r.states[ok]
         active = active[ok]
-        done = near(x)
+        if family:
+            done = np.max(np.abs(x - before), axis=1) < tol
+        else:
+            done = near(x)
         codes[active[done]] = CONVERGED
         when[active[done]] = k
         x = np.ascontiguousarray(x[~done])
@@ -466,7 +472,9 @@ def basin(
     """Classify a grid of section states by where the stride map takes them.
 
     Each start is iterated up to ``max_strides`` times: converged (within
-    ``tol`` of a state of the gait cycle), fell, or undecided. All cells advance
+    ``tol`` of a state of the gait cycle; for a gait of a family, such as a
+    rimless wheel's steady rolling at any heading, when a stride returns it
+    within ``tol``: on a gait of the family), fell, or undecided. All cells advance
     together one stride at a time, in parallel in the Rust core; with
     ``executor`` the grid rows run in ``chunks`` pieces on its workers, with
     identical results. An unstable gait warns (``UserWarning``): its basin has
@@ -571,12 +579,15 @@ def basin(
     cycle = gait.cycle_states if gait.cycle_states is not None else gait.state[None, :]
     cycle = np.asarray(cycle)
     rows = ny * nx
+    family = gait.family > 0 and gait.strides == 1
     if executor is None and progress is None:
-        codes, when = _basin_chunk(model, starts, cycle, max_strides, tol, rtol, atol)
+        codes, when = _basin_chunk(model, starts, cycle, max_strides, tol, rtol, atol, family)
     else:
         size = math.ceil(rows / chunks)
         bounds = [(a, min(a + size, rows)) for a in range(0, rows, size)]
-        args = [(model, starts[a:b], cycle, max_strides, tol, rtol, atol) for a, b in bounds]
+        args = [
+            (model, starts[a:b], cycle, max_strides, tol, rtol, atol, family) for a, b in bounds
+        ]
         if executor is None:
             parts = []
             for i, a in enumerate(args):
