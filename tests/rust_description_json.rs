@@ -29,6 +29,42 @@ fn json_round_trips_every_builder_exactly() {
     }
 }
 
+/// Numbers whose shortest decimal form a parser that is not correctly
+/// rounded reads one unit in the last place off (0.9999999999999999,
+/// 1.7071067811865475: `1 - cos(3 pi / 4)`, a spoke's tip) come back to the
+/// last bit.
+#[test]
+fn json_round_trips_every_bit_of_awkward_numbers() {
+    let awkward = [
+        0.9999999999999999,
+        1.7071067811865475,
+        0.1 + 0.2,
+        1.0000000000000002,
+        5e-324,
+        0.7071067811865476,
+        1.0 - (3.0 * std::f64::consts::PI / 4.0).cos(),
+    ];
+    for a in awkward {
+        let mut d = described::planar(&PlanarParams::mcgeer_kneed(0.04)).unwrap();
+        d.slope = a * 0.01;
+        // (the stance contact's centre stays the root's origin)
+        for p in d.points.iter_mut().filter(|p| p.local != [0.0; 3]) {
+            p.local[2] = a;
+            p.local[0] = -a;
+        }
+        let back = Description::from_json(&d.to_json()).unwrap();
+        for (x, y) in back.points.iter().zip(&d.points) {
+            assert_eq!(
+                x.local[2].to_bits(),
+                y.local[2].to_bits(),
+                "{a:e} read back as {:e}",
+                x.local[2]
+            );
+        }
+        assert_eq!(back, d, "{a:e}");
+    }
+}
+
 #[test]
 fn toml_reads_the_same_description() {
     // a walker file is the JSON layout written as TOML

@@ -59,5 +59,5 @@ across = pw.find_gait(wheel, guess=[0.3, 0.0, 0.0, 0.0, -0.6])
 heading, bank = wheel.project(across.state)[:2]
 print(f"rolling across the slope: heading {heading:.4f}, bank {bank:.4f} rad")
 walk = wheel.simulate(across.state, steps=4, dt=0.05)
-ax = plot_strobe_3d(walk, frames=14)
+ax = plot_strobe_3d(walk, frames=6)
 ax.figure.tight_layout()

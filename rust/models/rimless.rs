@@ -259,6 +259,27 @@ pub fn rimless_wheel3d(
         kind: ContactKind::PointPivot,
         ..ContactSpec::new(name, "wheel", centre, 0.0)
     };
+    // the hub, then every spoke's tip (k = 0 the stance spoke, 1 the next
+    // ahead, n - 1 the last): spoke k at k beta ahead of the stance spoke
+    let mut points = vec![
+        PointSpec::new("stance_tip", "wheel", [0.0, 0.0, 0.0]),
+        PointSpec::new("hub", "wheel", [0.0, 0.0, 1.0]),
+    ];
+    for k in 1..spokes {
+        let name = match k {
+            1 => "next_tip".to_string(),
+            _ if k == spokes - 1 => "last_tip".to_string(),
+            _ => format!("spoke_{k}_tip"),
+        };
+        let (s, c) = if k == 1 {
+            (sb, cb)
+        } else if k == spokes - 1 {
+            (-sb, cb)
+        } else {
+            (k as f64 * beta).sin_cos()
+        };
+        points.push(PointSpec::new(&name, "wheel", [s, 0.0, 1.0 - c]));
+    }
     let guard = |name: &str, kind: GuardKind, direction, accept: Vec<Ahead>, outcome| GuardSpec {
         name: s(name),
         kind,
@@ -286,12 +307,7 @@ pub fn rimless_wheel3d(
             com: [0.0, 0.0, 1.0],
             point_masses: vec![],
         }],
-        points: vec![
-            PointSpec::new("stance_tip", "wheel", [0.0, 0.0, 0.0]),
-            PointSpec::new("hub", "wheel", [0.0, 0.0, 1.0]),
-            PointSpec::new("next_tip", "wheel", [sb, 0.0, 1.0 - cb]),
-            PointSpec::new("last_tip", "wheel", [-sb, 0.0, 1.0 - cb]),
-        ],
+        points,
         contacts: vec![
             pivot("stance_spoke", "stance_tip"),
             pivot("next_spoke", "next_tip"),
