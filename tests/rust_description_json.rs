@@ -41,7 +41,7 @@ fn json_round_trips_every_bit_of_awkward_numbers() {
         0.1 + 0.2,
         1.0000000000000002,
         5e-324,
-        0.7071067811865476,
+        std::f64::consts::FRAC_1_SQRT_2 + f64::EPSILON / 2.0,
         1.0 - (3.0 * std::f64::consts::PI / 4.0).cos(),
     ];
     for a in awkward {
