@@ -46,6 +46,8 @@
 
 #![allow(clippy::needless_range_loop)]
 
+pub mod reports;
+
 use crate::description::{
     Ahead, BodySpec, ContactKind, ContactSpec, Description, GuardKind, GuardOutcome, GuardSpec,
     ImpactSpec, JointSpec, MirrorSpec, ModeSpec, PLANAR_AXIS, PointMass, PointSpec, SectionSpec,

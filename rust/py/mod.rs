@@ -160,8 +160,10 @@ pub struct WalkResult {
 /// What a heelstrike did: the impulse on the new stance foot (planar: along
 /// and normal to the slope; 3-D: ground frame), the impulsive knee torques
 /// holding the new stance and swing knees (planar kneed walkers; None
-/// otherwise), the old stance foot's takeoff speed, and the kinetic energy
-/// just before and just after.
+/// otherwise), the old stance foot's takeoff speed, the kinetic energy
+/// just before and just after, and (3-D described walkers; None otherwise)
+/// the whole walker's angular momentum about the new contact point just
+/// before and just after (ground frame of the step the impact ends).
 #[pyclass(module = "passivewalk._core", frozen, get_all)]
 pub struct ImpactReport {
     impulse: Vec<f64>,
@@ -170,6 +172,8 @@ pub struct ImpactReport {
     takeoff_speed: f64,
     kinetic_before: f64,
     kinetic_after: f64,
+    momentum_before: Option<Vec<f64>>,
+    momentum_after: Option<Vec<f64>>,
 }
 
 /// A batch of strides: the end states (rows), step periods, status codes
@@ -180,6 +184,33 @@ pub struct BatchResult {
     periods: Py<numpy::PyArray1<f64>>,
     codes: Py<numpy::PyArray1<u8>>,
     reasons: Vec<String>,
+}
+
+/// The point a momentum is about, from Python: a point's or contact's
+/// name, or its coordinates.
+enum About {
+    Name(String),
+    At(Vec<f64>),
+}
+
+impl About {
+    fn from_py(a: &Bound<'_, PyAny>) -> PyResult<Self> {
+        if let Ok(name) = a.extract::<String>() {
+            return Ok(About::Name(name));
+        }
+        if let Ok(v) = a.extract::<PyReadonlyArray1<'_, f64>>() {
+            return Ok(About::At(v.as_array().to_vec()));
+        }
+        a.extract::<Vec<f64>>().map(About::At).map_err(|_| {
+            PyValueError::new_err(
+                "about: must be a point's or contact's name or a sequence of coordinates",
+            )
+        })
+    }
+
+    fn missing(name: &str) -> PyErr {
+        PyValueError::new_err(format!("about: no point or contact named {name:?}"))
+    }
 }
 
 /// The model families the engine holds, each with its own extras.
@@ -256,6 +287,20 @@ impl Engine {
     ) -> PyResult<(&'a DescribedWalker, &'a [f64])> {
         let w = self.described_model()?;
         Ok((w, state(x, w.dim(), "x")?))
+    }
+
+    /// The 3-D described walker and a checked internal state from `x`.
+    fn described3d_state<'a>(
+        &'a self,
+        x: &'a PyReadonlyArray1<'_, f64>,
+    ) -> PyResult<(&'a DescribedWalker3D, &'a [f64])> {
+        match &self.family {
+            Family::Described3D(w) => Ok((w, state(x, w.dim(), "x")?)),
+            _ => Err(PyValueError::new_err(format!(
+                "model: {} is not a 3-D described walker",
+                self.name
+            ))),
+        }
     }
 
     fn planar_model(&self) -> PyResult<&PlanarWalker> {
@@ -531,46 +576,149 @@ impl Engine {
         }
     }
 
-    /// Described walkers: angular momentum about the point `about` (2 or 3
-    /// coordinates) of the bodies named (all of them when None; 3-D: all
-    /// only): one entry planar, three in 3-D.
+    /// Described walkers: a named point's position at internal state `x`
+    /// (2 or 3 coordinates, as `named_points`).
+    fn point(&self, x: PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<Vec<f64>> {
+        let missing = |d: &Description| {
+            let known: Vec<&str> = d.points.iter().map(|p| p.name.as_str()).collect();
+            PyValueError::new_err(format!("name: no point named {name:?}; known: {known:?}"))
+        };
+        match &self.family {
+            Family::Described3D(w) => {
+                let x = state(&x, w.dim(), "x")?;
+                Ok(w.point(x, name)
+                    .ok_or_else(|| missing(w.description()))?
+                    .to_vec())
+            }
+            _ => {
+                let (w, x) = self.described_state(&x)?;
+                let (a, b) = w.point(x, name).ok_or_else(|| missing(w.description()))?;
+                Ok(vec![a, b])
+            }
+        }
+    }
+
+    /// Described walkers: the total mass (every body and point mass).
+    fn total_mass(&self) -> PyResult<f64> {
+        match &self.family {
+            Family::Described3D(w) => Ok(w.total_mass()),
+            _ => Ok(self
+                .described_model()?
+                .description()
+                .bodies
+                .iter()
+                .map(|b| b.mass + b.point_masses.iter().map(|p| p.mass).sum::<f64>())
+                .sum()),
+        }
+    }
+
+    /// Described walkers: angular momentum of the bodies named (all of them
+    /// when None) about `about`: a point's or contact's name (a named point
+    /// first, else the contact's lowest point) or its 2 (planar) or 3 (3-D)
+    /// coordinates. One entry planar, three in 3-D (ground frame).
     #[pyo3(signature = (x, about, bodies=None))]
     fn angular_momentum(
         &self,
         x: PyReadonlyArray1<'_, f64>,
-        about: Vec<f64>,
+        about: &Bound<'_, PyAny>,
         bodies: Option<Vec<String>>,
     ) -> PyResult<Vec<f64>> {
+        let about = About::from_py(about)?;
+        let not_bodies = |b: &[String]| {
+            PyValueError::new_err(format!("bodies: not all bodies of the walker: {b:?}"))
+        };
         if let Family::Described3D(w) = &self.family {
             let x = state(&x, w.dim(), "x")?;
-            if bodies.is_some() {
-                return Err(PyValueError::new_err(
-                    "bodies: a 3-D walker's momentum is of the whole walker (bodies=None)",
-                ));
-            }
-            let a: [f64; 3] = about.as_slice().try_into().map_err(|_| {
-                PyValueError::new_err(format!("about: must have 3 entries, got {}", about.len()))
-            })?;
-            return Ok(w.angular_momentum(x, a).to_vec());
+            let a: [f64; 3] = match about {
+                About::Name(n) => w
+                    .point_or_contact(x, &n)
+                    .ok_or_else(|| About::missing(&n))?,
+                About::At(v) => v.as_slice().try_into().map_err(|_| {
+                    PyValueError::new_err(format!("about: must have 3 entries, got {}", v.len()))
+                })?,
+            };
+            return match bodies {
+                None => Ok(w.angular_momentum(x, a).to_vec()),
+                Some(b) => {
+                    let names: Vec<&str> = b.iter().map(String::as_str).collect();
+                    let h = w
+                        .angular_momentum_of(x, a, &names)
+                        .ok_or_else(|| not_bodies(&b))?;
+                    Ok(h.to_vec())
+                }
+            };
         }
         let (w, x) = self.described_state(&x)?;
-        let [a0, a1] = about.as_slice() else {
-            return Err(PyValueError::new_err(format!(
-                "about: must have 2 entries, got {}",
-                about.len()
-            )));
+        let about = match about {
+            About::Name(n) => w
+                .point(x, &n)
+                .or_else(|| w.contact_point(x, &n))
+                .ok_or_else(|| About::missing(&n))?,
+            About::At(v) => match v.as_slice() {
+                [a0, a1] => (*a0, *a1),
+                _ => {
+                    return Err(PyValueError::new_err(format!(
+                        "about: must have 2 entries, got {}",
+                        v.len()
+                    )));
+                }
+            },
         };
-        let about = (*a0, *a1);
         match bodies {
             None => Ok(vec![w.angular_momentum(x, about)]),
             Some(b) => {
                 let names: Vec<&str> = b.iter().map(String::as_str).collect();
-                let h = w.angular_momentum_of(x, about, &names).ok_or_else(|| {
-                    PyValueError::new_err(format!("bodies: not all bodies of the walker: {b:?}"))
-                })?;
+                let h = w
+                    .angular_momentum_of(x, about, &names)
+                    .ok_or_else(|| not_bodies(&b))?;
                 Ok(vec![h])
             }
         }
+    }
+
+    /// 3-D described walkers: the world direction (unit, ground frame) of
+    /// the named body's joint axis at internal state `x`.
+    fn joint_axis(&self, x: PyReadonlyArray1<'_, f64>, body: &str) -> PyResult<Vec<f64>> {
+        let (w, x) = self.described3d_state(&x)?;
+        w.joint_axis(x, body).map(|a| a.to_vec()).ok_or_else(|| {
+            let bodies = &w.description().bodies;
+            if bodies.first().is_some_and(|b| b.name == body) {
+                PyValueError::new_err(format!("body: {body:?} is the root: it has no joint"))
+            } else {
+                let known: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
+                PyValueError::new_err(format!("body: no body named {body:?}; known: {known:?}"))
+            }
+        })
+    }
+
+    /// 3-D described walkers: what the impact called `impact` does from the
+    /// pre-impact internal state `x`: the impulse on the new stance contact
+    /// (ground frame), the old stance contact's takeoff speed, the kinetic
+    /// energy and the angular momentum about the new contact point just
+    /// before and just after (NaN if the impact is singular).
+    fn impact_report(&self, x: PyReadonlyArray1<'_, f64>, impact: &str) -> PyResult<ImpactReport> {
+        let (w, x) = self.described3d_state(&x)?;
+        let r = w.impact_report(x, impact).ok_or_else(|| {
+            let known: Vec<&str> = w
+                .description()
+                .impacts
+                .iter()
+                .map(|m| m.name.as_str())
+                .collect();
+            PyValueError::new_err(format!(
+                "impact: no impact named {impact:?}; known: {known:?}"
+            ))
+        })?;
+        Ok(ImpactReport {
+            impulse: r.impulse.to_vec(),
+            stance_knee_impulse: None,
+            swing_knee_impulse: None,
+            takeoff_speed: r.takeoff_speed,
+            kinetic_before: r.kinetic_before,
+            kinetic_after: r.kinetic_after,
+            momentum_before: Some(r.momentum_before.to_vec()),
+            momentum_after: Some(r.momentum_after.to_vec()),
+        })
     }
 
     /// 3-D walker: (hip centre, stance disk centre, swing disk centre, stance
@@ -600,6 +748,8 @@ impl Engine {
             takeoff_speed: r.takeoff_speed,
             kinetic_before: r.kinetic_before,
             kinetic_after: r.kinetic_after,
+            momentum_before: None,
+            momentum_after: None,
         })
     }
 
@@ -686,6 +836,8 @@ impl Engine {
             takeoff_speed: r.takeoff_speed,
             kinetic_before: r.kinetic_before,
             kinetic_after: r.kinetic_after,
+            momentum_before: None,
+            momentum_after: None,
         })
     }
 
