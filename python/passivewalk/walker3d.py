@@ -578,7 +578,7 @@ class Walker3D(Model):
         float
             In the parameters' mass unit.
         """
-        return float(self._engine.total_mass3d())
+        return float(self._engine.total_mass())
 
     def gravity(self) -> float:
         """The ``gravity`` parameter.
@@ -686,7 +686,17 @@ class Walker3D(Model):
         ValueError
             ``x``: of neither size or not finite.
         """
-        return np.asarray(self._engine.points3d(self.internal_state(x)))
+        xi = self.internal_state(x)
+        e = self._engine
+        return np.array(
+            [
+                e.point(xi, "hip"),
+                e.point(xi, "stance_foot_centre"),
+                e.point(xi, "swing_foot_centre"),
+                e.contact_point(xi, "stance_foot"),
+                e.contact_point(xi, "swing_foot"),
+            ]
+        )
 
     def heelstrike_report(self, before_impact: Any) -> HeelstrikeReport:
         """What the heelstrike from a pre-impact state does.
@@ -709,7 +719,7 @@ class Walker3D(Model):
             ``x``: of neither size or not finite.
         """
         return HeelstrikeReport.from_engine(
-            self._engine.heelstrike_report3d(self.internal_state(before_impact))
+            self._engine.impact_report(self.internal_state(before_impact), "heelstrike")
         )
 
     def angular_momenta(self, x: Any, about: Any) -> tuple[FloatArray, float]:
@@ -727,7 +737,8 @@ class Walker3D(Model):
         whole : numpy.ndarray, shape ``(3,)``
             The whole walker's angular momentum about ``about``.
         swing : float
-            The swing leg's about the hip axle.
+            The swing leg's about the hip axle, along the hip joint's axis
+            (pointing to the walker's right: positive swings the foot forward).
 
         Raises
         ------
@@ -735,7 +746,12 @@ class Walker3D(Model):
             ``about``: not 3 finite numbers; ``x``: of neither size.
         """
         a = v.as_vector(about, "about", 3)
-        whole, swing = self._engine.angular_momenta3d(self.internal_state(x), list(a))
+        xi = self.internal_state(x)
+        e = self._engine
+        whole = e.angular_momentum(xi, [float(c) for c in a])
+        # about the hip centre, on the axle: the part along it is the same
+        # about any point of the axle
+        swing = np.dot(e.angular_momentum(xi, "hip", ["swing_leg"]), e.joint_axis(xi, "swing_leg"))
         return np.asarray(whole, dtype=float), float(swing)
 
     def step_length(self, before_impact: FloatArray, start: FloatArray | None = None) -> float:

@@ -18,7 +18,7 @@ use crate::models::described3d::{self, DescribedWalker3D};
 use crate::models::planar::{PlanarParams, PlanarWalker, Segment};
 use crate::models::rimless::RimlessWheel;
 use crate::models::simplest::Simplest;
-use crate::models::walker3d::{Leg3D, Walker3D, Walker3DParams};
+use crate::models::walker3d::{Leg3D, Walker3DParams};
 
 mod sweep;
 
@@ -218,7 +218,6 @@ enum Family {
     Simplest(Simplest),
     Rimless(RimlessWheel),
     Planar(Box<PlanarWalker>),
-    Walker3D(Box<Walker3D>),
     Described(Box<DescribedWalker>),
     Described3D(Box<DescribedWalker3D>),
 }
@@ -264,7 +263,6 @@ impl Engine {
             Family::Simplest(m) => m,
             Family::Rimless(m) => m,
             Family::Planar(m) => &**m,
-            Family::Walker3D(m) => &**m,
             Family::Described(m) => &**m,
             Family::Described3D(m) => &**m,
         }
@@ -308,19 +306,6 @@ impl Engine {
             Family::Planar(w) => Ok(w),
             _ => Err(PyValueError::new_err(format!(
                 "model: {} is not a planar walker",
-                self.name
-            ))),
-        }
-    }
-
-    fn walker3d_state<'a>(
-        &'a self,
-        x: &'a PyReadonlyArray1<'_, f64>,
-    ) -> PyResult<(&'a Walker3D, &'a [f64])> {
-        match &self.family {
-            Family::Walker3D(w) => Ok((w, state(x, w.dim(), "x")?)),
-            _ => Err(PyValueError::new_err(format!(
-                "model: {} is not a 3-D walker",
                 self.name
             ))),
         }
@@ -442,6 +427,9 @@ impl Engine {
     /// The 3-D straight-legged walker with disk feet. `leg` is (mass, length,
     /// com, com_forward, com_outward) and `inertia` the leg's 3x3 inertia about
     /// its centre of mass in the right leg's frame (9 numbers, row-major).
+    /// It runs as a described walker: McGeer's walker written as a
+    /// description (`described3d::walker3d`), its points, contacts, bodies
+    /// and impact by the description's names.
     #[staticmethod]
     #[pyo3(signature = (slope, leg, inertia, hip_mass=0.0, hip_spacing=0.0, foot_radius=0.0, hip_stiffness=0.0, hip_damping=0.0, steering_damping=0.0, gravity=1.0))]
     #[allow(clippy::too_many_arguments)]
@@ -457,7 +445,7 @@ impl Engine {
         steering_damping: f64,
         gravity: f64,
     ) -> PyResult<Self> {
-        let w = Walker3D::new(Walker3DParams {
+        let p = Walker3DParams {
             slope,
             gravity,
             leg: Leg3D {
@@ -478,10 +466,10 @@ impl Engine {
             hip_stiffness,
             hip_damping,
             steering_damping,
-        })
-        .map_err(to_py)?;
+        };
+        let d = described3d::walker3d(&p).map_err(to_py)?;
         Ok(Engine {
-            family: Family::Walker3D(Box::new(w)),
+            family: Family::Described3D(Box::new(DescribedWalker3D::new(d).map_err(to_py)?)),
             name: "walker3d",
         })
     }
@@ -511,7 +499,6 @@ impl Engine {
             Family::Described(w) => Ok(w.description().to_json()),
             Family::Described3D(w) => Ok(w.description().to_json()),
             Family::Planar(w) => Ok(described::planar(&w.p).map_err(to_py)?.to_json()),
-            Family::Walker3D(w) => Ok(described3d::walker3d(&w.p).map_err(to_py)?.to_json()),
             Family::Rimless(w) => Ok(w.description3d().map_err(to_py)?.to_json()),
             _ => Err(PyValueError::new_err(format!(
                 "model: {} has no description",
@@ -719,58 +706,6 @@ impl Engine {
             momentum_before: Some(r.momentum_before.to_vec()),
             momentum_after: Some(r.momentum_after.to_vec()),
         })
-    }
-
-    /// 3-D walker: (hip centre, stance disk centre, swing disk centre, stance
-    /// contact, swing foot's lowest point) at internal state `x`, as a (5, 3) array.
-    fn points3d<'py>(
-        &self,
-        py: Python<'py>,
-        x: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        let (w, x) = self.walker3d_state(&x)?;
-        let p = w.points(x);
-        let v: Vec<f64> = p.iter().flatten().copied().collect();
-        Ok(Array2::from_shape_vec((5, 3), v)
-            .map_err(|e| EngineError::new_err(e.to_string()))?
-            .into_pyarray(py))
-    }
-
-    /// 3-D walker: heelstrike from internal pre-impact state `x`: dict with the
-    /// impulse (3), takeoff speed, kinetic energy before and after.
-    fn heelstrike_report3d(&self, x: PyReadonlyArray1<'_, f64>) -> PyResult<ImpactReport> {
-        let (w, x) = self.walker3d_state(&x)?;
-        let r = w.heelstrike_report(x);
-        Ok(ImpactReport {
-            impulse: r.impulse.to_vec(),
-            stance_knee_impulse: None,
-            swing_knee_impulse: None,
-            takeoff_speed: r.takeoff_speed,
-            kinetic_before: r.kinetic_before,
-            kinetic_after: r.kinetic_after,
-            momentum_before: None,
-            momentum_after: None,
-        })
-    }
-
-    /// 3-D walker: angular momentum of the whole walker about `about` (3) and
-    /// of the swing leg about the hip axle.
-    fn angular_momenta3d(
-        &self,
-        x: PyReadonlyArray1<'_, f64>,
-        about: [f64; 3],
-    ) -> PyResult<((f64, f64, f64), f64)> {
-        let (w, x) = self.walker3d_state(&x)?;
-        let (h, s) = w.angular_momenta(x, about);
-        Ok(((h[0], h[1], h[2]), s))
-    }
-
-    /// 3-D walker: total mass.
-    fn total_mass3d(&self) -> PyResult<f64> {
-        match &self.family {
-            Family::Walker3D(w) => Ok(w.total_mass()),
-            _ => Err(PyValueError::new_err("model: not a 3-D walker")),
-        }
     }
 
     #[getter]
