@@ -1,24 +1,23 @@
-//! The 3-D walker's vector field, its Jacobian or whole strides, hand-built
-//! (`Walker3D`) or run from its description (`DescribedWalker3D`), for
-//! instruction counts and timings side by side:
+//! The 3-D walker's vector field, its Jacobian or whole strides, run from
+//! its description (`DescribedWalker3D`) on the banked form or by the
+//! recursive passes, for instruction counts and timings side by side:
 //! `valgrind --tool=callgrind target/release/examples/described3d_count rhs 20000 described3d`
 //! (first argument `rhs`, `rhsjac`, `plain` or `jac` strides; then the count;
-//! then `walker3d` or `described3d`).
+//! then `described3d`, the banked form, or `recursive`).
 use _core::hybrid::{HybridModel, StrideOptions, stride};
 use _core::models::described3d::{DescribedWalker3D, walker3d};
-use _core::models::walker3d::{MCGEER_GAIT, Walker3D, Walker3DParams};
+use _core::models::walker3d::{MCGEER_GAIT, Walker3DParams};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let what = args.get(1).map(|s| s.as_str()).unwrap_or("rhs");
     let count: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(10);
-    let p = Walker3DParams::mcgeer();
-    let hand = Walker3D::new(p.clone()).expect("McGeer's walker");
-    let described = DescribedWalker3D::new(walker3d(&p).expect("its description"))
-        .expect("the described walker");
+    let d = walker3d(&Walker3DParams::mcgeer()).expect("its description");
+    let banked = DescribedWalker3D::new(d.clone()).expect("the described walker");
+    let recursive = DescribedWalker3D::recursive(d).expect("the described walker");
     let model: &dyn HybridModel = match args.get(3).map(|s| s.as_str()) {
-        Some("described3d") => &described,
-        _ => &hand,
+        Some("recursive") => &recursive,
+        _ => &banked,
     };
     let mut x10 = [0.0; 10];
     x10[..8].copy_from_slice(&MCGEER_GAIT);

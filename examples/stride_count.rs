@@ -1,5 +1,6 @@
-//! A fixed number of strides of the 3-D walker (McGeer's leg, as in
-//! `benches/stride.rs`), plain or with the Jacobian, for instruction counts:
+//! A fixed number of strides of the 3-D walker (McGeer's leg, run from its
+//! description as in `benches/stride.rs`), plain or with the Jacobian, for
+//! instruction counts:
 //! `valgrind --tool=callgrind target/release/examples/stride_count jac 20`
 //! (`plain`, `jac`; `rhs` and `rhsjac` time the vector field and its
 //! Jacobian alone; `time` prints the wall times and their ratio). A third
@@ -12,7 +13,8 @@
 //! target/release/examples/stride_count jac 20 mcgeer_kneed --described`,
 //! the total `Ir` over 20 (`benches/stride_instructions.sh` runs every preset).
 use _core::hybrid::{HybridModel, StrideOptions, stride};
-use _core::models::walker3d::{MCGEER_GAIT, Walker3D, Walker3DParams};
+use _core::models::described3d::{DescribedWalker3D, walker3d};
+use _core::models::walker3d::{MCGEER_GAIT, Walker3DParams};
 
 #[path = "../benches/common/planar_presets.rs"]
 mod planar_presets;
@@ -42,7 +44,7 @@ fn main() {
     let args: Vec<String> = all.into_iter().filter(|a| a != "--described").collect();
     let jacobian = args.get(1).map(|s| s == "jac").unwrap_or(false);
     let count: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(10);
-    let w = Walker3D::new(Walker3DParams::mcgeer()).unwrap();
+    let w = DescribedWalker3D::new(walker3d(&Walker3DParams::mcgeer()).unwrap()).unwrap();
     let gait = MCGEER_GAIT;
     let (model, start): (Box<dyn HybridModel>, Vec<f64>) = match args.get(3).map(|s| s.as_str()) {
         Some(name) => {

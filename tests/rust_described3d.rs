@@ -1,8 +1,11 @@
 //! McGeer's 3-D walker as a description (`described3d::walker3d`) run by
-//! `DescribedWalker3D` against the hand-built `Walker3D`: vector field,
-//! guards, heelstrike, lift and project, whole strides and their Jacobians;
-//! physics checks (energy, momentum through heelstrike) and the exact
-//! Jacobians against central differences, also at a symmetric state.
+//! `DescribedWalker3D` on the banked form and by the recursive passes, the
+//! two against each other: vector field, guards, heelstrike, lift and
+//! project, whole strides and their Jacobians (against values recorded from
+//! the hand-written walker: `tests/rust_described3d_reference.rs`); the lift
+//! against its closed form; physics checks (energy, momentum through
+//! heelstrike) and the exact Jacobians against central differences, also at
+//! a symmetric state.
 mod common;
 use common::{check, fd_check};
 
@@ -10,7 +13,7 @@ use _core::description::{ContactKind, Description, GuardKind, MirrorSpec};
 use _core::hybrid::{HybridModel, StrideOptions, stride};
 use _core::models::described::DescribedWalker;
 use _core::models::described3d::{DescribedWalker3D, walker3d};
-use _core::models::walker3d::{MCGEER_GAIT, Walker3D, Walker3DParams};
+use _core::models::walker3d::{MCGEER_GAIT, Walker3DParams};
 
 const SWING: usize = 0;
 const HEELSTRIKE: usize = 0;
@@ -40,14 +43,14 @@ fn params() -> Vec<(&'static str, Walker3DParams)> {
     ]
 }
 
-/// (hand-built, described with the banked form, described by the recursive passes)
-fn walkers(p: &Walker3DParams) -> (Walker3D, DescribedWalker3D, DescribedWalker3D) {
+/// (described with the banked form, described by the recursive passes)
+fn walkers(p: &Walker3DParams) -> (DescribedWalker3D, DescribedWalker3D) {
     let d = walker3d(p).unwrap();
     let fast = DescribedWalker3D::new(d.clone()).unwrap();
     assert!(fast.has_banked_form(), "the banked form applies");
     let slow = DescribedWalker3D::recursive(d).unwrap();
     assert!(!slow.has_banked_form());
-    (Walker3D::new(p.clone()).unwrap(), fast, slow)
+    (fast, slow)
 }
 
 /// Internal states to compare at: generic ones and the gait entered.
@@ -63,7 +66,7 @@ fn states() -> Vec<[f64; 10]> {
 }
 
 /// `x` with the swing pitch moved onto the heelstrike surface.
-fn on_heelstrike(w: &Walker3D, mut x: [f64; 10]) -> [f64; 10] {
+fn on_heelstrike(w: &DescribedWalker3D, mut x: [f64; 10]) -> [f64; 10] {
     for _ in 0..50 {
         let g = w.guard(SWING, HEELSTRIKE, &x);
         let mut grad = [0.0; 10];
@@ -93,19 +96,20 @@ fn the_description_is_valid_and_reads_back() {
     }
 }
 
+/// The banked form and the recursive passes: the vector field, its
+/// Jacobian and its tangent (held accelerations, and one dual pass through
+/// the whole field).
 #[test]
 fn vector_field_agrees() {
     for (name, p) in params() {
-        let (w, fast, slow) = walkers(&p);
+        let (fast, slow) = walkers(&p);
         for x in states() {
-            let mut a = [0.0; 10];
             let mut b = [0.0; 10];
             let mut c = [0.0; 10];
-            w.rhs(SWING, &x, &mut a);
             fast.rhs(SWING, &x, &mut b);
             slow.rhs(SWING, &x, &mut c);
-            check(&format!("{name}: rhs (banked)"), &b, &a, 1e-13);
-            check(&format!("{name}: rhs (recursive)"), &c, &a, 1e-13);
+            check(&format!("{name}: rhs"), &c, &b, 1e-13);
+            assert!(b[4..8].iter().any(|a| a.abs() > 0.1), "not 0 = 0");
             let (rec, banked) = fast.accelerations_both(&x);
             check(
                 &format!("{name}: both paths"),
@@ -113,31 +117,23 @@ fn vector_field_agrees() {
                 &banked.unwrap(),
                 1e-13,
             );
-            let mut ja = vec![0.0; 100];
             let mut jb = vec![0.0; 100];
             let mut jc = vec![0.0; 100];
-            w.rhs_jacobian(SWING, &x, &mut ja);
             fast.rhs_jacobian(SWING, &x, &mut jb);
             slow.rhs_jacobian(SWING, &x, &mut jc);
-            check(&format!("{name}: rhs Jacobian (banked)"), &jb, &ja, 1e-13);
-            check(
-                &format!("{name}: rhs Jacobian (recursive)"),
-                &jc,
-                &ja,
-                1e-12,
-            );
+            check(&format!("{name}: rhs Jacobian"), &jc, &jb, 1e-12);
             // the tangent along arbitrary columns, and the full dual pass
             let psi: Vec<f64> = (0..80)
                 .map(|k| ((k * 7919) % 23) as f64 / 11.0 - 1.0)
                 .collect();
-            let (mut da, mut pa) = (vec![0.0; 10], vec![0.0; 80]);
             let (mut db, mut pb) = (vec![0.0; 10], vec![0.0; 80]);
             let (mut dc, mut pc) = (vec![0.0; 10], vec![0.0; 80]);
-            w.rhs_tangent(SWING, &x, &psi, 8, &mut da, &mut pa);
+            let (mut dd, mut pd) = (vec![0.0; 10], vec![0.0; 80]);
             fast.rhs_tangent(SWING, &x, &psi, 8, &mut db, &mut pb);
             fast.rhs_tangent_duals(&x, &psi, &mut dc, &mut pc);
-            check(&format!("{name}: tangent"), &pb, &pa, 1e-13);
-            check(&format!("{name}: tangent (full duals)"), &pc, &pa, 1e-12);
+            slow.rhs_tangent(SWING, &x, &psi, 8, &mut dd, &mut pd);
+            check(&format!("{name}: tangent (full duals)"), &pc, &pb, 1e-12);
+            check(&format!("{name}: tangent (recursive)"), &pd, &pb, 1e-12);
         }
     }
 }
@@ -145,40 +141,53 @@ fn vector_field_agrees() {
 #[test]
 fn guards_agree() {
     for (name, p) in params() {
-        let (w, fast, slow) = walkers(&p);
-        assert_eq!(w.guards(SWING).len(), fast.guards(SWING).len());
-        for (ga, gb) in w.guards(SWING).iter().zip(fast.guards(SWING)) {
+        let (fast, slow) = walkers(&p);
+        let kinds: Vec<&str> = fast.guards(SWING).iter().map(|g| g.kind).collect();
+        assert_eq!(kinds, ["heelstrike", "fall", "turned"], "{name}");
+        for (ga, gb) in fast.guards(SWING).iter().zip(slow.guards(SWING)) {
             assert_eq!(
                 (ga.id, ga.direction, ga.kind),
                 (gb.id, gb.direction, gb.kind)
             );
-            assert_eq!(w.transition(SWING, ga.id), fast.transition(SWING, gb.id));
+            assert_eq!(fast.transition(SWING, ga.id), slow.transition(SWING, gb.id));
         }
         for x in states() {
-            for id in 0..3 {
-                let a = w.guard(SWING, id, &x);
-                for (path, m) in [("banked", &fast), ("recursive", &slow)] {
-                    let b = m.guard(SWING, id, &x);
-                    assert!(
-                        (a - b).abs() < 1e-13,
-                        "{name} {path} guard {id}: {a} vs {b}"
-                    );
-                    let (mut ga, mut gb) = ([0.0; 10], [0.0; 10]);
-                    w.guard_gradient(SWING, id, &x, &mut ga);
-                    m.guard_gradient(SWING, id, &x, &mut gb);
-                    check(
-                        &format!("{name} {path}: guard {id} gradient"),
-                        &gb,
-                        &ga,
-                        1e-13,
-                    );
-                    assert_eq!(
-                        w.guard_accepts(SWING, id, &x),
-                        m.guard_accepts(SWING, id, &x),
-                        "{name} {path} guard {id} acceptance"
-                    );
-                }
+            // the heelstrike guard is the swing contact's height, the fall
+            // guard the hip's, the turned guard the heading's cosine
+            let heights = [
+                fast.contact_point(&x, "swing_foot").unwrap()[2],
+                fast.point(&x, "hip").unwrap()[2],
+                x[0].cos(),
+            ];
+            for (id, height) in heights.into_iter().enumerate() {
+                let a = fast.guard(SWING, id, &x);
+                assert!(
+                    (a - height).abs() < 1e-14,
+                    "{name} guard {id}: {a} vs {height}"
+                );
+                let b = slow.guard(SWING, id, &x);
+                assert!((a - b).abs() < 1e-13, "{name} guard {id}: {a} vs {b}");
+                let (mut ga, mut gb) = ([0.0; 10], [0.0; 10]);
+                fast.guard_gradient(SWING, id, &x, &mut ga);
+                slow.guard_gradient(SWING, id, &x, &mut gb);
+                check(&format!("{name}: guard {id} gradient"), &gb, &ga, 1e-13);
+                assert_eq!(
+                    fast.guard_accepts(SWING, id, &x),
+                    slow.guard_accepts(SWING, id, &x),
+                    "{name} guard {id} acceptance"
+                );
             }
+            // heelstrike is accepted with the swing foot ahead of the hip
+            // and the hip ahead of the stance foot, along the heading
+            let ahead = |a: &str, b: &str| {
+                let (pa, pb) = (fast.point(&x, a).unwrap(), fast.point(&x, b).unwrap());
+                (pa[0] - pb[0]) * x[0].cos() + (pa[1] - pb[1]) * x[0].sin() > 0.0
+            };
+            assert_eq!(
+                fast.guard_accepts(SWING, HEELSTRIKE, &x),
+                ahead("swing_foot_centre", "hip") && ahead("hip", "stance_foot_centre"),
+                "{name}: heelstrike acceptance"
+            );
         }
     }
 }
@@ -186,65 +195,94 @@ fn guards_agree() {
 #[test]
 fn heelstrike_agrees() {
     for (name, p) in params() {
-        let (w, fast, slow) = walkers(&p);
+        let (fast, slow) = walkers(&p);
         let mut xs: Vec<[f64; 10]> = states();
-        xs.push(on_heelstrike(&w, states()[0]));
+        xs.push(on_heelstrike(&fast, states()[0]));
         for x in xs {
             let mut a = [0.0; 10];
-            w.reset(SWING, HEELSTRIKE, &x, &mut a);
+            fast.reset(SWING, HEELSTRIKE, &x, &mut a);
             let mut ja = vec![0.0; 100];
-            w.reset_jacobian(SWING, HEELSTRIKE, &x, &mut ja);
-            for (path, m) in [("banked", &fast), ("recursive", &slow)] {
-                let mut b = [0.0; 10];
-                m.reset(SWING, HEELSTRIKE, &x, &mut b);
-                check(&format!("{name} {path}: heelstrike"), &b, &a, 1e-13);
-                let mut jb = vec![0.0; 100];
-                m.reset_jacobian(SWING, HEELSTRIKE, &x, &mut jb);
-                check(
-                    &format!("{name} {path}: heelstrike Jacobian"),
-                    &jb,
-                    &ja,
-                    1e-13,
-                );
-            }
+            fast.reset_jacobian(SWING, HEELSTRIKE, &x, &mut ja);
+            let mut b = [0.0; 10];
+            slow.reset(SWING, HEELSTRIKE, &x, &mut b);
+            check(&format!("{name}: heelstrike"), &b, &a, 1e-13);
+            let mut jb = vec![0.0; 100];
+            slow.reset_jacobian(SWING, HEELSTRIKE, &x, &mut jb);
+            check(&format!("{name}: heelstrike Jacobian"), &jb, &ja, 1e-13);
+            // the legs swap and the state is mirrored left-right
+            assert!((a[2] - x[3]).abs() < 1e-15 && (a[3] - x[2]).abs() < 1e-15);
+            assert!((a[0] + x[0]).abs() < 1e-15 && (a[1] + x[1]).abs() < 1e-15);
         }
     }
+}
+
+/// The removed coordinate: both disks on the slope fix the swing pitch,
+/// (l - R) cos(phi) (cos theta_st - cos theta_sw) + h sin(phi) = 0, the
+/// swing foot behind (theta_sw < 0).
+fn closed_form_swing_pitch(p: &Walker3DParams, z: &[f64; 7]) -> f64 {
+    let reach = p.leg.length - p.foot_radius;
+    -(z[2].cos() + p.hip_spacing / reach * z[1].tan()).acos()
 }
 
 #[test]
 fn lift_and_project_agree() {
     for (name, p) in params() {
-        let (w, fast, slow) = walkers(&p);
+        let (fast, slow) = walkers(&p);
         assert_eq!(
-            (w.state_dim(), w.section_dim(), w.dim()),
-            (fast.state_dim(), fast.section_dim(), fast.dim())
+            (fast.state_dim(), fast.section_dim(), fast.dim()),
+            (slow.state_dim(), slow.section_dim(), slow.dim())
+        );
+        assert_eq!(
+            (fast.state_dim(), fast.section_dim(), fast.dim()),
+            (8, 7, 10)
         );
         let mut z0 = [0.0; 7];
-        w.project(&MCGEER_GAIT, &mut z0);
+        fast.project(&MCGEER_GAIT, &mut z0);
         let zs = [z0, [0.1, -0.03, 0.25, 0.05, 0.02, -0.4, -0.2]];
         for z in zs {
             let mut a = [0.0; 8];
-            w.lift(&z, &mut a);
+            fast.lift(&z, &mut a);
+            // the kept coordinates copied, the swing pitch in closed form
+            let mut expect = [0.0; 8];
+            expect[..3].copy_from_slice(&z[..3]);
+            expect[3] = closed_form_swing_pitch(&p, &z);
+            expect[4..].copy_from_slice(&z[3..]);
+            check(&format!("{name}: lift (closed form)"), &a, &expect, 1e-13);
             let mut ja = vec![0.0; 56];
-            w.lift_jacobian(&z, &mut ja);
-            for (path, m) in [("banked", &fast), ("recursive", &slow)] {
-                let mut b = [0.0; 8];
-                m.lift(&z, &mut b);
-                check(&format!("{name} {path}: lift"), &b, &a, 1e-13);
-                let mut jb = vec![0.0; 56];
-                m.lift_jacobian(&z, &mut jb);
-                check(&format!("{name} {path}: lift Jacobian"), &jb, &ja, 1e-13);
-                let (mut za, mut zb) = ([0.0; 7], [0.0; 7]);
-                w.project(&a, &mut za);
-                m.project(&b, &mut zb);
-                check(&format!("{name} {path}: project"), &zb, &za, 1e-13);
-                let (mut pa, mut pb) = (vec![0.0; 56], vec![0.0; 56]);
-                w.project_jacobian(&a, &mut pa);
-                m.project_jacobian(&b, &mut pb);
-                assert_eq!(pa, pb);
-                // on the section: both disks touch
+            fast.lift_jacobian(&z, &mut ja);
+            // its derivatives in bank and stance pitch by central differences
+            // of the closed form
+            for c in [1, 2] {
+                let (mut zp, mut zm) = (z, z);
+                zp[c] += 1e-6;
+                zm[c] -= 1e-6;
+                let d =
+                    (closed_form_swing_pitch(&p, &zp) - closed_form_swing_pitch(&p, &zm)) / 2e-6;
+                assert!(
+                    (d - ja[3 * 7 + c]).abs() < 1e-8,
+                    "{name}: d theta_sw / d z{c}: {} vs {d}",
+                    ja[3 * 7 + c]
+                );
+            }
+            let mut b = [0.0; 8];
+            slow.lift(&z, &mut b);
+            check(&format!("{name}: lift"), &b, &a, 1e-13);
+            let mut jb = vec![0.0; 56];
+            slow.lift_jacobian(&z, &mut jb);
+            check(&format!("{name}: lift Jacobian"), &jb, &ja, 1e-13);
+            let (mut za, mut zb) = ([0.0; 7], [0.0; 7]);
+            fast.project(&a, &mut za);
+            slow.project(&b, &mut zb);
+            check(&format!("{name}: project"), &zb, &za, 1e-13);
+            check(&format!("{name}: project(lift(z))"), &za, &z, 0.0);
+            let (mut pa, mut pb) = (vec![0.0; 56], vec![0.0; 56]);
+            fast.project_jacobian(&a, &mut pa);
+            slow.project_jacobian(&b, &mut pb);
+            assert_eq!(pa, pb);
+            // on the section: both disks touch
+            for m in [&fast, &slow] {
                 let mut xi = [0.0; 10];
-                m.enter(&b, &mut xi);
+                m.enter(&a, &mut xi);
                 assert!(m.guard(SWING, HEELSTRIKE, &xi).abs() < 1e-14);
             }
         }
@@ -258,30 +296,28 @@ fn strides_and_their_jacobians_agree() {
         ..StrideOptions::default()
     };
     for (name, p) in params() {
-        let (w, fast, slow) = walkers(&p);
+        let (fast, slow) = walkers(&p);
         // from McGeer's gait, and from it with the section constraint met
         let mut z = [0.0; 7];
-        w.project(&MCGEER_GAIT, &mut z);
+        fast.project(&MCGEER_GAIT, &mut z);
         let mut lifted = [0.0; 8];
-        w.lift(&z, &mut lifted);
+        fast.lift(&z, &mut lifted);
         for x0 in [MCGEER_GAIT, lifted] {
-            let a = stride(&w, &x0, &opts).unwrap();
-            for (path, m) in [("banked", &fast), ("recursive", &slow)] {
-                let b = stride(m, &x0, &opts).unwrap();
-                assert_eq!(a.status, b.status, "{name} {path}");
-                assert_eq!(a.events.len(), b.events.len(), "{name} {path}");
-                check(&format!("{name} {path}: stride"), &b.state, &a.state, 1e-12);
-                assert!((a.period - b.period).abs() < 1e-12, "{name} {path}: period");
-                if let (Some(ja), Some(jb)) = (&a.jacobian, &b.jacobian) {
-                    check(&format!("{name} {path}: stride Jacobian"), jb, ja, 1e-10);
-                    let (ga, gb) = (
-                        a.period_gradient.as_ref().unwrap(),
-                        b.period_gradient.as_ref().unwrap(),
-                    );
-                    check(&format!("{name} {path}: period gradient"), gb, ga, 1e-10);
-                } else {
-                    assert_eq!(a.jacobian.is_some(), b.jacobian.is_some());
-                }
+            let a = stride(&fast, &x0, &opts).unwrap();
+            let b = stride(&slow, &x0, &opts).unwrap();
+            assert_eq!(a.status, b.status, "{name}");
+            assert_eq!(a.events.len(), b.events.len(), "{name}");
+            check(&format!("{name}: stride"), &b.state, &a.state, 1e-12);
+            assert!((a.period - b.period).abs() < 1e-12, "{name}: period");
+            if let (Some(ja), Some(jb)) = (&a.jacobian, &b.jacobian) {
+                check(&format!("{name}: stride Jacobian"), jb, ja, 1e-10);
+                let (ga, gb) = (
+                    a.period_gradient.as_ref().unwrap(),
+                    b.period_gradient.as_ref().unwrap(),
+                );
+                check(&format!("{name}: period gradient"), gb, ga, 1e-10);
+            } else {
+                assert_eq!(a.jacobian.is_some(), b.jacobian.is_some());
             }
         }
     }
@@ -327,8 +363,8 @@ fn energy_is_conserved_during_swing() {
 #[test]
 fn heelstrike_conserves_angular_momentum_about_the_new_contact() {
     for (name, p) in params() {
-        let (w, fast, _) = walkers(&p);
-        let x = on_heelstrike(&w, states()[0]);
+        let (fast, _) = walkers(&p);
+        let x = on_heelstrike(&fast, states()[0]);
         let contact = fast.contact_point(&x, "swing_foot").unwrap();
         let before = fast.angular_momentum(&x, contact);
         let mut after = [0.0; 10];
@@ -351,6 +387,26 @@ fn heelstrike_conserves_angular_momentum_about_the_new_contact() {
             1e-12,
         );
         assert!(fast.kinetic_energy(SWING, &after) < fast.kinetic_energy(SWING, &x));
+        // the impact's report: the same momentum before, kept after
+        let r = fast.impact_report(&x, "heelstrike").unwrap();
+        check(
+            &format!("{name}: reported momentum before"),
+            &r.momentum_before,
+            &before,
+            1e-14,
+        );
+        check(
+            &format!("{name}: reported momentum after"),
+            &r.momentum_after,
+            &before,
+            1e-12,
+        );
+        let lost = r.kinetic_before - r.kinetic_after;
+        let e = fast.kinetic_energy(SWING, &x) - fast.kinetic_energy(SWING, &after);
+        assert!(
+            (lost - e).abs() < 1e-13,
+            "{name}: energy lost {lost} vs {e}"
+        );
     }
 }
 
@@ -397,8 +453,8 @@ fn fd_all(name: &str, m: &DescribedWalker3D, x: &[f64; 10], tol: f64) {
 #[test]
 fn exact_jacobians_match_finite_differences() {
     for (name, p) in params() {
-        let (w, fast, slow) = walkers(&p);
-        let x = on_heelstrike(&w, states()[0]);
+        let (fast, slow) = walkers(&p);
+        let x = on_heelstrike(&fast, states()[0]);
         fd_all(name, &fast, &x, 1e-7);
         fd_all(name, &slow, &x, 1e-7);
     }
@@ -415,9 +471,11 @@ fn exact_jacobians_at_a_symmetric_state() {
     p.leg.com_outward = 0.0;
     p.leg.com_forward = 0.0;
     p.leg.inertia = [[0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.006]];
-    let (w, fast, slow) = walkers(&p);
-    let x = on_heelstrike(&w, [0.0, 0.0, -0.3, 0.3, 0.0, 0.0, -1.2, -0.9, 0.0, 0.0]);
+    let (fast, slow) = walkers(&p);
+    let x = on_heelstrike(&fast, [0.0, 0.0, -0.3, 0.3, 0.0, 0.0, -1.2, -0.9, 0.0, 0.0]);
     assert!((x[3] - 0.3).abs() < 1e-12, "legs mirror images");
+    let mut jw = vec![0.0; 100];
+    fast.reset_jacobian(SWING, HEELSTRIKE, &x, &mut jw);
     for (path, m) in [("banked", &fast), ("recursive", &slow)] {
         fd_all(path, m, &x, 1e-7);
         let mut j = vec![0.0; 100];
@@ -427,8 +485,6 @@ fn exact_jacobians_at_a_symmetric_state() {
             lateral > 1e-3,
             "{path}: heading and bank rate rows vanished"
         );
-        let mut jw = vec![0.0; 100];
-        w.reset_jacobian(SWING, HEELSTRIKE, &x, &mut jw);
         check(
             &format!("symmetric {path}: heelstrike Jacobian"),
             &j,
@@ -443,9 +499,9 @@ fn exact_jacobians_at_a_symmetric_state() {
     };
     let mut x0 = [0.0, 0.0, 0.29, -0.29, 0.0, 0.0, -0.36, -0.25];
     let mut z = [0.0; 7];
-    w.project(&x0, &mut z);
-    w.lift(&z, &mut x0);
-    let a = stride(&w, &x0, &opts).unwrap();
+    fast.project(&x0, &mut z);
+    fast.lift(&z, &mut x0);
+    let a = stride(&slow, &x0, &opts).unwrap();
     let b = stride(&fast, &x0, &opts).unwrap();
     assert_eq!(b.status, _core::hybrid::Status::Ok, "a step");
     check("symmetric: stride", &b.state, &a.state, 1e-12);
@@ -575,13 +631,13 @@ fn bad_3d_descriptions_name_the_field() {
     }
 }
 
-/// The vector field's cost, described against hand-built (run with
-/// `--ignored --nocapture`, best in release).
+/// The vector field's cost, on the banked form and by the recursive passes
+/// (run with `--ignored --nocapture`, best in release).
 #[test]
 #[ignore]
 fn rhs_timing() {
     let p = Walker3DParams::mcgeer();
-    let (w, fast, slow) = walkers(&p);
+    let (fast, slow) = walkers(&p);
     let mut x = [0.0; 10];
     x[..8].copy_from_slice(&MCGEER_GAIT);
     let n = 2_000_000;
@@ -598,7 +654,6 @@ fn rhs_timing() {
         println!("{name}: {ns:.1} ns per call");
         ns
     };
-    let a = time("Walker3D rhs", &|x, o| w.rhs(SWING, x, o));
     let b = time("DescribedWalker3D rhs (banked)", &|x, o| {
         fast.rhs(SWING, x, o)
     });
@@ -609,18 +664,17 @@ fn rhs_timing() {
         .map(|k| if k % 9 == 0 { 1.0 } else { 0.0 })
         .collect();
     let mut dpsi = vec![0.0; 80];
-    let d = time("Walker3D rhs_tangent", &|x, o| {
-        w.rhs_tangent(SWING, x, &psi, 8, o, &mut dpsi.clone())
+    let d = time("DescribedWalker3D rhs_tangent (recursive)", &|x, o| {
+        slow.rhs_tangent(SWING, x, &psi, 8, o, &mut dpsi.clone())
     });
-    let e = time("DescribedWalker3D rhs_tangent", &|x, o| {
+    let e = time("DescribedWalker3D rhs_tangent (banked)", &|x, o| {
         fast.rhs_tangent(SWING, x, &psi, 8, o, &mut dpsi.clone())
     });
     dpsi[0] = 0.0;
     println!(
-        "ratios: rhs {:.3} (recursive {:.2}), tangent {:.3}",
-        b / a,
-        c / a,
-        e / d
+        "recursive over banked: rhs {:.2}, tangent {:.2}",
+        c / b,
+        d / e
     );
 }
 

@@ -1,6 +1,7 @@
 //! McGeer's 3-D walker run from its description (`DescribedWalker3D`, on
 //! the banked form and by the recursive passes) against reference values
-//! recorded from the hand-written `Walker3D` (`tests/data/walker3d_reference.txt`):
+//! recorded from the hand-written `Walker3D` it replaced (its own model of
+//! the same walker, since deleted; `tests/data/walker3d_reference.txt`):
 //! for four parameter sets (McGeer's; hip spacing 0 with the centre of mass
 //! outward and a hip mass; a hip spring and damper with steering damping;
 //! the legs crossed), at generic states and one on the heelstrike surface,
@@ -14,11 +15,12 @@
 //! the total mass. Each line: `set quantity v1 v2 ...`.
 //!
 //! `PASSIVEWALK_BLESS=1 cargo test --test rust_described3d_reference`
-//! rewrites the file (only for a deliberate change).
+//! rewrites the file from the described walker on the banked form (only for
+//! a deliberate change: the file was written by the hand-written walker).
 
 use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
 use _core::models::described3d::{DescribedWalker3D, walker3d};
-use _core::models::walker3d::{MCGEER_GAIT, Walker3D, Walker3DParams};
+use _core::models::walker3d::{MCGEER_GAIT, Walker3DParams};
 use _core::multibody::C3;
 
 const FILE: &str = concat!(
@@ -66,29 +68,6 @@ trait Extras {
     /// about the hip axle.
     fn momenta(&self, x: &[f64]) -> Vec<f64>;
     fn mass(&self) -> f64;
-}
-
-impl Extras for Walker3D {
-    fn report(&self, x: &[f64]) -> Vec<f64> {
-        let r = self.heelstrike_report(x);
-        let mut v = r.impulse.to_vec();
-        v.extend([r.takeoff_speed, r.kinetic_before, r.kinetic_after]);
-        v
-    }
-    fn points(&self, x: &[f64]) -> Vec<f64> {
-        Walker3D::points(self, x)
-            .iter()
-            .flatten()
-            .copied()
-            .collect()
-    }
-    fn momenta(&self, x: &[f64]) -> Vec<f64> {
-        let (h, s) = self.angular_momenta(x, ABOUT);
-        vec![h[0], h[1], h[2], s]
-    }
-    fn mass(&self) -> f64 {
-        self.total_mass()
-    }
 }
 
 impl Extras for DescribedWalker3D {
@@ -292,22 +271,16 @@ fn all_lines<M: HybridModel + Extras>(
 }
 
 #[test]
-fn the_hand_written_walker_matches_the_reference() {
-    let now = all_lines(|p| Walker3D::new(p.clone()).unwrap());
-    if std::env::var_os("PASSIVEWALK_BLESS").is_some() {
-        write(&now);
-        return;
-    }
-    compare("Walker3D", &now, false);
-}
-
-#[test]
 fn the_described_walker_matches_the_reference() {
     let banked = all_lines(|p| {
         let m = DescribedWalker3D::new(walker3d(p).unwrap()).unwrap();
         assert!(m.has_banked_form());
         m
     });
+    if std::env::var_os("PASSIVEWALK_BLESS").is_some() {
+        write(&banked);
+        return;
+    }
     compare("described (banked form)", &banked, false);
     let recursive = all_lines(|p| {
         let m = DescribedWalker3D::recursive(walker3d(p).unwrap()).unwrap();

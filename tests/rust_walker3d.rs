@@ -1,11 +1,27 @@
-//! Engine-level checks of the 3-D walker: the planar limit, energy during a
-//! swing, momentum through heelstrike, exact Jacobians against differences.
+//! Engine-level checks of McGeer's 3-D walker, run from its description
+//! (`described3d::walker3d` on `DescribedWalker3D`): the planar limit
+//! against the planar walker, energy during a swing, momentum through
+//! heelstrike, exact Jacobians against differences, the banked form against
+//! the recursive passes.
 mod common;
 use common::fd_check;
 
 use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
+use _core::models::described3d::{DescribedWalker3D, walker3d};
 use _core::models::planar::{PlanarParams, PlanarWalker, Segment};
-use _core::models::walker3d::{FALL, HEELSTRIKE, Leg3D, SWING, Walker3D, Walker3DParams};
+use _core::models::walker3d::{Leg3D, Walker3DParams};
+
+/// The description's mode and guards (in the order `walker3d` writes them).
+const SWING: usize = 0;
+const HEELSTRIKE: usize = 0;
+const FALL: usize = 1;
+
+/// The described walker of `p` (on the banked form).
+fn described(p: Walker3DParams) -> DescribedWalker3D {
+    let w = DescribedWalker3D::new(walker3d(&p).unwrap()).unwrap();
+    assert!(w.has_banked_form());
+    w
+}
 
 fn leg(com_outward: f64, tilt: f64) -> Leg3D {
     let (m, rx, ry, rz) = (1.0, 0.33, 0.326, 0.06);
@@ -26,8 +42,8 @@ fn leg(com_outward: f64, tilt: f64) -> Leg3D {
     }
 }
 
-fn walker(h: f64, com_outward: f64, k: f64, c: f64, cs: f64) -> Walker3D {
-    Walker3D::new(Walker3DParams {
+fn params(h: f64, com_outward: f64, k: f64, c: f64, cs: f64) -> Walker3DParams {
+    Walker3DParams {
         slope: 0.032,
         gravity: 1.0,
         leg: leg(com_outward, 0.002),
@@ -37,8 +53,11 @@ fn walker(h: f64, com_outward: f64, k: f64, c: f64, cs: f64) -> Walker3D {
         hip_stiffness: k,
         hip_damping: c,
         steering_damping: cs,
-    })
-    .unwrap()
+    }
+}
+
+fn walker(h: f64, com_outward: f64, k: f64, c: f64, cs: f64) -> DescribedWalker3D {
+    described(params(h, com_outward, k, c, cs))
 }
 
 fn planar() -> PlanarWalker {
@@ -68,12 +87,11 @@ fn planar() -> PlanarWalker {
 
 #[test]
 fn planar_motion_equals_the_planar_walker() {
-    let w = Walker3D::new(Walker3DParams {
+    let w = described(Walker3DParams {
         leg: leg(0.0, 0.0),
         hip_stiffness: 0.1,
-        ..walker(0.0, 0.0, 0.0, 0.0, 0.0).p
-    })
-    .unwrap();
+        ..params(0.0, 0.0, 0.0, 0.0, 0.0)
+    });
     let p = planar();
     let x2 = [0.21, -0.3, -1.1, 0.4];
     // the planar stance foot centre sits at x = -R * angle
@@ -154,22 +172,43 @@ fn heelstrike_conserves_momentum_about_the_new_contact() {
     let w = walker(0.15, 0.02, 0.0, 0.0, 0.0);
     // a pre-impact state near heelstrike (the map applies anywhere)
     let x = [0.05, 0.04, -0.2, 0.22, 0.1, -0.2, -0.9, -0.5, 0.1, -0.02];
-    let p = w.points(&x);
-    let contact = p[4];
-    let (before, _) = w.angular_momenta(&x, contact);
+    let contact = w.contact_point(&x, "swing_foot").unwrap();
+    let before = w.angular_momentum(&x, contact);
     let mut after_state = [0.0; 10];
     w.reset(SWING, HEELSTRIKE, &x, &mut after_state);
-    let r = w.heelstrike_report(&x);
+    let r = w.impact_report(&x, "heelstrike").unwrap();
     assert!(
         r.kinetic_after < r.kinetic_before,
         "a plastic impact loses energy"
     );
-    // undo the mirror and the swap to read the new state in the old frame:
-    // recompute the momentum about the same contact from the new state's own
-    // frame: its stance contact is the old swing contact, mirrored
-    let pn = w.points(&after_state);
-    let (after, _) = w.angular_momenta(&after_state, pn[3]);
-    // mirror y -> -y of an angular momentum: (x, y, z) -> (-x, y, -z)
+    assert!(r.impulse[2] > 0.0, "the ground pushes");
+    assert!(
+        (r.kinetic_before - w.kinetic_energy(SWING, &x)).abs() < 1e-14,
+        "the kinetic energy before, in extended coordinates: {} vs {}",
+        r.kinetic_before,
+        w.kinetic_energy(SWING, &x)
+    );
+    // the report's momenta, in extended coordinates, about the same point
+    for (k, h) in before.iter().enumerate() {
+        assert!((r.momentum_before[k] - h).abs() < 1e-14);
+        assert!(
+            (r.momentum_after[k] - h).abs() < 1e-12,
+            "component {k}: {} vs {h}",
+            r.momentum_after[k]
+        );
+    }
+    assert!(before.iter().any(|h| h.abs() > 1e-2), "not 0 = 0");
+    // the new state's own momentum about its stance contact: the old swing
+    // contact, mirrored (y -> -y; an angular momentum maps (x, y, z) ->
+    // (-x, y, -z)), on the slope (the state is off the heelstrike surface:
+    // the new state puts its contact on the slope, the walker and the point
+    // moved together, which leaves the momentum about the point alone)
+    let new_contact = w.contact_point(&after_state, "stance_foot").unwrap();
+    for (a, b) in new_contact.iter().zip([contact[0], -contact[1], 0.0]) {
+        assert!((a - b).abs() < 1e-13, "contact {a} vs {b}");
+    }
+    assert!(contact[2].abs() > 1e-3, "off the surface");
+    let after = w.angular_momentum(&after_state, new_contact);
     let mirrored = [-after[0], after[1], -after[2]];
     for k in 0..3 {
         assert!(
@@ -179,6 +218,21 @@ fn heelstrike_conserves_momentum_about_the_new_contact() {
             mirrored[k]
         );
     }
+    // the old stance foot, the new swing foot: the rate of its lowest
+    // point's height just after (the heelstrike guard's along the flow) is
+    // the normal velocity of the material point there (the lowest point is
+    // a minimum over the disk), the report's takeoff speed
+    let mut grad = [0.0; 10];
+    w.guard_gradient(SWING, HEELSTRIKE, &after_state, &mut grad);
+    let mut dx = [0.0; 10];
+    w.rhs(SWING, &after_state, &mut dx);
+    let rate: f64 = grad.iter().zip(&dx).map(|(g, d)| g * d).sum();
+    assert!(
+        (rate - r.takeoff_speed).abs() < 1e-12,
+        "takeoff {} vs the guard's rate {rate}",
+        r.takeoff_speed
+    );
+    assert!(r.takeoff_speed.abs() > 1e-3, "not 0 = 0");
 }
 
 #[test]
@@ -213,7 +267,7 @@ fn dual_number_jacobians_match_finite_differences() {
 fn reset_jacobian_at_a_symmetric_state_matches_finite_differences() {
     let mut symmetric = leg(0.0, 0.0);
     symmetric.com_forward = 0.0;
-    let w = Walker3D::new(Walker3DParams {
+    let w = described(Walker3DParams {
         slope: 0.03,
         gravity: 9.81,
         leg: symmetric,
@@ -223,8 +277,7 @@ fn reset_jacobian_at_a_symmetric_state_matches_finite_differences() {
         hip_stiffness: 0.0,
         hip_damping: 0.0,
         steering_damping: 0.0,
-    })
-    .unwrap();
+    });
     // just before heelstrike: legs at +-0.3, no lateral motion
     let mut x = [0.0, 0.0, -0.3, 0.3, 0.0, 0.0, -1.2, -0.9, 0.0, 0.0];
     for _ in 0..50 {
@@ -288,7 +341,7 @@ fn banked_form_equals_the_recursive_passes() {
         walker(0.0, 0.0, 0.0, 0.0, 0.0),
         walker(0.15, 0.02, 0.0, 0.0, 0.0),
         walker(-0.1, -0.03, 0.4, 0.1, 0.2),
-        Walker3D::new(Walker3DParams {
+        described(Walker3DParams {
             slope: 0.05,
             gravity: 9.81,
             leg: Leg3D {
@@ -309,8 +362,7 @@ fn banked_form_equals_the_recursive_passes() {
             hip_stiffness: 1.5,
             hip_damping: 0.0,
             steering_damping: 0.3,
-        })
-        .unwrap(),
+        }),
     ];
     let states: [[f64; 10]; 4] = [
         [0.0, 0.0, 0.2, -0.2, 0.0, 0.0, -0.3, -0.4, 0.0, 0.0],
@@ -322,6 +374,7 @@ fn banked_form_equals_the_recursive_passes() {
     for w in &walkers {
         for x in &states {
             let (rec, banked) = w.accelerations_both(x);
+            let banked = banked.expect("the banked form");
             for i in 0..6 {
                 let d = (rec[i] - banked[i]).abs() / (1.0 + rec[i].abs());
                 assert!(
@@ -341,19 +394,16 @@ fn banked_form_equals_the_recursive_passes() {
     // kinematics put in the ground frame
     for w in &walkers {
         for x in &states {
-            let pts = w.points(x);
+            let swing = w.contact_point(x, "swing_foot").unwrap();
+            let hip = w.point(x, "hip").unwrap();
             let hs = w.guard(SWING, HEELSTRIKE, x);
             let fall = w.guard(SWING, FALL, x);
             assert!(
-                (hs - pts[4][2]).abs() < 1e-14,
+                (hs - swing[2]).abs() < 1e-14,
                 "heelstrike {hs} vs {}",
-                pts[4][2]
+                swing[2]
             );
-            assert!(
-                (fall - pts[0][2]).abs() < 1e-14,
-                "hip {fall} vs {}",
-                pts[0][2]
-            );
+            assert!((fall - hip[2]).abs() < 1e-14, "hip {fall} vs {}", hip[2]);
         }
     }
 }
@@ -397,7 +447,8 @@ fn held_accelerations_tangent_equals_the_full_dual_pass() {
                 // the AVX build of the pass (where the processor has it) and
                 // the portable one: the same operations, the same bits
                 let (mut dx3, mut dp3) = (vec![0.0; 10], vec![0.0; 80]);
-                w.rhs_tangent_portable(x, psi, &mut dx3, &mut dp3);
+                w.rhs_tangent_portable(x, psi, &mut dx3, &mut dp3)
+                    .expect("the banked form");
                 assert_eq!(dx1, dx3);
                 assert_eq!(dp1, dp3);
                 for (a, b) in dx1.iter().chain(&dp1).zip(dx2.iter().chain(&dp2)) {

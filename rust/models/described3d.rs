@@ -39,10 +39,9 @@
 //! energies and drawing; the dynamics do not depend on it). The section
 //! state (the stride's input and output) leaves the position out.
 //!
-//! [`walker3d`] writes McGeer's 3-D walker ([`Walker3D`]) as a description;
-//! `tests/rust_described3d.rs` checks that the two agree.
-//!
-//! [`Walker3D`]: super::walker3d::Walker3D
+//! [`walker3d`] writes McGeer's 3-D walker ([`Walker3DParams`]) as a
+//! description; `tests/rust_described3d_reference.rs` checks it against
+//! values recorded from the hand-written walker it replaced.
 
 #![allow(clippy::needless_range_loop)]
 
@@ -57,7 +56,7 @@ use crate::dual::{Dual, Real, factor_spd, solve_spd, solve3, substitute_spd, tan
 use crate::error::CoreError;
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
 use crate::models::described::{intern, intern_guards, settled_mode};
-use crate::models::walker3d::{Walker3D, Walker3DParams};
+use crate::models::walker3d::Walker3DParams;
 use crate::multibody::banked_form::BankedForm;
 use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion, spring_energy};
 use crate::multibody::impact::{contact_rows, extended_mass, free_tree, solve_impact};
@@ -536,10 +535,9 @@ impl DescribedWalker3D {
         (a[nc..nx].to_vec(), b)
     }
 
-    /// The banked form's tangent with the accelerations held (as
-    /// `Walker3D`'s): a = q'' from the plain M and h (M factored once), one
-    /// dual pass of the residual M a + h with a fixed, seeded by `psi`
-    /// (10 x 8): d a = -M^-1 d(M a + h).
+    /// The banked form's tangent with the accelerations held: a = q'' from
+    /// the plain M and h (M factored once), one dual pass of the residual
+    /// M a + h with a fixed, seeded by `psi` (10 x 8): d a = -M^-1 d(M a + h).
     #[inline(always)]
     fn tangent_held(
         &self,
@@ -1072,8 +1070,8 @@ fn mirror_inertia(i: &[C3; 3]) -> [C3; 3] {
     std::array::from_fn(|r| std::array::from_fn(|c| i[r][c] * s[r] * s[c]))
 }
 
-/// McGeer's 3-D walker of `p` (as [`Walker3D`] builds it; the parameters
-/// checked as [`Walker3D::new`] checks them) written as a description: the
+/// McGeer's 3-D walker of `p` (the parameters checked by
+/// [`Walker3DParams::validate`]) written as a description: the
 /// stance (right) leg the root with its frame at its disk's centre and the
 /// hip mass lumped in at the hip centre, the swing (left) leg hung on the
 /// axle `hip_spacing` to the left (spring and damper, the planar axis), its
@@ -1085,7 +1083,7 @@ fn mirror_inertia(i: &[C3; 3]) -> [C3; 3] {
 /// swaps the legs and mirrors left-right; on the section both disks touch,
 /// which fixes the swing pitch.
 pub fn walker3d(p: &Walker3DParams) -> Result<Description, CoreError> {
-    Walker3D::new(p.clone())?;
+    p.validate()?;
     let leg = p.leg;
     let reach = leg.length - p.foot_radius;
     let h = p.hip_spacing;

@@ -16,7 +16,7 @@
 //! - [`banked_form`]: a leg pair on a rolling disk written in its banked
 //!   frame (the fast path of the 3-D walker's vector field).
 //!
-//! A walker model (see `models::planar`, `models::walker3d`) fills a
+//! A walker model (see `models::planar`, `models::described3d`) fills a
 //! [`tree::Tree`] once, at construction; every right-hand side, guard and
 //! impact runs these algorithms on it. See `docs/multibody.md` for a worked
 //! example (the compass gait in a dozen lines of description).
