@@ -221,3 +221,18 @@ def test_3d_walkers_and_their_results_go_to_files_and_back(tmp_path):
     back = pw.load(tmp_path / "gait.json")
     np.testing.assert_array_equal(back.state, g.state)
     assert back.model.params == w.params
+
+
+def test_out_of_range_parameters_name_the_argument():
+    # the limits the walker's description has, named by the parameter
+    leg = pw.Leg3D()
+    for kw, name in (
+        ({"hip_mass": 1e13}, "hip_mass"),
+        ({"gravity": 1e7}, "gravity"),
+        ({"hip_spacing": 2e6}, "hip_spacing"),
+        ({"leg": pw.Leg3D(mass=1e13)}, "leg.mass"),
+        ({"leg": pw.Leg3D(com=-2e6)}, "leg.com"),
+        ({"leg": pw.Leg3D(com_outward=2e6)}, "leg.com_outward"),
+    ):
+        with pytest.raises(ValueError, match=f"^{name}:"):
+            pw.Walker3D(0.03, **{"leg": leg, **kw})

@@ -36,6 +36,7 @@
 
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+use crate::description::{MAX_MASS, MAX_REACH};
 use crate::error::{CoreError, finite, non_negative, positive, slope as check_slope};
 use crate::multibody::C3;
 
@@ -135,7 +136,10 @@ impl Walker3DParams {
     /// the legs crossed, so that continuation can pass through the planar
     /// walker at 0); the leg's inertia finite, symmetric, with no negative
     /// moment; the foot shorter than the leg; some mass, and some inertia of
-    /// the swing leg about the hip axle.
+    /// the swing leg about the hip axle; the limits of a description
+    /// ([`MAX_MASS`], lengths within [`MAX_REACH`] leg lengths, gravity at
+    /// most 1e6), named by the parameter rather than by the description's
+    /// field.
     pub fn validate(&self) -> Result<(), CoreError> {
         let p = self;
         check_slope(p.slope)?;
@@ -173,6 +177,42 @@ impl Walker3DParams {
                     "{} must be shorter than the leg ({})",
                     p.foot_radius, leg.length
                 ),
+            ));
+        }
+        for (name, m) in [("leg.mass", leg.mass), ("hip_mass", p.hip_mass)] {
+            if m > MAX_MASS {
+                return Err(CoreError::invalid(
+                    name,
+                    format!("must be at most {MAX_MASS:e}, got {m}"),
+                ));
+            }
+        }
+        // the description's vectors: the legs' centres of mass (the stance
+        // leg's from its disk centre), the hips along the axle
+        let reach = leg.length - p.foot_radius;
+        let far = MAX_REACH * leg.length;
+        for (name, v) in [
+            ("leg.com", leg.com),
+            ("leg.com", reach - leg.com),
+            ("leg.com_forward", leg.com_forward),
+            ("leg.com_outward", leg.com_outward),
+            ("hip_spacing", p.hip_spacing),
+        ] {
+            if v.abs() > far {
+                return Err(CoreError::invalid(
+                    name,
+                    format!(
+                        "must lie within {MAX_REACH:e} leg lengths ({}), got {}",
+                        leg.length,
+                        if name == "leg.com" { leg.com } else { v }
+                    ),
+                ));
+            }
+        }
+        if p.gravity > 1e6 {
+            return Err(CoreError::invalid(
+                "gravity",
+                format!("must be at most 1e6 (a million g), got {}", p.gravity),
             ));
         }
         if !(2.0 * leg.mass + p.hip_mass > 0.0) {
