@@ -18,7 +18,7 @@ use crate::models::described3d::{self, DescribedWalker3D};
 use crate::models::planar::{PlanarParams, PlanarWalker, Segment};
 use crate::models::rimless::RimlessWheel;
 use crate::models::simplest::Simplest;
-use crate::models::walker3d::{Leg3D, Walker3D, Walker3DParams};
+use crate::models::walker3d::{Leg3D, Walker3DParams};
 
 mod sweep;
 
@@ -160,8 +160,10 @@ pub struct WalkResult {
 /// What a heelstrike did: the impulse on the new stance foot (planar: along
 /// and normal to the slope; 3-D: ground frame), the impulsive knee torques
 /// holding the new stance and swing knees (planar kneed walkers; None
-/// otherwise), the old stance foot's takeoff speed, and the kinetic energy
-/// just before and just after.
+/// otherwise), the old stance foot's takeoff speed, the kinetic energy
+/// just before and just after, and (3-D described walkers; None otherwise)
+/// the whole walker's angular momentum about the new contact point just
+/// before and just after (ground frame of the step the impact ends).
 #[pyclass(module = "passivewalk._core", frozen, get_all)]
 pub struct ImpactReport {
     impulse: Vec<f64>,
@@ -170,6 +172,8 @@ pub struct ImpactReport {
     takeoff_speed: f64,
     kinetic_before: f64,
     kinetic_after: f64,
+    momentum_before: Option<Vec<f64>>,
+    momentum_after: Option<Vec<f64>>,
 }
 
 /// A batch of strides: the end states (rows), step periods, status codes
@@ -182,12 +186,38 @@ pub struct BatchResult {
     reasons: Vec<String>,
 }
 
+/// The point a momentum is about, from Python: a point's or contact's
+/// name, or its coordinates.
+enum About {
+    Name(String),
+    At(Vec<f64>),
+}
+
+impl About {
+    fn from_py(a: &Bound<'_, PyAny>) -> PyResult<Self> {
+        if let Ok(name) = a.extract::<String>() {
+            return Ok(About::Name(name));
+        }
+        if let Ok(v) = a.extract::<PyReadonlyArray1<'_, f64>>() {
+            return Ok(About::At(v.as_array().to_vec()));
+        }
+        a.extract::<Vec<f64>>().map(About::At).map_err(|_| {
+            PyValueError::new_err(
+                "about: must be a point's or contact's name or a sequence of coordinates",
+            )
+        })
+    }
+
+    fn missing(name: &str) -> PyErr {
+        PyValueError::new_err(format!("about: no point or contact named {name:?}"))
+    }
+}
+
 /// The model families the engine holds, each with its own extras.
 enum Family {
     Simplest(Simplest),
     Rimless(RimlessWheel),
     Planar(Box<PlanarWalker>),
-    Walker3D(Box<Walker3D>),
     Described(Box<DescribedWalker>),
     Described3D(Box<DescribedWalker3D>),
 }
@@ -233,7 +263,6 @@ impl Engine {
             Family::Simplest(m) => m,
             Family::Rimless(m) => m,
             Family::Planar(m) => &**m,
-            Family::Walker3D(m) => &**m,
             Family::Described(m) => &**m,
             Family::Described3D(m) => &**m,
         }
@@ -258,24 +287,25 @@ impl Engine {
         Ok((w, state(x, w.dim(), "x")?))
     }
 
-    fn planar_model(&self) -> PyResult<&PlanarWalker> {
+    /// The 3-D described walker and a checked internal state from `x`.
+    fn described3d_state<'a>(
+        &'a self,
+        x: &'a PyReadonlyArray1<'_, f64>,
+    ) -> PyResult<(&'a DescribedWalker3D, &'a [f64])> {
         match &self.family {
-            Family::Planar(w) => Ok(w),
+            Family::Described3D(w) => Ok((w, state(x, w.dim(), "x")?)),
             _ => Err(PyValueError::new_err(format!(
-                "model: {} is not a planar walker",
+                "model: {} is not a 3-D described walker",
                 self.name
             ))),
         }
     }
 
-    fn walker3d_state<'a>(
-        &'a self,
-        x: &'a PyReadonlyArray1<'_, f64>,
-    ) -> PyResult<(&'a Walker3D, &'a [f64])> {
+    fn planar_model(&self) -> PyResult<&PlanarWalker> {
         match &self.family {
-            Family::Walker3D(w) => Ok((w, state(x, w.dim(), "x")?)),
+            Family::Planar(w) => Ok(w),
             _ => Err(PyValueError::new_err(format!(
-                "model: {} is not a 3-D walker",
+                "model: {} is not a planar walker",
                 self.name
             ))),
         }
@@ -397,6 +427,9 @@ impl Engine {
     /// The 3-D straight-legged walker with disk feet. `leg` is (mass, length,
     /// com, com_forward, com_outward) and `inertia` the leg's 3x3 inertia about
     /// its centre of mass in the right leg's frame (9 numbers, row-major).
+    /// It runs as a described walker: McGeer's walker written as a
+    /// description (`described3d::walker3d`), its points, contacts, bodies
+    /// and impact by the description's names.
     #[staticmethod]
     #[pyo3(signature = (slope, leg, inertia, hip_mass=0.0, hip_spacing=0.0, foot_radius=0.0, hip_stiffness=0.0, hip_damping=0.0, steering_damping=0.0, gravity=1.0))]
     #[allow(clippy::too_many_arguments)]
@@ -412,7 +445,7 @@ impl Engine {
         steering_damping: f64,
         gravity: f64,
     ) -> PyResult<Self> {
-        let w = Walker3D::new(Walker3DParams {
+        let p = Walker3DParams {
             slope,
             gravity,
             leg: Leg3D {
@@ -433,10 +466,10 @@ impl Engine {
             hip_stiffness,
             hip_damping,
             steering_damping,
-        })
-        .map_err(to_py)?;
+        };
+        let d = described3d::walker3d(&p).map_err(to_py)?;
         Ok(Engine {
-            family: Family::Walker3D(Box::new(w)),
+            family: Family::Described3D(Box::new(DescribedWalker3D::new(d).map_err(to_py)?)),
             name: "walker3d",
         })
     }
@@ -466,7 +499,6 @@ impl Engine {
             Family::Described(w) => Ok(w.description().to_json()),
             Family::Described3D(w) => Ok(w.description().to_json()),
             Family::Planar(w) => Ok(described::planar(&w.p).map_err(to_py)?.to_json()),
-            Family::Walker3D(w) => Ok(described3d::walker3d(&w.p).map_err(to_py)?.to_json()),
             Family::Rimless(w) => Ok(w.description3d().map_err(to_py)?.to_json()),
             _ => Err(PyValueError::new_err(format!(
                 "model: {} has no description",
@@ -531,68 +563,139 @@ impl Engine {
         }
     }
 
-    /// Described walkers: angular momentum about the point `about` (2 or 3
-    /// coordinates) of the bodies named (all of them when None; 3-D: all
-    /// only): one entry planar, three in 3-D.
+    /// Described walkers: a named point's position at internal state `x`
+    /// (2 or 3 coordinates, as `named_points`).
+    fn point(&self, x: PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<Vec<f64>> {
+        let missing = |d: &Description| {
+            let known: Vec<&str> = d.points.iter().map(|p| p.name.as_str()).collect();
+            PyValueError::new_err(format!("name: no point named {name:?}; known: {known:?}"))
+        };
+        match &self.family {
+            Family::Described3D(w) => {
+                let x = state(&x, w.dim(), "x")?;
+                Ok(w.point(x, name)
+                    .ok_or_else(|| missing(w.description()))?
+                    .to_vec())
+            }
+            _ => {
+                let (w, x) = self.described_state(&x)?;
+                let (a, b) = w.point(x, name).ok_or_else(|| missing(w.description()))?;
+                Ok(vec![a, b])
+            }
+        }
+    }
+
+    /// Described walkers: the total mass (every body and point mass).
+    fn total_mass(&self) -> PyResult<f64> {
+        match &self.family {
+            Family::Described3D(w) => Ok(w.total_mass()),
+            _ => Ok(self
+                .described_model()?
+                .description()
+                .bodies
+                .iter()
+                .map(|b| b.mass + b.point_masses.iter().map(|p| p.mass).sum::<f64>())
+                .sum()),
+        }
+    }
+
+    /// Described walkers: angular momentum of the bodies named (all of them
+    /// when None) about `about`: a point's or contact's name (a named point
+    /// first, else the contact's lowest point) or its 2 (planar) or 3 (3-D)
+    /// coordinates. One entry planar, three in 3-D (ground frame).
     #[pyo3(signature = (x, about, bodies=None))]
     fn angular_momentum(
         &self,
         x: PyReadonlyArray1<'_, f64>,
-        about: Vec<f64>,
+        about: &Bound<'_, PyAny>,
         bodies: Option<Vec<String>>,
     ) -> PyResult<Vec<f64>> {
+        let about = About::from_py(about)?;
+        let not_bodies = |b: &[String]| {
+            PyValueError::new_err(format!("bodies: not all bodies of the walker: {b:?}"))
+        };
         if let Family::Described3D(w) = &self.family {
             let x = state(&x, w.dim(), "x")?;
-            if bodies.is_some() {
-                return Err(PyValueError::new_err(
-                    "bodies: a 3-D walker's momentum is of the whole walker (bodies=None)",
-                ));
-            }
-            let a: [f64; 3] = about.as_slice().try_into().map_err(|_| {
-                PyValueError::new_err(format!("about: must have 3 entries, got {}", about.len()))
-            })?;
-            return Ok(w.angular_momentum(x, a).to_vec());
+            let a: [f64; 3] = match about {
+                About::Name(n) => w
+                    .point_or_contact(x, &n)
+                    .ok_or_else(|| About::missing(&n))?,
+                About::At(v) => v.as_slice().try_into().map_err(|_| {
+                    PyValueError::new_err(format!("about: must have 3 entries, got {}", v.len()))
+                })?,
+            };
+            return match bodies {
+                None => Ok(w.angular_momentum(x, a).to_vec()),
+                Some(b) => {
+                    let names: Vec<&str> = b.iter().map(String::as_str).collect();
+                    let h = w
+                        .angular_momentum_of(x, a, &names)
+                        .ok_or_else(|| not_bodies(&b))?;
+                    Ok(h.to_vec())
+                }
+            };
         }
         let (w, x) = self.described_state(&x)?;
-        let [a0, a1] = about.as_slice() else {
-            return Err(PyValueError::new_err(format!(
-                "about: must have 2 entries, got {}",
-                about.len()
-            )));
+        let about = match about {
+            About::Name(n) => w
+                .point(x, &n)
+                .or_else(|| w.contact_point(x, &n))
+                .ok_or_else(|| About::missing(&n))?,
+            About::At(v) => match v.as_slice() {
+                [a0, a1] => (*a0, *a1),
+                _ => {
+                    return Err(PyValueError::new_err(format!(
+                        "about: must have 2 entries, got {}",
+                        v.len()
+                    )));
+                }
+            },
         };
-        let about = (*a0, *a1);
         match bodies {
             None => Ok(vec![w.angular_momentum(x, about)]),
             Some(b) => {
                 let names: Vec<&str> = b.iter().map(String::as_str).collect();
-                let h = w.angular_momentum_of(x, about, &names).ok_or_else(|| {
-                    PyValueError::new_err(format!("bodies: not all bodies of the walker: {b:?}"))
-                })?;
+                let h = w
+                    .angular_momentum_of(x, about, &names)
+                    .ok_or_else(|| not_bodies(&b))?;
                 Ok(vec![h])
             }
         }
     }
 
-    /// 3-D walker: (hip centre, stance disk centre, swing disk centre, stance
-    /// contact, swing foot's lowest point) at internal state `x`, as a (5, 3) array.
-    fn points3d<'py>(
-        &self,
-        py: Python<'py>,
-        x: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        let (w, x) = self.walker3d_state(&x)?;
-        let p = w.points(x);
-        let v: Vec<f64> = p.iter().flatten().copied().collect();
-        Ok(Array2::from_shape_vec((5, 3), v)
-            .map_err(|e| EngineError::new_err(e.to_string()))?
-            .into_pyarray(py))
+    /// 3-D described walkers: the world direction (unit, ground frame) of
+    /// the named body's joint axis at internal state `x`.
+    fn joint_axis(&self, x: PyReadonlyArray1<'_, f64>, body: &str) -> PyResult<Vec<f64>> {
+        let (w, x) = self.described3d_state(&x)?;
+        w.joint_axis(x, body).map(|a| a.to_vec()).ok_or_else(|| {
+            let bodies = &w.description().bodies;
+            if bodies.first().is_some_and(|b| b.name == body) {
+                PyValueError::new_err(format!("body: {body:?} is the root: it has no joint"))
+            } else {
+                let known: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
+                PyValueError::new_err(format!("body: no body named {body:?}; known: {known:?}"))
+            }
+        })
     }
 
-    /// 3-D walker: heelstrike from internal pre-impact state `x`: dict with the
-    /// impulse (3), takeoff speed, kinetic energy before and after.
-    fn heelstrike_report3d(&self, x: PyReadonlyArray1<'_, f64>) -> PyResult<ImpactReport> {
-        let (w, x) = self.walker3d_state(&x)?;
-        let r = w.heelstrike_report(x);
+    /// 3-D described walkers: what the impact called `impact` does from the
+    /// pre-impact internal state `x`: the impulse on the new stance contact
+    /// (ground frame), the old stance contact's takeoff speed, the kinetic
+    /// energy and the angular momentum about the new contact point just
+    /// before and just after (NaN if the impact is singular).
+    fn impact_report(&self, x: PyReadonlyArray1<'_, f64>, impact: &str) -> PyResult<ImpactReport> {
+        let (w, x) = self.described3d_state(&x)?;
+        let r = w.impact_report(x, impact).ok_or_else(|| {
+            let known: Vec<&str> = w
+                .description()
+                .impacts
+                .iter()
+                .map(|m| m.name.as_str())
+                .collect();
+            PyValueError::new_err(format!(
+                "impact: no impact named {impact:?}; known: {known:?}"
+            ))
+        })?;
         Ok(ImpactReport {
             impulse: r.impulse.to_vec(),
             stance_knee_impulse: None,
@@ -600,27 +703,9 @@ impl Engine {
             takeoff_speed: r.takeoff_speed,
             kinetic_before: r.kinetic_before,
             kinetic_after: r.kinetic_after,
+            momentum_before: Some(r.momentum_before.to_vec()),
+            momentum_after: Some(r.momentum_after.to_vec()),
         })
-    }
-
-    /// 3-D walker: angular momentum of the whole walker about `about` (3) and
-    /// of the swing leg about the hip axle.
-    fn angular_momenta3d(
-        &self,
-        x: PyReadonlyArray1<'_, f64>,
-        about: [f64; 3],
-    ) -> PyResult<((f64, f64, f64), f64)> {
-        let (w, x) = self.walker3d_state(&x)?;
-        let (h, s) = w.angular_momenta(x, about);
-        Ok(((h[0], h[1], h[2]), s))
-    }
-
-    /// 3-D walker: total mass.
-    fn total_mass3d(&self) -> PyResult<f64> {
-        match &self.family {
-            Family::Walker3D(w) => Ok(w.total_mass()),
-            _ => Err(PyValueError::new_err("model: not a 3-D walker")),
-        }
     }
 
     #[getter]
@@ -686,6 +771,8 @@ impl Engine {
             takeoff_speed: r.takeoff_speed,
             kinetic_before: r.kinetic_before,
             kinetic_after: r.kinetic_after,
+            momentum_before: None,
+            momentum_after: None,
         })
     }
 
