@@ -416,10 +416,16 @@ pub struct Description {
 /// hybrid driver's [`MAX_DIM`].
 pub const MAX_DESCRIBED_BODIES_3D: usize = (MAX_DIM - 2) / 2 - 2;
 
-/// Most bodies a description may have: one coordinate per body, and the
-/// state (angles and rates) must fit the hybrid driver's [`MAX_DIM`].
+/// Most entries of a planar description's state (angles and rates): the
+/// planar described walker's scratch is sized by it (at most the hybrid
+/// driver's [`MAX_DIM`]).
+pub const MAX_PLANAR_STATE: usize = 10;
+const _: () = assert!(MAX_PLANAR_STATE <= MAX_DIM);
+
+/// Most bodies a planar description may have: one coordinate per body, and
+/// the state (angles and rates) must fit [`MAX_PLANAR_STATE`].
 pub const MAX_DESCRIBED_BODIES: usize = {
-    let by_state = MAX_DIM / 2;
+    let by_state = MAX_PLANAR_STATE / 2;
     let by_tree = if MAX_BODIES < MAX_COORDS {
         MAX_BODIES
     } else {
@@ -837,7 +843,8 @@ impl Description {
                 "bodies",
                 format!(
                     "at most {MAX_DESCRIBED_BODIES} bodies (one coordinate each; the state of \
-                     {} entries must fit MAX_DIM = {MAX_DIM}, the tree MAX_BODIES = {MAX_BODIES}), got {nb}",
+                     {} entries must fit MAX_PLANAR_STATE = {MAX_PLANAR_STATE}, the tree \
+                     MAX_BODIES = {MAX_BODIES}), got {nb}",
                     2 * nb
                 ),
             ));

@@ -77,7 +77,9 @@ impl Real for f64 {
 
 /// f at `x` and its derivative along the M columns of `psi` (x.len() x M,
 /// row-major), from one pass on duals whose derivative parts are the rows of
-/// `psi`: dx = f(x), dpsi = (df/dx) psi. At most 10 inputs and outputs.
+/// `psi`: dx = f(x), dpsi = (df/dx) psi. At most
+/// [`MAX_DIM`](crate::hybrid::MAX_DIM) inputs and outputs (the scratch of
+/// ten for the states that fit it: every planar walker's, on their hot path).
 pub fn tangent<const M: usize>(
     x: &[f64],
     psi: &[f64],
@@ -85,13 +87,28 @@ pub fn tangent<const M: usize>(
     dpsi: &mut [f64],
     f: impl Fn(&[Dual<M>], &mut [Dual<M>]),
 ) {
+    if x.len() <= 10 {
+        tangent_in::<M, 10>(x, psi, dx, dpsi, f);
+    } else {
+        tangent_in::<M, { crate::hybrid::MAX_DIM }>(x, psi, dx, dpsi, f);
+    }
+}
+
+#[inline(always)]
+fn tangent_in<const M: usize, const N: usize>(
+    x: &[f64],
+    psi: &[f64],
+    dx: &mut [f64],
+    dpsi: &mut [f64],
+    f: impl Fn(&[Dual<M>], &mut [Dual<M>]),
+) {
     let n = x.len();
-    let mut xd = [Dual::<M>::constant(0.0); 10];
+    let mut xd = [Dual::<M>::constant(0.0); N];
     for i in 0..n {
         xd[i].v = x[i];
         xd[i].d.copy_from_slice(&psi[i * M..(i + 1) * M]);
     }
-    let mut out = [Dual::<M>::constant(0.0); 10];
+    let mut out = [Dual::<M>::constant(0.0); N];
     f(&xd[..n], &mut out[..n]);
     for i in 0..n {
         dx[i] = out[i].v;

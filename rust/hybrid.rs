@@ -163,8 +163,11 @@ pub trait HybridModel: Send + Sync {
     fn default_t_max(&self) -> f64;
 }
 
-/// Largest internal state a model may have.
-pub const MAX_DIM: usize = 10;
+/// Largest internal state a model may have (a four-body 3-D walker: the
+/// heading, the bank, four pitches, their rates and the disk centre's
+/// (x, y)). Hot-path scratch stays sized by the model where it can (see
+/// [`tangent_from_jacobian`], [`crate::dual::tangent`]).
+pub const MAX_DIM: usize = 14;
 
 /// [`HybridModel::rhs_tangent`] from the model's Jacobian.
 pub fn tangent_from_jacobian<M: HybridModel + ?Sized>(
@@ -178,7 +181,27 @@ pub fn tangent_from_jacobian<M: HybridModel + ?Sized>(
 ) {
     let n = x.len();
     assert!(n <= MAX_DIM, "state of {n} > MAX_DIM");
-    let mut a = [0.0; MAX_DIM * MAX_DIM];
+    // scratch of 10 x 10 for the states that fit it (every planar walker,
+    // the two-legged 3-D one): no zeroing of the larger array on their path
+    if n <= 10 {
+        tangent_from_jacobian_in::<_, 100>(model, mode, x, psi, m, dx, dpsi);
+    } else {
+        tangent_from_jacobian_in::<_, { MAX_DIM * MAX_DIM }>(model, mode, x, psi, m, dx, dpsi);
+    }
+}
+
+#[inline(always)]
+fn tangent_from_jacobian_in<M: HybridModel + ?Sized, const A: usize>(
+    model: &M,
+    mode: usize,
+    x: &[f64],
+    psi: &[f64],
+    m: usize,
+    dx: &mut [f64],
+    dpsi: &mut [f64],
+) {
+    let n = x.len();
+    let mut a = [0.0; A];
     model.rhs(mode, x, dx);
     model.rhs_jacobian(mode, x, &mut a[..n * n]);
     variational::propagate(&a[..n * n], psi, dpsi, n, m);

@@ -201,6 +201,10 @@ fn weighted(out: &mut [f64], coeffs: &[f64], k: &[f64], n: usize) {
     combine_wide(out, None, 1.0, coeffs, k, n);
 }
 
+/// Zeros for [`weighted`] up to the largest size [`combine`] unrolls (10;
+/// a larger state, up to [`crate::hybrid::MAX_DIM`], takes the wide path:
+/// unrolling 12 and 14 too made the planar strides 0.6-2% longer in
+/// instructions, the combine inlined into every step larger).
 const ZEROS: [f64; 10] = [0.0; 10];
 
 /// `weighted` for the first `m` components of rows of `n`.

@@ -534,9 +534,13 @@ fn bad_3d_descriptions_name_the_field() {
     let mut d = good.clone();
     d.impacts[0].swap_legs = false;
     expect_err(d, "impacts[0]");
+    // five bodies: more than the state (MAX_DIM = 14) holds
     let mut d = good.clone();
-    d.bodies.push(d.bodies[1].clone());
-    d.bodies[2].name = "third".into();
+    for k in 0..3 {
+        let mut b = d.bodies[1].clone();
+        b.name = format!("extra {k}");
+        d.bodies.push(b);
+    }
     expect_err(d, "bodies");
     let mut d = good.clone();
     d.space = 2;

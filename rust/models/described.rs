@@ -55,12 +55,12 @@ use std::sync::Mutex;
 
 use crate::description::{
     Ahead, BodySpec, ContactSpec, Description, GuardKind, GuardOutcome, GuardSpec, HeldJoint,
-    ImpactSpec, JointSpec, MAX_DESCRIBED_BODIES, ModeSpec, PointMass, PointSpec, Release,
-    SectionSpec, SwapEntry,
+    ImpactSpec, JointSpec, MAX_DESCRIBED_BODIES, MAX_PLANAR_STATE, ModeSpec, PointMass, PointSpec,
+    Release, SectionSpec, SwapEntry,
 };
 use crate::dual::{self, Dual, Real, solve, solve2, solve3, tangent};
 use crate::error::CoreError;
-use crate::hybrid::{Direction, Guard, HybridModel, MAX_DIM, Transition};
+use crate::hybrid::{Direction, Guard, HybridModel, Transition};
 use crate::models::planar::PlanarParams;
 use crate::multibody::closed_form::{MAX_PLANAR_COORDS, PlanarClosedForm};
 use crate::multibody::dynamics::{Pose, spring_energy};
@@ -311,7 +311,7 @@ pub struct DescribedWalker {
 }
 
 /// Run `$body` with the const `$N` equal to the state size `$n` (even, at
-/// most [`crate::hybrid::MAX_DIM`] = 10; validated at construction).
+/// most [`MAX_PLANAR_STATE`] = 10; validated at construction).
 macro_rules! with_size {
     ($n:expr, $N:ident => $body:expr) => {
         match $n {
@@ -840,7 +840,7 @@ impl DescribedWalker {
         // same values as the dual-number pass through the whole vector
         // field gives (a quotient by the reciprocal, not f64 division)
         type V = Dual<0>;
-        let mut xv = [V::constant(0.0); MAX_DIM];
+        let mut xv = [V::constant(0.0); MAX_PLANAR_STATE];
         for (v, &xi) in xv.iter_mut().zip(x) {
             v.v = xi;
         }
@@ -1421,7 +1421,7 @@ impl HybridModel for DescribedWalker {
         x[r] = -sign * x[from] + 0.5 * self.shift[r];
         let mut ok = false;
         for _ in 0..50 {
-            let mut xd = [Dual::<1>::constant(0.0); 10];
+            let mut xd = [Dual::<1>::constant(0.0); MAX_PLANAR_STATE];
             for (d, &v) in xd.iter_mut().zip(x.iter()) {
                 d.v = v;
             }
@@ -1457,9 +1457,9 @@ impl HybridModel for DescribedWalker {
         // removed angle from the implicit function theorem,
         // d q_r / d z_c = -(dh/dz_c) / (dh/dq_r), q_r seeded last
         let (ns, k, r) = (self.dim(), self.section_dim(), self.removed);
-        let mut x = [0.0; 10];
+        let mut x = [0.0; MAX_PLANAR_STATE];
         self.lift(z, &mut x[..ns]);
-        let mut xd = [Dual::<10>::constant(0.0); 10];
+        let mut xd = [Dual::<MAX_PLANAR_STATE>::constant(0.0); MAX_PLANAR_STATE];
         for (d, &v) in xd.iter_mut().zip(&x[..ns]) {
             d.v = v;
         }

@@ -74,6 +74,32 @@ const NX: usize = NS + 2;
 /// per joint.
 const NE: usize = 6 + NC - 3;
 
+/// Run `$body` with the const `$K` equal to the section state's size `$ns`
+/// (2 nc: 6, 8, 10 or 12; validated at construction).
+macro_rules! with_ns {
+    ($ns:expr, $K:ident => $body:expr) => {
+        match $ns {
+            6 => {
+                const $K: usize = 6;
+                $body
+            }
+            8 => {
+                const $K: usize = 8;
+                $body
+            }
+            10 => {
+                const $K: usize = 10;
+                $body
+            }
+            12 => {
+                const $K: usize = 12;
+                $body
+            }
+            _ => unreachable!("validated: at most {NC} coordinates"),
+        }
+    };
+}
+
 /// A point fixed on a body: (body, body-frame position).
 type Fixed = (usize, C3);
 
@@ -494,6 +520,8 @@ impl DescribedWalker3D {
         let solved = match nc {
             3 => solve_spd::<T, 3>(m, b),
             4 => solve_spd::<T, 4>(m, b),
+            5 => solve_spd::<T, 5>(m, b),
+            6 => solve_spd::<T, 6>(m, b),
             _ => unreachable!("validated: at most {NC} coordinates"),
         };
         if !solved {
@@ -632,10 +660,11 @@ impl DescribedWalker3D {
     /// (nx x ns): the held-accelerations pass with the banked form, else one
     /// dual pass through the recursive field.
     fn tangent_section(&self, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
-        match (&self.form, self.ns) {
-            (Some(f), _) => self.tangent_held_dispatch(f, x, psi, dx, dpsi),
-            (None, 8) => tangent::<8>(x, psi, dx, dpsi, |xd, o| self.rhs_recursive(xd, o)),
-            (None, _) => tangent::<6>(x, psi, dx, dpsi, |xd, o| self.rhs_recursive(xd, o)),
+        match &self.form {
+            Some(f) => self.tangent_held_dispatch(f, x, psi, dx, dpsi),
+            None => {
+                with_ns!(self.ns, K => tangent::<K>(x, psi, dx, dpsi, |xd, o| self.rhs_recursive(xd, o)))
+            }
         }
     }
 
@@ -643,10 +672,7 @@ impl DescribedWalker3D {
     /// (solve included), whichever path it takes: the reference for
     /// [`HybridModel::rhs_tangent`].
     pub fn rhs_tangent_duals(&self, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
-        match self.ns {
-            8 => tangent::<8>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(xd, o)),
-            _ => tangent::<6>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(xd, o)),
-        }
+        with_ns!(self.ns, K => tangent::<K>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(xd, o)))
     }
 
     fn guard_generic<T: Real + Send + Sync + 'static>(&self, mode: usize, id: usize, x: &[T]) -> T {
@@ -821,10 +847,7 @@ impl DescribedWalker3D {
 
     /// The Jacobian of the impact `imp` (nx x nx, the position columns 0).
     fn impact_jacobian(&self, imp: &CompiledImpact, x: &[f64], jac: &mut [f64]) {
-        match self.ns {
-            8 => self.jacobian_k::<8>(x, jac, |xd, o| self.impact_generic(imp, xd, o)),
-            _ => self.jacobian_k::<6>(x, jac, |xd, o| self.impact_generic(imp, xd, o)),
-        }
+        with_ns!(self.ns, K => self.jacobian_k::<K>(x, jac, |xd, o| self.impact_generic(imp, xd, o)))
     }
 
     /// The gradient of guard `id` of `mode` (the position entries 0).
@@ -949,10 +972,7 @@ impl HybridModel for DescribedWalker3D {
         self.guard_generic(mode, id, x)
     }
     fn guard_gradient(&self, mode: usize, id: usize, x: &[f64], grad: &mut [f64]) {
-        match self.ns {
-            8 => self.guard_gradient_k::<8>(mode, id, x, grad),
-            _ => self.guard_gradient_k::<6>(mode, id, x, grad),
-        }
+        with_ns!(self.ns, K => self.guard_gradient_k::<K>(mode, id, x, grad))
     }
     fn guard_accepts(&self, mode: usize, id: usize, x: &[f64]) -> bool {
         // ahead along the heading (cos psi, sin psi, 0)
@@ -1030,10 +1050,7 @@ impl HybridModel for DescribedWalker3D {
         }
     }
     fn lift_jacobian(&self, z: &[f64], jac: &mut [f64]) {
-        match self.ns {
-            8 => self.lift_jacobian_k::<8>(z, jac),
-            _ => self.lift_jacobian_k::<6>(z, jac),
-        }
+        with_ns!(self.ns, K => self.lift_jacobian_k::<K>(z, jac))
     }
     fn project_jacobian(&self, _x: &[f64], jac: &mut [f64]) {
         jac.fill(0.0);
