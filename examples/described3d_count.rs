@@ -3,9 +3,14 @@
 //! instruction counts and timings side by side:
 //! `valgrind --tool=callgrind target/release/examples/described3d_count rhs 20000 described3d`
 //! (first argument `rhs`, `rhsjac`, `plain` or `jac` strides; then the count;
-//! then `walker3d` or `described3d`).
+//! then `walker3d`, `described3d`, or `kneed3d`: the kneed 3-D walker of
+//! `KneedWalker3DParams::mcgeer()`, its right-hand side in the mode with the
+//! swing knee free, at McGeer's gait with straight knees; strides only for
+//! the first two). `describe` prints the kneed walker's description (JSON).
 use _core::hybrid::{HybridModel, StrideOptions, stride};
-use _core::models::described3d::{DescribedWalker3D, walker3d};
+use _core::models::described3d::{
+    DescribedWalker3D, KneedWalker3DParams, kneed_walker3d, walker3d,
+};
 use _core::models::walker3d::{MCGEER_GAIT, Walker3D, Walker3DParams};
 
 fn main() {
@@ -16,13 +21,30 @@ fn main() {
     let hand = Walker3D::new(p.clone()).expect("McGeer's walker");
     let described = DescribedWalker3D::new(walker3d(&p).expect("its description"))
         .expect("the described walker");
+    let kneed_description =
+        kneed_walker3d(&KneedWalker3DParams::mcgeer()).expect("the kneed description");
+    if what == "describe" {
+        println!("{}", kneed_description.to_json());
+        return;
+    }
+    let kneed = DescribedWalker3D::new(kneed_description).expect("the kneed walker");
     let model: &dyn HybridModel = match args.get(3).map(|s| s.as_str()) {
         Some("described3d") => &described,
+        Some("kneed3d") => &kneed,
         _ => &hand,
     };
-    let mut x10 = [0.0; 10];
-    x10[..8].copy_from_slice(&MCGEER_GAIT);
-    let mut out = [0.0; 100];
+    let mut x10 = [0.0; 14];
+    if model.dim() == 14 {
+        // each segment's pitch its leg's
+        let g = &MCGEER_GAIT;
+        x10 = [
+            g[0], g[1], g[2], g[2], g[3], g[3], g[4], g[5], g[6], g[6], g[7], g[7], 0.0, 0.0,
+        ];
+    } else {
+        x10[..8].copy_from_slice(&MCGEER_GAIT);
+    }
+    let n = model.dim();
+    let mut out = [0.0; 196];
     let mut acc = 0.0;
     let opts = StrideOptions {
         jacobian: what == "jac",
@@ -30,8 +52,8 @@ fn main() {
     };
     for _ in 0..count {
         match what {
-            "rhs" => model.rhs(0, std::hint::black_box(&x10), &mut out[..10]),
-            "rhsjac" => model.rhs_jacobian(0, std::hint::black_box(&x10), &mut out),
+            "rhs" => model.rhs(0, std::hint::black_box(&x10[..n]), &mut out[..n]),
+            "rhsjac" => model.rhs_jacobian(0, std::hint::black_box(&x10[..n]), &mut out[..n * n]),
             _ => {
                 let o = stride(model, std::hint::black_box(&MCGEER_GAIT), &opts).expect("a stride");
                 out[5] = o.state[5];

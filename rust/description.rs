@@ -618,8 +618,9 @@ impl Description {
 
     /// The checks of the space (2 or 3) and of the 3-D fields, after the
     /// rest: the mirror's bodies when there is a mirror. A 3-D description
-    /// may not (yet) hold joints: [`crate::models::described3d`] runs
-    /// straight legs on rolling disks.
+    /// holds joints in modes and through impacts and locks them (see
+    /// [`crate::models::described3d`]); it has no holding-torque guards, no
+    /// release rule and no section free rates (yet).
     fn check_space(
         &self,
         body_names: &[&String],
@@ -736,20 +737,15 @@ impl Description {
                     "a 3-D impact swaps the legs (its contact becomes the rolling base)",
                 ));
             }
-            if space3 && !m.held.is_empty() {
+            if space3 && m.release.is_some() {
                 return Err(CoreError::invalid(
-                    format!("impacts[{i}].held"),
-                    "3-D descriptions do not hold joints (yet)",
+                    format!("impacts[{i}].release"),
+                    "3-D impacts hold their joints throughout: a release rule is planar only \
+                     (yet)",
                 ));
             }
         }
         for (i, m) in self.modes.iter().enumerate() {
-            if space3 && !m.held.is_empty() {
-                return Err(CoreError::invalid(
-                    format!("modes[{i}].held"),
-                    "3-D descriptions do not hold joints (yet)",
-                ));
-            }
             for (j, g) in m.guards.iter().enumerate() {
                 let f = |s: &str| format!("modes[{i}].guards[{j}].{s}");
                 match (&g.kind, space3) {
@@ -759,23 +755,18 @@ impl Description {
                     (GuardKind::HoldingTorque { .. }, true) => {
                         return Err(CoreError::invalid(
                             f("kind"),
-                            "3-D descriptions do not hold joints (yet)",
+                            "a holding-torque guard is planar only (yet): in 3-D a held joint \
+                             stays held until an impact or the mode's other guards",
                         ));
                     }
                     _ => {}
-                }
-                if let (GuardOutcome::Continue { lock: Some(_), .. }, true) = (&g.outcome, space3) {
-                    return Err(CoreError::invalid(
-                        f("outcome.lock"),
-                        "3-D descriptions do not lock joints (yet)",
-                    ));
                 }
             }
         }
         if space3 && !self.section.free_rates.is_empty() {
             return Err(CoreError::invalid(
                 "section.free_rates",
-                "3-D descriptions do not hold joints (yet)",
+                "3-D sections keep no held joint's rate (yet): leave it empty",
             ));
         }
         let Some(mirror) = &self.mirror else {

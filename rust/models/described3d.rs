@@ -1,7 +1,8 @@
 //! A 3-D walker run from its [`Description`] (`space = 3`).
 //!
 //! [`DescribedWalker3D::new`] validates the description and compiles it
-//! once: the bodies (one, a wheel, or two) into a multibody [`Tree`] on a
+//! once: the bodies (one, a wheel, up to four, a kneed walker) into a
+//! multibody [`Tree`] on a
 //! rolling disk (the stance contact: heading psi, bank phi, the root's
 //! pitch; a point pivot is a disk of radius 0, a ball joint with the slope),
 //! the coordinates into a
@@ -27,8 +28,18 @@
 //!   (heading, bank, the named coordinates, their rates and the centre's y
 //!   change sign); a swap's shift relabels the root's frame (a rimless
 //!   wheel's next spoke becomes the stance spoke);
+//! - held joints: a mode holding joints runs in its own coordinates (the
+//!   heading, the bank and the free bodies' pitches; each held joint's
+//!   relative angle fixed; the state keeps every angle and rate, a held
+//!   body's its parent's) by the recursive passes; a joint lock
+//!   (kneestrike, `Continue { lock }`) is plastic, the joint's impulse the
+//!   only one in the mode's coordinates (one KKT solve); heelstrike holds
+//!   the listed joints through the impact (one row each in the extended
+//!   KKT solve). No holding-torque guards, release rule or section free
+//!   rates in 3-D (yet);
 //! - lift: Newton on the section contact's lowest point for the removed
-//!   coordinate; project: the rest;
+//!   coordinate (the joints held on the section following their parents);
+//!   project: the rest (the held joints' angles and rates left out);
 //! - every Jacobian from dual numbers (the vector field's, with the banked
 //!   form, with the accelerations held: one plain factorisation of M and
 //!   one dual pass of the residual M a + h; the lift's by the implicit
@@ -40,7 +51,10 @@
 //! state (the stride's input and output) leaves the position out.
 //!
 //! [`walker3d`] writes McGeer's 3-D walker ([`Walker3D`]) as a description;
-//! `tests/rust_described3d.rs` checks that the two agree.
+//! `tests/rust_described3d.rs` checks that the two agree. [`kneed_walker3d`]
+//! writes the kneed 3-D walker (four bodies, knees with stops);
+//! `tests/rust_described3d_kneed.rs` checks it against the straight-legged
+//! one with its knees held.
 //!
 //! [`Walker3D`]: super::walker3d::Walker3D
 
@@ -48,14 +62,14 @@
 
 use crate::description::{
     Ahead, BodySpec, ContactKind, ContactSpec, Description, GuardKind, GuardOutcome, GuardSpec,
-    ImpactSpec, JointSpec, MirrorSpec, ModeSpec, PLANAR_AXIS, PointMass, PointSpec, SectionSpec,
-    SwapEntry,
+    HeldJoint, ImpactSpec, JointSpec, MirrorSpec, ModeSpec, PLANAR_AXIS, PointMass, PointSpec,
+    SectionSpec, SwapEntry,
 };
 use crate::dual::{Dual, Real, factor_spd, solve_spd, solve3, substitute_spd, tangent};
 use crate::error::CoreError;
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
 use crate::models::described::{intern, intern_guards, settled_mode};
-use crate::models::walker3d::{Walker3D, Walker3DParams};
+use crate::models::walker3d::{Leg3D, Walker3D, Walker3DParams};
 use crate::multibody::banked_form::BankedForm;
 use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion, spring_energy};
 use crate::multibody::impact::{contact_rows, extended_mass, free_tree, solve_impact};
@@ -126,19 +140,39 @@ struct CompiledGuard {
     transition: Transition,
     /// The impact it applies (by index), if any.
     impact: Option<usize>,
+    /// The body whose joint it locks (kneestrike), if any.
+    lock: Option<usize>,
 }
 
 #[derive(Clone, Debug)]
 struct CompiledMode {
     guards: &'static [Guard],
     specs: Vec<CompiledGuard>,
+    /// The joints the mode holds and its own coordinates (None: it holds
+    /// none, the walker's coordinates).
+    held: Option<HeldMode>,
 }
 
-/// A compiled impact: the new stance disk (centre, radius).
-#[derive(Clone, Copy, Debug)]
+/// A mode holding joints: each held joint's relative angle fixed, the
+/// mode's coordinates the heading, the bank and the free bodies' pitches.
+#[derive(Clone, Debug)]
+struct HeldMode {
+    /// Per body: the relative angle its joint is held at (None: free).
+    held: Vec<Option<f64>>,
+    /// The state coordinates that are the mode's (0, 1, then 2 + each free
+    /// body), in order.
+    ind: Vec<usize>,
+    /// Joint variables from the mode's coordinates.
+    map: CoordinateMap,
+}
+
+/// A compiled impact: the new stance disk (centre, radius) and the bodies
+/// whose joints it holds.
+#[derive(Clone, Debug)]
 struct CompiledImpact {
     centre: Fixed,
     radius: f64,
+    held: Vec<usize>,
 }
 
 /// A 3-D walker run from its [`Description`] (see the module doc).
@@ -177,6 +211,8 @@ pub struct DescribedWalker3D {
     section_radius: f64,
     /// The state entry the section removes.
     removed: usize,
+    /// The joints held on the section (the initial mode's), per body.
+    section_held: Vec<Option<f64>>,
     /// The state entries the section keeps.
     kept: Vec<usize>,
 }
@@ -191,6 +227,57 @@ fn named<T>(items: &[T], name: &str, key: impl Fn(&T) -> &String, what: &str) ->
 
 fn sub3<T: Real>(a: [T; 3], b: [T; 3]) -> [T; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+// ----- held joints (modes holding joints, the joint lock) -----------------
+
+/// The held joints of mode `m` compiled (None: it holds none): the mode's
+/// coordinates are the heading, the bank and the free bodies' pitches; a
+/// held joint's variable is its angle, a free joint's its body's pitch less
+/// its nearest free ancestor's less the held angles between.
+fn held_mode(
+    parents: &[usize],
+    m: &ModeSpec,
+    body_index: impl Fn(&str) -> usize,
+) -> Option<HeldMode> {
+    if m.held.is_empty() {
+        return None;
+    }
+    let nb = parents.len();
+    let mut held = vec![None; nb];
+    for h in &m.held {
+        held[body_index(&h.joint)] = Some(h.angle);
+    }
+    let ind: Vec<usize> = [0, 1]
+        .into_iter()
+        .chain((0..nb).filter(|&i| held[i].is_none()).map(|i| 2 + i))
+        .collect();
+    let pos = |c: usize| {
+        ind.iter()
+            .position(|&j| j == c)
+            .unwrap_or_else(|| unreachable!("a free coordinate"))
+    };
+    let mut map = CoordinateMap::new(nb + 2, ind.len());
+    map.set(0, &[(0, 1.0)], 0.0)
+        .set(1, &[(1, 1.0)], 0.0)
+        .set(2, &[(pos(2), 1.0)], 0.0);
+    for i in 1..nb {
+        match held[i] {
+            Some(a) => {
+                map.set(2 + i, &[], a);
+            }
+            None => {
+                let mut p = parents[i];
+                let mut off = 0.0;
+                while let Some(a) = held[p] {
+                    off += a;
+                    p = parents[p];
+                }
+                map.set(2 + i, &[(pos(2 + i), 1.0), (pos(2 + p), -1.0)], -off);
+            }
+        }
+    }
+    Some(HeldMode { held, ind, map })
 }
 
 impl DescribedWalker3D {
@@ -307,19 +394,22 @@ impl DescribedWalker3D {
                         }
                         GuardKind::Turned => GuardFn::Turned,
                         GuardKind::HoldingTorque { .. } => {
-                            unreachable!("validated: 3-D descriptions hold no joints")
+                            unreachable!("validated: no holding-torque guards in 3-D")
                         }
                     };
-                    let (transition, impact) = match &g.outcome {
+                    let (transition, impact, lock) = match &g.outcome {
                         GuardOutcome::Impact { impact } => {
-                            (Transition::EndStride, Some(impact_index(impact)))
+                            (Transition::EndStride, Some(impact_index(impact)), None)
                         }
-                        GuardOutcome::Fall { reason } => (Transition::Fall(intern(reason)), None),
-                        GuardOutcome::Continue { mode, .. } => (
+                        GuardOutcome::Fall { reason } => {
+                            (Transition::Fall(intern(reason)), None, None)
+                        }
+                        GuardOutcome::Continue { mode, lock } => (
                             Transition::Continue {
                                 mode: mode_index(mode),
                             },
                             None,
+                            lock.as_deref().map(body_index),
                         ),
                     };
                     specs.push(CompiledGuard {
@@ -331,11 +421,13 @@ impl DescribedWalker3D {
                             .collect(),
                         transition,
                         impact,
+                        lock,
                     });
                 }
                 CompiledMode {
                     guards: intern_guards(guards),
                     specs,
+                    held: held_mode(&r.parents, m, body_index),
                 }
             })
             .collect();
@@ -347,13 +439,26 @@ impl DescribedWalker3D {
                 CompiledImpact {
                     centre: fixed(r.contacts[c].1),
                     radius: d.contacts[c].radius,
+                    held: m.held.iter().map(|h| body_index(h)).collect(),
                 }
             })
             .collect();
         let (sc, removes) = r.section;
         let removed = 2 + removes;
         let ns = 2 * nc;
-        let kept = (0..ns).filter(|&i| i != removed).collect();
+        let modes: Vec<CompiledMode> = modes;
+        let section_held = match &modes[r.initial_mode].held {
+            Some(h) => h.held.clone(),
+            None => vec![None; nb],
+        };
+        // the section keeps every entry but the removed angle and the held
+        // joints' angles and rates (they follow their parents)
+        let kept = (0..ns)
+            .filter(|&i| {
+                let b = if i >= nc { i - nc } else { i };
+                i != removed && (b < 2 || section_held[b - 2].is_none())
+            })
+            .collect();
         let (gs, gc) = d.slope.sin_cos();
         Ok(DescribedWalker3D {
             free: free_tree::<Space, f64>(&tree),
@@ -377,6 +482,7 @@ impl DescribedWalker3D {
             section_centre: fixed(r.contacts[sc].1),
             section_radius: d.contacts[sc].radius,
             removed,
+            section_held,
             kept,
             description,
         })
@@ -715,13 +821,19 @@ impl DescribedWalker3D {
         let (cb, cl) = imp.centre;
         let centre = pose.point(cb, &cl);
         let up = self.disk_up(&pose, x, cb, imp.radius);
-        let mut g = [zero; 3 * NE];
-        let g = &mut g[..3 * ne];
-        contact_rows(&ext, cb, sub3(centre, up), g);
+        // the contact's three rows, then one per joint held through it
+        // (its relative rate stays zero)
+        let rows = 3 + imp.held.len();
+        let mut g = [zero; (3 + NC) * NE];
+        let g = &mut g[..rows * ne];
+        contact_rows(&ext, cb, sub3(centre, up), &mut g[..3 * ne]);
+        for (r, &j) in imp.held.iter().enumerate() {
+            g[(3 + r) * ne + 6 + j - 1] = T::cst(1.0);
+        }
         let mut after_u = [zero; NE];
         let after_u = &mut after_u[..ne];
-        let mut lam = [zero; 3];
-        if !solve_impact(me, g, 3, u, after_u, &mut lam) {
+        let mut lam = [zero; 3 + NC];
+        if !solve_impact(me, g, rows, u, after_u, &mut lam[..rows]) {
             nan(out);
             return;
         }
@@ -778,6 +890,197 @@ impl DescribedWalker3D {
                 out[nc + 2 + b] = -out[nc + 2 + b];
             }
         }
+    }
+
+    // ----- held joints ------------------------------------------------------
+
+    /// The vector field in a mode holding joints, by the recursive passes in
+    /// the mode's coordinates: the mode's k x k equations M a + h = 0 for
+    /// the free coordinates' accelerations; a held body's pitch follows its
+    /// parent's (so does its acceleration); the disk centre as
+    /// [`Self::rhs_recursive`].
+    fn rhs_held<T: Real + Send + Sync + 'static>(&self, hm: &HeldMode, x: &[T], dx: &mut [T]) {
+        let zero = T::cst(0.0);
+        let (nc, ns) = (self.nc, self.ns);
+        let k = hm.ind.len();
+        let pose = self.pose(x);
+        let mut qd = [zero; NC];
+        for (c, &i) in hm.ind.iter().enumerate() {
+            qd[c] = x[nc + i];
+        }
+        let g = [
+            T::cst(self.gravity[0]),
+            T::cst(self.gravity[1]),
+            T::cst(self.gravity[2]),
+        ];
+        let mut m = [zero; NC * NC];
+        let mut h = [zero; NC];
+        equations_of_motion(&pose, &hm.map, &qd[..k], g, &mut m[..k * k], &mut h[..k]);
+        let mut b = [zero; NC];
+        for (bi, hi) in b.iter_mut().zip(&h[..k]) {
+            *bi = -*hi;
+        }
+        let solved = match k {
+            3 => solve_spd::<T, 3>(&mut m[..9], &mut b[..3]),
+            4 => solve_spd::<T, 4>(&mut m[..16], &mut b[..4]),
+            5 => solve_spd::<T, 5>(&mut m[..25], &mut b[..5]),
+            _ => unreachable!("a held joint leaves at most {} coordinates", NC - 1),
+        };
+        if !solved {
+            b.fill(T::cst(f64::NAN));
+        }
+        let mut acc = [zero; NC];
+        for (c, &i) in hm.ind.iter().enumerate() {
+            acc[i] = b[c];
+        }
+        for i in 1..nc - 2 {
+            if hm.held[i].is_some() {
+                acc[2 + i] = acc[2 + self.parents[i]];
+            }
+        }
+        let sd = hm.map.apply(&qd[..k], false);
+        let mut v = [zero; 3];
+        for kk in 0..3 {
+            for (i, vi) in v.iter_mut().enumerate() {
+                *vi = *vi + pose.base_v[kk][i] * sd[kk];
+            }
+        }
+        dx[..nc].copy_from_slice(&x[nc..ns]);
+        dx[nc..ns].copy_from_slice(&acc[..nc]);
+        dx[ns] = v[0];
+        dx[ns + 1] = v[1];
+    }
+
+    /// The vector field of `mode`: [`Self::rhs_held`] when it holds joints.
+    fn rhs_mode<T: Real + Send + Sync + 'static>(&self, mode: usize, x: &[T], dx: &mut [T]) {
+        match &self.modes[mode].held {
+            Some(hm) => self.rhs_held(hm, x, dx),
+            None => self.rhs_generic(x, dx),
+        }
+    }
+
+    /// [`Self::tangent_section`] in `mode` (one dual pass through
+    /// [`Self::rhs_held`] when it holds joints).
+    fn tangent_mode(&self, mode: usize, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
+        match &self.modes[mode].held {
+            Some(hm) => {
+                with_ns!(self.ns, K => tangent::<K>(x, psi, dx, dpsi, |xd, o| self.rhs_held(hm, xd, o)))
+            }
+            None => self.tangent_section(x, psi, dx, dpsi),
+        }
+    }
+
+    /// [`Self::rhs_tangent_duals`] in `mode`.
+    pub fn rhs_tangent_duals_in(
+        &self,
+        mode: usize,
+        x: &[f64],
+        psi: &[f64],
+        dx: &mut [f64],
+        dpsi: &mut [f64],
+    ) {
+        with_ns!(self.ns, K => tangent::<K>(x, psi, dx, dpsi, |xd, o| self.rhs_mode(mode, xd, o)))
+    }
+
+    /// A plastic lock of the joint of body `j` in `mode` (kneestrike): the
+    /// joint's relative rate stops, its impulse the only one in the mode's
+    /// coordinates (the rolling contact ideal: M du = row' mu, row u' = 0,
+    /// one KKT solve). Angles and the disk centre stay; a held body's rate
+    /// (and the locked one's) is its parent's.
+    fn lock_generic<T: Real + Send + Sync + 'static>(
+        &self,
+        mode: usize,
+        j: usize,
+        x: &[T],
+        out: &mut [T],
+    ) {
+        let (nc, ns, nx) = (self.nc, self.ns, self.nx);
+        let zero = T::cst(0.0);
+        out[..nx].copy_from_slice(&x[..nx]);
+        let own;
+        let hm = match &self.modes[mode].held {
+            Some(hm) => hm,
+            None => {
+                let all: Vec<usize> = (0..nc).collect();
+                own = HeldMode {
+                    held: vec![None; nc - 2],
+                    ind: all,
+                    map: self.map.clone(),
+                };
+                &own
+            }
+        };
+        let k = hm.ind.len();
+        let pose = self.pose(x);
+        let mut m = [zero; NC * NC];
+        let mut h = [zero; NC];
+        equations_of_motion(
+            &pose,
+            &hm.map,
+            &[zero; NC][..k],
+            [zero; 3],
+            &mut m[..k * k],
+            &mut h[..k],
+        );
+        let mut row = [zero; NC];
+        for &(c, f) in hm.map.terms(2 + j) {
+            row[c] = T::cst(f);
+        }
+        let mut qd = [zero; NC];
+        for (c, &i) in hm.ind.iter().enumerate() {
+            qd[c] = x[nc + i];
+        }
+        let mut up = [zero; NC];
+        let mut mu = [zero; 1];
+        if solve_impact(&m[..k * k], &row[..k], 1, &qd[..k], &mut up[..k], &mut mu) {
+            for (c, &i) in hm.ind.iter().enumerate() {
+                out[nc + i] = up[c];
+            }
+            for i in 1..nc - 2 {
+                if hm.held[i].is_some() || i == j {
+                    out[nc + 2 + i] = out[nc + 2 + self.parents[i]];
+                }
+            }
+        } else {
+            for o in out[nc..ns].iter_mut() {
+                *o = T::cst(f64::NAN);
+            }
+        }
+    }
+
+    /// The Jacobian of the lock of body `j` in `mode` (nx x nx; the disk
+    /// centre carried along).
+    fn lock_jacobian(&self, mode: usize, j: usize, x: &[f64], jac: &mut [f64]) {
+        let (ns, nx) = (self.ns, self.nx);
+        with_ns!(ns, K => self.jacobian_k::<K>(x, jac, |xd, o| self.lock_generic(mode, j, xd, o)));
+        jac[ns * nx + ns] = 1.0;
+        jac[(ns + 1) * nx + ns + 1] = 1.0;
+    }
+
+    /// Fill the angles and rates of the bodies held on the section from
+    /// their parents' (in body order, so a chain of held joints fills).
+    fn fill_held<T: Real>(&self, x: &mut [T]) {
+        let nc = self.nc;
+        for (i, held) in self.section_held.iter().enumerate().skip(1) {
+            if let Some(a) = *held {
+                let p = self.parents[i];
+                x[2 + i] = x[2 + p] + a;
+                x[nc + 2 + i] = x[nc + 2 + p];
+            }
+        }
+    }
+
+    /// The angular momentum (ground frame) of the bodies `bodies` about
+    /// world point `about` at internal state `x`.
+    pub fn angular_momentum_of(&self, x: &[f64], about: C3, bodies: &[usize]) -> C3 {
+        let pose = self.pose(x);
+        let sd = self.map.apply(&x[self.nc..self.ns], false);
+        pose.angular_momentum(&sd[..self.nc], about, bodies)
+    }
+
+    /// The mode called `name`.
+    pub fn mode_index(&self, name: &str) -> Option<usize> {
+        self.description.modes.iter().position(|m| m.name == name)
     }
 
     /// The section contact's lowest point over the slope.
@@ -870,7 +1173,7 @@ impl DescribedWalker3D {
         // the kept entries copied; the removed one by the implicit function
         // theorem, d q_r / d z_c = -(dh/dz_c) / (dh/dq_r), q_r seeded last
         let (ns, r) = (self.ns, self.removed);
-        let k = ns - 1;
+        let k = self.kept.len();
         let mut x = [0.0; NS];
         self.lift(z, &mut x[..ns]);
         let mut xd = [Dual::<K>::constant(0.0); NS];
@@ -881,6 +1184,7 @@ impl DescribedWalker3D {
             xd[i] = Dual::variable(x[i], c);
         }
         xd[r] = Dual::variable(x[r], k);
+        self.fill_held(&mut xd[..ns]);
         let h = self.section_height(&xd[..ns]);
         for i in 0..ns {
             for c in 0..k {
@@ -898,7 +1202,7 @@ impl HybridModel for DescribedWalker3D {
         self.ns
     }
     fn section_dim(&self) -> usize {
-        self.ns - 1
+        self.kept.len()
     }
     fn enter(&self, x: &[f64], out: &mut [f64]) {
         let ns = self.ns;
@@ -927,13 +1231,14 @@ impl HybridModel for DescribedWalker3D {
     fn initial_mode(&self, x: &[f64]) -> usize {
         // the initial mode, or where a mode change is already past its zero
         settled_mode(self, self.initial_mode, x, |mode, id| {
-            self.modes[mode].specs[id].impact.is_none()
+            let g = &self.modes[mode].specs[id];
+            g.impact.is_none() && g.lock.is_none()
         })
     }
-    fn rhs(&self, _mode: usize, x: &[f64], dx: &mut [f64]) {
-        self.rhs_generic(x, dx);
+    fn rhs(&self, mode: usize, x: &[f64], dx: &mut [f64]) {
+        self.rhs_mode(mode, x, dx);
     }
-    fn rhs_jacobian(&self, _mode: usize, x: &[f64], jac: &mut [f64]) {
+    fn rhs_jacobian(&self, mode: usize, x: &[f64], jac: &mut [f64]) {
         // nothing depends on the centre's position: the tangent along the
         // first ns unit vectors, the last two columns zero
         let (ns, nx) = (self.ns, self.nx);
@@ -943,7 +1248,7 @@ impl HybridModel for DescribedWalker3D {
         }
         let mut dx = [0.0; NX];
         let mut d = [0.0; NX * NS];
-        self.tangent_section(x, &eye[..nx * ns], &mut dx[..nx], &mut d[..nx * ns]);
+        self.tangent_mode(mode, x, &eye[..nx * ns], &mut dx[..nx], &mut d[..nx * ns]);
         for i in 0..nx {
             jac[i * nx..i * nx + ns].copy_from_slice(&d[i * ns..(i + 1) * ns]);
             jac[i * nx + ns] = 0.0;
@@ -963,7 +1268,7 @@ impl HybridModel for DescribedWalker3D {
             crate::hybrid::tangent_from_jacobian(self, mode, x, psi, m, dx, dpsi);
             return;
         }
-        self.tangent_section(x, psi, dx, dpsi);
+        self.tangent_mode(mode, x, psi, dx, dpsi);
     }
     fn guards(&self, mode: usize) -> &'static [Guard] {
         self.modes[mode].guards
@@ -986,12 +1291,21 @@ impl HybridModel for DescribedWalker3D {
         self.modes[mode].specs[id].transition
     }
     fn reset(&self, mode: usize, id: usize, x: &[f64], out: &mut [f64]) {
-        match self.modes[mode].specs[id].impact {
-            Some(k) => self.impact_generic(&self.impacts[k], x, out),
-            None => out.copy_from_slice(x),
+        let g = &self.modes[mode].specs[id];
+        match (g.impact, g.lock) {
+            (Some(k), _) => self.impact_generic(&self.impacts[k], x, out),
+            (None, Some(j)) => self.lock_generic(mode, j, x, out),
+            (None, None) => out.copy_from_slice(x),
         }
     }
     fn reset_jacobian(&self, mode: usize, id: usize, x: &[f64], jac: &mut [f64]) {
+        if let (None, Some(j)) = (
+            self.modes[mode].specs[id].impact,
+            self.modes[mode].specs[id].lock,
+        ) {
+            self.lock_jacobian(mode, j, x, jac);
+            return;
+        }
         match self.modes[mode].specs[id].impact {
             Some(k) => {
                 // the disk centre's position only translates the walker:
@@ -1018,15 +1332,18 @@ impl HybridModel for DescribedWalker3D {
         for (&i, &v) in self.kept.iter().zip(z) {
             x[i] = v;
         }
+        self.fill_held(x);
         let (from, sign) = self.swap[r - 2];
         x[r] = -sign * x[2 + from] + 0.5 * self.shift[r - 2];
         let mut ok = false;
+        let mut last = f64::INFINITY;
         for _ in 0..50 {
             let mut xd = [Dual::<1>::constant(0.0); NS];
             for (d, &v) in xd.iter_mut().zip(x.iter()) {
                 d.v = v;
             }
             xd[r] = Dual::variable(x[r], 0);
+            self.fill_held(&mut xd[..ns]);
             let h = self.section_height(&xd[..ns]);
             if !(h.d[0].is_finite() && h.d[0] != 0.0 && h.v.is_finite()) {
                 break;
@@ -1035,13 +1352,22 @@ impl HybridModel for DescribedWalker3D {
             // leg's lowest position)
             let step = (h.v / h.d[0]).clamp(-0.25, 0.25);
             x[r] -= step;
+            self.fill_held(x);
             if step.abs() <= 1e-15 * (1.0 + x[r].abs()) {
                 ok = true;
                 break;
             }
+            // converged to rounding: the steps no longer shrink (a root
+            // where the height's rounding error is a few ulps of x_r)
+            if step.abs() <= 1e-13 * (1.0 + x[r].abs()) && step.abs() >= 0.5 * last {
+                ok = true;
+                break;
+            }
+            last = step.abs();
         }
         if !ok {
             x[r] = f64::NAN;
+            self.fill_held(x);
         }
     }
     fn project(&self, x: &[f64], z: &mut [f64]) {
@@ -1214,6 +1540,360 @@ pub fn walker3d(p: &Walker3DParams) -> Result<Description, CoreError> {
         section: SectionSpec {
             contact: s("swing_foot"),
             removes: s("swing_leg"),
+            free_rates: Vec::new(),
+        },
+    })
+}
+
+// ----- the kneed 3-D walker -------------------------------------------------
+
+/// The kneed 3-D walker's parameters: McGeer's 3-D walker's
+/// ([`Walker3DParams`]: hip spacing, disk feet, hip spring and damper,
+/// steering damping) with each leg split at a knee into a thigh and a shank
+/// (each a [`Leg3D`] segment: `length`, `com` down from its upper end, the
+/// offsets and the inertia in the right leg's frame).
+#[derive(Clone, Debug, PartialEq)]
+pub struct KneedWalker3DParams {
+    pub slope: f64,
+    pub gravity: f64,
+    pub thigh: Leg3D,
+    /// The shank, its length down to the foot's lowest point (the disk's
+    /// centre `foot_radius` above it).
+    pub shank: Leg3D,
+    pub hip_mass: f64,
+    pub hip_spacing: f64,
+    pub foot_radius: f64,
+    /// The knee's stop: the swing knee held at shank - thigh = knee_stop,
+    /// the stance knee at thigh - shank = -knee_stop (as the planar kneed
+    /// walker's).
+    pub knee_stop: f64,
+    pub hip_stiffness: f64,
+    pub hip_damping: f64,
+    pub steering_damping: f64,
+    /// Both knees held at their stops in every mode (one mode): the
+    /// straight-legged 3-D walker with the two segments as one leg.
+    pub lock_knees: bool,
+}
+
+impl KneedWalker3DParams {
+    /// McGeer's kneed walker in 3-D: the segments of
+    /// [`PlanarParams::mcgeer_kneed`](crate::models::planar::PlanarParams::mcgeer_kneed)
+    /// (mass, length, centre of mass; the inertia isotropic, m k^2 about
+    /// every axis, as a description's `gyration` gives) with its slope, hip
+    /// mass, knee stop and feet (disks of radius 0.2), on the hip spacing of
+    /// [`Walker3DParams::mcgeer`] (0.15); no springs, no steering damping.
+    pub fn mcgeer() -> Self {
+        let planar = crate::models::planar::PlanarParams::mcgeer_kneed(0.0);
+        let m3 = Walker3DParams::mcgeer();
+        let seg = |s: &crate::models::planar::Segment| {
+            let i = s.mass * s.gyration * s.gyration;
+            Leg3D {
+                mass: s.mass,
+                length: s.length,
+                com: s.com,
+                com_forward: s.com_offset,
+                com_outward: 0.0,
+                inertia: [[i, 0.0, 0.0], [0.0, i, 0.0], [0.0, 0.0, i]],
+            }
+        };
+        let shank = planar
+            .shank
+            .as_ref()
+            .unwrap_or_else(|| unreachable!("McGeer's kneed walker has shanks"));
+        KneedWalker3DParams {
+            slope: planar.slope,
+            gravity: planar.gravity,
+            thigh: seg(&planar.thigh),
+            shank: seg(shank),
+            hip_mass: planar.hip_mass,
+            hip_spacing: m3.hip_spacing,
+            foot_radius: planar.foot_radius,
+            knee_stop: planar.knee_stop,
+            hip_stiffness: 0.0,
+            hip_damping: 0.0,
+            steering_damping: 0.0,
+            lock_knees: false,
+        }
+    }
+}
+
+/// Check a segment's numbers (finite, mass and length positive, inertia
+/// symmetric with non-negative moments), naming the field.
+fn check_segment(name: &str, s: &Leg3D) -> Result<(), CoreError> {
+    let f = |k: &str| format!("{name}.{k}");
+    crate::error::positive(&f("mass"), s.mass)?;
+    crate::error::positive(&f("length"), s.length)?;
+    crate::error::finite(&f("com"), s.com)?;
+    crate::error::finite(&f("com_forward"), s.com_forward)?;
+    crate::error::finite(&f("com_outward"), s.com_outward)?;
+    for (r, row) in s.inertia.iter().enumerate() {
+        for (c, v) in row.iter().enumerate() {
+            crate::error::finite(&f("inertia"), *v)?;
+            if (v - s.inertia[c][r]).abs() > 1e-12 * (1.0 + v.abs()) {
+                return Err(CoreError::invalid(f("inertia"), "must be symmetric"));
+            }
+        }
+        if row[r] < 0.0 {
+            return Err(CoreError::invalid(
+                f("inertia"),
+                "moments of inertia must not be negative",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The kneed 3-D walker of `p` as a description (the kind Collins, Wisse
+/// and Ruina built in 2001): four bodies, the stance shank the root with
+/// its frame at its disk's centre, the stance thigh on it at the knee (the
+/// hip mass lumped in at the hip centre), the swing thigh on the hip axle
+/// `hip_spacing` to the left (spring and damper), the swing shank at the
+/// swing knee; every joint about the planar axis, the left leg's inertias
+/// the mirror images. The stance knee is held at its stop in every mode.
+/// Modes: "knee_free" (the swing knee free) until the swing knee reaches
+/// its stop ("kneestrike": a plastic lock, to "knee_relocked"; a
+/// heelstrike first is a fall), "knee_relocked" until heelstrike; with
+/// `lock_knees`, one mode "knees_locked". Heelstrike holds both knees,
+/// swaps the legs and mirrors left-right; on the section both disks touch,
+/// which fixes the swing thigh's pitch. (The planar walker's "knee unlock"
+/// by the holding torque has no 3-D counterpart yet: the swing knee is free
+/// from the stride's start.)
+pub fn kneed_walker3d(p: &KneedWalker3DParams) -> Result<Description, CoreError> {
+    crate::error::finite("slope", p.slope)?;
+    crate::error::positive("gravity", p.gravity)?;
+    check_segment("thigh", &p.thigh)?;
+    check_segment("shank", &p.shank)?;
+    crate::error::non_negative("hip_mass", p.hip_mass)?;
+    crate::error::finite("hip_spacing", p.hip_spacing)?;
+    crate::error::non_negative("foot_radius", p.foot_radius)?;
+    crate::error::finite("knee_stop", p.knee_stop)?;
+    crate::error::non_negative("hip_stiffness", p.hip_stiffness)?;
+    crate::error::non_negative("hip_damping", p.hip_damping)?;
+    crate::error::non_negative("steering_damping", p.steering_damping)?;
+    if p.foot_radius >= p.shank.length {
+        return Err(CoreError::invalid(
+            "foot_radius",
+            format!(
+                "must be less than the shank's length {}, got {}",
+                p.shank.length, p.foot_radius
+            ),
+        ));
+    }
+    let (th, sh) = (&p.thigh, &p.shank);
+    let ls = sh.length - p.foot_radius;
+    let lt = th.length;
+    let h = p.hip_spacing;
+    let hip: C3 = [0.0, 0.5 * h, lt];
+    let plain = |origin: C3| JointSpec {
+        origin,
+        axis: None,
+        stiffness: 0.0,
+        damping: 0.0,
+    };
+    let body = |name: &str,
+                parent: Option<&str>,
+                joint: Option<JointSpec>,
+                seg: &Leg3D,
+                com: C3,
+                left: bool| BodySpec {
+        name: s(name),
+        parent: parent.map(s),
+        joint,
+        mass: seg.mass,
+        gyration: 0.0,
+        inertia: Some(if left {
+            mirror_inertia(&seg.inertia)
+        } else {
+            seg.inertia
+        }),
+        com,
+        point_masses: Vec::new(),
+    };
+    let stance_shank = body(
+        "stance_shank",
+        None,
+        None,
+        sh,
+        [sh.com_forward, -sh.com_outward, ls - sh.com],
+        false,
+    );
+    let mut stance_thigh = body(
+        "stance_thigh",
+        Some("stance_shank"),
+        Some(plain([0.0, 0.0, ls])),
+        th,
+        [th.com_forward, -th.com_outward, lt - th.com],
+        false,
+    );
+    stance_thigh.point_masses.push(PointMass {
+        mass: p.hip_mass,
+        at: hip,
+    });
+    let swing_thigh = body(
+        "swing_thigh",
+        Some("stance_thigh"),
+        Some(JointSpec {
+            origin: [0.0, h, lt],
+            axis: None,
+            stiffness: p.hip_stiffness,
+            damping: p.hip_damping,
+        }),
+        th,
+        [th.com_forward, th.com_outward, -th.com],
+        true,
+    );
+    let swing_shank = body(
+        "swing_shank",
+        Some("swing_thigh"),
+        Some(plain([0.0, 0.0, -lt])),
+        sh,
+        [sh.com_forward, sh.com_outward, -sh.com],
+        true,
+    );
+    let disk = |name: &str, body: &str, centre: &str| {
+        ContactSpec::disk(name, body, centre, p.foot_radius, p.steering_damping)
+    };
+    let fall = |name: &str, kind: GuardKind, reason: &str| GuardSpec {
+        name: s(name),
+        kind,
+        direction: Direction::Falling,
+        accept: Vec::new(),
+        outcome: GuardOutcome::Fall { reason: s(reason) },
+    };
+    let falls = || {
+        vec![
+            fall(
+                "fall",
+                GuardKind::PointHeight { point: s("hip") },
+                "hip reached the ground",
+            ),
+            fall(
+                "turned",
+                GuardKind::Turned,
+                "turned back uphill (heading past a right angle)",
+            ),
+        ]
+    };
+    let heelstrike_kind = || GuardKind::ContactHeight {
+        contact: s("swing_foot"),
+    };
+    let ahead = || {
+        vec![
+            Ahead::new("swing_foot_centre", "hip"),
+            Ahead::new("hip", "stance_foot_centre"),
+        ]
+    };
+    let heelstrike = GuardSpec {
+        name: s("heelstrike"),
+        kind: heelstrike_kind(),
+        direction: Direction::Falling,
+        accept: ahead(),
+        outcome: GuardOutcome::Impact {
+            impact: s("heelstrike"),
+        },
+    };
+    let stance_knee = HeldJoint {
+        joint: s("stance_thigh"),
+        angle: -p.knee_stop,
+    };
+    let swing_knee = HeldJoint {
+        joint: s("swing_shank"),
+        angle: p.knee_stop,
+    };
+    let both = vec![stance_knee.clone(), swing_knee];
+    let with_falls = |first: Vec<GuardSpec>| first.into_iter().chain(falls()).collect();
+    let (modes, initial) = if p.lock_knees {
+        (
+            vec![ModeSpec {
+                name: s("knees_locked"),
+                held: both,
+                guards: with_falls(vec![heelstrike]),
+            }],
+            "knees_locked",
+        )
+    } else {
+        (
+            vec![
+                ModeSpec {
+                    name: s("knee_free"),
+                    held: vec![stance_knee],
+                    guards: with_falls(vec![
+                        GuardSpec {
+                            name: s("kneestrike"),
+                            kind: GuardKind::JointAtStop {
+                                joint: s("swing_shank"),
+                                stop: p.knee_stop,
+                            },
+                            direction: Direction::Rising,
+                            accept: Vec::new(),
+                            outcome: GuardOutcome::Continue {
+                                mode: s("knee_relocked"),
+                                lock: Some(s("swing_shank")),
+                            },
+                        },
+                        GuardSpec {
+                            name: s("heelstrike before kneestrike"),
+                            kind: heelstrike_kind(),
+                            direction: Direction::Falling,
+                            accept: ahead(),
+                            outcome: GuardOutcome::Fall {
+                                reason: s("heelstrike before kneestrike (the knee never locked)"),
+                            },
+                        },
+                    ]),
+                },
+                ModeSpec {
+                    name: s("knee_relocked"),
+                    held: both,
+                    guards: with_falls(vec![heelstrike]),
+                },
+            ],
+            "knee_free",
+        )
+    };
+    let swap = |from: &str| SwapEntry {
+        from: s(from),
+        sign: 1.0,
+        shift: 0.0,
+    };
+    Ok(Description {
+        name: s("kneed_walker3d"),
+        space: 3,
+        slope: p.slope,
+        gravity: p.gravity,
+        leg_length: th.length + sh.length,
+        bodies: vec![stance_shank, stance_thigh, swing_thigh, swing_shank],
+        points: vec![
+            PointSpec::new("stance_foot_centre", "stance_shank", [0.0; 3]),
+            PointSpec::new("stance_knee", "stance_thigh", [0.0; 3]),
+            PointSpec::new("hip", "stance_thigh", hip),
+            PointSpec::new("swing_knee", "swing_shank", [0.0; 3]),
+            PointSpec::new("swing_foot_centre", "swing_shank", [0.0, 0.0, -ls]),
+        ],
+        contacts: vec![
+            disk("stance_foot", "stance_shank", "stance_foot_centre"),
+            disk("swing_foot", "swing_shank", "swing_foot_centre"),
+        ],
+        stance: s("stance_foot"),
+        modes,
+        initial_mode: s(initial),
+        impacts: vec![ImpactSpec {
+            name: s("heelstrike"),
+            contact: s("swing_foot"),
+            swap_legs: true,
+            held: vec![s("stance_thigh"), s("swing_shank")],
+            release: None,
+        }],
+        swap: vec![
+            swap("swing_shank"),
+            swap("swing_thigh"),
+            swap("stance_thigh"),
+            swap("stance_shank"),
+        ],
+        mirror: Some(MirrorSpec::default()),
+        section: SectionSpec {
+            contact: s("swing_foot"),
+            removes: s("swing_thigh"),
             free_rates: Vec::new(),
         },
     })
