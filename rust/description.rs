@@ -619,8 +619,8 @@ impl Description {
     /// The checks of the space (2 or 3) and of the 3-D fields, after the
     /// rest: the mirror's bodies when there is a mirror. A 3-D description
     /// holds joints in modes and through impacts and locks them (see
-    /// [`crate::models::described3d`]); it has no holding-torque guards, no
-    /// release rule and no section free rates (yet).
+    /// [`crate::models::described3d`]); it has no release rule and no
+    /// section free rates (yet).
     fn check_space(
         &self,
         body_names: &[&String],
@@ -747,19 +747,11 @@ impl Description {
         }
         for (i, m) in self.modes.iter().enumerate() {
             for (j, g) in m.guards.iter().enumerate() {
-                let f = |s: &str| format!("modes[{i}].guards[{j}].{s}");
-                match (&g.kind, space3) {
-                    (GuardKind::Turned, false) => {
-                        return Err(CoreError::invalid(f("kind"), "the heading needs space 3"));
-                    }
-                    (GuardKind::HoldingTorque { .. }, true) => {
-                        return Err(CoreError::invalid(
-                            f("kind"),
-                            "a holding-torque guard is planar only (yet): in 3-D a held joint \
-                             stays held until an impact or the mode's other guards",
-                        ));
-                    }
-                    _ => {}
+                if !space3 && g.kind == GuardKind::Turned {
+                    return Err(CoreError::invalid(
+                        format!("modes[{i}].guards[{j}].kind"),
+                        "the heading needs space 3",
+                    ));
                 }
             }
         }

@@ -516,18 +516,11 @@ fn bad_kneed_walkers_name_the_field() {
     let mut d = good.clone();
     d.modes[0].held[0].joint = "nobody".into();
     expect(d, "modes[0].held[0].joint");
-    let mut d = good.clone();
-    d.modes[0].guards.push(_core::description::GuardSpec {
-        name: "unlock".into(),
-        kind: _core::description::GuardKind::HoldingTorque {
-            joint: "swing_shank".into(),
-            sign: -1.0,
-        },
-        direction: _core::hybrid::Direction::Falling,
-        accept: Vec::new(),
-        outcome: _core::description::GuardOutcome::Fall { reason: "x".into() },
-    });
-    expect(d, "modes[0].guards[3].kind");
+    let mut free = params();
+    free.lock_knees = false;
+    let mut d = kneed_walker3d(&free).unwrap();
+    d.section.free_rates = vec!["swing_shank".into()];
+    expect(d, "section.free_rates");
     // five bodies do not fit
     let mut d = good;
     let mut extra = d.bodies[3].clone();

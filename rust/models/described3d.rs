@@ -35,8 +35,9 @@
 //!   (kneestrike, `Continue { lock }`) is plastic, the joint's impulse the
 //!   only one in the mode's coordinates (one KKT solve); heelstrike holds
 //!   the listed joints through the impact (one row each in the extended
-//!   KKT solve). No holding-torque guards, release rule or section free
-//!   rates in 3-D (yet);
+//!   KKT solve); a holding-torque guard is the held joint's load from the
+//!   backward pass at the mode's accelerations. No release rule or section
+//!   free rates in 3-D (yet);
 //! - lift: Newton on the section contact's lowest point for the removed
 //!   coordinate (the joints held on the section following their parents);
 //!   project: the rest (the held joints' angles and rates left out);
@@ -131,6 +132,14 @@ enum GuardFn {
     },
     /// cos(heading).
     Turned,
+    /// The signed torque holding a held joint (the mode's, by body), its
+    /// spring and damper taken out.
+    Torque {
+        joint: usize,
+        sign: f64,
+        stiffness: f64,
+        damping: f64,
+    },
 }
 
 #[derive(Clone, Debug)]
@@ -393,8 +402,18 @@ impl DescribedWalker3D {
                             }
                         }
                         GuardKind::Turned => GuardFn::Turned,
-                        GuardKind::HoldingTorque { .. } => {
-                            unreachable!("validated: no holding-torque guards in 3-D")
+                        GuardKind::HoldingTorque { joint, sign } => {
+                            let j = body_index(joint);
+                            let spec = d.bodies[j]
+                                .joint
+                                .as_ref()
+                                .unwrap_or_else(|| unreachable!("validated: a joint"));
+                            GuardFn::Torque {
+                                joint: j,
+                                sign: *sign,
+                                stiffness: spec.stiffness,
+                                damping: spec.damping,
+                            }
                         }
                     };
                     let (transition, impact, lock) = match &g.outcome {
@@ -791,6 +810,12 @@ impl DescribedWalker3D {
                 stop,
             } => x[2 + *joint] - x[2 + *parent] - *stop,
             GuardFn::Turned => x[0].cos(),
+            GuardFn::Torque {
+                joint,
+                sign,
+                stiffness,
+                damping,
+            } => self.holding_torque(mode, *joint, (*stiffness, *damping), x) * *sign,
         }
     }
 
@@ -1055,6 +1080,41 @@ impl DescribedWalker3D {
         with_ns!(ns, K => self.jacobian_k::<K>(x, jac, |xd, o| self.lock_generic(mode, j, xd, o)));
         jac[ns * nx + ns] = 1.0;
         jac[(ns + 1) * nx + ns + 1] = 1.0;
+    }
+
+    /// The constraint torque (on the child) holding the joint of body `j` in
+    /// `mode` (validated: the mode holds it): the joint's load from the
+    /// backward Newton-Euler pass at the mode's accelerations, its spring and
+    /// damper taken out (as the planar walker's).
+    fn holding_torque<T: Real + Send + Sync + 'static>(
+        &self,
+        mode: usize,
+        j: usize,
+        (stiffness, damping): (f64, f64),
+        x: &[T],
+    ) -> T {
+        let (nc, ns, nx) = (self.nc, self.ns, self.nx);
+        let zero = T::cst(0.0);
+        let mut dx = [zero; NX];
+        match &self.modes[mode].held {
+            Some(hm) => self.rhs_held(hm, &x[..nx], &mut dx[..nx]),
+            None => unreachable!("validated: the mode holds the joint"),
+        }
+        let pose = self.pose(x);
+        let sd = self.map.apply(&x[nc..ns], false);
+        let sdd = self.map.apply(&dx[nc..ns], false);
+        let g = [
+            T::cst(self.gravity[0]),
+            T::cst(self.gravity[1]),
+            T::cst(self.gravity[2]),
+        ];
+        let loads = pose.inverse_dynamics(Some(&sd[..nc]), &sdd[..nc], Some(g));
+        let v = 2 + j;
+        let mut tau = loads.tau[v];
+        if stiffness != 0.0 || damping != 0.0 {
+            tau = tau + pose.s[v] * stiffness + sd[v] * damping;
+        }
+        tau
     }
 
     /// Fill the angles and rates of the bodies held on the section from
@@ -1650,14 +1710,14 @@ fn check_segment(name: &str, s: &Leg3D) -> Result<(), CoreError> {
 /// `hip_spacing` to the left (spring and damper), the swing shank at the
 /// swing knee; every joint about the planar axis, the left leg's inertias
 /// the mirror images. The stance knee is held at its stop in every mode.
-/// Modes: "knee_free" (the swing knee free) until the swing knee reaches
-/// its stop ("kneestrike": a plastic lock, to "knee_relocked"; a
+/// Modes (the planar kneed walker's): "knee_locked" (the swing knee held at
+/// its stop too) until the stop's torque on the swing shank would pull
+/// ("knee unlock", to "knee_free"), "knee_free" until the swing knee
+/// reaches its stop ("kneestrike": a plastic lock, to "knee_relocked"; a
 /// heelstrike first is a fall), "knee_relocked" until heelstrike; with
 /// `lock_knees`, one mode "knees_locked". Heelstrike holds both knees,
 /// swaps the legs and mirrors left-right; on the section both disks touch,
-/// which fixes the swing thigh's pitch. (The planar walker's "knee unlock"
-/// by the holding torque has no 3-D counterpart yet: the swing knee is free
-/// from the stride's start.)
+/// which fixes the swing thigh's pitch.
 pub fn kneed_walker3d(p: &KneedWalker3DParams) -> Result<Description, CoreError> {
     crate::error::finite("slope", p.slope)?;
     crate::error::positive("gravity", p.gravity)?;
@@ -1815,6 +1875,26 @@ pub fn kneed_walker3d(p: &KneedWalker3DParams) -> Result<Description, CoreError>
         (
             vec![
                 ModeSpec {
+                    name: s("knee_locked"),
+                    held: both.clone(),
+                    guards: with_falls(vec![
+                        heelstrike.clone(),
+                        GuardSpec {
+                            name: s("knee unlock"),
+                            kind: GuardKind::HoldingTorque {
+                                joint: s("swing_shank"),
+                                sign: -1.0,
+                            },
+                            direction: Direction::Falling,
+                            accept: Vec::new(),
+                            outcome: GuardOutcome::Continue {
+                                mode: s("knee_free"),
+                                lock: None,
+                            },
+                        },
+                    ]),
+                },
+                ModeSpec {
                     name: s("knee_free"),
                     held: vec![stance_knee],
                     guards: with_falls(vec![
@@ -1848,7 +1928,7 @@ pub fn kneed_walker3d(p: &KneedWalker3DParams) -> Result<Description, CoreError>
                     guards: with_falls(vec![heelstrike]),
                 },
             ],
-            "knee_free",
+            "knee_locked",
         )
     };
     let swap = |from: &str| SwapEntry {
