@@ -49,6 +49,7 @@ fn params() -> KneedWalker3DParams {
         hip_mass: 0.2,
         hip_spacing: 0.15,
         foot_radius: 0.3,
+        foot_offset: 0.0,
         knee_stop: 0.0,
         hip_stiffness: 0.1,
         hip_damping: 0.02,
@@ -230,6 +231,7 @@ fn kneed_free() -> (KneedWalker3DParams, DescribedWalker3D) {
     let mut p = params();
     p.lock_knees = false;
     p.knee_stop = 0.05;
+    p.foot_offset = 0.03;
     p.hip_damping = 0.0;
     p.steering_damping = 0.0;
     let mut d = kneed_walker3d(&p).unwrap();

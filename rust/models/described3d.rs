@@ -1623,6 +1623,9 @@ pub struct KneedWalker3DParams {
     pub hip_mass: f64,
     pub hip_spacing: f64,
     pub foot_radius: f64,
+    /// The foot disk's centre ahead of the shank's axis (as the planar
+    /// kneed walker's `foot_offset`).
+    pub foot_offset: f64,
     /// The knee's stop: the swing knee held at shank - thigh = knee_stop,
     /// the stance knee at thigh - shank = -knee_stop (as the planar kneed
     /// walker's).
@@ -1640,10 +1643,11 @@ impl KneedWalker3DParams {
     /// [`PlanarParams::mcgeer_kneed`](crate::models::planar::PlanarParams::mcgeer_kneed)
     /// (mass, length, centre of mass; the inertia isotropic, m k^2 about
     /// every axis, as a description's `gyration` gives) with its slope, hip
-    /// mass, knee stop and feet (disks of radius 0.2), on the hip spacing of
-    /// [`Walker3DParams::mcgeer`] (0.15); no springs, no steering damping.
+    /// mass, knee stop and feet (disks of radius 0.2, their centres 0.04
+    /// ahead of the shank, as `Walker2D.mcgeer_kneed()`), on the hip spacing
+    /// of [`Walker3DParams::mcgeer`] (0.15); no springs, no steering damping.
     pub fn mcgeer() -> Self {
-        let planar = crate::models::planar::PlanarParams::mcgeer_kneed(0.0);
+        let planar = crate::models::planar::PlanarParams::mcgeer_kneed(0.04);
         let m3 = Walker3DParams::mcgeer();
         let seg = |s: &crate::models::planar::Segment| {
             let i = s.mass * s.gyration * s.gyration;
@@ -1668,6 +1672,7 @@ impl KneedWalker3DParams {
             hip_mass: planar.hip_mass,
             hip_spacing: m3.hip_spacing,
             foot_radius: planar.foot_radius,
+            foot_offset: planar.foot_offset,
             knee_stop: planar.knee_stop,
             hip_stiffness: 0.0,
             hip_damping: 0.0,
@@ -1726,6 +1731,7 @@ pub fn kneed_walker3d(p: &KneedWalker3DParams) -> Result<Description, CoreError>
     crate::error::non_negative("hip_mass", p.hip_mass)?;
     crate::error::finite("hip_spacing", p.hip_spacing)?;
     crate::error::non_negative("foot_radius", p.foot_radius)?;
+    crate::error::finite("foot_offset", p.foot_offset)?;
     crate::error::finite("knee_stop", p.knee_stop)?;
     crate::error::non_negative("hip_stiffness", p.hip_stiffness)?;
     crate::error::non_negative("hip_damping", p.hip_damping)?;
@@ -1742,6 +1748,7 @@ pub fn kneed_walker3d(p: &KneedWalker3DParams) -> Result<Description, CoreError>
     let (th, sh) = (&p.thigh, &p.shank);
     let ls = sh.length - p.foot_radius;
     let lt = th.length;
+    let wf = p.foot_offset;
     let h = p.hip_spacing;
     let hip: C3 = [0.0, 0.5 * h, lt];
     let plain = |origin: C3| JointSpec {
@@ -1774,13 +1781,13 @@ pub fn kneed_walker3d(p: &KneedWalker3DParams) -> Result<Description, CoreError>
         None,
         None,
         sh,
-        [sh.com_forward, -sh.com_outward, ls - sh.com],
+        [sh.com_forward - wf, -sh.com_outward, ls - sh.com],
         false,
     );
     let mut stance_thigh = body(
         "stance_thigh",
         Some("stance_shank"),
-        Some(plain([0.0, 0.0, ls])),
+        Some(plain([-wf, 0.0, ls])),
         th,
         [th.com_forward, -th.com_outward, lt - th.com],
         false,
@@ -1948,7 +1955,7 @@ pub fn kneed_walker3d(p: &KneedWalker3DParams) -> Result<Description, CoreError>
             PointSpec::new("stance_knee", "stance_thigh", [0.0; 3]),
             PointSpec::new("hip", "stance_thigh", hip),
             PointSpec::new("swing_knee", "swing_shank", [0.0; 3]),
-            PointSpec::new("swing_foot_centre", "swing_shank", [0.0, 0.0, -ls]),
+            PointSpec::new("swing_foot_centre", "swing_shank", [wf, 0.0, -ls]),
         ],
         contacts: vec![
             disk("stance_foot", "stance_shank", "stance_foot_centre"),
