@@ -4,9 +4,9 @@
 //! `valgrind --tool=callgrind target/release/examples/described3d_count rhs 20000 described3d`
 //! (first argument `rhs`, `rhsjac`, `plain` or `jac` strides; then the count;
 //! then `walker3d`, `described3d`, or `kneed3d`: the kneed 3-D walker of
-//! `KneedWalker3DParams::mcgeer()`, its right-hand side in the mode with the
-//! swing knee free, at McGeer's gait with straight knees; strides only for
-//! the first two). `describe` prints the kneed walker's description (JSON).
+//! `KneedWalker3DParams::mcgeer()`, its right-hand side in its initial mode
+//! (both knees held: four coordinates on the recursive passes), at McGeer's
+//! gait with straight knees; strides only for the first two). `describe` prints the kneed walker's description (JSON).
 use _core::hybrid::{HybridModel, StrideOptions, stride};
 use _core::models::described3d::{
     DescribedWalker3D, KneedWalker3DParams, kneed_walker3d, walker3d,
