@@ -416,10 +416,16 @@ pub struct Description {
 /// hybrid driver's [`MAX_DIM`].
 pub const MAX_DESCRIBED_BODIES_3D: usize = (MAX_DIM - 2) / 2 - 2;
 
-/// Most bodies a description may have: one coordinate per body, and the
-/// state (angles and rates) must fit the hybrid driver's [`MAX_DIM`].
+/// Most entries of a planar description's state (angles and rates): the
+/// planar described walker's scratch is sized by it (at most the hybrid
+/// driver's [`MAX_DIM`]).
+pub const MAX_PLANAR_STATE: usize = 10;
+const _: () = assert!(MAX_PLANAR_STATE <= MAX_DIM);
+
+/// Most bodies a planar description may have: one coordinate per body, and
+/// the state (angles and rates) must fit [`MAX_PLANAR_STATE`].
 pub const MAX_DESCRIBED_BODIES: usize = {
-    let by_state = MAX_DIM / 2;
+    let by_state = MAX_PLANAR_STATE / 2;
     let by_tree = if MAX_BODIES < MAX_COORDS {
         MAX_BODIES
     } else {
@@ -612,8 +618,9 @@ impl Description {
 
     /// The checks of the space (2 or 3) and of the 3-D fields, after the
     /// rest: the mirror's bodies when there is a mirror. A 3-D description
-    /// may not (yet) hold joints: [`crate::models::described3d`] runs
-    /// straight legs on rolling disks.
+    /// holds joints in modes and through impacts and locks them (see
+    /// [`crate::models::described3d`]); it has no release rule and no
+    /// section free rates (yet).
     fn check_space(
         &self,
         body_names: &[&String],
@@ -730,38 +737,20 @@ impl Description {
                     "a 3-D impact swaps the legs (its contact becomes the rolling base)",
                 ));
             }
-            if space3 && !m.held.is_empty() {
+            if space3 && m.release.is_some() {
                 return Err(CoreError::invalid(
-                    format!("impacts[{i}].held"),
-                    "3-D descriptions do not hold joints (yet)",
+                    format!("impacts[{i}].release"),
+                    "3-D impacts hold their joints throughout: a release rule is planar only \
+                     (yet)",
                 ));
             }
         }
         for (i, m) in self.modes.iter().enumerate() {
-            if space3 && !m.held.is_empty() {
-                return Err(CoreError::invalid(
-                    format!("modes[{i}].held"),
-                    "3-D descriptions do not hold joints (yet)",
-                ));
-            }
             for (j, g) in m.guards.iter().enumerate() {
-                let f = |s: &str| format!("modes[{i}].guards[{j}].{s}");
-                match (&g.kind, space3) {
-                    (GuardKind::Turned, false) => {
-                        return Err(CoreError::invalid(f("kind"), "the heading needs space 3"));
-                    }
-                    (GuardKind::HoldingTorque { .. }, true) => {
-                        return Err(CoreError::invalid(
-                            f("kind"),
-                            "3-D descriptions do not hold joints (yet)",
-                        ));
-                    }
-                    _ => {}
-                }
-                if let (GuardOutcome::Continue { lock: Some(_), .. }, true) = (&g.outcome, space3) {
+                if !space3 && g.kind == GuardKind::Turned {
                     return Err(CoreError::invalid(
-                        f("outcome.lock"),
-                        "3-D descriptions do not lock joints (yet)",
+                        format!("modes[{i}].guards[{j}].kind"),
+                        "the heading needs space 3",
                     ));
                 }
             }
@@ -769,7 +758,7 @@ impl Description {
         if space3 && !self.section.free_rates.is_empty() {
             return Err(CoreError::invalid(
                 "section.free_rates",
-                "3-D descriptions do not hold joints (yet)",
+                "3-D sections keep no held joint's rate (yet): leave it empty",
             ));
         }
         let Some(mirror) = &self.mirror else {
@@ -837,7 +826,8 @@ impl Description {
                 "bodies",
                 format!(
                     "at most {MAX_DESCRIBED_BODIES} bodies (one coordinate each; the state of \
-                     {} entries must fit MAX_DIM = {MAX_DIM}, the tree MAX_BODIES = {MAX_BODIES}), got {nb}",
+                     {} entries must fit MAX_PLANAR_STATE = {MAX_PLANAR_STATE}, the tree \
+                     MAX_BODIES = {MAX_BODIES}), got {nb}",
                     2 * nb
                 ),
             ));
