@@ -7,7 +7,7 @@
 //! heelstrike) and the exact Jacobians against central differences, also at
 //! a symmetric state.
 mod common;
-use common::{check, fd_check};
+use common::{check, fd_check, fd_hybrid};
 
 use _core::description::{ContactKind, Description, GuardKind, MirrorSpec};
 use _core::hybrid::{HybridModel, StrideOptions, stride};
@@ -22,25 +22,13 @@ const HEELSTRIKE: usize = 0;
 /// mass offset outward and a hip mass, a hip spring and damper with
 /// steering damping (and the legs crossed: negative spacing).
 fn params() -> Vec<(&'static str, Walker3DParams)> {
-    let m = Walker3DParams::mcgeer();
-    let mut flat = m.clone();
-    flat.hip_spacing = 0.0;
-    flat.leg.com_outward = 0.03;
-    flat.hip_mass = 0.5;
-    let mut sprung = m.clone();
-    sprung.hip_stiffness = 0.3;
-    sprung.hip_damping = 0.05;
-    sprung.steering_damping = 0.1;
-    sprung.hip_mass = 0.2;
-    let mut crossed = sprung.clone();
-    crossed.hip_spacing = -0.1;
-    crossed.leg.com_outward = -0.02;
-    vec![
-        ("mcgeer", m),
-        ("spacing 0, outward com", flat),
-        ("hip spring and damper, steering damping", sprung),
-        ("crossed legs", crossed),
-    ]
+    let names = [
+        "mcgeer",
+        "spacing 0, outward com",
+        "hip spring and damper, steering damping",
+        "crossed legs",
+    ];
+    names.into_iter().zip(common::walker3d_variants()).collect()
 }
 
 /// (described with the banked form, described by the recursive passes)
@@ -411,43 +399,7 @@ fn heelstrike_conserves_angular_momentum_about_the_new_contact() {
 }
 
 fn fd_all(name: &str, m: &DescribedWalker3D, x: &[f64; 10], tol: f64) {
-    let mut j = vec![0.0; 100];
-    m.rhs_jacobian(SWING, x, &mut j);
-    fd_check(|a, o| m.rhs(SWING, a, o), &j, x, 10, tol);
-    m.reset_jacobian(SWING, HEELSTRIKE, x, &mut j);
-    fd_check(|a, o| m.reset(SWING, HEELSTRIKE, a, o), &j, x, 10, tol);
-    for id in 0..3 {
-        let mut g = [0.0; 10];
-        m.guard_gradient(SWING, id, x, &mut g);
-        for k in 0..10 {
-            let (mut xp, mut xm) = (*x, *x);
-            xp[k] += 1e-6;
-            xm[k] -= 1e-6;
-            let d = (m.guard(SWING, id, &xp) - m.guard(SWING, id, &xm)) / 2e-6;
-            assert!(
-                (d - g[k]).abs() < tol,
-                "{name}: guard {id} d/dx{k}: {} vs {d}",
-                g[k]
-            );
-        }
-    }
-    // the lift's Jacobian at the projected state
-    let mut z = [0.0; 7];
-    m.project(&x[..8], &mut z);
-    let mut jl = vec![0.0; 56];
-    m.lift_jacobian(&z, &mut jl);
-    for c in 0..7 {
-        let (mut zp, mut zm) = (z, z);
-        zp[c] += 1e-6;
-        zm[c] -= 1e-6;
-        let (mut a, mut b) = ([0.0; 8], [0.0; 8]);
-        m.lift(&zp, &mut a);
-        m.lift(&zm, &mut b);
-        for i in 0..8 {
-            let d = (a[i] - b[i]) / 2e-6;
-            assert!((d - jl[i * 7 + c]).abs() < tol, "{name}: lift J[{i},{c}]");
-        }
-    }
+    fd_hybrid(name, m, SWING, HEELSTRIKE, x, tol);
 }
 
 #[test]

@@ -18,6 +18,8 @@
 //! rewrites the file from the described walker on the banked form (only for
 //! a deliberate change: the file was written by the hand-written walker).
 
+mod common;
+
 use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
 use _core::models::described3d::{DescribedWalker3D, walker3d};
 use _core::models::walker3d::{MCGEER_GAIT, Walker3DParams};
@@ -36,25 +38,8 @@ const ABOUT: C3 = [0.1, -0.2, 0.05];
 
 /// The parameter sets (as tests/rust_described3d.rs).
 fn params() -> Vec<(&'static str, Walker3DParams)> {
-    let m = Walker3DParams::mcgeer();
-    let mut flat = m.clone();
-    flat.hip_spacing = 0.0;
-    flat.leg.com_outward = 0.03;
-    flat.hip_mass = 0.5;
-    let mut sprung = m.clone();
-    sprung.hip_stiffness = 0.3;
-    sprung.hip_damping = 0.05;
-    sprung.steering_damping = 0.1;
-    sprung.hip_mass = 0.2;
-    let mut crossed = sprung.clone();
-    crossed.hip_spacing = -0.1;
-    crossed.leg.com_outward = -0.02;
-    vec![
-        ("mcgeer", m),
-        ("flat", flat),
-        ("sprung", sprung),
-        ("crossed", crossed),
-    ]
+    let names = ["mcgeer", "flat", "sprung", "crossed"];
+    names.into_iter().zip(common::walker3d_variants()).collect()
 }
 
 /// What the reference holds beyond the hybrid system, per model.
@@ -229,14 +214,7 @@ fn tolerance(tag: &str, recursive: bool) -> f64 {
 }
 
 fn write(now: &[(String, Vec<f64>)]) {
-    let text: String = now
-        .iter()
-        .map(|(tag, v)| {
-            let vals: Vec<String> = v.iter().map(|x| format!("{x:e}")).collect();
-            format!("{tag} {}\n", vals.join(" "))
-        })
-        .collect();
-    std::fs::write(FILE, text).unwrap();
+    common::write_reference(FILE, now);
 }
 
 /// `now` against the file; the worst scaled difference.

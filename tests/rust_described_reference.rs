@@ -4,6 +4,7 @@
 //! Jacobian must give the same state, period, stride Jacobian and period
 //! gradient to 1e-13. `PASSIVEWALK_BLESS=1 cargo test --test
 //! rust_described_reference` rewrites the file (only for a deliberate change).
+mod common;
 #[path = "../benches/common/planar_presets.rs"]
 mod planar_presets;
 
@@ -44,14 +45,7 @@ fn lines() -> Vec<(String, Vec<f64>)> {
 fn described_strides_match_the_reference() {
     let now = lines();
     if std::env::var_os("PASSIVEWALK_BLESS").is_some() {
-        let text: String = now
-            .iter()
-            .map(|(tag, v)| {
-                let vals: Vec<String> = v.iter().map(|x| format!("{x:e}")).collect();
-                format!("{tag} {}\n", vals.join(" "))
-            })
-            .collect();
-        std::fs::write(FILE, text).unwrap();
+        common::write_reference(FILE, &now);
         return;
     }
     let text = std::fs::read_to_string(FILE).unwrap();

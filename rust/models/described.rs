@@ -314,28 +314,7 @@ pub struct DescribedWalker {
 /// most [`MAX_PLANAR_STATE`] = 10; validated at construction).
 macro_rules! with_size {
     ($n:expr, $N:ident => $body:expr) => {
-        match $n {
-            2 => {
-                const $N: usize = 2;
-                $body
-            }
-            4 => {
-                const $N: usize = 4;
-                $body
-            }
-            6 => {
-                const $N: usize = 6;
-                $body
-            }
-            8 => {
-                const $N: usize = 8;
-                $body
-            }
-            _ => {
-                const $N: usize = 10;
-                $body
-            }
-        }
+        with_const!($n, $N in [2, 4, 6, 8, 10] => $body)
     };
 }
 

@@ -94,25 +94,7 @@ const NE: usize = 6 + NC - 3;
 /// (2 nc: 6, 8, 10 or 12; validated at construction).
 macro_rules! with_ns {
     ($ns:expr, $K:ident => $body:expr) => {
-        match $ns {
-            6 => {
-                const $K: usize = 6;
-                $body
-            }
-            8 => {
-                const $K: usize = 8;
-                $body
-            }
-            10 => {
-                const $K: usize = 10;
-                $body
-            }
-            12 => {
-                const $K: usize = 12;
-                $body
-            }
-            _ => unreachable!("validated: at most {NC} coordinates"),
-        }
+        with_const!($ns, $K in [6, 8, 10, 12] => $body)
     };
 }
 
@@ -1459,6 +1441,17 @@ fn s(v: &str) -> String {
     v.to_string()
 }
 
+/// A guard whose zero (falling) is a fall, for `reason`.
+fn fall(name: &str, kind: GuardKind, reason: &str) -> GuardSpec {
+    GuardSpec {
+        name: s(name),
+        kind,
+        direction: Direction::Falling,
+        accept: Vec::new(),
+        outcome: GuardOutcome::Fall { reason: s(reason) },
+    }
+}
+
 /// The mirror image diag(1, -1, 1) I diag(1, -1, 1) of an inertia matrix.
 fn mirror_inertia(i: &[C3; 3]) -> [C3; 3] {
     let s = [1.0, -1.0, 1.0];
@@ -1513,13 +1506,6 @@ pub fn walker3d(p: &Walker3DParams) -> Result<Description, CoreError> {
     };
     let disk = |name: &str, body: &str, centre: &str| {
         ContactSpec::disk(name, body, centre, p.foot_radius, p.steering_damping)
-    };
-    let fall = |name: &str, kind: GuardKind, reason: &str| GuardSpec {
-        name: s(name),
-        kind,
-        direction: Direction::Falling,
-        accept: Vec::new(),
-        outcome: GuardOutcome::Fall { reason: s(reason) },
     };
     Ok(Description {
         name: s("walker3d"),
@@ -1811,13 +1797,6 @@ pub fn kneed_walker3d(p: &KneedWalker3DParams) -> Result<Description, CoreError>
     );
     let disk = |name: &str, body: &str, centre: &str| {
         ContactSpec::disk(name, body, centre, p.foot_radius, p.steering_damping)
-    };
-    let fall = |name: &str, kind: GuardKind, reason: &str| GuardSpec {
-        name: s(name),
-        kind,
-        direction: Direction::Falling,
-        accept: Vec::new(),
-        outcome: GuardOutcome::Fall { reason: s(reason) },
     };
     let falls = || {
         vec![

@@ -105,8 +105,7 @@ pub fn check(what: &str, a: &[f64], b: &[f64], tol: f64) {
 }
 
 /// Every exact Jacobian of a hybrid model's `mode` at internal state `x`
-/// against central differences (step 1e-6) to `tol`: the vector field's
-/// (the state's `state_dim` columns: the rest, a position, enters nothing),
+/// against central differences (step 1e-6) to `tol`: the vector field's,
 /// the reset of guard `impact`, every guard's gradient, and the lift's at
 /// the projected state.
 pub fn fd_hybrid(
@@ -121,7 +120,7 @@ pub fn fd_hybrid(
     assert_eq!(x.len(), n);
     let mut j = vec![0.0; n * n];
     m.rhs_jacobian(mode, x, &mut j);
-    fd_check(|a, o| m.rhs(mode, a, o), &j, x, ns, tol);
+    fd_check(|a, o| m.rhs(mode, a, o), &j, x, n, tol);
     m.reset_jacobian(mode, impact, x, &mut j);
     fd_check(|a, o| m.reset(mode, impact, a, o), &j, x, n, tol);
     for id in 0..m.guards(mode).len() {
@@ -155,4 +154,36 @@ pub fn fd_hybrid(
             assert!((d - jl[i * k + c]).abs() < tol, "{name}: lift J[{i},{c}]");
         }
     }
+}
+
+/// McGeer's 3-D walker and three variants: hip spacing 0 with the centre of
+/// mass offset outward and a hip mass; a hip spring and damper with
+/// steering damping; and those with the legs crossed (negative spacing).
+pub fn walker3d_variants() -> [_core::models::walker3d::Walker3DParams; 4] {
+    let m = _core::models::walker3d::Walker3DParams::mcgeer();
+    let mut flat = m.clone();
+    flat.hip_spacing = 0.0;
+    flat.leg.com_outward = 0.03;
+    flat.hip_mass = 0.5;
+    let mut sprung = m.clone();
+    sprung.hip_stiffness = 0.3;
+    sprung.hip_damping = 0.05;
+    sprung.steering_damping = 0.1;
+    sprung.hip_mass = 0.2;
+    let mut crossed = sprung.clone();
+    crossed.hip_spacing = -0.1;
+    crossed.leg.com_outward = -0.02;
+    [m, flat, sprung, crossed]
+}
+
+/// Write reference lines (`tag v0 v1 ...`, full precision) to `file`.
+pub fn write_reference(file: &str, lines: &[(String, Vec<f64>)]) {
+    let text: String = lines
+        .iter()
+        .map(|(tag, v)| {
+            let vals: Vec<String> = v.iter().map(|x| format!("{x:e}")).collect();
+            format!("{tag} {}\n", vals.join(" "))
+        })
+        .collect();
+    std::fs::write(file, text).unwrap();
 }
