@@ -1441,6 +1441,22 @@ fn s(v: &str) -> String {
     v.to_string()
 }
 
+/// A 3-D walker's falls: the hip on the ground, turned back uphill.
+fn walker_falls() -> Vec<GuardSpec> {
+    vec![
+        fall(
+            "fall",
+            GuardKind::PointHeight { point: s("hip") },
+            "hip reached the ground",
+        ),
+        fall(
+            "turned",
+            GuardKind::Turned,
+            "turned back uphill (heading past a right angle)",
+        ),
+    ]
+}
+
 /// A guard whose zero (falling) is a fall, for `reason`.
 fn fall(name: &str, kind: GuardKind, reason: &str) -> GuardSpec {
     GuardSpec {
@@ -1527,32 +1543,22 @@ pub fn walker3d(p: &Walker3DParams) -> Result<Description, CoreError> {
         modes: vec![ModeSpec {
             name: s("swing"),
             held: Vec::new(),
-            guards: vec![
-                GuardSpec {
-                    name: s("heelstrike"),
-                    kind: GuardKind::ContactHeight {
-                        contact: s("swing_foot"),
-                    },
-                    direction: Direction::Falling,
-                    accept: vec![
-                        Ahead::new("swing_foot_centre", "hip"),
-                        Ahead::new("hip", "stance_foot_centre"),
-                    ],
-                    outcome: GuardOutcome::Impact {
-                        impact: s("heelstrike"),
-                    },
+            guards: std::iter::once(GuardSpec {
+                name: s("heelstrike"),
+                kind: GuardKind::ContactHeight {
+                    contact: s("swing_foot"),
                 },
-                fall(
-                    "fall",
-                    GuardKind::PointHeight { point: s("hip") },
-                    "hip reached the ground",
-                ),
-                fall(
-                    "turned",
-                    GuardKind::Turned,
-                    "turned back uphill (heading past a right angle)",
-                ),
-            ],
+                direction: Direction::Falling,
+                accept: vec![
+                    Ahead::new("swing_foot_centre", "hip"),
+                    Ahead::new("hip", "stance_foot_centre"),
+                ],
+                outcome: GuardOutcome::Impact {
+                    impact: s("heelstrike"),
+                },
+            })
+            .chain(walker_falls())
+            .collect(),
         }],
         initial_mode: s("swing"),
         impacts: vec![ImpactSpec {
@@ -1798,20 +1804,6 @@ pub fn kneed_walker3d(p: &KneedWalker3DParams) -> Result<Description, CoreError>
     let disk = |name: &str, body: &str, centre: &str| {
         ContactSpec::disk(name, body, centre, p.foot_radius, p.steering_damping)
     };
-    let falls = || {
-        vec![
-            fall(
-                "fall",
-                GuardKind::PointHeight { point: s("hip") },
-                "hip reached the ground",
-            ),
-            fall(
-                "turned",
-                GuardKind::Turned,
-                "turned back uphill (heading past a right angle)",
-            ),
-        ]
-    };
     let heelstrike_kind = || GuardKind::ContactHeight {
         contact: s("swing_foot"),
     };
@@ -1839,7 +1831,7 @@ pub fn kneed_walker3d(p: &KneedWalker3DParams) -> Result<Description, CoreError>
         angle: p.knee_stop,
     };
     let both = vec![stance_knee.clone(), swing_knee];
-    let with_falls = |first: Vec<GuardSpec>| first.into_iter().chain(falls()).collect();
+    let with_falls = |first: Vec<GuardSpec>| first.into_iter().chain(walker_falls()).collect();
     let (modes, initial) = if p.lock_knees {
         (
             vec![ModeSpec {
