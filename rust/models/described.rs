@@ -64,7 +64,7 @@ use crate::hybrid::{Direction, Guard, HybridModel, Transition};
 use crate::models::planar::PlanarParams;
 use crate::multibody::closed_form::{MAX_PLANAR_COORDS, PlanarClosedForm};
 use crate::multibody::dynamics::{Pose, spring_energy};
-use crate::multibody::impact::{contact_rows, extended_mass, free_tree, solve_impact};
+use crate::multibody::impact::{contact_rows, extended_mass, free_tree, quadratic, solve_impact};
 use crate::multibody::tree::{BaseKind, Body, CoordinateMap, Joint, MAX_VARS, Tree};
 use crate::multibody::{C3, Plane, equations_of_motion};
 
@@ -154,6 +154,40 @@ struct CompiledImpact {
     held: Vec<usize>,
     /// The held joint released (its index in `held`) when its impulse has this sign.
     release: Option<(usize, f64)>,
+}
+
+/// A solved plastic impact (see `DescribedWalker::impact_solve`).
+struct ImpactSolve<T> {
+    me: [T; MAX_VARS * MAX_VARS],
+    u: [T; MAX_VARS],
+    up: [T; MAX_VARS],
+    mu: [T; 2 + MAX_VARS],
+    released: bool,
+}
+
+/// What a planar impact did, in the slope frame of the step it ends
+/// (before the leg swap). NaN everywhere when the impact's system is
+/// singular.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImpactReport2D {
+    /// Impulse on the new stance contact (along the slope, normal to it).
+    pub impulse: [f64; 2],
+    /// Per joint held through the impact (by its body's name): the impulse
+    /// holding it, on its variable (the body's angle less its parent's);
+    /// a released joint's is zero.
+    pub held_impulses: Vec<(String, f64)>,
+    /// The held joint the release rule freed, if it did.
+    pub released: Option<String>,
+    /// Normal velocity of the old stance contact's lowest point just after
+    /// (> 0: the foot leaves the ground).
+    pub takeoff_speed: f64,
+    pub kinetic_before: f64,
+    pub kinetic_after: f64,
+    /// Angular momentum of the whole walker about the new contact point
+    /// just before and just after: a plastic impact at one point with no
+    /// other impulse keeps it.
+    pub momentum_before: f64,
+    pub momentum_after: f64,
 }
 
 #[derive(Clone, Debug)]
@@ -1046,23 +1080,24 @@ impl DescribedWalker {
         }
     }
 
-    /// The plastic impact `imp` at pre-impact state `x`, then the leg swap
-    /// (a NaN state if the impact's KKT system is singular).
-    fn impact_generic<T: Real + Send + Sync + 'static>(
+    /// The plastic impact `imp` at pre-impact pose `pose` and joint rates
+    /// `sd`: the extended mass matrix, velocity before and after, the
+    /// multipliers (two for the contact, one per held joint in `imp.held`
+    /// order, a released joint's zero) and whether the release rule freed
+    /// its joint. None if the impact's KKT system is singular.
+    fn impact_solve<T: Real + Send + Sync + 'static>(
         &self,
         imp: &CompiledImpact,
-        x: &[T],
-        out: &mut [T],
-    ) {
-        let n = self.n;
+        pose: &Pose<'_, Plane, T>,
+        sd: &[T],
+    ) -> Option<ImpactSolve<T>> {
         let zero = T::cst(0.0);
-        let (pose, sd) = self.pose(x);
         let ext = pose.extended(&self.free);
         let ne = self.free.nvars();
         let mut me = [zero; MAX_VARS * MAX_VARS];
         extended_mass(&ext, &mut me[..ne * ne]);
         let mut u = [zero; MAX_VARS];
-        pose.extended_velocity(&sd, &mut u[..ne]);
+        pose.extended_velocity(sd, &mut u[..ne]);
         // the new pivot's contact point stops (no slip, no bounce)
         let c = pose.point(imp.centre.0, &imp.centre.1);
         // and the joints held through it keep zero relative rate
@@ -1088,6 +1123,7 @@ impl DescribedWalker {
             &mut up[..ne],
             &mut mu[..nc],
         );
+        let mut released = false;
         // the release rule: a joint whose holding impulse has the releasing
         // sign is free through the impact instead
         if let Some((k, sign)) = imp.release
@@ -1102,25 +1138,57 @@ impl DescribedWalker {
                     row += 1;
                 }
             }
+            let mut mu2 = [zero; 2 + MAX_VARS];
             solved = solve_impact(
                 &me[..ne * ne],
                 &g2[..(nc - 1) * ne],
                 nc - 1,
                 &u[..ne],
                 &mut up[..ne],
-                &mut mu[..nc - 1],
+                &mut mu2[..nc - 1],
             );
+            // the released joint's multiplier is zero; the others shift back
+            mu = [zero; 2 + MAX_VARS];
+            let mut row = 0;
+            for (c, m) in mu[..nc].iter_mut().enumerate() {
+                if c != 2 + k {
+                    *m = mu2[row];
+                    row += 1;
+                }
+            }
+            released = true;
         }
-        if !solved {
+        solved.then_some(ImpactSolve {
+            me,
+            u,
+            up,
+            mu,
+            released,
+        })
+    }
+
+    /// The plastic impact `imp` at pre-impact state `x`, then the leg swap
+    /// (a NaN state if the impact's KKT system is singular).
+    fn impact_generic<T: Real + Send + Sync + 'static>(
+        &self,
+        imp: &CompiledImpact,
+        x: &[T],
+        out: &mut [T],
+    ) {
+        let n = self.n;
+        let (pose, sd) = self.pose(x);
+        let Some(sol) = self.impact_solve(imp, &pose, &sd) else {
             for o in out.iter_mut() {
                 *o = T::cst(f64::NAN);
             }
             return;
-        }
+        };
+        let ne = self.free.nvars();
+        let ext = pose.extended(&self.free);
         // each body's absolute angle (the joint variables summed along its
         // chain) and angular velocity after the impact
-        let after = ext.motion(&up[..ne]);
-        let mut angle = [zero; MAX_VARS];
+        let after = ext.motion(&sol.up[..ne]);
+        let mut angle = [T::cst(0.0); MAX_VARS];
         angle[0] = pose.s[0];
         for i in 1..n {
             angle[i] = angle[self.tree.bodies[i].parent] + pose.s[i];
@@ -1134,6 +1202,72 @@ impl DescribedWalker {
             out[i] = angle[from] * sign + shift;
             out[n + i] = after.w[from] * sign;
         }
+    }
+
+    /// What the impact called `impact` does from pre-impact state `x` (see
+    /// [`ImpactReport2D`]); None: no impact has that name.
+    pub fn impact_report(&self, x: &[f64], impact: &str) -> Option<ImpactReport2D> {
+        let d = &self.description;
+        let k = d.impacts.iter().position(|m| m.name == impact)?;
+        let imp = &self.impacts[k];
+        let spec = &d.impacts[k];
+        let (pose, sd) = self.pose(x);
+        let all: Vec<usize> = (0..self.n).collect();
+        let c = pose.point(imp.centre.0, &imp.centre.1);
+        let at = (c.0, c.1 - imp.radius);
+        let Some(sol) = self.impact_solve(imp, &pose, &sd) else {
+            let nan = f64::NAN;
+            return Some(ImpactReport2D {
+                impulse: [nan; 2],
+                held_impulses: spec.held.iter().map(|h| (h.clone(), nan)).collect(),
+                released: None,
+                takeoff_speed: nan,
+                kinetic_before: nan,
+                kinetic_after: nan,
+                momentum_before: nan,
+                momentum_after: nan,
+            });
+        };
+        let ne = self.free.nvars();
+        let ext = pose.extended(&self.free);
+        let after = ext.motion(&sol.up[..ne]);
+        // the old stance contact's lowest point: the rolling base's centre
+        // less its radius
+        let stance = (pose.origin[0].0, pose.origin[0].1 - self.radius);
+        let released = match (imp.release, sol.released) {
+            (Some((j, _)), true) => Some(spec.held[j].clone()),
+            _ => None,
+        };
+        Some(ImpactReport2D {
+            impulse: [sol.mu[0], sol.mu[1]],
+            held_impulses: spec
+                .held
+                .iter()
+                .enumerate()
+                .map(|(r, h)| (h.clone(), sol.mu[2 + r]))
+                .collect(),
+            released,
+            takeoff_speed: ext.point_velocity(&after, 0, stance).1,
+            kinetic_before: quadratic(&sol.me[..ne * ne], &sol.u[..ne]),
+            kinetic_after: quadratic(&sol.me[..ne * ne], &sol.up[..ne]),
+            momentum_before: pose.angular_momentum(&sd[..self.n], at, &all),
+            momentum_after: ext.angular_momentum(&sol.up[..ne], at, &all),
+        })
+    }
+
+    /// The torque the joint of body `joint` transmits in `mode` at state
+    /// `x` (its spring and damper out), from the backward Newton-Euler pass
+    /// at the mode's accelerations: a held joint's holding torque (positive
+    /// turns the body ahead of its parent), a free one's zero. None if no
+    /// body has that name or it is the root.
+    pub fn joint_torque(&self, mode: usize, joint: &str, x: &[f64]) -> Option<f64> {
+        let j = self
+            .description
+            .bodies
+            .iter()
+            .position(|b| b.name == joint)
+            .filter(|&j| j > 0)?;
+        Some(self.holding_torque(mode, j, (0.0, 0.0), x))
     }
 
     /// The relative rate of a section free-rate joint, signed so that
@@ -1329,6 +1463,7 @@ impl HybridModel for DescribedWalker {
             }
             match m {
                 4 => closed!(4),
+                5 => closed!(5),
                 6 => closed!(6),
                 8 => closed!(8),
                 10 => closed!(10),

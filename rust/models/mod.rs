@@ -23,4 +23,5 @@ pub mod described3d;
 pub mod planar;
 pub mod rimless;
 pub mod simplest;
+pub mod walker2d;
 pub mod walker3d;

@@ -130,6 +130,100 @@ pub struct PlanarParams {
 }
 
 impl PlanarParams {
+    /// Check the parameters (an error names the one at fault) and return
+    /// the leg's shape: (the foot centre's distance down the last segment
+    /// from its proximal joint, beta: the angle of the hip-to-foot-centre
+    /// line from the thigh axis with the knee at its stop, the leg length).
+    pub fn validate(&self) -> Result<(f64, f64, f64), CoreError> {
+        check_slope(self.slope)?;
+        positive("gravity", self.gravity)?;
+        non_negative("hip_mass", self.hip_mass)?;
+        non_negative("foot_radius", self.foot_radius)?;
+        crate::error::finite("foot_offset", self.foot_offset)?;
+        crate::error::finite("knee_stop", self.knee_stop)?;
+        non_negative("hip_stiffness", self.hip_stiffness)?;
+        non_negative("hip_damping", self.hip_damping)?;
+        if self.knee_stop.abs() >= std::f64::consts::FRAC_PI_2 {
+            return Err(CoreError::invalid(
+                "knee_stop",
+                format!("must lie in (-pi/2, pi/2), got {}", self.knee_stop),
+            ));
+        }
+        let kneed = self.shank.is_some();
+        self.thigh.validate(if kneed { "thigh" } else { "leg" })?;
+        if let Some(s) = &self.shank {
+            s.validate("shank")?;
+        }
+        let last = self.shank.unwrap_or(self.thigh);
+        let lf = last.length - self.foot_radius;
+        if lf < -1e-12 * last.length {
+            return Err(CoreError::invalid(
+                "foot_radius",
+                format!(
+                    "{} is longer than the {} ({}) that carries the foot",
+                    self.foot_radius,
+                    if kneed { "shank" } else { "leg" },
+                    last.length
+                ),
+            ));
+        }
+        let (leg_d, leg_f) = if kneed {
+            let (s0s, s0c) = self.knee_stop.sin_cos();
+            (
+                self.thigh.length + lf * s0c - self.foot_offset * s0s,
+                lf * s0s + self.foot_offset * s0c,
+            )
+        } else {
+            (lf, self.foot_offset)
+        };
+        if leg_d <= 0.0 {
+            return Err(CoreError::invalid(
+                "foot_offset",
+                "the foot centre must lie below the hip along the leg (the hip would be below the ground)",
+            ));
+        }
+        // the hip must stand above the ground when the leg is along the normal
+        let hip_height = self.foot_radius + (leg_d * leg_d + leg_f * leg_f).sqrt();
+        if !(hip_height > 0.0) {
+            return Err(CoreError::invalid(
+                "foot_offset",
+                "puts the hip below the ground",
+            ));
+        }
+        let total =
+            self.hip_mass + 2.0 * (self.thigh.mass + self.shank.map(|s| s.mass).unwrap_or(0.0));
+        if !(total > 0.0) {
+            return Err(CoreError::invalid("mass", "the walker has no mass"));
+        }
+        // the swing leg must have inertia about the hip, the swing shank about the knee
+        let swing_inertia = |s: &Segment, offset: f64| {
+            s.inertia() + s.mass * ((offset + s.com).powi(2) + s.com_offset.powi(2))
+        };
+        if !(swing_inertia(&self.thigh, 0.0)
+            + self
+                .shank
+                .map(|s| swing_inertia(&s, self.thigh.length))
+                .unwrap_or(0.0)
+            > 0.0)
+        {
+            return Err(CoreError::invalid(
+                "inertia",
+                "the swing leg has no inertia about the hip (not positive)",
+            ));
+        }
+        if let Some(s) = &self.shank
+            && !self.lock_knees
+            && !(swing_inertia(s, 0.0) > 0.0)
+        {
+            return Err(CoreError::invalid(
+                "shank",
+                "the shank has no inertia about the knee (not positive)",
+            ));
+        }
+        let leg_length = self.thigh.length + self.shank.map(|s| s.length).unwrap_or(0.0);
+        Ok((lf, leg_f.atan2(leg_d), leg_length))
+    }
+
     /// Goswami, Thuilot & Espiau's (1998) compass gait walker (SI units): legs
     /// of mass 5 with the centre of mass 0.5 from the hip and no inertia
     /// about it, hip mass 10, leg length 1, point feet, on slope `slope`.
@@ -355,98 +449,16 @@ pub struct PlanarWalker {
 
 impl PlanarWalker {
     pub fn new(p: PlanarParams) -> Result<Self, CoreError> {
-        check_slope(p.slope)?;
-        positive("gravity", p.gravity)?;
-        non_negative("hip_mass", p.hip_mass)?;
-        non_negative("foot_radius", p.foot_radius)?;
-        crate::error::finite("foot_offset", p.foot_offset)?;
-        crate::error::finite("knee_stop", p.knee_stop)?;
-        non_negative("hip_stiffness", p.hip_stiffness)?;
-        non_negative("hip_damping", p.hip_damping)?;
-        if p.knee_stop.abs() >= std::f64::consts::FRAC_PI_2 {
-            return Err(CoreError::invalid(
-                "knee_stop",
-                format!("must lie in (-pi/2, pi/2), got {}", p.knee_stop),
-            ));
-        }
+        let (lf, beta, leg_length) = p.validate()?;
         let kneed = p.shank.is_some();
-        p.thigh.validate(if kneed { "thigh" } else { "leg" })?;
-        if let Some(s) = &p.shank {
-            s.validate("shank")?;
-        }
-        let last = p.shank.unwrap_or(p.thigh);
-        let lf = last.length - p.foot_radius;
-        if lf < -1e-12 * last.length {
-            return Err(CoreError::invalid(
-                "foot_radius",
-                format!(
-                    "{} is longer than the {} ({}) that carries the foot",
-                    p.foot_radius,
-                    if kneed { "shank" } else { "leg" },
-                    last.length
-                ),
-            ));
-        }
-        let (leg_d, leg_f) = if kneed {
-            let (s0s, s0c) = p.knee_stop.sin_cos();
-            (
-                p.thigh.length + lf * s0c - p.foot_offset * s0s,
-                lf * s0s + p.foot_offset * s0c,
-            )
-        } else {
-            (lf, p.foot_offset)
-        };
-        if leg_d <= 0.0 {
-            return Err(CoreError::invalid(
-                "foot_offset",
-                "the foot centre must lie below the hip along the leg (the hip would be below the ground)",
-            ));
-        }
-        // the hip must stand above the ground when the leg is along the normal
-        let hip_height = p.foot_radius + (leg_d * leg_d + leg_f * leg_f).sqrt();
-        if !(hip_height > 0.0) {
-            return Err(CoreError::invalid(
-                "foot_offset",
-                "puts the hip below the ground",
-            ));
-        }
-        let total = p.hip_mass + 2.0 * (p.thigh.mass + p.shank.map(|s| s.mass).unwrap_or(0.0));
-        if !(total > 0.0) {
-            return Err(CoreError::invalid("mass", "the walker has no mass"));
-        }
-        // the swing leg must have inertia about the hip, the swing shank about the knee
-        let swing_inertia = |s: &Segment, offset: f64| {
-            s.inertia() + s.mass * ((offset + s.com).powi(2) + s.com_offset.powi(2))
-        };
-        if !(swing_inertia(&p.thigh, 0.0)
-            + p.shank
-                .map(|s| swing_inertia(&s, p.thigh.length))
-                .unwrap_or(0.0)
-            > 0.0)
-        {
-            return Err(CoreError::invalid(
-                "inertia",
-                "the swing leg has no inertia about the hip (not positive)",
-            ));
-        }
-        if let Some(s) = &p.shank
-            && !p.lock_knees
-            && !(swing_inertia(s, 0.0) > 0.0)
-        {
-            return Err(CoreError::invalid(
-                "shank",
-                "the shank has no inertia about the knee (not positive)",
-            ));
-        }
         let (gs, gc) = p.slope.sin_cos();
-        let leg_length = p.thigh.length + p.shank.map(|s| s.length).unwrap_or(0.0);
         let (tree, maps) = describe(&p, lf);
         let closed = PlanarClosedForm::compile(&tree, &maps.free)
             .zip(PlanarClosedForm::compile(&tree, &maps.locked));
         Ok(PlanarWalker {
             closed,
             kneed,
-            beta: leg_f.atan2(leg_d),
+            beta,
             g_vec: (p.gravity * gs, -p.gravity * gc),
             leg_length,
             free: free_tree::<Plane, f64>(&tree),
