@@ -297,3 +297,44 @@ fn strides_and_their_jacobians_agree() {
         }
     }
 }
+
+/// The lift's Newton search on the swing foot's height has a trivial root
+/// besides the step: the swing leg turned onto the stance leg (both feet on
+/// one spot). Near mid-stance the two roots close in on each other and the
+/// search from the mirror image used to land on the trivial one or fail
+/// (NaN); it must find the step, the legs symmetric about the normal, as
+/// the symmetric closed form (q_sw = -q_st - 2 beta) has it, right down to
+/// the stance leg at beta from mid-stance (the roots 2e-3 apart).
+#[test]
+fn the_lift_finds_the_step_not_the_legs_together() {
+    for (name, p, gait) in walkers() {
+        let old = PlanarWalker::new(p.clone()).unwrap();
+        let new = Walker2D::new(p).unwrap();
+        let (ns, k) = (old.state_dim(), old.section_dim());
+        let mut z = vec![0.0; k];
+        old.project(&gait, &mut z);
+        let beta = old.beta();
+        let mut worst = 0.0f64;
+        for i in 0..60 {
+            // the stance leg's hip-to-foot line from 0.6 rad ahead of the
+            // normal to 0.6 behind, through the degenerate mid-stance
+            let line = 0.6 - 1.2 * i as f64 / 59.0;
+            z[0] = line - beta;
+            let (mut a, mut b) = (vec![0.0; ns], vec![0.0; ns]);
+            old.lift(&z, &mut a);
+            new.lift(&z, &mut b);
+            if line.abs() < 1e-3 {
+                continue; // the two roots one (legs together at mid-stance)
+            }
+            assert!(b[1].is_finite(), "{name}: lift at {line}: {b:?}");
+            worst = worst.max((a[1] - b[1]).abs());
+            assert!(
+                (a[1] - b[1]).abs() < 1e-12,
+                "{name}: lift at line {line}: {} vs the symmetric {}",
+                b[1],
+                a[1]
+            );
+        }
+        println!("{name}: lift worst {worst:.2e}");
+    }
+}

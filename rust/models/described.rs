@@ -1309,6 +1309,52 @@ impl DescribedWalker {
         }
     }
 
+    /// Newton on the section contact's height for the removed angle of
+    /// `x` (the others set), from `start`; with `deflate = Some(c)`, on the
+    /// height over (q - c), which has the height's roots but c. At most a
+    /// quarter radian a step: near the leg's lowest position the height is
+    /// flat, and a full step would leap to another root (the leg a turn
+    /// away). Leaves the root in `x` (held bodies following); false if it
+    /// did not converge.
+    fn lift_newton(&self, x: &mut [f64], start: f64, deflate: Option<f64>) -> bool {
+        let (n, r) = (self.n, self.removed);
+        x[r] = start;
+        self.fill_held(x);
+        let mut last = f64::INFINITY;
+        for _ in 0..50 {
+            let mut xd = [Dual::<1>::constant(0.0); MAX_PLANAR_STATE];
+            for (d, &v) in xd.iter_mut().zip(x.iter()) {
+                d.v = v;
+            }
+            xd[r] = Dual::variable(x[r], 0);
+            self.fill_held(&mut xd[..2 * n]);
+            let h = self.section_height(&xd[..2 * n]);
+            let (f, df) = match deflate {
+                None => (h.v, h.d[0]),
+                Some(c) => {
+                    let u = x[r] - c;
+                    (h.v / u, (h.d[0] * u - h.v) / (u * u))
+                }
+            };
+            if !(df.is_finite() && df != 0.0 && f.is_finite()) {
+                return false;
+            }
+            let step = (f / df).clamp(-0.25, 0.25);
+            x[r] -= step;
+            self.fill_held(x);
+            // converged: a step at rounding, or steps that stopped shrinking
+            // near it (a shallow height's rounding); the deflated quotient
+            // then polishes on the height itself
+            let scale = 1.0 + x[r].abs();
+            let stalled = step.abs() <= 1e-10 * scale && step.abs() >= 0.5 * last.abs();
+            if step.abs() <= 1e-15 * scale || stalled {
+                return deflate.is_none() || self.lift_newton(x, x[r], None);
+            }
+            last = step;
+        }
+        false
+    }
+
     /// The section contact's height at angles `q` (rates unused).
     fn section_height<T: Real + Send + Sync + 'static>(&self, x: &[T]) -> T {
         self.point_at(x, &self.section_centre).1 - self.section_radius
@@ -1532,35 +1578,28 @@ impl HybridModel for DescribedWalker {
         // Newton on the section contact's height, from the mirror image
         // (about the slope normal) of the angle the leg swap brings in
         let (from, sign) = self.swap[r];
-        x[r] = -sign * x[from] + 0.5 * self.shift[r];
-        let mut ok = false;
-        for _ in 0..50 {
-            let mut xd = [Dual::<1>::constant(0.0); MAX_PLANAR_STATE];
-            for (d, &v) in xd.iter_mut().zip(x.iter()) {
-                d.v = v;
-            }
-            xd[r] = Dual::variable(x[r], 0);
-            self.fill_held(&mut xd[..2 * n]);
-            let h = self.section_height(&xd[..2 * n]);
-            if !(h.d[0].is_finite() && h.d[0] != 0.0 && h.v.is_finite()) {
-                break;
-            }
-            // at most a quarter radian a step: near the leg's lowest
-            // position the height is flat, and a full step would leap to
-            // another root (the leg a turn away)
-            let step = (h.v / h.d[0]).clamp(-0.25, 0.25);
-            x[r] -= step;
-            self.fill_held(x);
-            if step.abs() <= 1e-15 * (1.0 + x[r].abs()) {
-                ok = true;
-                break;
-            }
-        }
-        if !ok {
-            x[r] = f64::NAN;
+        let start = -sign * x[from] + 0.5 * self.shift[r];
+        // with the legs alike, the removed body turned to its counterpart's
+        // angle puts the section contact on the stance one: a root of the
+        // height that is no step. Deflate it when the plain search lands there
+        let together = (sign > 0.0 && self.shift[r] == 0.0).then_some(x[from]);
+        let apart = |q: f64| together.is_none_or(|c| (q - c).abs() > 1e-9 * (1.0 + c.abs()));
+        if !(self.lift_newton(x, start, None) && apart(x[r])) {
+            let found = together.and_then(|c| {
+                // from the mirror start, else from either side of the trivial root
+                let side = if start >= c { 0.25 } else { -0.25 };
+                [start, c + side, c - side]
+                    .into_iter()
+                    .filter(|&s0| (s0 - c).abs() > 1e-6)
+                    .find_map(|s0| {
+                        (self.lift_newton(x, s0, Some(c)) && apart(x[r])).then_some(x[r])
+                    })
+            });
+            x[r] = found.unwrap_or(f64::NAN);
             self.fill_held(x);
         }
     }
+
     fn project(&self, x: &[f64], z: &mut [f64]) {
         for (zi, &i) in z.iter_mut().zip(&self.kept) {
             *zi = x[i];

@@ -13,11 +13,12 @@ use crate::description::Description;
 use crate::error::CoreError;
 use crate::hybrid::{self, HybridModel, StrideOptions};
 use crate::integrator::Method;
-use crate::models::described::{self, DescribedWalker};
+use crate::models::described::DescribedWalker;
 use crate::models::described3d::{self, DescribedWalker3D};
-use crate::models::planar::{PlanarParams, PlanarWalker, Segment};
+use crate::models::planar::{PlanarParams, Segment};
 use crate::models::rimless::RimlessWheel;
 use crate::models::simplest::Simplest;
+use crate::models::walker2d::{self, Walker2D};
 use crate::models::walker3d::{Leg3D, Walker3DParams};
 
 mod sweep;
@@ -217,7 +218,7 @@ impl About {
 enum Family {
     Simplest(Simplest),
     Rimless(RimlessWheel),
-    Planar(Box<PlanarWalker>),
+    Planar(Box<Walker2D>),
     Described(Box<DescribedWalker>),
     Described3D(Box<DescribedWalker3D>),
 }
@@ -301,7 +302,7 @@ impl Engine {
         }
     }
 
-    fn planar_model(&self) -> PyResult<&PlanarWalker> {
+    fn planar_model(&self) -> PyResult<&Walker2D> {
         match &self.family {
             Family::Planar(w) => Ok(w),
             _ => Err(PyValueError::new_err(format!(
@@ -315,7 +316,7 @@ impl Engine {
     fn planar_state<'a>(
         &'a self,
         x: &'a PyReadonlyArray1<'_, f64>,
-    ) -> PyResult<(&'a PlanarWalker, &'a [f64])> {
+    ) -> PyResult<(&'a Walker2D, &'a [f64])> {
         let w = self.planar_model()?;
         Ok((w, state(x, w.dim(), "x")?))
     }
@@ -403,7 +404,7 @@ impl Engine {
         lock_knees: bool,
         release_swing_knee: bool,
     ) -> PyResult<Self> {
-        let w = PlanarWalker::new(PlanarParams {
+        let w = Walker2D::new(PlanarParams {
             slope,
             gravity,
             hip_mass,
@@ -498,7 +499,7 @@ impl Engine {
         match &self.family {
             Family::Described(w) => Ok(w.description().to_json()),
             Family::Described3D(w) => Ok(w.description().to_json()),
-            Family::Planar(w) => Ok(described::planar(&w.p).map_err(to_py)?.to_json()),
+            Family::Planar(w) => Ok(w.description().to_json()),
             Family::Rimless(w) => Ok(w.description3d().map_err(to_py)?.to_json()),
             _ => Err(PyValueError::new_err(format!(
                 "model: {} has no description",
@@ -753,7 +754,7 @@ impl Engine {
         let mode = self.mode(mode)?;
         let (w, x) = self.planar_state(&x)?;
         let (_, c1, c2) = w.points(x);
-        let height = w.guard(mode, crate::models::planar::HEELSTRIKE, x);
+        let height = w.swing_contact(x).1;
         let (ks, kw) = w.knee_torques(mode, x);
         Ok((height, c2.0 - c1.0, ks, kw))
     }
@@ -1098,9 +1099,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("STRIDE_OK", hybrid::Status::OK)?;
     m.add("STRIDE_FELL", hybrid::Status::FELL)?;
     m.add("STRIDE_FAILED", hybrid::Status::FAILED)?;
-    m.add("PLANAR_KNEE_HELD", crate::models::planar::LOCKED_PRE)?;
-    m.add("PLANAR_KNEE_FREE", crate::models::planar::FREE)?;
-    m.add("PLANAR_KNEE_LOCKED", crate::models::planar::LOCKED)?;
+    m.add("PLANAR_KNEE_HELD", walker2d::LOCKED_PRE)?;
+    m.add("PLANAR_KNEE_FREE", walker2d::FREE)?;
+    m.add("PLANAR_KNEE_LOCKED", walker2d::LOCKED)?;
     sweep::register(m)?;
     Ok(())
 }
