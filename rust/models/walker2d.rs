@@ -33,33 +33,46 @@ pub const LOCKED_PRE: usize = 0;
 pub const FREE: usize = 1;
 pub const LOCKED: usize = 2;
 
-/// Each entry of a vector as one entry of another plus a constant.
+/// Each entry of a vector as one entry of another plus a constant (fixed
+/// arrays: the vector field's copies run on every evaluation).
 #[derive(Clone, Debug)]
 struct Select {
-    from: Vec<usize>,
-    offset: Vec<f64>,
+    from: [usize; N],
+    offset: [f64; N],
+    len: usize,
 }
 
 impl Select {
+    fn new(from: &[usize], offset: &[f64]) -> Self {
+        let mut s = Select {
+            from: [0; N],
+            offset: [0.0; N],
+            len: from.len(),
+        };
+        s.from[..from.len()].copy_from_slice(from);
+        s.offset[..offset.len()].copy_from_slice(offset);
+        s
+    }
     fn pick(from: &[usize]) -> Self {
-        Select {
-            from: from.to_vec(),
-            offset: vec![0.0; from.len()],
-        }
+        Select::new(from, &[])
     }
     fn len(&self) -> usize {
-        self.from.len()
+        self.len
+    }
+    fn from(&self) -> &[usize] {
+        &self.from[..self.len]
     }
     /// out = the selection of x (with the constants).
+    #[inline(always)]
     fn apply(&self, x: &[f64], out: &mut [f64]) {
-        for ((o, &j), &c) in out.iter_mut().zip(&self.from).zip(&self.offset) {
-            *o = x[j] + c;
+        for i in 0..self.len {
+            out[i] = x[self.from[i]] + self.offset[i];
         }
     }
     /// Rows `self.from` of a (_ x c) matrix: the selection's derivative
     /// applied on the left.
     fn rows(&self, a: &[f64], c: usize, out: &mut [f64]) {
-        for (i, &j) in self.from.iter().enumerate() {
+        for (i, &j) in self.from().iter().enumerate() {
             out[i * c..(i + 1) * c].copy_from_slice(&a[j * c..(j + 1) * c]);
         }
     }
@@ -69,7 +82,7 @@ impl Select {
         let k = self.len();
         out[..r * n].fill(0.0);
         for i in 0..r {
-            for (c, &j) in self.from.iter().enumerate() {
+            for (c, &j) in self.from().iter().enumerate() {
                 out[i * n + j] += a[i * k + c];
             }
         }
@@ -98,6 +111,8 @@ pub struct Walker2D {
     z_embed: Select,
     /// Our mode -> the described walker's, and back.
     modes: [usize; 3],
+    /// Whether our internal state is the described walker's (straight legs).
+    same: bool,
     back: Vec<usize>,
 }
 
@@ -122,15 +137,9 @@ impl Walker2D {
                 &[1, 2, 5, 6]
             };
             (
-                Select {
-                    from: vec![0, 0, 1, 2, 3, 3, 4, 5],
-                    offset: vec![stop, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-                },
+                Select::new(&[0, 0, 1, 2, 3, 3, 4, 5], &[stop]),
                 Select::pick(&[1, 2, 3, 5, 6, 7]),
-                Select {
-                    from: sec_from.to_vec(),
-                    offset: vec![stop, 0.0, 0.0, stop, 0.0, 0.0, 0.0, 0.0],
-                },
+                Select::new(sec_from, &[stop, 0.0, 0.0, stop]),
                 Select::pick(sec_pick),
             )
         } else {
@@ -143,10 +152,7 @@ impl Walker2D {
         let (nd, kd) = (inner.state_dim(), inner.section_dim());
         let mut pj = vec![0.0; kd * nd];
         inner.project_jacobian(&vec![0.0; nd], &mut pj);
-        let mut z_embed = Select {
-            from: Vec::with_capacity(kd),
-            offset: Vec::with_capacity(kd),
-        };
+        let (mut zf, mut zo) = (Vec::new(), Vec::new());
         for row in pj.chunks(nd) {
             let i = row.iter().position(|&v| v == 1.0).unwrap_or(0);
             let j = section_embed.from[i];
@@ -156,9 +162,10 @@ impl Walker2D {
                     "the described section keeps the swing leg's angle",
                 ));
             }
-            z_embed.from.push(if j == 0 { 0 } else { j - 1 });
-            z_embed.offset.push(section_embed.offset[i]);
+            zf.push(if j == 0 { 0 } else { j - 1 });
+            zo.push(section_embed.offset[i]);
         }
+        let z_embed = Select::new(&zf, &zo);
         let (modes, back) = if inner.modes() == 3 {
             ([LOCKED_PRE, FREE, LOCKED], vec![LOCKED_PRE, FREE, LOCKED])
         } else {
@@ -176,6 +183,7 @@ impl Walker2D {
             section_pick,
             z_embed,
             modes,
+            same: !kneed,
             back,
         })
     }
@@ -213,10 +221,27 @@ impl Walker2D {
         self.beta
     }
 
-    /// Our internal state in the described walker's coordinates.
+    /// Our internal state in the described walker's coordinates: kneed,
+    /// (q_st + stop, q_st, q_th, q_sh, r_st, r_st, r_th, r_sh) (written
+    /// out: it runs on every evaluation); straight legs alike.
+    #[inline(always)]
     fn full(&self, x: &[f64]) -> [f64; N] {
         let mut y = [0.0; N];
-        self.embed.apply(x, &mut y);
+        if self.same {
+            y[..4].copy_from_slice(&x[..4]);
+        } else {
+            let x: &[f64; 6] = x[..6].try_into().expect("a kneed state of 6");
+            y[..8].copy_from_slice(&[
+                x[0] + self.p.knee_stop,
+                x[0],
+                x[1],
+                x[2],
+                x[3],
+                x[3],
+                x[4],
+                x[5],
+            ]);
+        }
         y
     }
 
@@ -353,7 +378,7 @@ impl Walker2D {
             .inner
             .accelerations_both_in(self.modes[mode], &y[..self.nd()]);
         let k = self.dim() / 2;
-        let ours = |v: &[f64]| self.pick.from[..k].iter().map(|&j| v[j]).collect();
+        let ours = |v: &[f64]| self.pick.from()[..k].iter().map(|&j| v[j]).collect();
         (ours(&a), b.as_deref().map(ours))
     }
 }
@@ -409,12 +434,17 @@ impl HybridModel for Walker2D {
         let y = self.full(x);
         self.back[self.inner.initial_mode(&y[..self.nd()])]
     }
+    #[inline]
     fn rhs(&self, mode: usize, x: &[f64], dx: &mut [f64]) {
+        let m = self.modes[mode];
+        if self.same {
+            return self.inner.rhs(m, x, dx);
+        }
         let y = self.full(x);
-        let mut d = [0.0; N];
-        let nd = self.nd();
-        self.inner.rhs(self.modes[mode], &y[..nd], &mut d[..nd]);
-        self.pick.apply(&d, dx);
+        let mut d = [0.0; 8];
+        self.inner.rhs(m, &y[..8], &mut d);
+        // the stance shank's entries (0, 4) left out
+        dx[..6].copy_from_slice(&[d[1], d[2], d[3], d[5], d[6], d[7]]);
     }
     fn rhs_jacobian(&self, mode: usize, x: &[f64], jac: &mut [f64]) {
         let y = self.full(x);
@@ -456,6 +486,9 @@ impl HybridModel for Walker2D {
         self.inner.guards(self.modes[mode])
     }
     fn guard(&self, mode: usize, id: usize, x: &[f64]) -> f64 {
+        if self.same {
+            return self.inner.guard(self.modes[mode], id, x);
+        }
         let y = self.full(x);
         self.inner.guard(self.modes[mode], id, &y[..self.nd()])
     }
@@ -511,14 +544,8 @@ impl HybridModel for Walker2D {
         self.section_embed.apply(x, &mut s);
         let k = self.section_dim();
         self.inner.project(&s[..nd], &mut zd[..k]);
-        for (c, (&j, &off)) in self
-            .z_embed
-            .from
-            .iter()
-            .zip(&self.z_embed.offset)
-            .enumerate()
-        {
-            z[j] = zd[c] - off;
+        for (c, &j) in self.z_embed.from().iter().enumerate() {
+            z[j] = zd[c] - self.z_embed.offset[c];
         }
     }
     fn lift_jacobian(&self, z: &[f64], jac: &mut [f64]) {
@@ -543,7 +570,7 @@ impl HybridModel for Walker2D {
         let ns = self.state_dim();
         let mut r = [0.0; N * N];
         self.section_embed.columns(&j, k, ns, &mut r);
-        for (c, &i) in self.z_embed.from.iter().enumerate() {
+        for (c, &i) in self.z_embed.from().iter().enumerate() {
             jac[i * ns..(i + 1) * ns].copy_from_slice(&r[c * ns..(c + 1) * ns]);
         }
     }
