@@ -338,3 +338,97 @@ fn the_lift_finds_the_step_not_the_legs_together() {
         println!("{name}: lift worst {worst:.2e}");
     }
 }
+
+const REFERENCE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/planar_strides.txt");
+
+/// Reference lines of a walker (`tag v0 v1 ...`): per walker, the stride
+/// plain and with its Jacobian (state, period, event times, Jacobian,
+/// period gradient) and at the state just before heelstrike the points,
+/// the heelstrike report, the angular momenta about the swing contact, the
+/// shanks' momenta, and in each mode the knee torques at the entered gait.
+macro_rules! reference_lines {
+    ($make:expr) => {{
+        let mut out: Vec<(String, Vec<f64>)> = Vec::new();
+        for (name, p, gait) in walkers() {
+            let w = $make(p.clone());
+            let name = name.replace(' ', "_").replace(',', "");
+            for jacobian in [false, true] {
+                let o = StrideOptions {
+                    jacobian,
+                    ..Default::default()
+                };
+                let r = stride(&w, &gait, &o).unwrap();
+                let tag =
+                    |q: &str| format!("{name} {} {q}", if jacobian { "jac" } else { "plain" });
+                out.push((tag("status"), vec![r.status.code() as f64]));
+                out.push((tag("state"), r.state.clone()));
+                out.push((tag("period"), vec![r.period]));
+                out.push((tag("events"), r.events.iter().map(|e| e.time).collect()));
+                if r.status != Status::Ok {
+                    continue;
+                }
+                if jacobian {
+                    out.push((tag("jacobian"), r.jacobian.clone().unwrap()));
+                    out.push((tag("period_gradient"), r.period_gradient.clone().unwrap()));
+                } else {
+                    let mut x = vec![0.0; w.dim()];
+                    w.enter(&r.before_impact, &mut x);
+                    let (h, c1, c2) = w.points(&x);
+                    out.push((tag("points"), vec![h.0, h.1, c1.0, c1.1, c2.0, c2.1]));
+                    let i = w.heelstrike_report(&x);
+                    out.push((
+                        tag("heelstrike"),
+                        vec![
+                            i.impulse[0],
+                            i.impulse[1],
+                            i.stance_knee_impulse,
+                            i.swing_knee_impulse,
+                            i.takeoff_speed,
+                            i.kinetic_before,
+                            i.kinetic_after,
+                        ],
+                    ));
+                    let m = w.angular_momenta(&x, w.swing_contact(&x));
+                    out.push((tag("momenta"), vec![m.0, m.1, m.2]));
+                    let s = w.shank_momenta(&x);
+                    out.push((tag("shank_momenta"), vec![s.0, s.1]));
+                    let mut x0 = vec![0.0; w.dim()];
+                    w.enter(&gait, &mut x0);
+                    for mode in modes(&p) {
+                        let k = w.knee_torques(mode, &x0);
+                        out.push((tag(&format!("knee_torques_{mode}")), vec![k.0, k.1]));
+                    }
+                }
+            }
+        }
+        out
+    }};
+}
+
+/// `PASSIVEWALK_BLESS=1` writes the reference from the hand-written planar
+/// walker (once, before its deletion).
+#[test]
+fn walker2d_matches_the_planar_walker_reference() {
+    if std::env::var_os("PASSIVEWALK_BLESS").is_some() {
+        common::write_reference(
+            REFERENCE,
+            &reference_lines!(|p| PlanarWalker::new(p).unwrap()),
+        );
+        return;
+    }
+    let now = reference_lines!(|p| Walker2D::new(p).unwrap());
+    let text = std::fs::read_to_string(REFERENCE).unwrap();
+    let reference: Vec<&str> = text.lines().collect();
+    assert_eq!(reference.len(), now.len());
+    for (line, (tag, v)) in reference.iter().zip(&now) {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        assert_eq!(words[..3].join(" "), *tag);
+        let r: Vec<f64> = words[3..].iter().map(|w| w.parse().unwrap()).collect();
+        let tol = if tag.ends_with("jacobian") || tag.ends_with("gradient") {
+            1e-12
+        } else {
+            1e-13
+        };
+        check(tag, &r, v, tol * 10.0);
+    }
+}
