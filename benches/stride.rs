@@ -1,7 +1,7 @@
 //! Stride-map throughput: `cargo bench --features bench --bench stride`.
 //! Each walker's group times the plain stride and the stride with its
 //! Jacobian side by side, and prints their ratio (`ratio`). The
-//! `described/<preset>` groups time each planar preset as `PlanarWalker`
+//! `described/<preset>` groups time each planar preset as `Walker2D`
 //! and as the `DescribedWalker` of its description side by side, and print
 //! the described walker's time over the planar one's (`versus`).
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -9,8 +9,9 @@ use std::hint::black_box;
 
 use _core::hybrid::HybridModel;
 use _core::hybrid::{StrideOptions, stride, strides};
-use _core::models::planar::{FREE, PlanarParams, PlanarWalker};
+use _core::models::planar::PlanarParams;
 use _core::models::simplest::Simplest;
+use _core::models::walker2d::{FREE, Walker2D};
 
 #[path = "common/planar_presets.rs"]
 mod planar_presets;
@@ -116,7 +117,7 @@ fn ratio(name: &str, model: &dyn HybridModel, gait: &[f64]) {
 fn compass(c: &mut Criterion) {
     // Walker2D.compass_goswami(): Goswami et al.'s compass gait at 3 degrees
     let deg = std::f64::consts::PI / 180.0;
-    let w = PlanarWalker::new(PlanarParams::compass_goswami(3.0 * deg)).unwrap();
+    let w = Walker2D::new(PlanarParams::compass_goswami(3.0 * deg)).unwrap();
     let gait = [
         0.21867 + 3.0 * deg,
         -0.32339 + 3.0 * deg,
@@ -135,7 +136,7 @@ fn compass(c: &mut Criterion) {
 }
 
 fn mcgeer_kneed(c: &mut Criterion) {
-    let w = PlanarWalker::new(PlanarParams::mcgeer_kneed(0.04)).unwrap();
+    let w = Walker2D::new(PlanarParams::mcgeer_kneed(0.04)).unwrap();
     let gait = [0.311762341, -0.411679133, -0.367128844, -0.174536353];
     let x6 = [0.21, -0.15, -0.32, -0.35, 0.6, -0.1];
     const NAME: &str = "mcgeer_kneed";
@@ -192,7 +193,7 @@ fn fastest(model: &dyn HybridModel, gait: &[f64], opts: &StrideOptions, count: u
     best
 }
 
-/// The described walker's stride time over PlanarWalker's, plain and with
+/// The described walker's stride time over Walker2D's, plain and with
 /// the Jacobian, printed: rounds of each alternating (the machine's load
 /// moves both alike), the fastest round of each.
 fn versus(p: &planar_presets::Preset) {
@@ -221,7 +222,7 @@ fn versus(p: &planar_presets::Preset) {
     println!("{line}");
 }
 
-/// Each planar preset through PlanarWalker and through DescribedWalker,
+/// Each planar preset through Walker2D and through DescribedWalker,
 /// plain strides and strides with the Jacobian (10 samples, short
 /// measurement: 24 timings), then the ratios (see [`versus`]).
 fn described(c: &mut Criterion) {

@@ -1,6 +1,6 @@
 #!/bin/sh
-# Instructions per stride of every planar preset, PlanarWalker,
-# DescribedWalker and Walker2D, plain and with the Jacobian, counted by callgrind over
+# Instructions per stride of every planar preset, Walker2D and
+# DescribedWalker, plain and with the Jacobian, counted by callgrind over
 # the strides alone (examples/stride_count.rs's `strides_counted`).
 # Usage: benches/stride_instructions.sh [count] (from the repository root).
 set -e
@@ -10,7 +10,7 @@ bin=target/release/examples/stride_count
 for preset in compass round_feet mcgeer_kneed mcgeer_released mcgeer_locked garcia_physical; do
     for what in plain jac; do
         line="$preset $what:"
-        for walker in "" --described --walker2d; do
+        for walker in "" --described; do
             out=$(mktemp)
             valgrind --tool=callgrind --callgrind-out-file="$out" \
                 --toggle-collect='*strides_counted*' "$bin" "$what" "$count" "$preset" $walker \
@@ -18,7 +18,7 @@ for preset in compass round_feet mcgeer_kneed mcgeer_released mcgeer_locked garc
             ir=$(grep '^summary:' "$out" | awk '{print $2}')
             rm -f "$out"
             label=${walker#--}
-            line="$line ${label:-planar} $((ir / count))"
+            line="$line ${label:-walker2d} $((ir / count))"
         done
         echo "$line"
     done

@@ -8,8 +8,8 @@
 //! instead (plain, jac, time), or any preset of `benches/common/planar_presets.rs`
 //! (`compass`, `round_feet`, `mcgeer_kneed`, `mcgeer_released`,
 //! `mcgeer_locked`, `garcia_physical`); with `--described` (anywhere) its
-//! `DescribedWalker` instead of its `PlanarWalker`, with `--walker2d` its
-//! `Walker2D` (the described walker in PlanarWalker's coordinates).
+//! `DescribedWalker` (every angle in its state) instead of its `Walker2D`
+//! (the same walker in Walker2D's coordinates).
 //! Instructions per stride:
 //! `valgrind --tool=callgrind --toggle-collect='*strides_counted*' \
 //! target/release/examples/stride_count jac 20 mcgeer_kneed --described`,
@@ -43,11 +43,7 @@ fn strides_counted(
 fn main() {
     let all: Vec<String> = std::env::args().collect();
     let described = all.iter().any(|a| a == "--described");
-    let walker2d = all.iter().any(|a| a == "--walker2d");
-    let args: Vec<String> = all
-        .into_iter()
-        .filter(|a| a != "--described" && a != "--walker2d")
-        .collect();
+    let args: Vec<String> = all.into_iter().filter(|a| a != "--described").collect();
     let jacobian = args.get(1).map(|s| s == "jac").unwrap_or(false);
     let count: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(10);
     let w = DescribedWalker3D::new(walker3d(&Walker3DParams::mcgeer()).unwrap()).unwrap();
@@ -63,9 +59,6 @@ fn main() {
                 .unwrap_or_else(|| panic!("no planar preset named {name:?}"));
             if described {
                 (Box::new(p.described), p.described_gait)
-            } else if walker2d {
-                let w = _core::models::walker2d::Walker2D::new(p.planar.p.clone()).unwrap();
-                (Box::new(w), p.planar_gait)
             } else {
                 (Box::new(p.planar), p.planar_gait)
             }

@@ -1,27 +1,28 @@
 //! The walker built from a description against the hand-written planar
 //! walker: straight-legged walkers described as data must equal
-//! `PlanarWalker` in every part of the hybrid system and in whole strides.
+//! `Walker2D` in every part of the hybrid system and in whole strides.
 mod common;
 use _core::description::{Description, GuardKind};
 use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
 use _core::models::described::{DescribedWalker, straight_legged};
-use _core::models::planar::{PlanarParams, PlanarWalker};
+use _core::models::planar::PlanarParams;
+use _core::models::walker2d::Walker2D;
 use common::check;
 
 const MODE: usize = 0; // the described walker's one mode, "swing"
-const PLANAR_MODE: usize = _core::models::planar::LOCKED;
+const PLANAR_MODE: usize = _core::models::walker2d::LOCKED;
 const HEELSTRIKE: usize = 0;
 
 use common::straight_walkers as walkers;
 
-fn pair(p: &PlanarParams) -> (PlanarWalker, DescribedWalker) {
-    let w = PlanarWalker::new(p.clone()).unwrap();
+fn pair(p: &PlanarParams) -> (Walker2D, DescribedWalker) {
+    let w = Walker2D::new(p.clone()).unwrap();
     let d = DescribedWalker::new(straight_legged(p).unwrap()).unwrap();
     (w, d)
 }
 
 /// A section state of `w`: the swing angle from the section relation.
-fn on_section(w: &PlanarWalker, z: [f64; 3]) -> [f64; 4] {
+fn on_section(w: &Walker2D, z: [f64; 3]) -> [f64; 4] {
     let mut out = [0.0; 4];
     w.lift(&z, &mut out);
     out

@@ -1,16 +1,17 @@
 //! Kneed walkers described as data against the hand-written planar walker:
-//! `kneed` writes `PlanarWalker`'s kneed walker as a description (four
+//! `kneed` writes `Walker2D`'s kneed walker as a description (four
 //! bodies, knees held in modes, knee unlock, kneestrike, heelstrike with
 //! both knees held); every part of the hybrid system and whole strides must
 //! agree. The described state keeps every angle (stance shank, stance
-//! thigh, swing thigh, swing shank, then rates); `PlanarWalker`'s internal
+//! thigh, swing thigh, swing shank, then rates); `Walker2D`'s internal
 //! state leaves the stance shank out (stance thigh, swing thigh, swing
 //! shank, rates) and its section state the swing shank too.
 mod common;
 use _core::description::{GuardKind, GuardOutcome, HeldJoint};
 use _core::hybrid::{HybridModel, Status, StrideOptions, StrideOutcome, stride};
 use _core::models::described::{DescribedWalker, kneed, planar, straight_legged};
-use _core::models::planar::{FREE, LOCKED, LOCKED_PRE, PlanarParams, PlanarWalker};
+use _core::models::planar::PlanarParams;
+use _core::models::walker2d::{FREE, LOCKED, LOCKED_PRE, Walker2D};
 use common::check;
 
 /// Garcia's physical walker in the "lowest-point" reading (bent knee stop
@@ -19,7 +20,7 @@ fn garcia_like() -> PlanarParams {
     PlanarParams::garcia_physical()
 }
 
-/// The walkers compared, each with its period-one gait (PlanarWalker's
+/// The walkers compared, each with its period-one gait (Walker2D's
 /// independent section coordinates: stance thigh angle, both rates).
 fn walkers() -> Vec<(&'static str, PlanarParams, [f64; 3])> {
     vec![
@@ -58,8 +59,8 @@ fn sprung() -> PlanarParams {
     }
 }
 
-fn pair(p: &PlanarParams) -> (PlanarWalker, DescribedWalker) {
-    let w = PlanarWalker::new(p.clone()).unwrap();
+fn pair(p: &PlanarParams) -> (Walker2D, DescribedWalker) {
+    let w = Walker2D::new(p.clone()).unwrap();
     let d = DescribedWalker::new(kneed(p).unwrap()).unwrap();
     (w, d)
 }
@@ -77,7 +78,7 @@ fn modes(p: &PlanarParams) -> Vec<(usize, &'static str)> {
     }
 }
 
-/// PlanarWalker's internal state -> the described state (the stance shank
+/// Walker2D's internal state -> the described state (the stance shank
 /// at the stance thigh + stop, turning with it).
 fn embed(x: &[f64], stop: f64) -> [f64; 8] {
     [x[0] + stop, x[0], x[1], x[2], x[3], x[3], x[4], x[5]]
@@ -93,9 +94,9 @@ fn embed_jacobian() -> Vec<f64> {
     e
 }
 
-/// The described state -> PlanarWalker's internal state.
+/// The described state -> Walker2D's internal state.
 const PICK: [usize; 6] = [1, 2, 3, 5, 6, 7];
-/// The described state -> PlanarWalker's section state.
+/// The described state -> Walker2D's section state.
 const PICK_SECTION: [usize; 4] = [1, 2, 5, 6];
 
 fn pick(x: &[f64], idx: &[usize]) -> Vec<f64> {
@@ -120,7 +121,7 @@ fn rows(a: &[f64], idx: &[usize], c: usize) -> Vec<f64> {
         .collect()
 }
 
-/// States off the section in `mode` (PlanarWalker's internal state): mid
+/// States off the section in `mode` (Walker2D's internal state): mid
 /// swing; with the swing knee held, its shank at the stop turning with the thigh.
 fn states(p: &PlanarParams, mode: usize) -> Vec<[f64; 6]> {
     let base: [[f64; 6]; 3] = [
@@ -310,13 +311,13 @@ fn each_impact_map_and_its_jacobian_agree() {
     }
 }
 
-/// PlanarWalker's section state -> the described state, and its Jacobian
+/// Walker2D's section state -> the described state, and its Jacobian
 /// (8 x 4): the swing shank at the stop, the stance shank likewise.
 fn from_section(x: &[f64], stop: f64) -> [f64; 8] {
     embed(&[x[0], x[1], x[1] + stop, x[2], x[3], x[3]], stop)
 }
 
-/// The stride Jacobian and period gradient of `PlanarWalker` (`a`, in its
+/// The stride Jacobian and period gradient of `Walker2D` (`a`, in its
 /// section state of `pick.len()` entries) against the described walker's
 /// (`b`, 8 entries), carried into the same coordinates: `embed` maps the
 /// section state into the described state, `pick` picks it back out.
@@ -487,7 +488,7 @@ fn energy_is_conserved_during_each_swing_phase() {
             assert!(e.len() > 2 && drift < 1e-10 * e[0].abs().max(1.0), "{name}");
             start = ev.time + 1e-9;
         }
-        // and the same energy as PlanarWalker's
+        // and the same energy as Walker2D's
         for (pm, dm) in modes(&p) {
             let m = d.mode_index(dm).unwrap();
             for x in states(&p, pm) {
@@ -683,7 +684,7 @@ fn a_bad_kneed_description_names_the_field() {
 }
 
 /// The released walkers (the thesis's heelstrike) with their gaits
-/// (PlanarWalker's section coordinates: stance thigh angle, stance and
+/// (Walker2D's section coordinates: stance thigh angle, stance and
 /// swing thigh rates, swing shank rate).
 fn released() -> Vec<(&'static str, PlanarParams, [f64; 4])> {
     vec![
@@ -735,7 +736,7 @@ const PICK_SECTION5: [usize; 5] = [1, 2, 5, 6, 7];
 #[test]
 fn released_walkers_agree() {
     // integrated at 1e-13: the described state has 8 entries to
-    // PlanarWalker's 6, so the RMS error norm and the steps differ; at 1e-12
+    // Walker2D's 6, so the RMS error norm and the steps differ; at 1e-12
     // McGeer's released stride differs by 9.4e-12 (1.4e-13 at 1e-13)
     let o = StrideOptions {
         jacobian: true,

@@ -1,12 +1,16 @@
 //! Engine-level checks of the linked-rigid-body planar walker.
 mod common;
 use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
-use _core::models::planar::{
-    FREE, HEELSTRIKE, KNEESTRIKE, LOCKED, PlanarParams, PlanarWalker, Segment,
-};
+use _core::models::planar::{PlanarParams, Segment};
+use _core::models::walker2d::{FREE, LOCKED, Walker2D};
 
-fn mcgeer(hip_stiffness: f64) -> PlanarWalker {
-    PlanarWalker::new(PlanarParams {
+/// The id of the guard called `kind` in `mode`.
+fn guard(w: &Walker2D, mode: usize, kind: &str) -> usize {
+    w.guards(mode).iter().find(|g| g.kind == kind).unwrap().id
+}
+
+fn mcgeer(hip_stiffness: f64) -> Walker2D {
+    Walker2D::new(PlanarParams {
         hip_stiffness,
         ..PlanarParams::mcgeer_kneed(0.04)
     })
@@ -33,13 +37,15 @@ fn dual_number_jacobians_match_finite_differences() {
         fd_check(|a, o| w.rhs(mode, a, o), &j, &x, 1e-7);
     }
     let mut j = vec![0.0; 36];
-    w.reset_jacobian(FREE, KNEESTRIKE, &X, &mut j);
-    fd_check(|a, o| w.reset(FREE, KNEESTRIKE, a, o), &j, &X, 1e-7);
+    let kneestrike = guard(&w, FREE, "kneestrike");
+    w.reset_jacobian(FREE, kneestrike, &X, &mut j);
+    fd_check(|a, o| w.reset(FREE, kneestrike, a, o), &j, &X, 1e-7);
     let mut xl = X;
     xl[2] = xl[1];
     xl[5] = xl[4];
-    w.reset_jacobian(LOCKED, HEELSTRIKE, &xl, &mut j);
-    fd_check(|a, o| w.reset(LOCKED, HEELSTRIKE, a, o), &j, &xl, 1e-7);
+    let heelstrike = guard(&w, LOCKED, "heelstrike");
+    w.reset_jacobian(LOCKED, heelstrike, &xl, &mut j);
+    fd_check(|a, o| w.reset(LOCKED, heelstrike, a, o), &j, &xl, 1e-7);
 }
 
 #[test]
@@ -93,11 +99,11 @@ fn bad_parameters_are_rejected_by_name() {
         ..PlanarParams::compass_goswami(0.01)
     };
     p.thigh.mass = -1.0;
-    let e = PlanarWalker::new(p.clone()).unwrap_err().to_string();
+    let e = Walker2D::new(p.clone()).unwrap_err().to_string();
     assert!(e.contains("leg.mass"), "{e}");
     p.thigh.mass = 1.0;
     p.foot_radius = 2.0;
-    let e = PlanarWalker::new(p.clone()).unwrap_err().to_string();
+    let e = Walker2D::new(p.clone()).unwrap_err().to_string();
     assert!(e.contains("foot_radius"), "{e}");
 }
 
@@ -150,9 +156,13 @@ fn closed_form_equals_the_recursive_passes() {
     let mut compared = 0;
     for p in walkers {
         let stop = p.knee_stop;
-        let w = PlanarWalker::new(p).unwrap();
+        let w = Walker2D::new(p).unwrap();
         for s in states {
             for mode in [FREE, LOCKED] {
+                // a walker with its knees locked has no free-knee mode
+                if w.p.lock_knees && mode == FREE {
+                    continue;
+                }
                 let mut x = s;
                 if !w.kneed() {
                     x = [s[0], s[1], s[3], s[4], 0.0, 0.0];
@@ -177,5 +187,5 @@ fn closed_form_equals_the_recursive_passes() {
             }
         }
     }
-    assert_eq!(compared, 30);
+    assert_eq!(compared, 27); // 5 walkers x 3 states x 2 modes, the locked one in 1
 }

@@ -8,7 +8,8 @@ use common::fd_check;
 
 use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
 use _core::models::described3d::{DescribedWalker3D, walker3d};
-use _core::models::planar::{PlanarParams, PlanarWalker, Segment};
+use _core::models::planar::{PlanarParams, Segment};
+use _core::models::walker2d::Walker2D;
 use _core::models::walker3d::{Leg3D, Walker3DParams};
 
 /// The description's mode and guards (in the order `walker3d` writes them).
@@ -60,9 +61,9 @@ fn walker(h: f64, com_outward: f64, k: f64, c: f64, cs: f64) -> DescribedWalker3
     described(params(h, com_outward, k, c, cs))
 }
 
-fn planar() -> PlanarWalker {
+fn planar() -> Walker2D {
     let l = leg(0.0, 0.0);
-    PlanarWalker::new(PlanarParams {
+    Walker2D::new(PlanarParams {
         slope: 0.032,
         gravity: 1.0,
         hip_mass: 0.5,

@@ -1,18 +1,18 @@
-//! The planar presets timed side by side as `PlanarWalker` and as the
+//! The planar presets timed side by side as `Walker2D` and as the
 //! `DescribedWalker` of their description (`described::planar`), each with
 //! its reference gait in both walkers' section states. Shared by
 //! `benches/stride.rs` and `examples/stride_count.rs` (by `#[path]`).
 #![allow(dead_code)]
 
-use _core::hybrid::HybridModel;
 use _core::models::described::{DescribedWalker, planar};
-use _core::models::planar::{PlanarParams, PlanarWalker, Segment};
+use _core::models::planar::{PlanarParams, Segment};
+use _core::models::walker2d::Walker2D;
 
-/// A preset: its name, PlanarWalker and DescribedWalker, and the gait as
+/// A preset: its name, Walker2D and DescribedWalker, and the gait as
 /// each one's section state.
 pub struct Preset {
     pub name: &'static str,
-    pub planar: PlanarWalker,
+    pub planar: Walker2D,
     pub described: DescribedWalker,
     pub planar_gait: Vec<f64>,
     pub described_gait: Vec<f64>,
@@ -46,7 +46,7 @@ pub fn round_feet() -> PlanarParams {
     }
 }
 
-/// PlanarWalker's section state -> the described walker's: straight legs
+/// Walker2D's section state -> the described walker's: straight legs
 /// alike; kneed (stance thigh, swing thigh, rates, [swing shank rate]) ->
 /// (stance shank, stance thigh, swing thigh, swing shank, rates), the
 /// shanks at their stops turning with their thighs (the swing shank's rate
@@ -70,12 +70,13 @@ pub fn described_state(p: &PlanarParams, x: &[f64]) -> Vec<f64> {
 }
 
 fn preset(name: &'static str, p: PlanarParams, gait: Gait) -> Preset {
-    let planar_walker = PlanarWalker::new(p.clone()).unwrap();
+    let planar_walker = Walker2D::new(p.clone()).unwrap();
     let planar_gait = match gait {
         Gait::Section(x) => x.to_vec(),
         Gait::Independent(z) => {
-            let mut x = vec![0.0; planar_walker.state_dim()];
-            planar_walker.lift(z, &mut x);
+            // both feet on the slope, the legs symmetric about the normal
+            let mut x = vec![z[0], -z[0] - 2.0 * planar_walker.beta()];
+            x.extend_from_slice(&z[1..]);
             x
         }
     };
@@ -89,7 +90,7 @@ fn preset(name: &'static str, p: PlanarParams, gait: Gait) -> Preset {
 }
 
 enum Gait<'a> {
-    /// PlanarWalker's section state.
+    /// Walker2D's section state.
     Section(&'a [f64]),
     /// Its independent section coordinates (lifted).
     Independent(&'a [f64]),

@@ -41,15 +41,16 @@
 //! field runs monomorphised over its numbers of coordinates and bodies
 //! with no scratch beyond fixed arrays, and a fixed point is found from the
 //! bodies' own angles. `benches/stride.rs` (`described/<preset>`) and
-//! `benches/stride_instructions.sh` compare it with [`PlanarWalker`].
+//! `benches/stride_instructions.sh` compare it with [`Walker2D`] (the same
+//! walkers in Walker2D's coordinates).
 //!
-//! [`straight_legged`] writes the straight-legged [`PlanarWalker`] (compass
+//! [`straight_legged`] writes the straight-legged planar walker (compass
 //! gait, round feet, foot offset, hip mass, hip spring and damper) as a
 //! description, [`kneed`] the kneed one (knee stop, `lock_knees`,
 //! `release_swing_knee`); `tests/rust_described.rs` and
 //! `tests/rust_described_kneed.rs` check that they agree.
 //!
-//! [`PlanarWalker`]: super::planar::PlanarWalker
+//! [`Walker2D`]: super::walker2d::Walker2D
 
 use std::sync::Mutex;
 
@@ -1687,7 +1688,7 @@ fn hip_fall_guard() -> GuardSpec {
 }
 
 /// The straight-legged planar walker of `p` (as
-/// [`PlanarWalker`](super::planar::PlanarWalker) builds it with
+/// the hand-written planar walker built it, and [`Walker2D`](super::walker2d::Walker2D) runs it, with
 /// `shank: None`) written as a description: the stance leg the root with its
 /// frame at the foot centre and the hip mass lumped in, the swing leg hung
 /// at the hip (spring and damper), round feet of radius R (0: point feet)
@@ -1796,7 +1797,7 @@ pub fn straight_legged(p: &PlanarParams) -> Result<Description, CoreError> {
 }
 
 /// The kneed planar walker of `p` (as
-/// [`PlanarWalker`](super::planar::PlanarWalker) builds it with a shank)
+/// the hand-written planar walker built it with a shank)
 /// written as a description: four bodies, the stance shank the root with
 /// its frame at the foot centre, the stance thigh on it (the hip mass lumped
 /// in), the swing thigh at the hip (spring and damper), the swing shank at
