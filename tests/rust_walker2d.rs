@@ -90,6 +90,28 @@ fn the_lift_finds_the_step_not_the_legs_together() {
                 continue; // the two roots one (legs together at mid-stance)
             }
             assert!(b[1].is_finite(), "{name}: lift at {line}: {b:?}");
+            // the exact lift Jacobian (implicit function theorem at the
+            // root the search found) against central differences, down to
+            // the roots' closing in near mid-stance
+            let mut jac = vec![0.0; ns * k];
+            new.lift_jacobian(&z, &mut jac);
+            for c in 0..k {
+                let h = 1e-7;
+                let (mut zp, mut zm) = (z.clone(), z.clone());
+                zp[c] += h;
+                zm[c] -= h;
+                let (mut xp, mut xm) = (vec![0.0; ns], vec![0.0; ns]);
+                new.lift(&zp, &mut xp);
+                new.lift(&zm, &mut xm);
+                for i in 0..ns {
+                    let fd = (xp[i] - xm[i]) / (2.0 * h);
+                    assert!(
+                        (fd - jac[i * k + c]).abs() < 1e-6,
+                        "{name}: lift jacobian [{i},{c}] at line {line}: {} vs fd {fd}",
+                        jac[i * k + c]
+                    );
+                }
+            }
             worst = worst.max((a[1] - b[1]).abs());
             assert!(
                 (a[1] - b[1]).abs() < 1e-12,

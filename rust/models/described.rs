@@ -389,6 +389,62 @@ pub(crate) fn settled_mode<M: HybridModel + ?Sized>(
 
 /// The index of the item called `name` (a validated description names only
 /// items it has; `what` says which kind, should that ever fail).
+/// The removed angle that puts the section contact on the slope: Newton
+/// on `height(q) -> (h, dh/dq)` from `start`. At most a quarter radian a
+/// step: near the leg's lowest position the height is flat, and a full
+/// step would leap to another root (the leg a turn away). Converged at a
+/// step at rounding, or when steps near it stop shrinking (a shallow
+/// height's rounding).
+///
+/// `together`: with the legs alike, the removed body turned to its
+/// counterpart's angle puts the section contact on the stance one, a root
+/// that is no step, and near mid-stance the step closes in on it. When
+/// the plain search lands there or fails, the search runs again on the
+/// height over (q - together), which has the height's other roots only
+/// (from `start`, else from either side of the trivial root), and is
+/// polished on the height itself. None if no search converges.
+pub(crate) fn section_root(
+    start: f64,
+    together: Option<f64>,
+    mut height: impl FnMut(f64) -> (f64, f64),
+) -> Option<f64> {
+    let mut newton = |q0: f64, deflate: Option<f64>| -> Option<f64> {
+        let (mut q, mut last) = (q0, f64::INFINITY);
+        for _ in 0..50 {
+            let (h, dh) = height(q);
+            let (f, df) = match deflate {
+                None => (h, dh),
+                Some(c) => (h / (q - c), (dh * (q - c) - h) / ((q - c) * (q - c))),
+            };
+            if !(df.is_finite() && df != 0.0 && f.is_finite()) {
+                return None;
+            }
+            let step = (f / df).clamp(-0.25, 0.25);
+            q -= step;
+            let scale = 1.0 + q.abs();
+            let stalled = step.abs() <= 1e-10 * scale && step.abs() >= 0.5 * last.abs();
+            if step.abs() <= 1e-15 * scale || stalled {
+                return Some(q);
+            }
+            last = step;
+        }
+        None
+    };
+    let apart = |q: f64| together.is_none_or(|c| (q - c).abs() > 1e-9 * (1.0 + c.abs()));
+    if let Some(q) = newton(start, None).filter(|&q| apart(q)) {
+        return Some(q);
+    }
+    let c = together?;
+    let side = if start >= c { 0.25 } else { -0.25 };
+    [start, c + side, c - side]
+        .into_iter()
+        .filter(|&s0| (s0 - c).abs() > 1e-6)
+        .find_map(|s0| {
+            let q = newton(s0, Some(c))?;
+            newton(q, None).filter(|&q| apart(q))
+        })
+}
+
 fn named<T>(items: &[T], name: &str, key: impl Fn(&T) -> &String, what: &str) -> usize {
     items
         .iter()
@@ -1310,50 +1366,20 @@ impl DescribedWalker {
         }
     }
 
-    /// Newton on the section contact's height for the removed angle of
-    /// `x` (the others set), from `start`; with `deflate = Some(c)`, on the
-    /// height over (q - c), which has the height's roots but c. At most a
-    /// quarter radian a step: near the leg's lowest position the height is
-    /// flat, and a full step would leap to another root (the leg a turn
-    /// away). Leaves the root in `x` (held bodies following); false if it
-    /// did not converge.
-    fn lift_newton(&self, x: &mut [f64], start: f64, deflate: Option<f64>) -> bool {
+    /// The section contact's height and its derivative with the removed
+    /// angle set to `q` (held bodies following; the rest of `x` as it is).
+    fn height_at(&self, x: &mut [f64], q: f64) -> (f64, f64) {
         let (n, r) = (self.n, self.removed);
-        x[r] = start;
+        x[r] = q;
         self.fill_held(x);
-        let mut last = f64::INFINITY;
-        for _ in 0..50 {
-            let mut xd = [Dual::<1>::constant(0.0); MAX_PLANAR_STATE];
-            for (d, &v) in xd.iter_mut().zip(x.iter()) {
-                d.v = v;
-            }
-            xd[r] = Dual::variable(x[r], 0);
-            self.fill_held(&mut xd[..2 * n]);
-            let h = self.section_height(&xd[..2 * n]);
-            let (f, df) = match deflate {
-                None => (h.v, h.d[0]),
-                Some(c) => {
-                    let u = x[r] - c;
-                    (h.v / u, (h.d[0] * u - h.v) / (u * u))
-                }
-            };
-            if !(df.is_finite() && df != 0.0 && f.is_finite()) {
-                return false;
-            }
-            let step = (f / df).clamp(-0.25, 0.25);
-            x[r] -= step;
-            self.fill_held(x);
-            // converged: a step at rounding, or steps that stopped shrinking
-            // near it (a shallow height's rounding); the deflated quotient
-            // then polishes on the height itself
-            let scale = 1.0 + x[r].abs();
-            let stalled = step.abs() <= 1e-10 * scale && step.abs() >= 0.5 * last.abs();
-            if step.abs() <= 1e-15 * scale || stalled {
-                return deflate.is_none() || self.lift_newton(x, x[r], None);
-            }
-            last = step;
+        let mut xd = [Dual::<1>::constant(0.0); MAX_PLANAR_STATE];
+        for (d, &v) in xd.iter_mut().zip(x.iter()) {
+            d.v = v;
         }
-        false
+        xd[r] = Dual::variable(q, 0);
+        self.fill_held(&mut xd[..2 * n]);
+        let h = self.section_height(&xd[..2 * n]);
+        (h.v, h.d[0])
     }
 
     /// The section contact's height at angles `q` (rates unused).
@@ -1576,31 +1602,15 @@ impl HybridModel for DescribedWalker {
             x[i] = v;
         }
         self.fill_held(x);
-        // Newton on the section contact's height, from the mirror image
-        // (about the slope normal) of the angle the leg swap brings in
+        // the section contact's height zero, from the mirror image (about
+        // the slope normal) of the angle the leg swap brings in
         let (from, sign) = self.swap[r];
         let start = -sign * x[from] + 0.5 * self.shift[r];
-        // with the legs alike, the removed body turned to its counterpart's
-        // angle puts the section contact on the stance one: a root of the
-        // height that is no step. Deflate it when the plain search lands there
         let together = (sign > 0.0 && self.shift[r] == 0.0).then_some(x[from]);
-        let apart = |q: f64| together.is_none_or(|c| (q - c).abs() > 1e-9 * (1.0 + c.abs()));
-        if !(self.lift_newton(x, start, None) && apart(x[r])) {
-            let found = together.and_then(|c| {
-                // from the mirror start, else from either side of the trivial root
-                let side = if start >= c { 0.25 } else { -0.25 };
-                [start, c + side, c - side]
-                    .into_iter()
-                    .filter(|&s0| (s0 - c).abs() > 1e-6)
-                    .find_map(|s0| {
-                        (self.lift_newton(x, s0, Some(c)) && apart(x[r])).then_some(x[r])
-                    })
-            });
-            x[r] = found.unwrap_or(f64::NAN);
-            self.fill_held(x);
-        }
+        let q = section_root(start, together, |q| self.height_at(x, q));
+        x[r] = q.unwrap_or(f64::NAN);
+        self.fill_held(x);
     }
-
     fn project(&self, x: &[f64], z: &mut [f64]) {
         for (zi, &i) in z.iter_mut().zip(&self.kept) {
             *zi = x[i];
@@ -1889,93 +1899,21 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
     let point = PointSpec::new;
     let contact =
         |name: &str, body: &str, centre: &str| ContactSpec::new(name, body, centre, p.foot_radius);
-    let stance_knee = HeldJoint {
-        joint: s("stance_thigh"),
-        angle: -stop,
+    let early = GuardSpec {
+        name: s("heelstrike before kneestrike"),
+        accept: vec![
+            Ahead::new("hip", "stance_foot_centre"),
+            Ahead::new("swing_foot_centre", "stance_foot_centre"),
+        ],
+        ..heelstrike_guard()
     };
-    let swing_knee = HeldJoint {
-        joint: s("swing_shank"),
-        angle: stop,
-    };
-    let heelstrike = heelstrike_guard();
-    let fall = hip_fall_guard();
-    let both = vec![stance_knee.clone(), swing_knee.clone()];
-    let (modes, initial) = if p.lock_knees {
-        (
-            vec![ModeSpec {
-                name: s("knees_locked"),
-                held: both,
-                guards: vec![heelstrike, fall],
-            }],
-            "knees_locked",
-        )
-    } else {
-        (
-            vec![
-                ModeSpec {
-                    name: s("knee_locked"),
-                    held: both.clone(),
-                    guards: vec![
-                        heelstrike.clone(),
-                        fall.clone(),
-                        GuardSpec {
-                            name: s("knee unlock"),
-                            kind: GuardKind::HoldingTorque {
-                                joint: s("swing_shank"),
-                                sign: -1.0,
-                            },
-                            direction: Direction::Falling,
-                            accept: Vec::new(),
-                            outcome: GuardOutcome::Continue {
-                                mode: s("knee_free"),
-                                lock: None,
-                            },
-                        },
-                    ],
-                },
-                ModeSpec {
-                    name: s("knee_free"),
-                    held: vec![stance_knee],
-                    guards: vec![
-                        GuardSpec {
-                            name: s("kneestrike"),
-                            kind: GuardKind::JointAtStop {
-                                joint: s("swing_shank"),
-                                stop,
-                            },
-                            direction: Direction::Rising,
-                            accept: Vec::new(),
-                            outcome: GuardOutcome::Continue {
-                                mode: s("knee_relocked"),
-                                lock: Some(s("swing_shank")),
-                            },
-                        },
-                        GuardSpec {
-                            name: s("heelstrike before kneestrike"),
-                            kind: GuardKind::ContactHeight {
-                                contact: s("swing_foot"),
-                            },
-                            direction: Direction::Falling,
-                            accept: vec![
-                                Ahead::new("hip", "stance_foot_centre"),
-                                Ahead::new("swing_foot_centre", "stance_foot_centre"),
-                            ],
-                            outcome: GuardOutcome::Fall {
-                                reason: s("heelstrike before kneestrike (the knee never locked)"),
-                            },
-                        },
-                        fall.clone(),
-                    ],
-                },
-                ModeSpec {
-                    name: s("knee_relocked"),
-                    held: both,
-                    guards: vec![heelstrike, fall],
-                },
-            ],
-            "knee_locked",
-        )
-    };
+    let (modes, initial) = knee_modes(
+        stop,
+        p.lock_knees,
+        heelstrike_guard(),
+        early,
+        vec![hip_fall_guard()],
+    );
     let swap = |from: &str| SwapEntry {
         from: s(from),
         sign: 1.0,
@@ -2029,6 +1967,88 @@ pub fn kneed(p: &PlanarParams) -> Result<Description, CoreError> {
             },
         },
     })
+}
+
+/// The kneed walkers' modes (planar and 3-D alike), the stance knee held
+/// at its stop (thigh - shank = -`stop`) in every one: "knee_locked" (the
+/// swing knee held at its stop too) until the stop's torque on the swing
+/// shank would pull ("knee unlock", to "knee_free"), "knee_free" until the
+/// swing knee reaches its stop ("kneestrike": a plastic lock, to
+/// "knee_relocked"; `early`, a heelstrike first, is turned into a fall),
+/// "knee_relocked" until `heelstrike`; with `lock_knees` one mode,
+/// "knees_locked". Each mode's guards end with `falls`. Returns the modes
+/// and the initial one's name.
+pub(crate) fn knee_modes(
+    stop: f64,
+    lock_knees: bool,
+    heelstrike: GuardSpec,
+    early: GuardSpec,
+    falls: Vec<GuardSpec>,
+) -> (Vec<ModeSpec>, &'static str) {
+    let stance_knee = HeldJoint {
+        joint: s("stance_thigh"),
+        angle: -stop,
+    };
+    let swing_knee = HeldJoint {
+        joint: s("swing_shank"),
+        angle: stop,
+    };
+    let both = vec![stance_knee.clone(), swing_knee];
+    let mode = |name: &str, held: Vec<HeldJoint>, own: Vec<GuardSpec>| ModeSpec {
+        name: s(name),
+        held,
+        guards: own.into_iter().chain(falls.iter().cloned()).collect(),
+    };
+    if lock_knees {
+        return (
+            vec![mode("knees_locked", both, vec![heelstrike])],
+            "knees_locked",
+        );
+    }
+    let unlock = GuardSpec {
+        name: s("knee unlock"),
+        kind: GuardKind::HoldingTorque {
+            joint: s("swing_shank"),
+            sign: -1.0,
+        },
+        direction: Direction::Falling,
+        accept: Vec::new(),
+        outcome: GuardOutcome::Continue {
+            mode: s("knee_free"),
+            lock: None,
+        },
+    };
+    let kneestrike = GuardSpec {
+        name: s("kneestrike"),
+        kind: GuardKind::JointAtStop {
+            joint: s("swing_shank"),
+            stop,
+        },
+        direction: Direction::Rising,
+        accept: Vec::new(),
+        outcome: GuardOutcome::Continue {
+            mode: s("knee_relocked"),
+            lock: Some(s("swing_shank")),
+        },
+    };
+    let early = GuardSpec {
+        outcome: GuardOutcome::Fall {
+            reason: s("heelstrike before kneestrike (the knee never locked)"),
+        },
+        ..early
+    };
+    (
+        vec![
+            mode(
+                "knee_locked",
+                both.clone(),
+                vec![heelstrike.clone(), unlock],
+            ),
+            mode("knee_free", vec![stance_knee], vec![kneestrike, early]),
+            mode("knee_relocked", both, vec![heelstrike]),
+        ],
+        "knee_locked",
+    )
 }
 
 /// The planar walker of `p` as a description: [`kneed`] with a shank, else

@@ -64,13 +64,13 @@ pub mod reports;
 
 use crate::description::{
     Ahead, BodySpec, ContactKind, ContactSpec, Description, GuardKind, GuardOutcome, GuardSpec,
-    HeldJoint, ImpactSpec, JointSpec, MirrorSpec, ModeSpec, PLANAR_AXIS, PointMass, PointSpec,
-    SectionSpec, SwapEntry,
+    ImpactSpec, JointSpec, MirrorSpec, ModeSpec, PLANAR_AXIS, PointMass, PointSpec, SectionSpec,
+    SwapEntry,
 };
 use crate::dual::{Dual, Real, factor_spd, solve_spd, solve3, substitute_spd, tangent};
 use crate::error::CoreError;
 use crate::hybrid::{Direction, Guard, HybridModel, Transition};
-use crate::models::described::{intern, intern_guards, settled_mode};
+use crate::models::described::{intern, intern_guards, knee_modes, section_root, settled_mode};
 use crate::models::walker3d::{Leg3D, Walker3DParams};
 use crate::multibody::banked_form::BankedForm;
 use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion, spring_energy};
@@ -1367,42 +1367,25 @@ impl HybridModel for DescribedWalker3D {
             x[i] = v;
         }
         self.fill_held(x);
+        // the section contact's height zero, from the mirror image of the
+        // angle the leg swap brings in (`described::section_root`)
         let (from, sign) = self.swap[r - 2];
-        x[r] = -sign * x[2 + from] + 0.5 * self.shift[r - 2];
-        let mut ok = false;
-        let mut last = f64::INFINITY;
-        for _ in 0..50 {
+        let start = -sign * x[2 + from] + 0.5 * self.shift[r - 2];
+        let together = (sign > 0.0 && self.shift[r - 2] == 0.0).then_some(x[2 + from]);
+        let q = section_root(start, together, |q| {
+            x[r] = q;
+            self.fill_held(x);
             let mut xd = [Dual::<1>::constant(0.0); NS];
             for (d, &v) in xd.iter_mut().zip(x.iter()) {
                 d.v = v;
             }
-            xd[r] = Dual::variable(x[r], 0);
+            xd[r] = Dual::variable(q, 0);
             self.fill_held(&mut xd[..ns]);
             let h = self.section_height(&xd[..ns]);
-            if !(h.d[0].is_finite() && h.d[0] != 0.0 && h.v.is_finite()) {
-                break;
-            }
-            // at most a quarter radian a step (the height is flat near the
-            // leg's lowest position)
-            let step = (h.v / h.d[0]).clamp(-0.25, 0.25);
-            x[r] -= step;
-            self.fill_held(x);
-            if step.abs() <= 1e-15 * (1.0 + x[r].abs()) {
-                ok = true;
-                break;
-            }
-            // converged to rounding: the steps no longer shrink (a root
-            // where the height's rounding error is a few ulps of x_r)
-            if step.abs() <= 1e-13 * (1.0 + x[r].abs()) && step.abs() >= 0.5 * last {
-                ok = true;
-                break;
-            }
-            last = step.abs();
-        }
-        if !ok {
-            x[r] = f64::NAN;
-            self.fill_held(x);
-        }
+            (h.v, h.d[0])
+        });
+        x[r] = q.unwrap_or(f64::NAN);
+        self.fill_held(x);
     }
     fn project(&self, x: &[f64], z: &mut [f64]) {
         for (zi, &i) in z.iter_mut().zip(&self.kept) {
@@ -1822,85 +1805,11 @@ pub fn kneed_walker3d(p: &KneedWalker3DParams) -> Result<Description, CoreError>
             impact: s("heelstrike"),
         },
     };
-    let stance_knee = HeldJoint {
-        joint: s("stance_thigh"),
-        angle: -p.knee_stop,
+    let early = GuardSpec {
+        name: s("heelstrike before kneestrike"),
+        ..heelstrike.clone()
     };
-    let swing_knee = HeldJoint {
-        joint: s("swing_shank"),
-        angle: p.knee_stop,
-    };
-    let both = vec![stance_knee.clone(), swing_knee];
-    let with_falls = |first: Vec<GuardSpec>| first.into_iter().chain(walker_falls()).collect();
-    let (modes, initial) = if p.lock_knees {
-        (
-            vec![ModeSpec {
-                name: s("knees_locked"),
-                held: both,
-                guards: with_falls(vec![heelstrike]),
-            }],
-            "knees_locked",
-        )
-    } else {
-        (
-            vec![
-                ModeSpec {
-                    name: s("knee_locked"),
-                    held: both.clone(),
-                    guards: with_falls(vec![
-                        heelstrike.clone(),
-                        GuardSpec {
-                            name: s("knee unlock"),
-                            kind: GuardKind::HoldingTorque {
-                                joint: s("swing_shank"),
-                                sign: -1.0,
-                            },
-                            direction: Direction::Falling,
-                            accept: Vec::new(),
-                            outcome: GuardOutcome::Continue {
-                                mode: s("knee_free"),
-                                lock: None,
-                            },
-                        },
-                    ]),
-                },
-                ModeSpec {
-                    name: s("knee_free"),
-                    held: vec![stance_knee],
-                    guards: with_falls(vec![
-                        GuardSpec {
-                            name: s("kneestrike"),
-                            kind: GuardKind::JointAtStop {
-                                joint: s("swing_shank"),
-                                stop: p.knee_stop,
-                            },
-                            direction: Direction::Rising,
-                            accept: Vec::new(),
-                            outcome: GuardOutcome::Continue {
-                                mode: s("knee_relocked"),
-                                lock: Some(s("swing_shank")),
-                            },
-                        },
-                        GuardSpec {
-                            name: s("heelstrike before kneestrike"),
-                            kind: heelstrike_kind(),
-                            direction: Direction::Falling,
-                            accept: ahead(),
-                            outcome: GuardOutcome::Fall {
-                                reason: s("heelstrike before kneestrike (the knee never locked)"),
-                            },
-                        },
-                    ]),
-                },
-                ModeSpec {
-                    name: s("knee_relocked"),
-                    held: both,
-                    guards: with_falls(vec![heelstrike]),
-                },
-            ],
-            "knee_locked",
-        )
-    };
+    let (modes, initial) = knee_modes(p.knee_stop, p.lock_knees, heelstrike, early, walker_falls());
     let swap = |from: &str| SwapEntry {
         from: s(from),
         sign: 1.0,
