@@ -1,4 +1,4 @@
-"""The engine's name-keyed methods of described walkers (``Engine.point``,
+"""The engine's name-keyed methods of described walkers and Walker2D (``Engine.point``,
 ``total_mass``, ``angular_momentum`` about a named point or contact of
 named bodies, ``joint_axis``, ``impact_report``): what they give against
 the other engine calls and against physics (the angular momentum about the
@@ -136,8 +136,12 @@ def test_bad_names_and_arguments_are_value_errors(walker3d, before):
         e.point(np.full(10, np.nan), "hip")
     planar = pw.Walker2D.mcgeer_kneed().describe()
     x = planar.internal_state(planar.guess())
-    with pytest.raises(ValueError, match="model: described is not a 3-D described walker"):
-        planar._engine.impact_report(x, "heelstrike")
+    # planar described walkers report their impacts too (two impulse
+    # components, one momentum entry); a name they lack is a ValueError
+    r = planar._engine.impact_report(x, "heelstrike")
+    assert len(r.impulse) == 2 and r.momentum_before is not None and len(r.momentum_before) == 1
+    with pytest.raises(ValueError, match="impact: no impact named .kneestrike."):
+        planar._engine.impact_report(x, "kneestrike")
     with pytest.raises(ValueError, match="model"):
         planar._engine.joint_axis(x, "swing_thigh")
     with pytest.raises(ValueError, match="about: must have 2 entries"):
@@ -170,3 +174,40 @@ def test_a_one_body_3d_walker_reports_its_impacts():
     np.testing.assert_array_equal(e.point(before, "hub"), wheel.point(before, "hub"))
     with pytest.raises(ValueError, match="body: .wheel. is the root"):
         e.joint_axis(before, "wheel")
+
+
+@pytest.mark.parametrize("preset", ["compass_goswami", "mcgeer_kneed", "garcia_physical"])
+def test_walker2d_answers_by_name_in_its_own_state(preset):
+    """Walker2D's engine (the described walker in Walker2D's coordinates)
+    takes its own internal state in the name-keyed methods: they equal its
+    planar calls, and heelstrike keeps the angular momentum about the new
+    contact (the knees held through it push on inner joints only)."""
+    w = getattr(pw.Walker2D, preset)()
+    e = w._engine
+    g = pw.find_gait(w)
+    x = w.internal_state(w.stride(g.state).before_impact)
+    hip, c1, c2, s, c = np.asarray(e.points(x))
+    np.testing.assert_allclose(e.point(x, "hip"), hip, atol=1e-15)
+    np.testing.assert_allclose(e.point(x, "swing_foot_centre"), c2, atol=1e-15)
+    np.testing.assert_allclose(e.contact_point(x, "swing_foot"), c, atol=1e-15)
+    assert e.total_mass() == pytest.approx(w.total_mass(), rel=1e-15)
+    whole, swing, stance = e.angular_momenta(x, (float(c[0]), float(c[1])))
+    assert e.angular_momentum(x, "swing_foot") == pytest.approx([whole], abs=1e-14)
+    legs = (["swing_thigh", "swing_shank"], ["stance_shank", "stance_thigh"])
+    if not w.kneed:
+        legs = (["swing_leg"], ["stance_leg"])
+    assert e.angular_momentum(x, "hip", legs[0]) == pytest.approx([swing], abs=1e-14)
+    assert e.angular_momentum(x, "hip", legs[1]) == pytest.approx([stance], abs=1e-14)
+    r = e.impact_report(x, "heelstrike")
+    old = e.heelstrike_report(x)
+    np.testing.assert_allclose(r.impulse, old.impulse, atol=1e-13)
+    assert r.kinetic_before == pytest.approx(w.kinetic_energy(x), rel=1e-12)
+    assert 0.0 < r.kinetic_after < r.kinetic_before
+    assert r.takeoff_speed == pytest.approx(old.takeoff_speed, abs=1e-13)
+    assert r.momentum_before == pytest.approx([whole], abs=1e-14)
+    assert r.momentum_after == pytest.approx(r.momentum_before, abs=1e-12 * abs(whole))
+    assert abs(whole) > 1e-3
+    with pytest.raises(ValueError, match="impact"):
+        e.impact_report(x, "kneestrike")
+    with pytest.raises(ValueError, match="x"):
+        e.point(x[:-1], "hip")

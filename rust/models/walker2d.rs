@@ -245,6 +245,12 @@ impl Walker2D {
         y
     }
 
+    /// Our internal state `x` as the described walker's state (every
+    /// body's angle, then rate): for its name-keyed quantities.
+    pub fn described_state(&self, x: &[f64]) -> Vec<f64> {
+        self.full(x)[..self.nd()].to_vec()
+    }
+
     fn nd(&self) -> usize {
         self.embed.len()
     }

@@ -272,6 +272,7 @@ impl Engine {
     fn described_model(&self) -> PyResult<&DescribedWalker> {
         match &self.family {
             Family::Described(w) => Ok(w),
+            Family::Planar(w) => Ok(w.described()),
             _ => Err(PyValueError::new_err(format!(
                 "model: {} is not a described walker",
                 self.name
@@ -279,13 +280,17 @@ impl Engine {
         }
     }
 
-    /// The described walker and a checked internal state from `x`.
+    /// The planar described walker and its state from the checked internal
+    /// state `x` (Walker2D's: in the described walker's coordinates).
     fn described_state<'a>(
         &'a self,
-        x: &'a PyReadonlyArray1<'_, f64>,
-    ) -> PyResult<(&'a DescribedWalker, &'a [f64])> {
+        x: &PyReadonlyArray1<'_, f64>,
+    ) -> PyResult<(&'a DescribedWalker, Vec<f64>)> {
+        if let Family::Planar(w) = &self.family {
+            return Ok((w.described(), w.described_state(state(x, w.dim(), "x")?)));
+        }
         let w = self.described_model()?;
-        Ok((w, state(x, w.dim(), "x")?))
+        Ok((w, state(x, w.dim(), "x")?.to_vec()))
     }
 
     /// The 3-D described walker and a checked internal state from `x`.
@@ -508,7 +513,7 @@ impl Engine {
         }
     }
 
-    /// Described walkers: the named points (in the description's order) at
+    /// Described walkers and Walker2D (its internal state): the named points (in the description's order) at
     /// internal state `x`, as an (n, 2) array (planar: along the slope,
     /// normal) or (n, 3) (3-D: ground frame).
     fn named_points<'py>(
@@ -529,6 +534,7 @@ impl Engine {
             }
             _ => {
                 let (w, x) = self.described_state(&x)?;
+                let x = x.as_slice();
                 let v: Vec<f64> = w
                     .description()
                     .points
@@ -547,7 +553,7 @@ impl Engine {
             .into_pyarray(py))
     }
 
-    /// Described walkers: the lowest point of the contact `contact` at
+    /// Described walkers and Walker2D (its internal state): the lowest point of the contact `contact` at
     /// internal state `x` (2 or 3 coordinates, as `named_points`).
     fn contact_point(&self, x: PyReadonlyArray1<'_, f64>, contact: &str) -> PyResult<Vec<f64>> {
         let missing = || PyValueError::new_err(format!("contact: no contact named {contact:?}"));
@@ -558,13 +564,14 @@ impl Engine {
             }
             _ => {
                 let (w, x) = self.described_state(&x)?;
+                let x = x.as_slice();
                 let (a, b) = w.contact_point(x, contact).ok_or_else(missing)?;
                 Ok(vec![a, b])
             }
         }
     }
 
-    /// Described walkers: a named point's position at internal state `x`
+    /// Described walkers and Walker2D (its internal state): a named point's position at internal state `x`
     /// (2 or 3 coordinates, as `named_points`).
     fn point(&self, x: PyReadonlyArray1<'_, f64>, name: &str) -> PyResult<Vec<f64>> {
         let missing = |d: &Description| {
@@ -580,13 +587,14 @@ impl Engine {
             }
             _ => {
                 let (w, x) = self.described_state(&x)?;
+                let x = x.as_slice();
                 let (a, b) = w.point(x, name).ok_or_else(|| missing(w.description()))?;
                 Ok(vec![a, b])
             }
         }
     }
 
-    /// Described walkers: the total mass (every body and point mass).
+    /// Described walkers and Walker2D (its internal state): the total mass (every body and point mass).
     fn total_mass(&self) -> PyResult<f64> {
         match &self.family {
             Family::Described3D(w) => Ok(w.total_mass()),
@@ -600,7 +608,7 @@ impl Engine {
         }
     }
 
-    /// Described walkers: angular momentum of the bodies named (all of them
+    /// Described walkers and Walker2D (its internal state): angular momentum of the bodies named (all of them
     /// when None) about `about`: a point's or contact's name (a named point
     /// first, else the contact's lowest point) or its 2 (planar) or 3 (3-D)
     /// coordinates. One entry planar, three in 3-D (ground frame).
@@ -637,6 +645,7 @@ impl Engine {
             };
         }
         let (w, x) = self.described_state(&x)?;
+        let x = x.as_slice();
         let about = match about {
             About::Name(n) => w
                 .point(x, &n)
@@ -679,24 +688,38 @@ impl Engine {
         })
     }
 
-    /// 3-D described walkers: what the impact called `impact` does from the
-    /// pre-impact internal state `x`: the impulse on the new stance contact
-    /// (ground frame), the old stance contact's takeoff speed, the kinetic
+    /// Described walkers and Walker2D: what the impact called `impact` does
+    /// from the pre-impact internal state `x`: the impulse on the new stance
+    /// contact (planar: along the slope and normal; 3-D: ground frame), the old stance contact's takeoff speed, the kinetic
     /// energy and the angular momentum about the new contact point just
     /// before and just after (NaN if the impact is singular).
     fn impact_report(&self, x: PyReadonlyArray1<'_, f64>, impact: &str) -> PyResult<ImpactReport> {
-        let (w, x) = self.described3d_state(&x)?;
-        let r = w.impact_report(x, impact).ok_or_else(|| {
-            let known: Vec<&str> = w
-                .description()
-                .impacts
-                .iter()
-                .map(|m| m.name.as_str())
-                .collect();
+        let unknown = |d: &Description| {
+            let known: Vec<&str> = d.impacts.iter().map(|m| m.name.as_str()).collect();
             PyValueError::new_err(format!(
                 "impact: no impact named {impact:?}; known: {known:?}"
             ))
-        })?;
+        };
+        if !matches!(self.family, Family::Described3D(_)) {
+            let (w, x) = self.described_state(&x)?;
+            let r = w
+                .impact_report(&x, impact)
+                .ok_or_else(|| unknown(w.description()))?;
+            return Ok(ImpactReport {
+                impulse: r.impulse.to_vec(),
+                stance_knee_impulse: None,
+                swing_knee_impulse: None,
+                takeoff_speed: r.takeoff_speed,
+                kinetic_before: r.kinetic_before,
+                kinetic_after: r.kinetic_after,
+                momentum_before: Some(vec![r.momentum_before]),
+                momentum_after: Some(vec![r.momentum_after]),
+            });
+        }
+        let (w, x) = self.described3d_state(&x)?;
+        let r = w
+            .impact_report(x, impact)
+            .ok_or_else(|| unknown(w.description()))?;
         Ok(ImpactReport {
             impulse: r.impulse.to_vec(),
             stance_knee_impulse: None,
