@@ -156,11 +156,11 @@ fn mcgeer_kneed(c: &mut Criterion) {
 
 fn mcgeer_3d(c: &mut Criterion) {
     use _core::models::described3d::{DescribedWalker3D, walker3d};
-    use _core::models::walker3d::{MCGEER_GAIT, Walker3DParams};
+    use _core::models::walker3d::{Walker3DParams, mcgeer_gait};
     // Walker3D.mcgeer(): the thesis's fig. 5.10 leg, h = 0.15, R = 0.3, run
     // from its description (as Python runs it)
     let w = DescribedWalker3D::new(walker3d(&Walker3DParams::mcgeer()).unwrap()).unwrap();
-    let gait = MCGEER_GAIT;
+    let gait = mcgeer_gait();
     let x10 = [
         gait[0], gait[1], gait[2], gait[3], gait[4], gait[5], gait[6], gait[7], 0.0, 0.0,
     ];

@@ -12,7 +12,7 @@ use _core::hybrid::{HybridModel, StrideOptions, stride};
 use _core::models::described3d::{
     DescribedWalker3D, KneedWalker3DParams, kneed_walker3d, walker3d,
 };
-use _core::models::walker3d::{MCGEER_GAIT, Walker3DParams};
+use _core::models::walker3d::{Walker3DParams, mcgeer_gait};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -33,15 +33,16 @@ fn main() {
         Some("kneed3d") => &kneed,
         _ => &banked,
     };
+    let gait = mcgeer_gait();
     let mut x10 = [0.0; 14];
     if model.dim() == 14 {
         // each segment's pitch its leg's
-        let g = &MCGEER_GAIT;
+        let g = &gait;
         x10 = [
             g[0], g[1], g[2], g[2], g[3], g[3], g[4], g[5], g[6], g[6], g[7], g[7], 0.0, 0.0,
         ];
     } else {
-        x10[..8].copy_from_slice(&MCGEER_GAIT);
+        x10[..8].copy_from_slice(&gait);
     }
     let n = model.dim();
     let mut out = [0.0; 196];
@@ -55,7 +56,7 @@ fn main() {
             "rhs" => model.rhs(0, std::hint::black_box(&x10[..n]), &mut out[..n]),
             "rhsjac" => model.rhs_jacobian(0, std::hint::black_box(&x10[..n]), &mut out[..n * n]),
             _ => {
-                let o = stride(model, std::hint::black_box(&MCGEER_GAIT), &opts).expect("a stride");
+                let o = stride(model, std::hint::black_box(&gait), &opts).expect("a stride");
                 out[5] = o.state[5];
             }
         }

@@ -16,7 +16,7 @@
 //! the total `Ir` over 20 (`benches/stride_instructions.sh` runs every preset).
 use _core::hybrid::{HybridModel, StrideOptions, stride};
 use _core::models::described3d::{DescribedWalker3D, walker3d};
-use _core::models::walker3d::{MCGEER_GAIT, Walker3DParams};
+use _core::models::walker3d::{Walker3DParams, mcgeer_gait};
 
 #[path = "../benches/common/planar_presets.rs"]
 mod planar_presets;
@@ -47,7 +47,7 @@ fn main() {
     let jacobian = args.get(1).map(|s| s == "jac").unwrap_or(false);
     let count: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(10);
     let w = DescribedWalker3D::new(walker3d(&Walker3DParams::mcgeer()).unwrap()).unwrap();
-    let gait = MCGEER_GAIT;
+    let gait = mcgeer_gait();
     let (model, start): (Box<dyn HybridModel>, Vec<f64>) = match args.get(3).map(|s| s.as_str()) {
         Some(name) => {
             let name = if name == "kneed" {

@@ -13,7 +13,7 @@ use _core::description::{ContactKind, Description, GuardKind, MirrorSpec};
 use _core::hybrid::{HybridModel, StrideOptions, stride};
 use _core::models::described::DescribedWalker;
 use _core::models::described3d::{DescribedWalker3D, walker3d};
-use _core::models::walker3d::{MCGEER_GAIT, Walker3DParams};
+use _core::models::walker3d::{Walker3DParams, mcgeer_gait};
 
 const SWING: usize = 0;
 const HEELSTRIKE: usize = 0;
@@ -44,7 +44,7 @@ fn walkers(p: &Walker3DParams) -> (DescribedWalker3D, DescribedWalker3D) {
 /// Internal states to compare at: generic ones and the gait entered.
 fn states() -> Vec<[f64; 10]> {
     let mut g = [0.0; 10];
-    g[..8].copy_from_slice(&MCGEER_GAIT);
+    g[..8].copy_from_slice(&mcgeer_gait());
     vec![
         [0.05, 0.04, -0.2, 0.22, 0.1, -0.2, -0.9, -0.5, 0.1, -0.02],
         [-0.3, -0.07, 0.25, -0.1, 0.3, 0.1, -0.4, 0.6, -0.5, 0.3],
@@ -225,7 +225,7 @@ fn lift_and_project_agree() {
             (8, 7, 10)
         );
         let mut z0 = [0.0; 7];
-        fast.project(&MCGEER_GAIT, &mut z0);
+        fast.project(&mcgeer_gait(), &mut z0);
         let zs = [z0, [0.1, -0.03, 0.25, 0.05, 0.02, -0.4, -0.2]];
         for z in zs {
             let mut a = [0.0; 8];
@@ -287,10 +287,10 @@ fn strides_and_their_jacobians_agree() {
         let (fast, slow) = walkers(&p);
         // from McGeer's gait, and from it with the section constraint met
         let mut z = [0.0; 7];
-        fast.project(&MCGEER_GAIT, &mut z);
+        fast.project(&mcgeer_gait(), &mut z);
         let mut lifted = [0.0; 8];
         fast.lift(&z, &mut lifted);
-        for x0 in [MCGEER_GAIT, lifted] {
+        for x0 in [mcgeer_gait(), lifted] {
             let a = stride(&fast, &x0, &opts).unwrap();
             let b = stride(&slow, &x0, &opts).unwrap();
             assert_eq!(a.status, b.status, "{name}");
@@ -316,8 +316,13 @@ fn strides_and_their_jacobians_agree() {
 fn mcgeer_gait_is_a_gait_of_the_description() {
     let d = walker3d(&Walker3DParams::mcgeer()).unwrap();
     let m = DescribedWalker3D::new(d).unwrap();
-    let out = stride(&m, &MCGEER_GAIT, &StrideOptions::default()).unwrap();
-    check("McGeer gait after a stride", &out.state, &MCGEER_GAIT, 1e-8);
+    let out = stride(&m, &mcgeer_gait(), &StrideOptions::default()).unwrap();
+    check(
+        "McGeer gait after a stride",
+        &out.state,
+        &mcgeer_gait(),
+        1e-8,
+    );
 }
 
 #[test]
@@ -332,10 +337,10 @@ fn energy_is_conserved_during_swing() {
         record: true,
         ..StrideOptions::default()
     };
-    let out = stride(&m, &MCGEER_GAIT, &opts).unwrap();
+    let out = stride(&m, &mcgeer_gait(), &opts).unwrap();
     let n = m.dim();
     let mut x = vec![0.0; n];
-    m.enter(&MCGEER_GAIT, &mut x);
+    m.enter(&mcgeer_gait(), &mut x);
     let e0 = m.energy(SWING, &x);
     let rows: Vec<&[f64]> = out.states.chunks(n).collect();
     assert!(rows.len() > 5);
@@ -595,7 +600,7 @@ fn rhs_timing() {
     let p = Walker3DParams::mcgeer();
     let (fast, slow) = walkers(&p);
     let mut x = [0.0; 10];
-    x[..8].copy_from_slice(&MCGEER_GAIT);
+    x[..8].copy_from_slice(&mcgeer_gait());
     let n = 2_000_000;
     let time = |name: &str, f: &dyn Fn(&[f64], &mut [f64])| {
         let mut dx = [0.0; 10];
@@ -674,10 +679,10 @@ fn a_tilted_hip_axis_runs_on_the_recursive_passes() {
         record: true,
         ..StrideOptions::default()
     };
-    let out = stride(&m, &MCGEER_GAIT, &opts).unwrap();
+    let out = stride(&m, &mcgeer_gait(), &opts).unwrap();
     let n = m.dim();
     let mut x = vec![0.0; n];
-    m.enter(&MCGEER_GAIT, &mut x);
+    m.enter(&mcgeer_gait(), &mut x);
     let e0 = m.energy(SWING, &x);
     let rows: Vec<&[f64]> = out.states.chunks(n).collect();
     assert!(rows.len() > 5);

@@ -13,7 +13,7 @@ use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
 use _core::models::described3d::{
     DescribedWalker3D, KneedWalker3DParams, kneed_walker3d, walker3d,
 };
-use _core::models::walker3d::{Leg3D, MCGEER_GAIT, Walker3DParams};
+use _core::models::walker3d::{Leg3D, Walker3DParams, mcgeer_gait};
 
 /// A thigh and a shank that together are about McGeer's 3-D leg (mass 1,
 /// length 1, centre of mass 0.38 below the hip), with offsets and a full
@@ -121,7 +121,7 @@ const AS_STRAIGHT: [usize; 10] = [0, 1, 2, 4, 6, 7, 8, 10, 12, 13];
 
 fn states() -> Vec<[f64; 10]> {
     let mut g = [0.0; 10];
-    g[..8].copy_from_slice(&MCGEER_GAIT);
+    g[..8].copy_from_slice(&mcgeer_gait());
     vec![
         [0.05, 0.04, -0.2, 0.22, 0.1, -0.2, -0.9, -0.5, 0.1, -0.02],
         [-0.3, -0.07, 0.25, -0.1, 0.3, 0.1, -0.4, 0.6, -0.5, 0.3],
@@ -179,7 +179,7 @@ fn knees_held_throughout_is_the_straight_legged_walker() {
             ..StrideOptions::default()
         };
         let mut z = [0.0; 7];
-        straight.project(&MCGEER_GAIT, &mut z);
+        straight.project(&mcgeer_gait(), &mut z);
         let mut x0 = [0.0; 8];
         straight.lift(&z, &mut x0);
         let mut lifted = vec![0.0; 12];

@@ -22,7 +22,7 @@ mod common;
 
 use _core::hybrid::{HybridModel, Status, StrideOptions, stride};
 use _core::models::described3d::{DescribedWalker3D, walker3d};
-use _core::models::walker3d::{MCGEER_GAIT, Walker3DParams};
+use _core::models::walker3d::{Walker3DParams, mcgeer_gait};
 use _core::multibody::C3;
 
 const FILE: &str = concat!(
@@ -104,7 +104,7 @@ fn on_heelstrike(m: &dyn HybridModel, mut x: [f64; 10]) -> [f64; 10] {
 /// heelstrike surface.
 fn states(m: &dyn HybridModel) -> Vec<[f64; 10]> {
     let mut g = [0.0; 10];
-    g[..8].copy_from_slice(&MCGEER_GAIT);
+    g[..8].copy_from_slice(&mcgeer_gait());
     let first = [0.05, 0.04, -0.2, 0.22, 0.1, -0.2, -0.9, -0.5, 0.1, -0.02];
     vec![
         first,
@@ -161,7 +161,7 @@ fn lines<M: HybridModel + Extras>(set: &str, m: &M) -> Vec<(String, Vec<f64>)> {
         push(format!("x{k}.heelstrike_jacobian"), j);
     }
     let mut z0 = [0.0; 7];
-    m.project(&MCGEER_GAIT, &mut z0);
+    m.project(&mcgeer_gait(), &mut z0);
     for (k, z) in [z0, [0.1, -0.03, 0.25, 0.05, 0.02, -0.4, -0.2]]
         .iter()
         .enumerate()
@@ -175,7 +175,7 @@ fn lines<M: HybridModel + Extras>(set: &str, m: &M) -> Vec<(String, Vec<f64>)> {
     }
     let mut lifted = [0.0; 8];
     m.lift(&z0, &mut lifted);
-    for (k, x0) in [MCGEER_GAIT, lifted].iter().enumerate() {
+    for (k, x0) in [mcgeer_gait(), lifted].iter().enumerate() {
         for jacobian in [false, true] {
             let o = StrideOptions {
                 jacobian,

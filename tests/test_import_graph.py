@@ -196,7 +196,6 @@ def test_every_hook_is_provided_once_the_package_is_imported() -> None:
         "to_dataframe",
         "html_summary",
         "to_toml",
-        "tune_kneed",
     }
     hooked = sorted(
         node.args[0].value

@@ -6,6 +6,7 @@
 
 use _core::models::described::{DescribedWalker, planar};
 use _core::models::planar::{PlanarParams, Segment};
+use _core::models::presets::planar_preset;
 use _core::models::walker2d::Walker2D;
 
 /// A preset: its name, Walker2D and DescribedWalker, and the gait as
@@ -21,6 +22,14 @@ pub struct Preset {
 /// Garcia's physical walker (`Walker2D.garcia_physical()`).
 pub fn garcia_physical() -> PlanarParams {
     PlanarParams::garcia_physical()
+}
+
+/// The gait guess of the preset file `name` (Walker2D's section state).
+fn file_gait(name: &str) -> Vec<f64> {
+    planar_preset(name)
+        .ok()
+        .and_then(|p| p.gait)
+        .unwrap_or_else(|| unreachable!("the preset {name} has a gait"))
 }
 
 /// A straight-legged walker with round feet, a foot offset, a hip spring
@@ -72,7 +81,7 @@ pub fn described_state(p: &PlanarParams, x: &[f64]) -> Vec<f64> {
 fn preset(name: &'static str, p: PlanarParams, gait: Gait) -> Preset {
     let planar_walker = Walker2D::new(p.clone()).unwrap();
     let planar_gait = match gait {
-        Gait::Section(x) => x.to_vec(),
+        Gait::File(name) => file_gait(name),
         Gait::Independent(z) => {
             // both feet on the slope, the legs symmetric about the normal
             let mut x = vec![z[0], -z[0] - 2.0 * planar_walker.beta()];
@@ -90,8 +99,8 @@ fn preset(name: &'static str, p: PlanarParams, gait: Gait) -> Preset {
 }
 
 enum Gait<'a> {
-    /// Walker2D's section state.
-    Section(&'a [f64]),
+    /// The preset file's gait guess (Walker2D's section state).
+    File(&'a str),
     /// Its independent section coordinates (lifted).
     Independent(&'a [f64]),
 }
@@ -104,12 +113,7 @@ pub fn presets() -> Vec<Preset> {
         preset(
             "compass",
             PlanarParams::compass_goswami(3.0 * deg),
-            Gait::Section(&[
-                0.21867 + 3.0 * deg,
-                -0.32339 + 3.0 * deg,
-                -1.09238,
-                -0.37737,
-            ]),
+            Gait::File("compass_goswami"),
         ),
         preset(
             "round_feet",
@@ -119,7 +123,7 @@ pub fn presets() -> Vec<Preset> {
         preset(
             "mcgeer_kneed",
             PlanarParams::mcgeer_kneed(0.04),
-            Gait::Section(&[0.311762341, -0.411679133, -0.367128844, -0.174536353]),
+            Gait::File("mcgeer_kneed"),
         ),
         preset(
             "mcgeer_released",
@@ -149,7 +153,7 @@ pub fn presets() -> Vec<Preset> {
         preset(
             "garcia_physical",
             garcia_physical(),
-            Gait::Section(&[0.153383231, -0.347383231, -1.0725167686, -0.7058003661]),
+            Gait::File("garcia_physical"),
         ),
     ]
 }

@@ -1,11 +1,10 @@
 """Hooks: what a low layer offers but a higher layer does.
 
-Imports run one way only, from a layer to the layers below it. Three
+Imports run one way only, from a layer to the layers below it. Some
 methods of the low layers are done by a higher one: ``Result.save``,
 ``Result.to_dataframe`` and ``Result._repr_html_`` by the files and tables
 modules (which know every result type); ``Model.to_toml`` by the model files
-(which know every model kind); ``Walker2D.garcia_tuned`` by ``design``
-(which finds gaits). The low layer calls ``call(NAME, ...)``; the higher
+(which know every model kind). The low layer calls ``call(NAME, ...)``; the higher
 module ``provide``s NAME when it is imported, and ``passivewalk/__init__``
 imports them all, so a hook is always there once the package is imported.
 """

@@ -19,7 +19,6 @@ from typing import Any
 
 import numpy as np
 
-from . import _hooks
 from . import _validate as v
 from ._validate import FloatArray
 from .gait import Gait, GaitNotFound, find_gait
@@ -408,6 +407,3 @@ def tune_kneed(model: Any) -> Any:
     w_s = sh.com * math.tan(beta - stop)
     w_t = (th.com + th.length * sh.mass / th.mass) * math.tan(beta)
     return model.replace(**{"thigh.com_offset": w_t, "shank.com_offset": w_s})
-
-
-_hooks.provide("tune_kneed", tune_kneed)

@@ -27,19 +27,14 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 from pathlib import Path
 from typing import Any
 
 from . import _hooks
 from .models import Model
+from .preset_files import tomllib
 from .registry import MODEL_KINDS, model_from_dict, model_to_dict
 from .units import model_units
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 #: the comment (unit, meaning) written beside each parameter
 _PARAM_NOTES: dict[str, dict[str, str]] = {

@@ -19,13 +19,14 @@ from typing import Any
 
 import numpy as np
 
-from . import _core, _hooks, asymptotics
+from . import _core, asymptotics
 from . import _validate as v
 from ._validate import FloatArray
 from .described import DescribedWalker, parameters
 from .inertia import combine
 from .models import Model
 from .params import split_path
+from .preset_files import read_preset
 from .results import HeelstrikeReport
 
 DEG = math.pi / 180.0
@@ -263,6 +264,73 @@ class Walker2D(Model):
 
     # ----- construction ------------------------------------------------
     @classmethod
+    def from_params(
+        cls,
+        params: dict[str, Any],
+        reference_gait: Any = None,
+        source: str = "",
+    ) -> Walker2D:
+        """A walker from a model file's ``[params]`` table.
+
+        Parameters
+        ----------
+        params : dict
+            The parameters by name; the segments as tables (``thigh`` and
+            ``shank`` for a kneed walker, ``leg`` for a straight one), each
+            with ``mass``, ``gyration``, ``length``, ``com`` and optionally
+            ``com_offset``.
+        reference_gait : sequence of float, optional
+            The ``"reference"`` guess (a model file's ``[gait] guess``).
+        source : str, optional
+            Where the parameters come from.
+
+        Returns
+        -------
+        Walker2D
+            The walker.
+
+        Raises
+        ------
+        ValueError
+            Naming the parameter (``leg``, ``thigh``, ``shank``, ...); a
+            ``TypeError`` for an unknown parameter name.
+        """
+        params = dict(params)
+        given_leg = "leg" in params
+        if given_leg:
+            # a straight walker's one segment
+            if "thigh" in params or "shank" in params:
+                raise ValueError("leg: a straight walker has a leg, not a thigh or shank too")
+            params["thigh"] = params.pop("leg")
+            params["shank"] = None
+        for seg in ("thigh", "shank"):
+            if isinstance(params.get(seg), dict):
+                try:
+                    params[seg] = Segment(**params[seg])
+                except TypeError as exc:
+                    raise ValueError(f"{'leg' if given_leg else seg}: {exc}") from None
+        params.setdefault("shank", None)
+        if reference_gait is not None:
+            params["reference_gait"] = tuple(float(x) for x in reference_gait)
+        return cls(**params, source=source)
+
+    @classmethod
+    def _preset(cls, name: str, changes: dict[str, Any], drop_gait: bool = False) -> Walker2D:
+        """The preset file ``name`` (``passivewalk/presets/``) with ``changes``
+        to its parameters (a segment's field by its dotted path,
+        ``"shank.length"``); ``drop_gait`` drops its reference gait."""
+        doc = read_preset(name)
+        params = doc["params"]
+        for key, val in changes.items():
+            seg, _, field = key.partition(".")
+            if field:
+                params[seg][field] = val
+            else:
+                params[key] = val
+        guess = None if drop_gait else doc.get("gait", {}).get("guess")
+        return cls.from_params(params, guess, doc.get("source", ""))
+
+    @classmethod
     def straight(
         cls,
         slope: float,
@@ -469,15 +537,7 @@ class Walker2D(Model):
         ValueError
             ``slope``: out of range.
         """
-        ref = (0.21867 + 3 * DEG, -0.32339 + 3 * DEG, -1.09238, -0.37737)
-        return cls.straight(
-            slope,
-            Segment(5.0, 0.0, 1.0, 0.5),
-            hip_mass=10.0,
-            gravity=9.81,
-            reference_gait=ref,
-            source="Goswami, Thuilot & Espiau 1998",
-        )
+        return cls._preset("compass_goswami", {"slope": slope})
 
     @classmethod
     def point_foot(cls, beta: float = 0.01, slope: float = 0.009) -> Walker2D:
@@ -505,13 +565,7 @@ class Walker2D(Model):
             ``beta``: not positive; ``slope``: out of range.
         """
         b = v.positive(beta, "beta")
-        return cls.straight(
-            slope,
-            Segment(b, 0.0, 1.0, 1.0),
-            hip_mass=1.0,
-            gravity=1.0,
-            source="Garcia et al. 1998, foot mass ratio beta",
-        )
+        return cls._preset("point_foot", {"slope": slope, "leg.mass": b})
 
     @classmethod
     def mcgeer_kneed(
@@ -558,28 +612,34 @@ class Walker2D(Model):
             ``epsilon_t``: missing with ``foot``, given without it, or unreachable;
             ``foot``: an unknown reading; ``slope``: out of range.
         """
-        shank_length, offset, stop = 0.54, foot_offset, 0.0
-        if foot is not None:
-            if epsilon_t is None:
-                raise ValueError("epsilon_t: required with foot")
-            eps = v.finite(epsilon_t, "epsilon_t")
-            shank_length, offset, stop = kneed_foot(0.46, 0.54, 0.2, eps, foot)
-        elif epsilon_t is not None:
-            raise ValueError("epsilon_t: needs foot (the reading it places the foot centre in)")
-        return cls(
-            slope,
-            Segment(0.1, 0.135, 0.46, 0.20),
-            Segment(0.062, 0.186, shank_length, 0.24, 0.01),
-            hip_mass=0.6885,
-            foot_radius=0.2,
-            foot_offset=offset,
-            knee_stop=stop,
-            gravity=1.0,
-            reference_gait=(0.311762341, -0.411679133, -0.367128844, -0.174536353)
-            if foot is None
-            else None,
-            release_swing_knee=release_swing_knee,
-            source="McGeer 1990, passive walking with knees",
+        if foot is None:
+            if epsilon_t is not None:
+                raise ValueError("epsilon_t: needs foot (the reading it places the foot centre in)")
+            return cls._preset(
+                "mcgeer_kneed",
+                {
+                    "slope": slope,
+                    "foot_offset": foot_offset,
+                    "release_swing_knee": release_swing_knee,
+                },
+            )
+        if epsilon_t is None:
+            raise ValueError("epsilon_t: required with foot")
+        eps = v.finite(epsilon_t, "epsilon_t")
+        p = read_preset("mcgeer_kneed")["params"]
+        shank_length, offset, stop = kneed_foot(
+            p["thigh"]["length"], p["shank"]["length"], p["foot_radius"], eps, foot
+        )
+        return cls._preset(
+            "mcgeer_kneed",
+            {
+                "slope": slope,
+                "foot_offset": offset,
+                "knee_stop": stop,
+                "release_swing_knee": release_swing_knee,
+                "shank.length": shank_length,
+            },
+            drop_gait=True,
         )
 
     @classmethod
@@ -606,17 +666,7 @@ class Walker2D(Model):
         ValueError
             ``slope``: out of range.
         """
-        k = cls.mcgeer_kneed(slope, foot_offset)
-        leg = combine_segments(k._params["thigh"], k._params["shank"])
-        return cls.straight(
-            slope,
-            leg,
-            hip_mass=0.6885,
-            foot_radius=0.2,
-            foot_offset=foot_offset,
-            gravity=1.0,
-            source="McGeer 1990 nominal walker, knees locked",
-        )
+        return cls._preset("mcgeer_straight", {"slope": slope, "foot_offset": foot_offset})
 
     @classmethod
     def hsu_chen_kneed(cls, slope: float = 0.0504) -> Walker2D:
@@ -641,16 +691,7 @@ class Walker2D(Model):
         ValueError
             ``slope``: out of range.
         """
-        ref = (0.1877 + 0.0504, -0.2884 + 0.0504, -1.1014, -0.0399)
-        return cls(
-            slope,
-            Segment(0.5, 0.0, 0.5, 0.325),
-            Segment(0.05, 0.0, 0.5, 0.125),
-            hip_mass=0.5,
-            gravity=9.81,
-            reference_gait=ref,
-            source="Hsu Chen 2007",
-        )
+        return cls._preset("hsu_chen_kneed", {"slope": slope})
 
     #: Where the foot centre of Garcia's physical walker sits (thesis fig. 4.1
     #: leaves it open; docs/kneed-walkers.md compares them).
@@ -707,34 +748,44 @@ class Walker2D(Model):
             ``epsilon_t`` or ``shank_com_offset``, an ``epsilon_t`` this shank
             cannot reach.
         """
-        lt, ls, r = 0.35, 0.46, 0.2
         eps = v.finite(epsilon_t, "epsilon_t")
         w_s = v.finite(shank_com_offset, "shank_com_offset")
         if foot not in cls.GARCIA_FEET:
             raise ValueError(f"foot: must be one of {cls.GARCIA_FEET}, got {foot!r}")
         if com_from not in ("proximal", "distal"):
             raise ValueError(f"com_from: must be 'proximal' or 'distal', got {com_from!r}")
-        ct = 0.091 if com_from == "proximal" else lt - 0.091
-        cs = 0.17 if com_from == "proximal" else ls - 0.17
+        # the file holds the default reading; the caption's numbers are its
+        # thigh, its shank's mass, gyration and centre of mass, the foot radius
+        # and the printed shank length GARCIA_SHANK_LENGTH
+        p = read_preset("garcia_physical")["params"]
+        lt, ls, r = p["thigh"]["length"], cls.GARCIA_SHANK_LENGTH, p["foot_radius"]
+        ct, cs = p["thigh"]["com"], p["shank"]["com"]
+        if com_from == "distal":
+            ct, cs = lt - ct, ls - cs
         ls_model, offset, stop = kneed_foot(lt, ls, r, eps, foot)
-        return cls(
-            slope,
-            Segment(2.345, 0.099, lt, ct, 0.0),
-            Segment(1.013, 0.197, ls_model, cs, w_s),
-            hip_mass=hip_mass,
-            foot_radius=r,
-            foot_offset=offset,
-            knee_stop=stop,
-            gravity=9.81,
-            release_swing_knee=release_swing_knee,
-            # the gait of fig. 4.3 at slope 0.036 in the default reading (a guess
-            # elsewhere; find_gait(model) also reaches it from the parameters alone)
-            reference_gait=cls.GARCIA_GAIT_036,
-            source="Garcia 1999 thesis, fig. 4.3",
+        # the gait of fig. 4.3 at slope 0.036 in the default reading (a guess
+        # elsewhere; find_gait(model) also reaches it from the parameters alone)
+        return cls._preset(
+            "garcia_physical",
+            {
+                "slope": slope,
+                "hip_mass": hip_mass,
+                "foot_offset": offset,
+                "knee_stop": stop,
+                "release_swing_knee": release_swing_knee,
+                "thigh.com": ct,
+                "shank.com": cs,
+                "shank.com_offset": w_s,
+                "shank.length": ls_model,
+            },
         )
 
+    #: the shank's length in the caption of thesis fig. 4.3, m (knee to the
+    #: foot's lowest point; the model's shank ends at the foot centre's level)
+    GARCIA_SHANK_LENGTH = 0.46
+
     #: garcia_physical()'s gait at slope 0.036 (find_gait at rtol = atol = 1e-12)
-    GARCIA_GAIT_036 = (0.153383231, -0.347383231, -1.0725167686, -0.7058003661)
+    GARCIA_GAIT_036 = tuple(read_preset("garcia_physical")["gait"]["guess"])
 
     # the tuned kneed walker's changes to the lab walker (docs/kneed-walkers.md, section 3)
     GARCIA_TUNED_THIGH_COM = 0.0273
@@ -745,8 +796,9 @@ class Walker2D(Model):
         """A tuned kneed walker near Garcia's lab walker, with gaits to zero slope.
 
         ``garcia_physical()`` with the thigh's centre of mass nearer the hip and a
-        smaller shank gyration, then tuned with ``pw.design.tune_kneed``; our
-        construction, not the thesis's walker C. Notes:
+        smaller shank gyration, then tuned with ``pw.design.tune_kneed`` (the
+        preset file holds the result, which the tests check against
+        ``tune_kneed``); our construction, not the thesis's walker C. Notes:
         [the garcia_tuned preset](kneed-walkers.md#the-garcia_tuned-preset).
 
         Parameters
@@ -766,17 +818,9 @@ class Walker2D(Model):
         ValueError
             ``slope``: out of range.
         """
-        lab = cls.garcia_physical(slope, release_swing_knee=release_swing_knee)
-        w = _hooks.call(
-            "tune_kneed",
-            lab.replace(
-                **{
-                    "thigh.com": cls.GARCIA_TUNED_THIGH_COM,
-                    "shank.gyration": cls.GARCIA_TUNED_SHANK_GYRATION,
-                }
-            ),
+        return cls._preset(
+            "garcia_tuned", {"slope": slope, "release_swing_knee": release_swing_knee}
         )
-        return Walker2D(**w._params, source="tuned kneed walker near Garcia's lab walker")
 
     @classmethod
     def tuned(

@@ -137,39 +137,14 @@ def model_from_dict(d: Any) -> Model:
 
 def _model_from_dict(cls: type[Model], kind: str, d: dict[str, Any]) -> Model:
     params = dict(d["params"])
-    given_leg = cls is Walker2D and "leg" in params
-    if given_leg:
-        # a straight walker's one segment
-        if "thigh" in params or "shank" in params:
-            raise ValueError("leg: a straight walker has a leg, not a thigh or shank too")
-        params["thigh"] = params.pop("leg")
-        params["shank"] = None
-    if cls is Walker2D:
-        for seg in ("thigh", "shank"):
-            if isinstance(params.get(seg), dict):
-                try:
-                    params[seg] = Segment(**params[seg])
-                except TypeError as exc:
-                    name = "leg" if given_leg else seg
-                    raise ValueError(f"{name}: {exc}") from None
-        params.setdefault("shank", None)
-    if cls is Walker3D and isinstance(params.get("leg"), dict):
-        leg = dict(params["leg"])
-        if "radii" in leg:
-            leg["radii"] = tuple(float(x) for x in leg["radii"])
-        if "inertia" in leg:
-            leg["inertia"] = tuple(tuple(float(x) for x in row) for row in leg["inertia"])
-        try:
-            params["leg"] = Leg3D(**leg)
-        except TypeError as exc:
-            raise ValueError(f"leg: {exc}") from None
     if cls in (Walker2D, Walker3D):
-        if "reference_gait" in d:
-            params["reference_gait"] = tuple(float(x) for x in d["reference_gait"])
-        if "source" in d:
-            if not isinstance(d["source"], str):
-                raise ValueError(f"source: must be a string, got {d['source']!r}")
-            params["source"] = d["source"]
+        source = d.get("source", "")
+        if not isinstance(source, str):
+            raise ValueError(f"source: must be a string, got {source!r}")
+        try:
+            return cls.from_params(params, d.get("reference_gait"), source)  # type: ignore[attr-defined]
+        except TypeError as exc:
+            raise ValueError(f"model: bad parameters for {kind}: {exc}") from None
     try:
         return cls(**params)
     except TypeError as exc:

@@ -52,6 +52,7 @@ from .gait import find_gait
 from .models import Model
 from .params import split_path
 from .planar import Segment, Walker2D
+from .preset_files import read_preset
 from .results import HeelstrikeReport
 
 STATE_NAMES = (
@@ -66,20 +67,19 @@ STATE_NAMES = (
 )
 
 
-MCGEER_GAIT = (
-    -0.413891662621,
-    0.022890464647,
-    0.287940212706,
-    -0.270127802557,
-    0.032367166639,
-    0.060149256811,
-    -0.359624542101,
-    -0.252062341412,
-)
+MCGEER_GAIT = tuple(read_preset("mcgeer_3d")["gait"]["guess"])
 """The gait of ``Walker3D.mcgeer()`` at its default parameters (h = 0.15,
 slope 0.032, R = 0.3), found by continuation in hip spacing from h = 0: a
 section state, shape ``(8,)``, rad and rad per ``sqrt(l/g)``; period
 2.6248061626, largest eigenvalue modulus 4.3627 (unstable)."""
+
+MCGEER_INERTIA_PARAMETERS = {
+    "d": (0.562244, 0.072705, 0.070994),
+    "alpha": (-1.521920, -0.044393, 0.159859),
+}
+"""The inertia parameters of the thesis's fig. 5.10 leg (``d`` and ``alpha`` of
+:meth:`Leg3D.from_inertia_parameters`); ``presets/mcgeer_3d.toml`` holds the
+inertia matrix they give, which the tests check."""
 
 
 def _rotation(axis: int, a: float) -> FloatArray:
@@ -540,26 +540,64 @@ class Walker3D(Model):
         ValueError
             As :class:`Walker3D`, naming the argument.
         """
-        leg = Leg3D.from_inertia_parameters(
-            1.0,
-            1.0,
-            0.38,
-            -0.004,
-            0.015,
-            d=(0.562244, 0.072705, 0.070994),
-            alpha=(-1.521920, -0.044393, 0.159859),
-        )
-        kw.setdefault("reference_gait", MCGEER_GAIT)
-        return cls(
-            slope,
-            leg,
-            hip_mass=hip_mass,
+        doc = read_preset("mcgeer_3d")
+        params = doc["params"]
+        params.update(
+            slope=slope,
             hip_spacing=hip_spacing,
             foot_radius=foot_radius,
+            hip_mass=hip_mass,
             hip_stiffness=hip_stiffness,
-            source="McGeer's 3-D walker, thesis fig. 5.10 leg",
-            **kw,
         )
+        params.update(kw)
+        guess = params.pop("reference_gait", doc["gait"]["guess"])
+        return cls.from_params(params, guess, params.pop("source", doc["source"]))
+
+    @classmethod
+    def from_params(
+        cls,
+        params: dict[str, Any],
+        reference_gait: Any = None,
+        source: str = "",
+    ) -> Walker3D:
+        """A walker from a model file's ``[params]`` table.
+
+        Parameters
+        ----------
+        params : dict
+            The parameters by name; the leg as a table (``mass``, ``length``,
+            ``com``, ``com_forward``, ``com_outward`` and ``radii`` or
+            ``inertia``).
+        reference_gait : sequence of float, optional
+            The ``"reference"`` guess (a model file's ``[gait] guess``).
+        source : str, optional
+            Where the parameters come from.
+
+        Returns
+        -------
+        Walker3D
+            The walker.
+
+        Raises
+        ------
+        ValueError
+            Naming the parameter (``leg``, ...); a ``TypeError`` for an
+            unknown parameter name.
+        """
+        params = dict(params)
+        if isinstance(params.get("leg"), dict):
+            leg = dict(params["leg"])
+            if "radii" in leg:
+                leg["radii"] = tuple(float(x) for x in leg["radii"])
+            if "inertia" in leg:
+                leg["inertia"] = tuple(tuple(float(x) for x in row) for row in leg["inertia"])
+            try:
+                params["leg"] = Leg3D(**leg)
+            except TypeError as exc:
+                raise ValueError(f"leg: {exc}") from None
+        if reference_gait is not None:
+            params["reference_gait"] = tuple(float(x) for x in reference_gait)
+        return cls(**params, source=source)
 
     # ----- properties --------------------------------------------------
     @property

@@ -21,6 +21,7 @@ macro_rules! with_const {
 pub mod described;
 pub mod described3d;
 pub mod planar;
+pub mod presets;
 pub mod rimless;
 pub mod simplest;
 pub mod walker2d;

@@ -1,8 +1,9 @@
 //! The planar walkers' parameters: two identical legs of linked rigid
 //! bodies (one segment, or thigh and shank joined by a knee with a
 //! hyperextension stop), a hip point mass, round feet, an optional hip
-//! spring and damper; the presets the Rust tests and benchmarks use, and
-//! what a heelstrike did.
+//! spring and damper; the presets the Rust tests and benchmarks use (read
+//! from the package's preset files, [`super::presets`]), and what a
+//! heelstrike did.
 //!
 //! The walker itself is a description ([`described::planar`]) run by
 //! [`DescribedWalker`], seen in Walker2D's coordinates by [`Walker2D`].
@@ -16,6 +17,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::error::{CoreError, non_negative, positive, slope as check_slope};
+use crate::models::presets::{embedded, planar_from_toml};
 
 /// One rigid segment of a leg.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -167,93 +169,29 @@ impl PlanarParams {
 
     /// Goswami, Thuilot & Espiau's (1998) compass gait walker (SI units): legs
     /// of mass 5 with the centre of mass 0.5 from the hip and no inertia
-    /// about it, hip mass 10, leg length 1, point feet, on slope `slope`.
+    /// about it, hip mass 10, leg length 1, point feet, on slope `slope`
+    /// (the preset file `compass_goswami.toml`).
     pub fn compass_goswami(slope: f64) -> Self {
         PlanarParams {
             slope,
-            gravity: 9.81,
-            hip_mass: 10.0,
-            thigh: Segment {
-                mass: 5.0,
-                gyration: 0.0,
-                length: 1.0,
-                com: 0.5,
-                com_offset: 0.0,
-            },
-            shank: None,
-            foot_radius: 0.0,
-            foot_offset: 0.0,
-            knee_stop: 0.0,
-            hip_stiffness: 0.0,
-            hip_damping: 0.0,
-            lock_knees: false,
-            release_swing_knee: false,
+            ..embedded("compass_goswami", planar_from_toml).params
         }
     }
 
     /// Garcia's physical kneed walker as `Walker2D.garcia_physical()` builds
-    /// it (the "lowest-point" reading: bent knee stop k = 0.1708 rad, the
-    /// foot centre offset forward; SI units, no hip mass). For the Rust
-    /// tests and benchmarks.
+    /// it (the "lowest-point" reading: bent knee stop, the foot centre offset
+    /// forward; SI units, no hip mass): the preset file `garcia_physical.toml`.
     pub fn garcia_physical() -> Self {
-        let (lt, ls, r, eps): (f64, f64, f64, f64) = (0.35, 0.46, 0.2, 0.097);
-        let k = eps + (lt * eps.sin() / ls).asin();
-        PlanarParams {
-            slope: 0.036,
-            gravity: 9.81,
-            hip_mass: 0.0,
-            thigh: Segment {
-                mass: 2.345,
-                gyration: 0.099,
-                length: lt,
-                com: 0.091,
-                com_offset: 0.0,
-            },
-            shank: Some(Segment {
-                mass: 1.013,
-                gyration: 0.197,
-                length: ls - r * (k - eps).cos() + r,
-                com: 0.17,
-                com_offset: -0.025,
-            }),
-            foot_radius: r,
-            foot_offset: r * (k - eps).sin(),
-            knee_stop: k,
-            hip_stiffness: 0.0,
-            hip_damping: 0.0,
-            lock_knees: false,
-            release_swing_knee: false,
-        }
+        embedded("garcia_physical", planar_from_toml).params
     }
 
-    /// McGeer's (1990) nominal kneed walker (l = g = 1); the foot-centre offset
-    /// is not printed in the paper (the Python preset documents the choice).
+    /// McGeer's (1990) nominal kneed walker (l = g = 1), the preset file
+    /// `mcgeer_kneed.toml`, with the foot-centre offset `foot_offset` (not
+    /// printed in the paper; the Python preset documents the choice).
     pub fn mcgeer_kneed(foot_offset: f64) -> Self {
         PlanarParams {
-            slope: 0.0456,
-            gravity: 1.0,
-            hip_mass: 0.6885,
-            thigh: Segment {
-                mass: 0.1,
-                gyration: 0.135,
-                length: 0.46,
-                com: 0.2,
-                com_offset: 0.0,
-            },
-            shank: Some(Segment {
-                mass: 0.062,
-                gyration: 0.186,
-                length: 0.54,
-                com: 0.24,
-                com_offset: 0.01,
-            }),
-            foot_radius: 0.2,
             foot_offset,
-            knee_stop: 0.0,
-            hip_stiffness: 0.0,
-            hip_damping: 0.0,
-            lock_knees: false,
-            release_swing_knee: false,
+            ..embedded("mcgeer_kneed", planar_from_toml).params
         }
     }
 }

@@ -38,6 +38,7 @@
 
 use crate::description::{MAX_MASS, MAX_REACH};
 use crate::error::{CoreError, finite, non_negative, positive, slope as check_slope};
+use crate::models::presets::{embedded, walker3d_from_toml};
 use crate::multibody::C3;
 
 /// One leg: mass, length, centre of mass and inertia about it.
@@ -73,61 +74,24 @@ pub struct Walker3DParams {
 
 impl Walker3DParams {
     /// McGeer's 3-D walker as `Walker3D.mcgeer()` builds it: the thesis's
-    /// fig. 5.10 leg (its inertia from the figure's d and alpha parameters,
-    /// as the Python preset computes it), hip spacing 0.15, feet of radius
-    /// 0.3, slope 0.032, nondimensional (leg length = g = 1). For Rust users,
+    /// fig. 5.10 leg (its inertia from the figure's d and alpha parameters),
+    /// hip spacing 0.15, feet of radius 0.3, slope 0.032, nondimensional (leg
+    /// length = g = 1): the preset file `mcgeer_3d.toml`. For Rust users,
     /// the benchmarks and the instruction-count example.
     pub fn mcgeer() -> Self {
-        let inertia = [
-            [
-                0.1068592215389816,
-                -0.0008415325749335197,
-                0.005270165370754768,
-            ],
-            [
-                -0.0008415325749335197,
-                0.10450404546615612,
-                0.016027988527007965,
-            ],
-            [
-                0.005270165370754768,
-                0.016027988527007965,
-                0.0062663867261956024,
-            ],
-        ];
-        Walker3DParams {
-            slope: 0.032,
-            gravity: 1.0,
-            leg: Leg3D {
-                mass: 1.0,
-                length: 1.0,
-                com: 0.38,
-                com_forward: -0.004,
-                com_outward: 0.015,
-                inertia,
-            },
-            hip_mass: 0.0,
-            hip_spacing: 0.15,
-            foot_radius: 0.3,
-            hip_stiffness: 0.0,
-            hip_damping: 0.0,
-            steering_damping: 0.0,
-        }
+        embedded("mcgeer_3d", walker3d_from_toml).params
     }
 }
 
 /// The gait of [`Walker3DParams::mcgeer`] (section state: heading, bank,
-/// stance and swing pitch, their rates), `Walker3D.mcgeer()`'s reference gait.
-pub const MCGEER_GAIT: [f64; 8] = [
-    -0.413891662621,
-    0.022890464647,
-    0.287940212706,
-    -0.270127802557,
-    0.032367166639,
-    0.060149256811,
-    -0.359624542101,
-    -0.252062341412,
-];
+/// stance and swing pitch, their rates), `Walker3D.mcgeer()`'s reference
+/// gait, from the preset file.
+pub fn mcgeer_gait() -> [f64; 8] {
+    let gait = embedded("mcgeer_3d", walker3d_from_toml).gait;
+    gait.as_deref()
+        .and_then(|g| <[f64; 8]>::try_from(g).ok())
+        .unwrap_or_else(|| unreachable!("mcgeer_3d.toml holds an 8-entry gait guess"))
+}
 
 impl Walker3DParams {
     /// Check the parameters, naming the one at fault: the slope in
