@@ -10,6 +10,7 @@ Every subcommand takes ``--model NAME`` (a preset, see ``MODEL_NAMES``) or
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -44,9 +45,10 @@ from .described import DescribedWalker
 from .files import header, json_safe
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model, Simplest
+from .params import parameter
 from .plotting import FIGURE_DPI, animate, describe_model, plot_angles, plot_strobe
 from .plotting3d import plot_angles_3d, plot_strobe_3d
-from .units import gait_units
+from .units import gait_units, model_units, quantity_unit
 from .walker3d import Walker3D
 
 # ----- models and their guesses ---------------------------------------------------
@@ -211,6 +213,65 @@ def cmd_describe(args: argparse.Namespace) -> int:
     return 0
 
 
+def parameter_rows(model: Model) -> list[dict[str, Any]]:
+    """The walker's parameters as the registry describes them: name, value,
+    unit, valid values, default and meaning (``passivewalk params``)."""
+    rows = []
+    for name, value in model.params.items():
+        tables = type(model).PARAMETER_TABLES
+        if name in tables and dataclasses.is_dataclass(value) and not isinstance(value, type):
+            items = [(f"{name}.{f.name}", getattr(value, f.name, None)) for f in tables[name]]
+            # a leg gives its inertia or its radii of gyration
+            skip = ".radii" if getattr(value, "inertia", None) is not None else ".inertia"
+            items = [(k, x) for k, x in items if x is not None and not k.endswith(skip)]
+        elif value is None:
+            continue  # a straight walker's shank
+        else:
+            items = [(name, value)]
+        for path, x in items:
+            entry = parameter(model, path)
+            rows.append(
+                {
+                    "name": path,
+                    "value": x,
+                    "unit": "" if entry is None else quantity_unit(entry.quantity, model),
+                    "valid": "" if entry is None else entry.valid_text,
+                    "default": None if entry is None else entry.default,
+                    "meaning": "" if entry is None else entry.meaning,
+                }
+            )
+    return rows
+
+
+def _cell(x: Any) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, bool):
+        return "true" if x else "false"
+    if isinstance(x, float):
+        return f"{x:.6g}"
+    if isinstance(x, (tuple, list)):
+        return "(" + ", ".join(_cell(i) for i in x) + ")"
+    return str(x)
+
+
+def cmd_params(args: argparse.Namespace) -> int:
+    """Print the walker's parameters: value, unit, valid values, default and
+    meaning (what ``--set NAME=VALUE`` and continuation's ``--param`` take)."""
+    model = model_from_args(args)
+    rows = parameter_rows(model)
+    if args.json:
+        print(json.dumps(rows, default=_cell, indent=1))
+        return 0
+    print(f"{model.title_name()} ({type(model).__name__}, {model_units(model)['system']})")
+    heads = ("name", "value", "unit", "valid", "default", "meaning")
+    table = [[_cell(r[h]) if h in ("value", "default") else r[h] for h in heads] for r in rows]
+    widths = [max(len(h), *(len(t[i]) for t in table)) for i, h in enumerate(heads)]
+    for line in [list(heads)] + table:
+        print("  ".join(c.ljust(w) for c, w in zip(line, widths, strict=True)).rstrip())
+    return 0
+
+
 def _time_unit(model: Model) -> float:
     unit = getattr(model, "_time_unit", None)
     return float(unit()) if callable(unit) else 1.0
@@ -256,6 +317,14 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--out", default=None, metavar="FILE.toml", help="the file (default: stdout)")
     add_version(w)
     w.set_defaults(func=cmd_describe)
+    pa = sub.add_parser(
+        "params",
+        help="list the walker's parameters: value, unit, valid values, default, meaning",
+    )
+    add_model_options(pa)
+    pa.add_argument("--json", action="store_true", help="machine-readable output")
+    add_version(pa)
+    pa.set_defaults(func=cmd_params)
     cli_analysis.add_commands(sub)
     return p
 

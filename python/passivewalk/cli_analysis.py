@@ -32,7 +32,7 @@ from .continuation import Branch, continuation
 from .files import json_safe
 from .gait import GaitNotFound, find_gait
 from .models import Simplest
-from .params import GAIT_RANGES, check_param, param_value
+from .params import check_param, gait_range, param_value
 from .plotting import (
     FIGURE_DPI,
     describe_model,
@@ -149,7 +149,7 @@ def _around(model: Any, param: str, low: float = 0.75, high: float = 1.25) -> tu
     lo, hi = (low * value, high * value) if value > 0 else (value, value + 0.01)
     if value < 0:
         lo, hi = high * value, low * value
-    family = GAIT_RANGES.get((type(model).__name__, param))
+    family = gait_range(model, param)
     if family is not None:
         lo, hi = max(lo, family[0]), min(hi, family[1])
     return lo, hi

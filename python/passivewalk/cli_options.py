@@ -17,6 +17,7 @@ from .files import load
 from .gait import Gait, GaitNotFound, find_gait
 from .modelfile import load_model
 from .models import Model, RimlessWheel, Simplest
+from .params import parameter
 from .planar import Walker2D
 from .walker3d import Walker3D
 
@@ -126,7 +127,43 @@ def finite_float(text: str) -> float:
 
 
 def model_from_args(args: argparse.Namespace) -> Model:
-    """The walker ``--model`` names (a preset or a .toml file), at ``--slope``."""
+    """The walker ``--model`` names (a preset or a .toml file), at ``--slope``,
+    with the parameters ``--set NAME=VALUE`` changes."""
+    model = _named_model(args)
+    for text in getattr(args, "set", None) or ():
+        model = set_parameter(model, text)
+    return model
+
+
+def set_parameter(model: Model, text: str) -> Model:
+    """``model`` with one parameter changed by ``NAME=VALUE`` (``--set``):
+    a switch takes true or false, a count an integer, others a number; the
+    name is any of ``passivewalk params``'s (``thigh.mass``, a described
+    walker's path)."""
+    name, eq, raw = text.partition("=")
+    name, raw = name.strip(), raw.strip()
+    if not eq or not name or not raw:
+        raise CliError(f"--set: expected NAME=VALUE, got {text!r}")
+    entry = parameter(model, name)
+    value: Any
+    try:
+        if entry is not None and entry.quantity == "switch":
+            if raw.lower() not in ("true", "false"):
+                raise ValueError(f"must be true or false, got {raw!r}")
+            value = raw.lower() == "true"
+        elif entry is not None and entry.quantity == "count":
+            value = int(raw)
+        else:
+            value = finite_float(raw)
+    except (ValueError, argparse.ArgumentTypeError) as exc:
+        raise CliError(f"--set {name}: {exc}") from None
+    try:
+        return model.replace(**{name: value})
+    except (ValueError, TypeError) as exc:
+        raise CliError(f"--set {name}: {exc}") from None
+
+
+def _named_model(args: argparse.Namespace) -> Model:
     name = str(args.model)
     slope = getattr(args, "slope", None)
     try:
@@ -305,6 +342,13 @@ def add_model_options(p: argparse.ArgumentParser, slope_help: str | None = None)
         type=finite_float,
         default=None,
         help="rimless wheel only: spoke half-angle in radians (default: pi/8)",
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        default=None,
+        metavar="NAME=VALUE",
+        help="change a parameter (repeatable; passivewalk params lists them)",
     )
 
 

@@ -15,7 +15,7 @@ from ._validate import FloatArray
 from .fixedpoint import SectionMap
 from .gait import Gait, GaitNotFound, check_gait, find_gait
 from .models import Model
-from .params import GAIT_RANGES, check_param, model_at, param_value, warn_outside_gaits
+from .params import check_param, gait_range, model_at, param_value, warn_outside_gaits
 from .progress import resolve as resolve_progress
 from .results import FAMILY_TOL, Result, asymptotically_stable, sort_eigenvalues
 
@@ -672,10 +672,10 @@ def default_stop(model: Model, param: str) -> float:
     -------
     float
         The end of the model family's gait range in that parameter where one
-        is known (``GAIT_RANGES``, e.g. the slope), else twice the parameter's
+        is known (the registry's ``Parameter.gaits``, e.g. the slope), else twice the parameter's
         value (1 when it is 0); parameter unit.
     """
-    family = GAIT_RANGES.get((type(model).__name__, param))
+    family = gait_range(model, param)
     if family is not None:
         return float(family[1])
     p0 = float(param_value(model, param))

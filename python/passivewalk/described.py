@@ -35,6 +35,7 @@ from . import _core, asymptotics
 from . import _validate as v
 from ._validate import FloatArray
 from .models import Model
+from .params import Parameter
 
 #: keys of list items named by their ``name`` (paths use the name)
 _NAMED_LISTS = ("bodies", "points", "contacts", "modes", "guards", "impacts")
@@ -212,6 +213,50 @@ class DescribedWalker(Model):
     """
 
     _extras = ("reference_gait", "source")
+
+    #: a description's numeric fields, by the last part of their paths
+    #: (``bodies.swing_leg.mass`` is a ``mass``)
+    PARAMETERS = (
+        Parameter(
+            "slope",
+            "angle",
+            "slope of the ground",
+            "slope",
+            title="slope {}",
+            title_format=".6g",
+            always_shown=True,
+        ),
+        Parameter("gravity", "acceleration", "", "positive", 1.0),
+        Parameter("leg_length", "length", "the length scale (a stride's time limit)", "positive"),
+        Parameter("mass", "mass", "", "non-negative"),
+        Parameter(
+            "gyration", "length", "radius of gyration about the centre of mass", "non-negative"
+        ),
+        Parameter("com", "length", "body frame (forward, 0, up)"),
+        Parameter("local", "length", "body frame (forward, 0, up)"),
+        Parameter("origin", "length", "in the parent's frame"),
+        Parameter("at", "length", "body frame (forward, 0, up)"),
+        Parameter("radius", "length", "", "non-negative"),
+        Parameter("stiffness", "stiffness", "joint spring", "non-negative"),
+        Parameter("damping", "damping", "joint damper", "non-negative"),
+        Parameter("angle", "angle", ""),
+        Parameter("stop", "angle", "joint stop"),
+        # the named parameters the builders write (one value for several fields)
+        Parameter("hip_mass", "mass", "point mass at the hip", "non-negative"),
+        Parameter("foot_radius", "length", "", "non-negative"),
+        Parameter("hip_spacing", "length", "between the legs' hips along the axle"),
+    )
+    FIELDS_BY_LAST_PART = True
+
+    def title_name(self) -> str:
+        """What figure titles call this walker: its source, else its name.
+
+        Returns
+        -------
+        str
+            ``source``, or "described walker 'NAME'".
+        """
+        return self.source or f"described walker {self.name!r}"
 
     def __init__(
         self,

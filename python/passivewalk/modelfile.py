@@ -32,76 +32,27 @@ from typing import Any
 
 from . import _hooks
 from .models import Model
+from .params import Parameter, parameter
 from .preset_files import tomllib
 from .registry import MODEL_KINDS, model_from_dict, model_to_dict
-from .units import model_units
+from .units import model_units, quantity_unit
 
-#: the comment (unit, meaning) written beside each parameter
-_PARAM_NOTES: dict[str, dict[str, str]] = {
-    "Simplest": {
-        "slope": "rad",
-        "swings": "heelstrike at the n-th crossing of the heelstrike surface",
-        "impulse": "push-off impulse, sqrt(g l) per unit hip mass",
-        "hip_stiffness": "hip spring, M g l per rad",
-    },
-    "RimlessWheel": {
-        "slope": "rad",
-        "half_angle": "rad, half the angle between spokes",
-        "gyration": "{length}, the hub's radius of gyration (0: a point mass)",
-    },
-    "Walker2D": {
-        "slope": "rad",
-        "hip_mass": "{mass}",
-        "foot_radius": "{length}",
-        "foot_offset": "{length}, foot centre forward of the last segment's axis",
-        "knee_stop": "rad, shank minus thigh angle at the knee stop",
-        "gravity": "{gravity}",
-        "hip_stiffness": "{torque} per rad",
-        "hip_damping": "{torque} {time} per rad",
-        "lock_knees": "hold both knees at the stop all step",
-        "release_swing_knee": "heelstrike frees the new swing knee unless its stop must push",
-    },
-    "Walker3D": {
-        "slope": "rad",
-        "hip_mass": "{mass}",
-        "hip_spacing": "{length}, between the legs' hips along the axle",
-        "foot_radius": "{length}, disk feet",
-        "gravity": "{gravity}",
-        "hip_stiffness": "{torque} per rad, between the legs' pitches",
-        "hip_damping": "{torque} {time} per rad",
-        "steering_damping": "{torque} {time} per rad, on the heading",
-    },
-}
-_LEG_NOTES = {
-    "mass": "{mass}",
-    "length": "{length}",
-    "com": "{length}, centre of mass down the leg from its hip end",
-    "com_forward": "{length}, centre of mass ahead of the leg axis",
-    "com_outward": "{length}, centre of mass away from the midline",
-    "radii": "{length}, radii of gyration: fore-aft, pitch, twist",
-    "inertia": "{mass} {length}^2, about the centre of mass, right leg's frame",
-}
-_SEGMENT_NOTES = {
-    "mass": "{mass}",
-    "gyration": "{length}, radius of gyration about the centre of mass",
-    "length": "{length}",
-    "com": "{length}, centre of mass from the upper joint, along the segment",
-    "com_offset": "{length}, centre of mass forward of the segment's axis",
-}
 _TOP_KEYS = {"kind", "units", "source", "params", "gait"}
 
-#: the comment written beside a described walker's fields
-_DESCRIPTION_NOTES = {
-    "slope": "rad",
-    "gravity": "{gravity}",
-    "leg_length": "{length}, the length scale (a stride's time limit)",
-    "mass": "{mass}",
-    "gyration": "{length}, radius of gyration about the centre of mass",
-    "com": "{length}, body frame (forward, 0, up)",
-    "local": "{length}, body frame (forward, 0, up)",
-    "radius": "{length}",
-    "joint": "origin in the parent's frame ({length}); spring {torque}/rad, damper {torque} {time}/rad",
-}
+#: the comment beside a described walker's joint table (its fields inline)
+_JOINT_NOTE = (
+    "origin in the parent's frame ({length}); spring {torque}/rad, damper {torque} {time}/rad"
+)
+
+
+def _note(entry: Parameter | None, model: Model) -> str:
+    """The comment beside a parameter: its unit, then its meaning (the
+    registry, ``passivewalk.params``)."""
+    if entry is None:
+        return ""
+    return ", ".join(x for x in (quantity_unit(entry.quantity, model), entry.meaning) if x)
+
+
 #: lists of tables written as [[...]] (others inline)
 _TABLE_LISTS = {"bodies", "points", "contacts", "modes", "guards", "impacts"}
 
@@ -119,7 +70,9 @@ def _key(k: str) -> str:
     return k if k.replace("_", "").isalnum() else json.dumps(k)
 
 
-def _table(lines: list[str], prefix: str, table: dict[str, Any], sub: dict[str, str]) -> None:
+def _table(
+    lines: list[str], prefix: str, table: dict[str, Any], model: Model, sub: dict[str, str]
+) -> None:
     subtables = []
     named: dict[str, Any] = {}
     for k, val in table.items():
@@ -130,7 +83,7 @@ def _table(lines: list[str], prefix: str, table: dict[str, Any], sub: dict[str, 
             named = val  # a table of its own: one name = [paths] a line
             continue
         text = f"{_key(k)} = {_inline(val)}"
-        note = _DESCRIPTION_NOTES.get(k, "").format(**sub)
+        note = _JOINT_NOTE.format(**sub) if k == "joint" else _note(parameter(model, k), model)
         lines.append(f"{text:<36} # {note}" if note else text)
     if named:
         lines += ["", "# named parameters: one value for several fields", "[parameters]"]
@@ -138,7 +91,7 @@ def _table(lines: list[str], prefix: str, table: dict[str, Any], sub: dict[str, 
     for k, items in subtables:
         for item in items:
             lines += ["", f"[[{prefix}{k}]]"]
-            _table(lines, f"{prefix}{k}.", item, sub)
+            _table(lines, f"{prefix}{k}.", item, model, sub)
 
 
 def _description_toml(model: Model, d: dict[str, Any], sub: dict[str, str]) -> list[str]:
@@ -149,7 +102,7 @@ def _description_toml(model: Model, d: dict[str, Any], sub: dict[str, str]) -> l
     ]
     if "source" in d:
         lines.append(f"source = {_value(d['source'])}")
-    _table(lines, "", d["description"], sub)
+    _table(lines, "", d["description"], model, sub)
     if "reference_gait" in d:
         lines += _gait_lines(model, d["reference_gait"])
     return lines
@@ -192,16 +145,14 @@ def to_toml(model: Model) -> str:
     kind = d["kind"]
     u = model_units(model)
     si = u["system"] == "SI"
+    # the units a described walker's joint note names
     sub = {
-        "mass": "kg" if si else "M",
         "length": "m" if si else "l",
         "time": "s" if si else "sqrt(l/g)",
-        "gravity": "m/s^2" if si else "g (1: nondimensional)",
         "torque": "N m" if si else "M g l",
     }
     if kind == "DescribedWalker":
         return "\n".join(_description_toml(model, d, sub)) + "\n"
-    notes = _PARAM_NOTES.get(kind, {})
     lines = ["# passivewalk model file (load with passivewalk.load_model)", f'kind = "{kind}"']
     lines.append(f'units = "{u["system"]}"')
     if "source" in d:
@@ -212,12 +163,11 @@ def to_toml(model: Model) -> str:
         if isinstance(val, dict):
             tables.append((k, val))
         else:
-            lines.append(_line(k, val, notes.get(k, "").format(**sub)))
+            lines.append(_line(k, val, _note(parameter(model, k), model)))
     for name, seg in tables:
         lines += ["", f"[params.{name}]"]
-        table_notes = _LEG_NOTES if kind == "Walker3D" else _SEGMENT_NOTES
         for k, val in seg.items():
-            lines.append(_line(k, val, table_notes.get(k, "").format(**sub)))
+            lines.append(_line(k, val, _note(parameter(model, f"{name}.{k}"), model)))
     if "reference_gait" in d:
         lines += _gait_lines(model, d["reference_gait"])
     return "\n".join(lines) + "\n"

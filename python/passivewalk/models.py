@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from . import _core, _hooks, asymptotics
 from . import _validate as v
 from ._validate import FloatArray
+from .params import Parameter, checked
 from .results import Step, Strides, Trajectory, step_from_result
 from .swings import multi_swing_guess
 
@@ -26,8 +27,27 @@ class Model:
 
     state_names: tuple[str, ...] = ()
     section_names: tuple[str, ...] = ()
+    #: the kind's parameters (``passivewalk.params``: the registry)
+    PARAMETERS: ClassVar[tuple[Parameter, ...]] = ()
+    #: the fields of its parameters that are tables (a segment, a leg)
+    PARAMETER_TABLES: ClassVar[dict[str, tuple[Parameter, ...]]] = {}
+    #: its parameters are fields found by the last part of their path
+    #: (a described walker's ``bodies.swing_leg.mass`` is a ``mass``)
+    FIELDS_BY_LAST_PART: ClassVar[bool] = False
+    #: what figure titles call the kind
+    KIND_TITLE: ClassVar[str] = ""
     _engine: Any
     _params: dict[str, Any]
+
+    def title_name(self) -> str:
+        """What figure titles call this walker (its kind, or its source).
+
+        Returns
+        -------
+        str
+            The name titles begin with.
+        """
+        return self.KIND_TITLE or type(self).__name__
 
     # ----- parameters -------------------------------------------------
     @property
@@ -654,6 +674,39 @@ class Simplest(Model):
         """
         return ("theta", "phi")
 
+    PARAMETERS = (
+        Parameter(
+            "slope",
+            "angle",
+            "slope of the ground",
+            "slope",
+            0.009,
+            title="slope {}",
+            title_format=".6g",
+            always_shown=True,
+            # the simplest walker falls beyond slope ~0.019 (chaos ends near 0.0192)
+            gaits=(0.0, 0.0195),
+        ),
+        Parameter(
+            "swings",
+            "count",
+            "heelstrike at the n-th crossing of the heelstrike surface",
+            "count",
+            1,
+            title="{} swings",
+            title_format="d",
+        ),
+        Parameter(
+            "impulse",
+            "momentum",
+            "push-off impulse per unit hip mass",
+            default=0.0,
+            title="push-off {}",
+        ),
+        Parameter("hip_stiffness", "stiffness", "hip spring", default=0.0, title="hip spring {}"),
+    )
+    KIND_TITLE = "simplest walker"
+
     def __init__(
         self,
         slope: float = 0.009,
@@ -661,13 +714,13 @@ class Simplest(Model):
         impulse: float = 0.0,
         hip_stiffness: float = 0.0,
     ) -> None:
-        s = v.slope(slope)
-        n = v.positive_int(swings, "swings")
+        self._params = checked(
+            self.PARAMETERS,
+            {"slope": slope, "swings": swings, "impulse": impulse, "hip_stiffness": hip_stiffness},
+        )
+        s, n, p, k = self._params.values()
         if n > 16:
             raise ValueError(f"swings: must be at most 16, got {n}")
-        p = v.finite(impulse, "impulse")
-        k = v.finite(hip_stiffness, "hip_stiffness")
-        self._params = {"slope": s, "swings": n, "impulse": p, "hip_stiffness": k}
         self._engine = _core.Engine.simplest(s, n, p, k)
 
     def guess(self, gait: str = "long") -> FloatArray:
@@ -784,13 +837,44 @@ class RimlessWheel(Model):
     state_names = ("theta", "theta_rate")
     section_names = ("theta_rate",)
 
+    PARAMETERS = (
+        Parameter(
+            "slope",
+            "angle",
+            "slope of the ground",
+            "slope",
+            0.1,
+            title="slope {}",
+            title_format=".6g",
+            always_shown=True,
+            gaits=(0.0, math.pi / 2),
+        ),
+        Parameter(
+            "half_angle",
+            "angle",
+            "half the angle between spokes",
+            default=math.pi / 8,
+            title="half-angle {}",
+            always_shown=True,
+        ),
+        Parameter(
+            "gyration",
+            "length",
+            "the hub's radius of gyration (0: a point mass)",
+            "non-negative",
+            0.0,
+            title="hub gyration {}",
+        ),
+    )
+    KIND_TITLE = "rimless wheel"
+
     def __init__(
         self, slope: float = 0.1, half_angle: float = math.pi / 8, gyration: float = 0.0
     ) -> None:
-        s = v.slope(slope)
-        a = v.finite(half_angle, "half_angle")
-        r = v.non_negative(gyration, "gyration")
-        self._params = {"slope": s, "half_angle": a, "gyration": r}
+        self._params = checked(
+            self.PARAMETERS, {"slope": slope, "half_angle": half_angle, "gyration": gyration}
+        )
+        s, a, r = self._params.values()
         self._engine = _core.Engine.rimless(s, a, r)
 
     @property

@@ -1,18 +1,196 @@
-"""Parameter paths: a model's parameters by name, a segment's or a leg's
-field as a dotted path (``"thigh.mass"``, ``"leg.com"``). The one parser of
-those paths (``split_path``), what is continuous, values, checks, and the
-ranges where each model is known to walk."""
+"""Parameters: the registry of every model kind's parameters, and their
+paths.
+
+Each kind of model lists its parameters once, as :class:`Parameter` entries
+(``Model.PARAMETERS``, a segment's or a leg's fields in
+``Model.PARAMETER_TABLES``): the meaning, the kind of quantity (its unit
+follows from the model's unit system), the values it takes, the default, how
+figure titles show it and where the kind is known to walk. The model files'
+comments, the constructors' checks, plot labels and titles, the command
+line's parameter listing (``passivewalk params``) and ``--set`` all read it,
+so a new kind of walker declares its parameters in its own file.
+
+A segment's or a leg's field is a dotted path (``"thigh.mass"``,
+``"leg.com"``): ``split_path`` parses them; what is continuous, values,
+checks, and the ranges where each model is known to walk.
+"""
 
 from __future__ import annotations
 
 import dataclasses
-import math
+import re
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
+
+from . import _validate as v
 
 if TYPE_CHECKING:
     from .models import Model
+
+#: the kinds of quantity of a parameter; its unit follows from the model's
+#: unit system (``units.quantity_unit``)
+QUANTITIES = (
+    "angle",
+    "length",
+    "mass",
+    "acceleration",
+    "stiffness",
+    "damping",
+    "momentum",
+    "inertia",
+    "count",
+    "switch",
+)
+
+_CHECKS: dict[str, Callable[[Any, str], Any]] = {
+    "finite": v.finite,
+    "positive": v.positive,
+    "non-negative": v.non_negative,
+    "slope": lambda x, name: v.slope(x),
+    "switch": v.boolean,
+    "count": v.positive_int,
+}
+
+#: the values each kind of check admits, as the parameter listing says it
+VALID_TEXT = {
+    "finite": "any",
+    "positive": "> 0",
+    "non-negative": ">= 0",
+    "slope": "(-pi/2, pi/2)",
+    "switch": "true or false",
+    "count": "1, 2, ...",
+}
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One parameter of a kind of walker.
+
+    Parameters
+    ----------
+    name : str
+        Its name in ``model.params`` (a field's own name in a table).
+    quantity : str
+        What kind of quantity it is (one of ``QUANTITIES``).
+    meaning : str, optional
+        What it is, in a few words (model files' comments, the listing).
+    valid : str, optional
+        Which values it takes: ``"finite"``, ``"positive"``,
+        ``"non-negative"``, ``"slope"``, ``"switch"`` or ``"count"``.
+    default : object, optional
+        The constructor's default (``None``: it must be given).
+    title : str, optional
+        How figure titles show it, ``{}`` for the value (``"slope {}"``);
+        ``None``: titles leave it out unless it is swept.
+    title_format : str, optional
+        The value's format in titles.
+    always_shown : bool, optional
+        Titles show it at any value (else only when it differs from the
+        default).
+    gaits : tuple of float, optional
+        The range where gaits of the kind are known (a continuation or sweep
+        far outside warns).
+    """
+
+    name: str
+    quantity: str
+    meaning: str = ""
+    valid: str = "finite"
+    default: Any = None
+    title: str | None = None
+    title_format: str = ".4g"
+    always_shown: bool = False
+    gaits: tuple[float, float] | None = None
+
+    def __post_init__(self) -> None:
+        if self.quantity not in QUANTITIES:
+            raise ValueError(f"quantity: must be one of {QUANTITIES}, got {self.quantity!r}")
+        if self.valid not in _CHECKS:
+            raise ValueError(f"valid: must be one of {sorted(_CHECKS)}, got {self.valid!r}")
+
+    def check(self, value: Any, name: str | None = None) -> Any:
+        """A value of the parameter, checked.
+
+        Parameters
+        ----------
+        value : object
+            The value given.
+        name : str, optional
+            The name errors give (default: the parameter's own).
+
+        Returns
+        -------
+        float, int or bool
+            The value as the parameter holds it.
+
+        Raises
+        ------
+        ValueError
+            Naming ``name``: not one of the values the parameter takes.
+        """
+        return _CHECKS[self.valid](value, name or self.name)
+
+    @property
+    def valid_text(self) -> str:
+        """The values it takes, in words (``"> 0"``)."""
+        return VALID_TEXT[self.valid]
+
+
+def checked(parameters: Sequence[Parameter], values: Mapping[str, Any]) -> dict[str, Any]:
+    """Each of ``parameters`` checked from ``values`` (in the registry's
+    order; a parameter missing from ``values`` is left out)."""
+    return {p.name: p.check(values[p.name]) for p in parameters if p.name in values}
+
+
+def parameter(model: Any, path: str) -> Parameter | None:
+    """The registry entry of a parameter.
+
+    Parameters
+    ----------
+    model : Model or type
+        A walker or its class.
+    path : str
+        The parameter's name or dotted path (``"thigh.mass"``; a described
+        walker's field by the last part of its path,
+        ``"bodies.swing_leg.mass"`` is a ``mass``).
+
+    Returns
+    -------
+    Parameter or None
+        Its entry; ``None`` when the kind does not list it.
+    """
+    cls = model if isinstance(model, type) else type(model)
+    own = {p.name: p for p in getattr(cls, "PARAMETERS", ())}
+    if path in own:
+        return own[path]
+    part, field = split_path(path)
+    tables = getattr(cls, "PARAMETER_TABLES", {})
+    if field is not None and part in tables:
+        return {p.name: p for p in tables[part]}.get(field)
+    if getattr(cls, "FIELDS_BY_LAST_PART", False):
+        return own.get(re.sub(r"\[\d+\]$", "", path.rsplit(".", 1)[-1]))
+    return None
+
+
+def gait_range(model: Any, param: str) -> tuple[float, float] | None:
+    """Where gaits of a kind of walker are known, in one parameter.
+
+    Parameters
+    ----------
+    model : Model or type
+        A walker or its class.
+    param : str
+        The parameter's name or path.
+
+    Returns
+    -------
+    tuple of float or None
+        ``(low, high)``, or ``None`` when no range is known.
+    """
+    entry = parameter(model, param)
+    return None if entry is None else entry.gaits
 
 
 def split_path(path: str) -> tuple[str, str | None]:
@@ -74,18 +252,6 @@ def check_param(model: Model, param: Any) -> str:
     return param
 
 
-#: Parameter ranges beyond which no gait of the model is known; a
-#: continuation or sweep asked to go much further gets a warning.
-GAIT_RANGES: dict[tuple[str, str], tuple[float, float]] = {
-    # the simplest walker falls beyond slope ~0.019 (chaos ends near 0.0192)
-    ("Simplest", "slope"): (0.0, 0.0195),
-    # passive planar walkers: downhill slopes, far below the angle of the legs
-    ("Walker2D", "slope"): (0.0, 0.3),
-    ("RimlessWheel", "slope"): (0.0, math.pi / 2),
-    ("Walker3D", "slope"): (0.0, 0.3),
-}
-
-
 def warn_outside_gaits(
     model: Model, param: str, values: Sequence[float], what: str, follows_unstable: bool = False
 ) -> None:
@@ -93,7 +259,7 @@ def warn_outside_gaits(
     outside the range where the model is known to walk. A sweep iterating
     the stride map (an attractor) expects falls there; a continuation
     (``follows_unstable``) may follow unstable gaits there, or end early."""
-    rng = GAIT_RANGES.get((type(model).__name__, param))
+    rng = gait_range(model, param)
     if rng is None:
         return
     lo, hi = rng

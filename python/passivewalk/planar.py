@@ -25,12 +25,21 @@ from ._validate import FloatArray
 from .described import DescribedWalker, parameters
 from .inertia import combine
 from .models import Model
-from .params import split_path
+from .params import Parameter, checked, split_path
 from .preset_files import read_preset
 from .results import HeelstrikeReport
 
 DEG = math.pi / 180.0
 """One degree in radians (``pi / 180``), for presets given in degrees."""
+
+#: a segment's fields (the registry, ``passivewalk.params``)
+SEGMENT_FIELDS = (
+    Parameter("mass", "mass", "", "non-negative"),
+    Parameter("gyration", "length", "radius of gyration about the centre of mass", "non-negative"),
+    Parameter("length", "length", "", "positive"),
+    Parameter("com", "length", "centre of mass from the upper joint, along the segment"),
+    Parameter("com_offset", "length", "centre of mass forward of the segment's axis", default=0.0),
+)
 
 
 @dataclass(frozen=True)
@@ -69,11 +78,8 @@ class Segment:
     com_offset: float = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("mass", "gyration", "length", "com", "com_offset"):
-            object.__setattr__(self, name, v.finite(getattr(self, name), name))
-        v.non_negative(self.mass, "mass")
-        v.non_negative(self.gyration, "gyration")
-        v.positive(self.length, "length")
+        for field in SEGMENT_FIELDS:
+            object.__setattr__(self, field.name, field.check(getattr(self, field.name)))
 
     def as_tuple(self) -> tuple[float, float, float, float, float]:
         """The fields as plain floats, in the engine's order.
@@ -198,6 +204,45 @@ class Walker2D(Model):
 
     _STATE_NAMES = ("q_stance", "q_swing", "q_stance_rate", "q_swing_rate")
     _extras = ("reference_gait", "source")
+    PARAMETERS = (
+        Parameter(
+            "slope",
+            "angle",
+            "slope of the ground",
+            "slope",
+            title="slope {}",
+            title_format=".6g",
+            always_shown=True,
+            # passive planar walkers: downhill slopes, far below the legs' angle
+            gaits=(0.0, 0.3),
+        ),
+        Parameter("hip_mass", "mass", "point mass at the hip", "non-negative", 0.0),
+        Parameter(
+            "foot_radius",
+            "length",
+            "radius of the round feet (0: point feet)",
+            "non-negative",
+            0.0,
+            title="foot radius {}",
+            title_format=".3g",
+        ),
+        Parameter(
+            "foot_offset", "length", "foot centre forward of the last segment's axis", default=0.0
+        ),
+        Parameter("knee_stop", "angle", "shank minus thigh angle at the knee stop", default=0.0),
+        Parameter("gravity", "acceleration", "", "positive", 1.0),
+        Parameter("hip_stiffness", "stiffness", "hip spring", "non-negative", 0.0),
+        Parameter("hip_damping", "damping", "hip damper", "non-negative", 0.0),
+        Parameter("lock_knees", "switch", "hold both knees at the stop all step", "switch", False),
+        Parameter(
+            "release_swing_knee",
+            "switch",
+            "heelstrike frees the new swing knee unless its stop must push",
+            "switch",
+            False,
+        ),
+    )
+    PARAMETER_TABLES = {"thigh": SEGMENT_FIELDS, "shank": SEGMENT_FIELDS, "leg": SEGMENT_FIELDS}
     _SECTION_NAMES = ("q_stance", "q_stance_rate", "q_swing_rate")
 
     def __init__(
@@ -223,21 +268,21 @@ class Walker2D(Model):
             raise ValueError(
                 f"shank: must be a passivewalk.Segment or None, got {type(shank).__name__}"
             )
-        s = v.slope(slope)
-        self._params = {
-            "slope": s,
-            "thigh": thigh,
-            "shank": shank,
-            "hip_mass": v.non_negative(hip_mass, "hip_mass"),
-            "foot_radius": v.non_negative(foot_radius, "foot_radius"),
-            "foot_offset": v.finite(foot_offset, "foot_offset"),
-            "knee_stop": v.finite(knee_stop, "knee_stop"),
-            "gravity": v.positive(gravity, "gravity"),
-            "hip_stiffness": v.non_negative(hip_stiffness, "hip_stiffness"),
-            "hip_damping": v.non_negative(hip_damping, "hip_damping"),
-            "lock_knees": v.boolean(lock_knees, "lock_knees"),
-            "release_swing_knee": v.boolean(release_swing_knee, "release_swing_knee"),
+        given = {
+            "slope": slope,
+            "hip_mass": hip_mass,
+            "foot_radius": foot_radius,
+            "foot_offset": foot_offset,
+            "knee_stop": knee_stop,
+            "gravity": gravity,
+            "hip_stiffness": hip_stiffness,
+            "hip_damping": hip_damping,
+            "lock_knees": lock_knees,
+            "release_swing_knee": release_swing_knee,
         }
+        checks = checked(self.PARAMETERS, given)
+        s = checks["slope"]
+        self._params = {"slope": s, "thigh": thigh, "shank": shank, **checks}
         self.reference_gait = (
             None
             if reference_gait is None
@@ -261,6 +306,18 @@ class Walker2D(Model):
             self._params["release_swing_knee"],
         )
         self._mass, self._leg_length, self._beta = self._engine.planar_constants()
+
+    def title_name(self) -> str:
+        """What figure titles call this walker: its source, else its kind.
+
+        Returns
+        -------
+        str
+            ``source``, or "kneed planar walker" / "straight-legged planar walker".
+        """
+        if self.source:
+            return self.source
+        return "kneed planar walker" if self.kneed else "straight-legged planar walker"
 
     # ----- construction ------------------------------------------------
     @classmethod

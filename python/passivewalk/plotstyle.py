@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .names import current_name
-from .params import split_path
+from .params import parameter
 from .results import Trajectory
 from .units import model_units
 
@@ -60,42 +60,6 @@ STATE_QUANTITIES: dict[str, dict[str, tuple[str, str]]] = {
 }
 
 
-#: the kind of quantity of each model parameter (a segment's or leg's fields
-#: by their own name: ``thigh.length`` is a length)
-PARAM_QUANTITIES: dict[str, str] = {
-    "slope": "angle",
-    "half_angle": "angle",
-    "knee_stop": "angle",
-    "hip_spacing": "length",
-    "foot_radius": "length",
-    "foot_offset": "length",
-    "length": "length",
-    "com": "length",
-    "com_offset": "length",
-    "com_forward": "length",
-    "com_outward": "length",
-    "gyration": "length",
-    "hip_mass": "mass",
-    "mass": "mass",
-    "gravity": "acceleration",
-    "hip_stiffness": "stiffness",
-    "hip_damping": "damping",
-    "steering_damping": "damping",
-    "impulse": "momentum",
-    "swings": "count",
-    # a described walker's fields (the last part of their dotted path)
-    "stiffness": "stiffness",
-    "damping": "damping",
-    "radius": "length",
-    "local": "length",
-    "origin": "length",
-    "at": "length",
-    "angle": "angle",
-    "stop": "angle",
-    "leg_length": "length",
-}
-
-
 _SQRT_LG = r"$\sqrt{l/g}$"
 
 
@@ -110,6 +74,7 @@ _UNITS = {
         "stiffness": "N m / rad",
         "damping": "N m s / rad",
         "momentum": "N s",
+        "inertia": r"kg m$^2$",
         "count": "1",
     },
     "nondimensional": {
@@ -122,6 +87,7 @@ _UNITS = {
         "stiffness": "M g l / rad",
         "damping": r"M l $\sqrt{g l}$ / rad",
         "momentum": r"M $\sqrt{g l}$",
+        "inertia": r"M l$^2$",
         "count": "1",
     },
 }
@@ -168,25 +134,25 @@ def state_label(model: Any, name: str) -> str:
 
 def param_label(model: Any, param: str) -> str:
     """An axis label for a model parameter: its name and unit (``slope
-    [rad]``); the name alone for a parameter of no known kind."""
-    kind = PARAM_QUANTITIES.get(split_path(param)[1] or param)
-    if kind is None:
-        # a described walker's field by its path: the field's own name
-        # (``bodies.swing_leg.mass`` -> mass; ``.joint.stiffness``, ``.radius``)
-        kind = PARAM_QUANTITIES.get(re.sub(r"\[\d+\]$", "", param.rsplit(".", 1)[-1]))
-    return f"{param} [{unit_of(model, kind)}]" if kind else param
+    [rad]``), from the registry (``passivewalk.params``); the name alone for
+    a parameter the kind does not list, a count or a switch."""
+    entry = parameter(model, param) if model is not None else None
+    if entry is None or entry.quantity == "switch":
+        return param
+    return f"{param} [{unit_of(model, entry.quantity)}]"
 
 
 def describe_model(model: Any, swept: str | None = None, values: Any = None) -> str:
-    """A short title for figures: the model and its parameters that are set.
-    ``swept``: a parameter that varies over the figure; it is shown as the
-    range of ``values`` (or as "swept") instead of the model's one value."""
+    """A short title for figures: the walker's name and the parameters its
+    kind's registry shows (``Parameter.title``: always, or when they differ
+    from the default). ``swept``: a parameter that varies over the figure;
+    it is shown as the range of ``values`` (or as "swept") instead of the
+    model's one value."""
     if model is None:
         return ""
-    kind = type(model).__name__
-    p = model.params
-
-    shown: set[str] = set()
+    title_name = getattr(model, "title_name", None)
+    if not callable(title_name):
+        return repr(model)
 
     def span(fmt: str) -> str:
         if values is not None and len(values):
@@ -194,44 +160,24 @@ def describe_model(model: Any, swept: str | None = None, values: Any = None) -> 
             return f"{format(float(v[0]), fmt)} to {format(float(v[-1]), fmt)}"
         return "swept"
 
-    def val(name: str, fmt: str) -> str:
-        shown.add(name)
-        return span(fmt) if name == swept else format(p[name], fmt)
-
-    if kind == "Simplest":
-        parts = [f"simplest walker, slope {val('slope', '.6g')}"]
-        if p.get("swings", 1) != 1:
-            parts.append(f"{p['swings']} swings")
-        if p.get("impulse") or swept == "impulse":
-            parts.append(f"push-off {val('impulse', '.4g')}")
-        if p.get("hip_stiffness") or swept == "hip_stiffness":
-            parts.append(f"hip spring {val('hip_stiffness', '.4g')}")
-        text = ", ".join(parts)
-    elif kind == "RimlessWheel":
-        text = f"rimless wheel, slope {val('slope', '.6g')}, half-angle {val('half_angle', '.4g')}"
-        if p.get("gyration") or swept == "gyration":
-            text += f", hub gyration {val('gyration', '.4g')}"
-    elif kind == "Walker2D":
-        name = getattr(model, "source", "") or (
-            "kneed planar walker" if p.get("shank") is not None else "straight-legged planar walker"
-        )
-        extra = ""
-        if p.get("foot_radius") or swept == "foot_radius":
-            extra += f", foot radius {val('foot_radius', '.3g')}"
-        text = f"{name}, slope {val('slope', '.6g')}{extra}"
-    elif kind == "Walker3D":
-        text = (
-            f"3-D walker, slope {val('slope', '.4g')}, hip spacing {val('hip_spacing', '.3g')}, "
-            f"foot radius {val('foot_radius', '.3g')}"
-        )
-    elif kind == "DescribedWalker":
-        name = getattr(model, "source", "") or f"described walker {model.name!r}"
-        text = f"{name}, slope {val('slope', '.6g')}"
-    else:
-        return repr(model)
-    if swept is not None and swept not in shown:
-        text += f", {swept} {span('.4g')}"
-    return text
+    parts = [title_name()]
+    shown = False
+    p = model.params
+    for entry in type(model).PARAMETERS:
+        if entry.title is None or entry.name not in p:
+            continue
+        value = p[entry.name]
+        if entry.name == swept:
+            # a range reads after the name ("swings 1 to 3", not "1 to 3 swings")
+            fmt = "g" if entry.title_format == "d" else entry.title_format
+            title = f"{entry.name} {{}}" if entry.title.startswith("{}") else entry.title
+            parts.append(title.format(span(fmt)))
+            shown = True
+        elif entry.always_shown or value != entry.default:
+            parts.append(entry.title.format(format(value, entry.title_format)))
+    if swept is not None and not shown:
+        parts.append(f"{swept} {span('.4g')}")
+    return ", ".join(parts)
 
 
 def _time_label(model: Any) -> str:

@@ -14,7 +14,6 @@ from .plotstyle import _UNITS as _UNITS
 from .plotstyle import EVENT_STYLES as EVENT_STYLES
 from .plotstyle import FIGURE_DPI as FIGURE_DPI
 from .plotstyle import LEGEND_SIZE as LEGEND_SIZE
-from .plotstyle import PARAM_QUANTITIES as PARAM_QUANTITIES
 from .plotstyle import STATE_QUANTITIES as STATE_QUANTITIES
 from .plotstyle import TITLE_SIZE as TITLE_SIZE
 from .plotstyle import _axes as _axes

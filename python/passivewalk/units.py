@@ -48,6 +48,50 @@ def model_units(model: Model | None) -> dict[str, str]:
     }
 
 
+#: the unit of each kind of parameter (``params.QUANTITIES``) as model
+#: files write it, per unit system (counts and switches have none)
+_QUANTITY_UNITS = {
+    "SI": {
+        "angle": "rad",
+        "length": "m",
+        "mass": "kg",
+        "acceleration": "m/s^2",
+        "stiffness": "N m per rad",
+        "damping": "N m s per rad",
+        "momentum": "N s",
+        "inertia": "kg m^2",
+    },
+    "nondimensional": {
+        "angle": "rad",
+        "length": "l",
+        "mass": "M",
+        "acceleration": "g (1: nondimensional)",
+        "stiffness": "M g l per rad",
+        "damping": "M g l sqrt(l/g) per rad",
+        "momentum": "M sqrt(g l)",
+        "inertia": "M l^2",
+    },
+}
+
+
+def quantity_unit(quantity: str, model: Model | None) -> str:
+    """The unit of a kind of parameter in ``model``'s unit system, as text.
+
+    Parameters
+    ----------
+    quantity : str
+        One of ``passivewalk.params.QUANTITIES`` (``"length"``, ...).
+    model : Model or None
+        The walker (``None``: nondimensional).
+
+    Returns
+    -------
+    str
+        ``"m"``, ``"M g l per rad"``, ...; ``""`` for a count or a switch.
+    """
+    return _QUANTITY_UNITS[model_units(model)["system"]].get(quantity, "")
+
+
 _STATE = "section state ({names}): rad and rad/{time}"
 
 

@@ -50,7 +50,7 @@ from ._validate import FloatArray
 from .described import DescribedWalker, parameters
 from .gait import find_gait
 from .models import Model
-from .params import split_path
+from .params import Parameter, checked, split_path
 from .planar import Segment, Walker2D
 from .preset_files import read_preset
 from .results import HeelstrikeReport
@@ -80,6 +80,19 @@ MCGEER_INERTIA_PARAMETERS = {
 """The inertia parameters of the thesis's fig. 5.10 leg (``d`` and ``alpha`` of
 :meth:`Leg3D.from_inertia_parameters`); ``presets/mcgeer_3d.toml`` holds the
 inertia matrix they give, which the tests check."""
+
+
+#: a leg's fields (the registry, ``passivewalk.params``): five numbers, then
+#: the radii of gyration or the inertia matrix
+LEG_FIELDS = (
+    Parameter("mass", "mass", "", "non-negative", 1.0),
+    Parameter("length", "length", "", "positive", 1.0),
+    Parameter("com", "length", "centre of mass down the leg from its hip end", default=0.37),
+    Parameter("com_forward", "length", "centre of mass ahead of the leg axis", default=0.0),
+    Parameter("com_outward", "length", "centre of mass away from the midline", default=0.0),
+    Parameter("radii", "length", "radii of gyration: fore-aft, pitch, twist"),
+    Parameter("inertia", "inertia", "about the centre of mass, right leg's frame"),
+)
 
 
 def _rotation(axis: int, a: float) -> FloatArray:
@@ -137,10 +150,8 @@ class Leg3D:
     inertia: tuple[tuple[float, float, float], ...] | None = None  # 3 rows
 
     def __post_init__(self) -> None:
-        for name in ("mass", "length", "com", "com_forward", "com_outward"):
-            object.__setattr__(self, name, v.finite(getattr(self, name), name))
-        v.non_negative(self.mass, "mass")
-        v.positive(self.length, "length")
+        for field in LEG_FIELDS[:5]:
+            object.__setattr__(self, field.name, field.check(getattr(self, field.name)))
         r = tuple(v.finite(x, "radii") for x in self.radii)
         if len(r) != 3:
             raise ValueError(f"radii: must have 3 entries, got {len(r)}")
@@ -313,6 +324,44 @@ class Walker3D(Model):
         """
         return STATE_NAMES[:4]
 
+    PARAMETERS = (
+        Parameter(
+            "slope",
+            "angle",
+            "slope of the ground",
+            "slope",
+            title="slope {}",
+            always_shown=True,
+            gaits=(0.0, 0.3),
+        ),
+        Parameter("hip_mass", "mass", "point mass at the hip centre", "non-negative", 0.0),
+        Parameter(
+            "hip_spacing",
+            "length",
+            "between the legs' hips along the axle",
+            default=0.0,
+            title="hip spacing {}",
+            title_format=".3g",
+            always_shown=True,
+        ),
+        Parameter(
+            "foot_radius",
+            "length",
+            "disk feet",
+            "non-negative",
+            0.0,
+            title="foot radius {}",
+            title_format=".3g",
+            always_shown=True,
+        ),
+        Parameter("hip_stiffness", "stiffness", "between the legs' pitches", "non-negative", 0.0),
+        Parameter("hip_damping", "damping", "between the legs' pitches", "non-negative", 0.0),
+        Parameter("steering_damping", "damping", "on the heading", "non-negative", 0.0),
+        Parameter("gravity", "acceleration", "", "positive", 1.0),
+    )
+    PARAMETER_TABLES = {"leg": LEG_FIELDS}
+    KIND_TITLE = "3-D walker"
+
     def __init__(
         self,
         slope: float,
@@ -330,18 +379,21 @@ class Walker3D(Model):
         leg = Leg3D() if leg is None else leg
         if not isinstance(leg, Leg3D):
             raise ValueError(f"leg: must be a passivewalk.Leg3D, got {type(leg).__name__}")
-        s = v.slope(slope)
-        self._params = {
-            "slope": s,
-            "leg": leg,
-            "hip_mass": v.non_negative(hip_mass, "hip_mass"),
-            "hip_spacing": v.finite(hip_spacing, "hip_spacing"),
-            "foot_radius": v.non_negative(foot_radius, "foot_radius"),
-            "hip_stiffness": v.non_negative(hip_stiffness, "hip_stiffness"),
-            "hip_damping": v.non_negative(hip_damping, "hip_damping"),
-            "steering_damping": v.non_negative(steering_damping, "steering_damping"),
-            "gravity": v.positive(gravity, "gravity"),
-        }
+        checks = checked(
+            self.PARAMETERS,
+            {
+                "slope": slope,
+                "hip_mass": hip_mass,
+                "hip_spacing": hip_spacing,
+                "foot_radius": foot_radius,
+                "hip_stiffness": hip_stiffness,
+                "hip_damping": hip_damping,
+                "steering_damping": steering_damping,
+                "gravity": gravity,
+            },
+        )
+        s = checks["slope"]
+        self._params = {"slope": s, "leg": leg, **checks}
         self.reference_gait = (
             None
             if reference_gait is None
