@@ -7,6 +7,10 @@
 //! asked, integrates the variational equations alongside and composes them
 //! with the saltation matrix of every event: the exact stride-map Jacobian.
 
+use std::fmt;
+use std::ops::Deref;
+use std::sync::Arc;
+
 use crate::error::CoreError;
 use crate::integrator::{Method, Stepper};
 
@@ -27,23 +31,91 @@ pub enum Direction {
     Falling,
 }
 
-/// A guard of a mode: an event function, named by what its root means.
-#[derive(Clone, Copy, Debug)]
+/// A guard's, an event's or a fall's name: static for the hand-written
+/// models, the description's own (shared, owned) for described walkers;
+/// cloning it never allocates.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Name {
+    Static(&'static str),
+    Shared(Arc<str>),
+}
+
+impl From<&str> for Name {
+    fn from(s: &str) -> Self {
+        Name::Shared(Arc::from(s))
+    }
+}
+
+impl Deref for Name {
+    type Target = str;
+    fn deref(&self) -> &str {
+        match self {
+            Name::Static(s) => s,
+            Name::Shared(s) => s,
+        }
+    }
+}
+
+impl PartialEq<str> for Name {
+    fn eq(&self, other: &str) -> bool {
+        **self == *other
+    }
+}
+
+impl PartialEq<&str> for Name {
+    fn eq(&self, other: &&str) -> bool {
+        **self == **other
+    }
+}
+
+impl PartialEq<Name> for String {
+    fn eq(&self, other: &Name) -> bool {
+        **self == **other
+    }
+}
+
+impl fmt::Display for Name {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self)
+    }
+}
+
+/// A guard of a mode: an event function, named by what its root means
+/// (the hand-written models' names are static; a description's are its
+/// own, owned by the model).
+#[derive(Clone, Debug)]
 pub struct Guard {
+    /// The guard's index in its mode's table.
     pub id: usize,
     pub direction: Direction,
-    pub kind: &'static str,
+    pub kind: Name,
 }
 
 /// What happens at an accepted event.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Transition {
     /// Apply the reset and continue the step in `mode`.
     Continue { mode: usize },
     /// Apply the reset: the step ends here, on the Poincare section.
     EndStride,
     /// The walker fell: the step ends with this reason.
-    Fall(&'static str),
+    Fall(Name),
+}
+
+/// The model's kinds of event: the distinct guard names over its modes, in
+/// order of first appearance. An event's id is its kind's index here
+/// ([`EventRecord::id`]), so that "heelstrike" in a free-knee mode and in a
+/// locked-knee mode is one kind.
+pub fn event_names(model: &(impl HybridModel + ?Sized)) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for mode in 0..model.modes() {
+        for g in model.guards(mode) {
+            if !names.iter().any(|n| *n == g.kind) {
+                names.push(g.kind.to_string());
+            }
+        }
+    }
+    names
 }
 
 /// How a stride ended.
@@ -133,7 +205,7 @@ pub trait HybridModel: Send + Sync {
     ) {
         tangent_from_jacobian(self, mode, x, psi, m, dx, dpsi);
     }
-    fn guards(&self, mode: usize) -> &'static [Guard];
+    fn guards(&self, mode: usize) -> &[Guard];
     fn guard(&self, mode: usize, id: usize, x: &[f64]) -> f64;
     fn guard_gradient(&self, mode: usize, id: usize, x: &[f64], grad: &mut [f64]);
     /// Extra condition at a root (e.g. the swing foot is ahead): a crossing
@@ -288,11 +360,24 @@ impl StrideOptions {
     }
 }
 
-/// An event that happened during a stride.
+/// An event that happened during a stride: when, its guard's name, and
+/// where its guard is (the mode and the guard's index in it).
 #[derive(Clone, Debug)]
 pub struct EventRecord {
     pub time: f64,
-    pub kind: &'static str,
+    pub kind: Name,
+    pub mode: usize,
+    pub guard: usize,
+}
+
+impl EventRecord {
+    /// The event's id: the index of its kind in [`event_names`]`(model)`.
+    pub fn id(&self, names: &[String]) -> usize {
+        names
+            .iter()
+            .position(|n| *n == self.kind)
+            .unwrap_or_else(|| unreachable!("an event of a guard the model lists"))
+    }
 }
 
 /// The outcome of one stride.
@@ -566,11 +651,13 @@ pub fn stride_with(
             out.before_impact = out.state.clone();
             return Ok(out);
         };
-        let guard = guards[gi];
+        let guard = &guards[gi];
         let t_abs = t_seg0 + t_ev;
         out.events.push(EventRecord {
             time: t_abs,
-            kind: guard.kind,
+            kind: guard.kind.clone(),
+            mode,
+            guard: guard.id,
         });
         let xm = xr[..n].to_vec();
         if opts.record {
@@ -599,7 +686,7 @@ pub fn stride_with(
                 model,
                 mode,
                 guard.id,
-                guard.kind,
+                &guard.kind,
                 &xm,
                 phi,
                 js,

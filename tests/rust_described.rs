@@ -163,8 +163,8 @@ fn whole_strides_agree() {
         let b = stride(&d, &x0, &o).unwrap();
         assert_eq!(a.status, Status::Ok, "{name}: {:?}", a.status);
         assert_eq!(b.status, Status::Ok, "{name}");
-        let ka: Vec<&str> = a.events.iter().map(|e| e.kind).collect();
-        let kb: Vec<&str> = b.events.iter().map(|e| e.kind).collect();
+        let ka: Vec<&str> = a.events.iter().map(|e| &*e.kind).collect();
+        let kb: Vec<&str> = b.events.iter().map(|e| &*e.kind).collect();
         assert_eq!(ka, kb, "{name}");
         check(&format!("{name}: stride state"), &a.state, &b.state, 1e-12);
         check(&format!("{name}: period"), &[a.period], &[b.period], 1e-12);

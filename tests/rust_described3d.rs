@@ -130,12 +130,12 @@ fn vector_field_agrees() {
 fn guards_agree() {
     for (name, p) in params() {
         let (fast, slow) = walkers(&p);
-        let kinds: Vec<&str> = fast.guards(SWING).iter().map(|g| g.kind).collect();
+        let kinds: Vec<&str> = fast.guards(SWING).iter().map(|g| &*g.kind).collect();
         assert_eq!(kinds, ["heelstrike", "fall", "turned"], "{name}");
         for (ga, gb) in fast.guards(SWING).iter().zip(slow.guards(SWING)) {
             assert_eq!(
-                (ga.id, ga.direction, ga.kind),
-                (gb.id, gb.direction, gb.kind)
+                (ga.id, ga.direction, &*ga.kind),
+                (gb.id, gb.direction, &*gb.kind)
             );
             assert_eq!(fast.transition(SWING, ga.id), slow.transition(SWING, gb.id));
         }

@@ -279,7 +279,7 @@ fn each_impact_map_and_its_jacobian_agree() {
         for (pm, dm) in modes(&p) {
             let m = d.mode_index(dm).unwrap();
             for (a, b) in w.guards(pm).iter().zip(d.guards(m)) {
-                if !matches!(a.kind, "heelstrike" | "kneestrike") {
+                if !matches!(&*a.kind, "heelstrike" | "kneestrike") {
                     continue;
                 }
                 for x in states(&p, pm) {
@@ -411,8 +411,8 @@ fn whole_strides_agree() {
         let b = stride(&d, &xd, &o).unwrap();
         assert_eq!(a.status, Status::Ok, "{name}: {:?}", a.status);
         assert_eq!(b.status, Status::Ok, "{name}: {:?}", b.status);
-        let ka: Vec<&str> = a.events.iter().map(|e| e.kind).collect();
-        let kb: Vec<&str> = b.events.iter().map(|e| e.kind).collect();
+        let ka: Vec<&str> = a.events.iter().map(|e| &*e.kind).collect();
+        let kb: Vec<&str> = b.events.iter().map(|e| &*e.kind).collect();
         assert_eq!(ka, kb, "{name}");
         println!("{name}: events {kb:?}");
         check(
@@ -778,8 +778,8 @@ fn released_walkers_agree() {
         let b = stride(&d, &xd, &o).unwrap();
         assert_eq!(a.status, Status::Ok, "{name}: {:?}", a.status);
         assert_eq!(b.status, Status::Ok, "{name}: {:?}", b.status);
-        let ka: Vec<&str> = a.events.iter().map(|e| e.kind).collect();
-        let kb: Vec<&str> = b.events.iter().map(|e| e.kind).collect();
+        let ka: Vec<&str> = a.events.iter().map(|e| &*e.kind).collect();
+        let kb: Vec<&str> = b.events.iter().map(|e| &*e.kind).collect();
         assert_eq!(ka, kb, "{name}");
         println!("{name}: events {kb:?}");
         check(
@@ -881,8 +881,8 @@ fn a_stride_through_knee_unlock_agrees() {
     w.lift(&[0.1, -0.05, 2.0], &mut x0);
     let a = stride(&w, &x0, &o).unwrap();
     let b = stride(&d, &from_section(&x0, p.knee_stop), &o).unwrap();
-    let ka: Vec<&str> = a.events.iter().map(|e| e.kind).collect();
-    let kb: Vec<&str> = b.events.iter().map(|e| e.kind).collect();
+    let ka: Vec<&str> = a.events.iter().map(|e| &*e.kind).collect();
+    let kb: Vec<&str> = b.events.iter().map(|e| &*e.kind).collect();
     assert_eq!(ka, ["knee unlock", "kneestrike", "fall"]);
     assert_eq!(ka, kb);
     assert_eq!(a.status, b.status);

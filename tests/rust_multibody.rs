@@ -268,7 +268,7 @@ fn banked_form_equals_the_recursive_passes_in_any_pitch_coordinates() {
         [-0.02, 0.015, 0.03],
     ];
     let mut stance = Body {
-        name: "stance",
+        name: "stance".to_string(),
         mass: 1.3,
         com: [0.02, -0.03, 0.4],
         inertia,
@@ -286,7 +286,7 @@ fn banked_form_equals_the_recursive_passes_in_any_pitch_coordinates() {
             stance.clone(),
         );
         let swing = Body {
-            name: "swing",
+            name: "swing".to_string(),
             mass: 0.9,
             com: [-0.01, 0.05, -0.35],
             inertia,

@@ -77,7 +77,7 @@ fn a_kneed_stride_runs_through_kneestrike_and_heelstrike() {
     };
     let r = stride(&w, &x, &o).unwrap();
     assert_eq!(r.status, Status::Ok);
-    let kinds: Vec<&str> = r.events.iter().map(|e| e.kind).collect();
+    let kinds: Vec<&str> = r.events.iter().map(|e| &*e.kind).collect();
     assert_eq!(kinds, ["kneestrike", "heelstrike"]);
     // the section relation holds after heelstrike: q_sw = -q_st - 2 beta
     assert!((r.state[1] + r.state[0] + 2.0 * w.beta()).abs() < 1e-9);

@@ -6,7 +6,7 @@
 use _core::hybrid::events::{crossings, first_accepted, initial_signs, locate};
 use _core::hybrid::variational::{JumpScratch, jump, section_jacobian};
 use _core::hybrid::{
-    Direction, Guard, HybridModel, Status, StrideOptions, Transition, simulate, stride,
+    Direction, Guard, HybridModel, Name, Status, StrideOptions, Transition, simulate, stride,
 };
 use _core::integrator::{Method, Stepper};
 
@@ -17,7 +17,7 @@ struct Ball;
 static GUARDS: [Guard; 1] = [Guard {
     id: 0,
     direction: Direction::Falling,
-    kind: "bounce",
+    kind: Name::Static("bounce"),
 }];
 
 impl HybridModel for Ball {
@@ -34,7 +34,7 @@ impl HybridModel for Ball {
     fn rhs_jacobian(&self, _m: usize, _x: &[f64], j: &mut [f64]) {
         j.copy_from_slice(&[0.0, 1.0, 0.0, 0.0]);
     }
-    fn guards(&self, _m: usize) -> &'static [Guard] {
+    fn guards(&self, _m: usize) -> &[Guard] {
         &GUARDS
     }
     fn guard(&self, _m: usize, _id: usize, x: &[f64]) -> f64 {

@@ -84,7 +84,7 @@ def test_momenta_about_named_points_of_named_bodies(walker3d, before):
 def test_impact_report_keeps_the_momentum_about_the_new_contact(walker3d, before):
     e = walker3d._engine
     r = e.impact_report(before, "heelstrike")
-    assert r.stance_knee_impulse is None and r.swing_knee_impulse is None
+    assert r.held_impulses == []  # no knees: nothing held through the impact
     assert r.momentum_before is not None and r.momentum_after is not None
     h0 = np.asarray(r.momentum_before)
     # about the new contact point, just before: the engine's own momentum
@@ -103,13 +103,15 @@ def test_impact_report_keeps_the_momentum_about_the_new_contact(walker3d, before
     )
     h1 = np.asarray(e.angular_momentum(after, "stance_foot"))
     np.testing.assert_allclose(h1 * [-1.0, 1.0, -1.0], r.momentum_after, atol=1e-11)
-    # the planar walker's reports carry no momenta
+    # the planar walker's report: one momentum (about the new contact), and
+    # the impulses of the knees held through it by their bodies' names
     planar = pw.Walker2D.mcgeer_kneed()
     g = pw.find_gait(planar)
-    rep = planar._engine.heelstrike_report(
-        planar.internal_state(planar.stride(g.state).before_impact)
+    rep = planar._engine.impact_report(
+        planar.internal_state(planar.stride(g.state).before_impact), "heelstrike"
     )
-    assert rep.momentum_before is None and rep.momentum_after is None
+    assert len(rep.momentum_before) == 1 and len(rep.momentum_after) == 1
+    assert sorted(dict(rep.held_impulses)) == ["stance_thigh", "swing_shank"]
 
 
 def test_bad_names_and_arguments_are_value_errors(walker3d, before):
@@ -186,12 +188,12 @@ def test_walker2d_answers_by_name_in_its_own_state(preset):
     e = w._engine
     g = pw.find_gait(w)
     x = w.internal_state(w.stride(g.state).before_impact)
-    hip, c1, c2, s, c = np.asarray(e.points(x))
+    hip, c1, c2, s, c = w.points(x)
     np.testing.assert_allclose(e.point(x, "hip"), hip, atol=1e-15)
     np.testing.assert_allclose(e.point(x, "swing_foot_centre"), c2, atol=1e-15)
     np.testing.assert_allclose(e.contact_point(x, "swing_foot"), c, atol=1e-15)
     assert e.total_mass() == pytest.approx(w.total_mass(), rel=1e-15)
-    whole, swing, stance = e.angular_momenta(x, (float(c[0]), float(c[1])))
+    whole, swing, stance = w.angular_momenta(x, (float(c[0]), float(c[1])))
     assert e.angular_momentum(x, "swing_foot") == pytest.approx([whole], abs=1e-14)
     legs = (["swing_thigh", "swing_shank"], ["stance_shank", "stance_thigh"])
     if not w.kneed:
@@ -199,7 +201,7 @@ def test_walker2d_answers_by_name_in_its_own_state(preset):
     assert e.angular_momentum(x, "hip", legs[0]) == pytest.approx([swing], abs=1e-14)
     assert e.angular_momentum(x, "hip", legs[1]) == pytest.approx([stance], abs=1e-14)
     r = e.impact_report(x, "heelstrike")
-    old = e.heelstrike_report(x)
+    old = w.heelstrike_report(x)
     np.testing.assert_allclose(r.impulse, old.impulse, atol=1e-13)
     assert r.kinetic_before == pytest.approx(w.kinetic_energy(x), rel=1e-12)
     assert 0.0 < r.kinetic_after < r.kinetic_before
@@ -211,3 +213,17 @@ def test_walker2d_answers_by_name_in_its_own_state(preset):
         e.impact_report(x, "kneestrike")
     with pytest.raises(ValueError, match="x"):
         e.point(x[:-1], "hip")
+
+
+@pytest.mark.parametrize(
+    "preset", ["compass_goswami", "mcgeer_kneed", "garcia_physical", "garcia_tuned"]
+)
+def test_walker2d_foot_line_angle_is_the_lifts_symmetry(preset):
+    """Walker2D's beta (from the description's hip and foot-centre points)
+    is the angle of the section's symmetric stance: the lift puts the swing
+    leg at -q_stance - 2 beta, both feet on the slope."""
+    w = getattr(pw.Walker2D, preset)()
+    for q in (0.1, 0.25):
+        z = np.array([q, -1.0, -0.5] + ([0.0] if w.section_dim == 4 else []))
+        x = w.lift(z)
+        assert x[1] == pytest.approx(-q - 2 * w.beta, abs=1e-12)

@@ -430,7 +430,7 @@ def test_released_heelstrike_conserves_each_momentum_it_should(garcia_released):
     sa, sb = w.shank_momenta(a), w.shank_momenta(b)
     assert sa[0] == pytest.approx(sb[1], abs=1e-12)
     held = w.replace(release_swing_knee=False)
-    hb = held._engine.heelstrike_report(a)
+    hb = held.heelstrike_report(a)
     assert hb.swing_knee_impulse < -1e-3  # holding it would pull on the stop
     rep = w.heelstrike_report(a)
     assert rep.swing_knee_impulse == 0.0

@@ -123,6 +123,36 @@ class Model:
         return float(self._params["slope"])
 
     @property
+    def event_names(self) -> tuple[str, ...]:
+        """The walker's kinds of event (its guards' names over its modes):
+        an event's id (``Step.event_ids``, ``Trajectory.event_ids``) is its
+        kind's index here."""
+        return tuple(self._engine.event_names)
+
+    def event_id(self, kind: str) -> int:
+        """The id of a kind of event.
+
+        Parameters
+        ----------
+        kind : str
+            One of ``event_names``.
+
+        Returns
+        -------
+        int
+            Its index in ``event_names``.
+
+        Raises
+        ------
+        ValueError
+            ``kind``: not one of the walker's events.
+        """
+        names = self.event_names
+        if kind not in names:
+            raise ValueError(f"kind: {type(self).__name__} has no {kind!r} events; it has {names}")
+        return names.index(kind)
+
+    @property
     def dim(self) -> int:
         """Size of a state on the Poincare section (what strides take and return)."""
         return int(self._engine.state_dim)
@@ -365,6 +395,7 @@ class Model:
             periods=w.periods,
             status=w.status,
             reason=w.reason,
+            event_ids=w.event_ids,
             model=self,
         )
 

@@ -305,7 +305,24 @@ class Walker2D(Model):
             self._params["lock_knees"],
             self._params["release_swing_knee"],
         )
-        self._mass, self._leg_length, self._beta = self._engine.planar_constants()
+        self._mass = self._engine.total_mass()
+        self._leg_length = self._engine.leg_length
+        self._beta = self._foot_line_angle()
+
+    # the description's names of Walker2D's bodies, points and contacts
+    # (``described.planar``): the root is the stance shank (the stance leg
+    # of a straight walker); a body's joint is to its parent
+    _STANCE_BODIES = {True: ("stance_shank", "stance_thigh"), False: ("stance_leg",)}
+    _SWING_BODIES = {True: ("swing_thigh", "swing_shank"), False: ("swing_leg",)}
+
+    def _foot_line_angle(self) -> float:
+        """beta: the angle of the line from the foot centre to the hip from
+        the stance thigh's axis (the thigh along the slope normal, the knee
+        at its stop), from the description's points."""
+        x = np.zeros(self.internal_dim)
+        hip = self._engine.point(x, "hip")
+        foot = self._engine.point(x, "stance_foot_centre")
+        return math.atan2(foot[0] - hip[0], hip[1] - foot[1])
 
     def title_name(self) -> str:
         """What figure titles call this walker: its source, else its kind.
@@ -1052,7 +1069,17 @@ class Walker2D(Model):
         ValueError
             ``x``: of neither size or not finite.
         """
-        return np.asarray(self._engine.points(self.internal_state(x)))
+        xi = self.internal_state(x)
+        e = self._engine
+        return np.array(
+            [
+                e.point(xi, "hip"),
+                e.point(xi, "stance_foot_centre"),
+                e.point(xi, "swing_foot_centre"),
+                e.contact_point(xi, "stance_foot"),
+                e.contact_point(xi, "swing_foot"),
+            ]
+        )
 
     def step_length(self, before_impact: FloatArray, start: FloatArray | None = None) -> float:
         """Advance of the contact point over a step, rolling included.
@@ -1112,7 +1139,19 @@ class Walker2D(Model):
         ValueError
             ``x``: of neither size or not finite; an unknown ``mode``.
         """
-        return tuple(self._engine.monitors(self.internal_state(x), v.mode(mode)))  # type: ignore[return-value]
+        return self._monitors(self.internal_state(x), v.mode(mode))
+
+    def _monitors(self, xi: FloatArray, mode: int) -> tuple[float, float, float, float]:
+        e = self._engine
+        height = e.contact_point(xi, "swing_foot")[1]
+        ahead = e.point(xi, "swing_foot_centre")[0] - e.point(xi, "stance_foot_centre")[0]
+        if not self.kneed:
+            return (height, ahead, 0.0, 0.0)
+        # the stance knee's locking torque; the swing knee's stop torque
+        # (positive: the stop pushes)
+        stance = e.joint_torque(xi, mode, "stance_thigh")
+        swing = -e.joint_torque(xi, mode, "swing_shank")
+        return (height, ahead, stance, swing)
 
     def heelstrike_report(self, before_impact: Any) -> HeelstrikeReport:
         """Impulses and energies of the heelstrike from a pre-impact state.
@@ -1133,8 +1172,15 @@ class Walker2D(Model):
         ValueError
             ``x``: of neither size or not finite.
         """
+        r = self._engine.impact_report(self.internal_state(before_impact), "heelstrike")
+        if not self.kneed:
+            return HeelstrikeReport.from_engine(r)
+        held = dict(r.held_impulses)
+        # the old swing knee (the swing shank's joint) holds the new stance
+        # leg, the old stance knee (the stance thigh's) the new swing leg;
+        # a released knee takes none
         return HeelstrikeReport.from_engine(
-            self._engine.heelstrike_report(self.internal_state(before_impact))
+            r, (-held.get("swing_shank", 0.0), held.get("stance_thigh", 0.0))
         )
 
     def shank_momenta(self, x: Any) -> tuple[float, float]:
@@ -1160,7 +1206,12 @@ class Walker2D(Model):
         """
         if not self.kneed:
             raise ValueError("model: shank momenta need a kneed walker")
-        return tuple(self._engine.shank_momenta(self.internal_state(x)))  # type: ignore[return-value]
+        xi = self.internal_state(x)
+        e = self._engine
+        return (
+            e.angular_momentum(xi, "stance_knee", ["stance_shank"])[0],
+            e.angular_momentum(xi, "swing_knee", ["swing_shank"])[0],
+        )
 
     def angular_momenta(self, x: Any, about: tuple[float, float]) -> tuple[float, float, float]:
         """Angular momenta about a point and about the hip.
@@ -1183,9 +1234,15 @@ class Walker2D(Model):
         ValueError
             ``x``: of neither size or not finite.
         """
-        return tuple(
-            self._engine.angular_momenta(self.internal_state(x), (float(about[0]), float(about[1])))
-        )  # type: ignore[return-value]
+        xi = self.internal_state(x)
+        e = self._engine
+        at = (v.finite(about[0], "about"), v.finite(about[1], "about"))
+        kneed = self.kneed
+        return (
+            e.angular_momentum(xi, at)[0],
+            e.angular_momentum(xi, "hip", list(self._SWING_BODIES[kneed]))[0],
+            e.angular_momentum(xi, "hip", list(self._STANCE_BODIES[kneed]))[0],
+        )
 
     def skeleton(self, x: FloatArray) -> list[FloatArray]:
         """Polylines drawing the walker: legs (with knees) and the arcs of the feet.
@@ -1307,10 +1364,10 @@ class Walker2D(Model):
             gait_state, steps=1, rtol=rtol, atol=atol, dt=0.002 * self._time_unit()
         )
         out: dict[str, Any] = {}
-        hs = [i for i, k in enumerate(traj.event_kinds) if k == "heelstrike"]
-        t_hs = traj.event_times[hs[0]] if hs else traj.times[-1]
+        hs = traj.event_indices("heelstrike")
+        t_hs = traj.event_times[hs[0]] if hs.size else traj.times[-1]
         rows = [i for i in range(len(traj.times)) if traj.times[i] < t_hs] or [0]
-        mon = np.array([self._engine.monitors(traj.states[i], int(traj.modes[i])) for i in rows])
+        mon = np.array([self._monitors(traj.states[i], int(traj.modes[i])) for i in rows])
         height, ahead, knee_st, _ = mon.T
         passed = np.nonzero(ahead > 0)[0]
         flags: list[str] = []
@@ -1330,7 +1387,7 @@ class Walker2D(Model):
                 flags.append("stance knee would buckle (negative locking torque)")
         else:
             out["min_knee_torque"] = math.nan
-        before = traj.states[rows[-1] + 1] if hs else traj.states[-1]
+        before = traj.states[rows[-1] + 1] if hs.size else traj.states[-1]
         rep = self.heelstrike_report(before)
         swing_knee = rep.swing_knee_impulse if rep.swing_knee_impulse is not None else 0.0
         stance_knee = rep.stance_knee_impulse if rep.stance_knee_impulse is not None else 0.0
@@ -1350,10 +1407,10 @@ class Walker2D(Model):
             flags.append(
                 "the impulsive torque holding the new stance knee at heelstrike would unlock it"
             )
-        kinds = list(traj.event_kinds)
+        knee = traj.event_indices("kneestrike")
         out["kneestrike_loss"] = 0.0
-        if "kneestrike" in kinds:
-            tk = traj.event_times[kinds.index("kneestrike")]
+        if knee.size:
+            tk = traj.event_times[knee[0]]
             ik = np.nonzero(traj.times == tk)[0]
             out["kneestrike_loss"] = self.kinetic_energy(traj.states[ik[0]]) - self.kinetic_energy(
                 traj.states[ik[-1]]

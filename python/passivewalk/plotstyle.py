@@ -282,8 +282,9 @@ def _mark_events(ax: Axes, traj: Trajectory) -> None:
     are the ends of the steps; other events (kneestrikes, a guard crossing a
     multiple-swing step passes through) keep their own kind."""
     ends = set(_step_ends(traj).tolist()) if traj.times.size else set()
-    for te, kind in zip(traj.event_times, traj.event_kinds, strict=False):
-        if kind == "heelstrike" and float(te) not in ends:
+    heelstrikes = set(traj.event_indices("heelstrike").tolist())
+    for i, (te, kind) in enumerate(zip(traj.event_times, traj.event_kinds, strict=False)):
+        if i in heelstrikes and float(te) not in ends:
             kind = "swing crossing (no heelstrike)"
         style = EVENT_STYLES.get(kind, {"color": "0.7", "ls": ":", "lw": 0.8})
         ax.axvline(float(te), label=_once(ax, kind), **style)

@@ -129,6 +129,8 @@ class Step(Result):
     events : tuple of (float, str)
         The events of the step: time and kind ("heelstrike", "kneestrike",
         ...).
+    event_ids : tuple of int
+        Each event's id: its kind's index in ``model.event_names``.
     jacobian : numpy.ndarray, shape ``(dim, dim)``, or None
         d state / d start state (with ``jacobian=True``).
     period_gradient : numpy.ndarray, shape ``(dim,)``, or None
@@ -143,6 +145,7 @@ class Step(Result):
     status: str
     reason: str = ""
     events: tuple[tuple[float, str], ...] = ()
+    event_ids: tuple[int, ...] = ()
     jacobian: FloatArray | None = None
     period_gradient: FloatArray | None = None
     rhs_evaluations: int = 0
@@ -233,13 +236,16 @@ class HeelstrikeReport(Result):
         return self.kinetic_before - self.kinetic_after
 
     @classmethod
-    def from_engine(cls, r: Any) -> HeelstrikeReport:
-        """The report from the engine's heelstrike result.
+    def from_engine(cls, r: Any, knees: tuple[float, float] | None = None) -> HeelstrikeReport:
+        """The report from the engine's impact report.
 
         Parameters
         ----------
         r : object
-            The engine's result, with the same fields.
+            The engine's impact report (``impulse``, ``takeoff_speed``, the
+            kinetic energies).
+        knees : tuple of float, optional
+            A kneed walker's (stance, swing) knee impulses.
 
         Returns
         -------
@@ -251,8 +257,8 @@ class HeelstrikeReport(Result):
             takeoff_speed=r.takeoff_speed,
             kinetic_before=r.kinetic_before,
             kinetic_after=r.kinetic_after,
-            stance_knee_impulse=r.stance_knee_impulse,
-            swing_knee_impulse=r.swing_knee_impulse,
+            stance_knee_impulse=None if knees is None else knees[0],
+            swing_knee_impulse=None if knees is None else knees[1],
         )
 
 
@@ -278,6 +284,10 @@ class Trajectory(Result):
         Time unit.
     event_kinds : tuple of str, shape ``(e,)``
         "heelstrike", "kneestrike", ...
+    event_ids : numpy.ndarray of int, shape ``(e,)``
+        Each event's id: its kind's index in ``model.event_names`` (what
+        :meth:`event_indices` compares; empty in a file of an earlier
+        release).
     section_states : numpy.ndarray, shape ``(k + 1, dim)``
         The states just after each heelstrike, starting with the initial state.
     periods : numpy.ndarray, shape ``(k,)``
@@ -299,11 +309,34 @@ class Trajectory(Result):
     periods: FloatArray
     status: str
     reason: str = ""
+    event_ids: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     model: Model | None = field(default=None, repr=False, compare=False)
 
     @property
     def steps(self) -> int:
         return int(self.periods.shape[0])
+
+    def event_indices(self, kind: str) -> np.ndarray:
+        """Which events are of one kind.
+
+        Parameters
+        ----------
+        kind : str
+            One of ``model.event_names`` (``"heelstrike"``, ...).
+
+        Returns
+        -------
+        numpy.ndarray of int
+            Indices into ``event_times``: the events whose id is the kind's
+            (by name only for a file without ids); empty for a kind the
+            model does not have.
+        """
+        names = getattr(self.model, "event_names", None)
+        if names is not None and len(self.event_ids) == len(self.event_times):
+            if kind not in names:
+                return np.zeros(0, dtype=np.int64)
+            return np.flatnonzero(np.asarray(self.event_ids) == names.index(kind))
+        return np.flatnonzero(np.asarray(self.event_kinds, dtype=object) == kind)
 
     def __repr__(self) -> str:
         extra = f", reason={self.reason!r}" if self.reason else ""
@@ -328,6 +361,7 @@ def step_from_result(r: Any) -> Step:
         status=r.status,
         reason=r.reason,
         events=r.events,
+        event_ids=tuple(r.event_ids),
         jacobian=r.jacobian,
         period_gradient=r.period_gradient,
         rhs_evaluations=r.rhs_evaluations,

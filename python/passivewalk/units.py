@@ -146,6 +146,7 @@ FIELD_UNITS: dict[str, dict[str, str]] = {
         "times": "{time}",
         "states": "internal state ({internal}): angles in rad, rates in rad/{time}{positions}",
         "event_times": "{time}",
+        "event_ids": "index into model.event_names",
         "section_states": _STATE,
         "periods": "{time}",
     },

@@ -873,7 +873,7 @@ class Walker3D(Model):
             return float(p[4, 0] - p[3, 0])
         x0 = v.as_vector(start, "start", self.dim)
         traj = self.simulate(x0, steps=1)
-        if traj.status != "ok" or "heelstrike" not in traj.event_kinds:
+        if traj.status != "ok" or not traj.event_indices("heelstrike").size:
             raise ValueError("start: the step from this state does not end in a heelstrike")
         # the last row is just after the impact: the new stance disk centre
         # (mirrored left-right, which leaves its downhill position alone)

@@ -82,7 +82,7 @@ pub fn locate(
 ) {
     let n = buf.len();
     for c in candidates.iter_mut() {
-        let g = guards[c.1];
+        let g = &guards[c.1];
         let root = bracketed_root(
             |t| {
                 stepper.interpolate(t, buf, n);

@@ -73,7 +73,7 @@ pub fn simulate(
         }
         walk.events.extend(r.events.iter().map(|e| EventRecord {
             time: e.time + t0,
-            kind: e.kind,
+            ..e.clone()
         }));
         t0 += r.period;
         if r.status != Status::Ok {

@@ -52,8 +52,6 @@
 //!
 //! [`Walker2D`]: super::walker2d::Walker2D
 
-use std::sync::Mutex;
-
 use crate::description::{
     Ahead, BodySpec, ContactSpec, Description, GuardKind, GuardOutcome, GuardSpec, HeldJoint,
     ImpactSpec, JointSpec, MAX_DESCRIBED_BODIES, MAX_PLANAR_STATE, ModeSpec, PointMass, PointSpec,
@@ -61,44 +59,13 @@ use crate::description::{
 };
 use crate::dual::{self, Dual, Real, solve, solve2, solve3, tangent};
 use crate::error::CoreError;
-use crate::hybrid::{Direction, Guard, HybridModel, Transition};
+use crate::hybrid::{Direction, Guard, HybridModel, Name, Transition};
 use crate::models::planar::PlanarParams;
 use crate::multibody::closed_form::{MAX_PLANAR_COORDS, PlanarClosedForm};
 use crate::multibody::dynamics::{Pose, spring_energy};
 use crate::multibody::impact::{contact_rows, extended_mass, free_tree, quadratic, solve_impact};
 use crate::multibody::tree::{BaseKind, Body, CoordinateMap, Joint, MAX_VARS, Tree};
 use crate::multibody::{C3, Plane, equations_of_motion};
-
-/// The driver's guard tables and event names are `&'static`; a
-/// description's are interned once per distinct value (a few bytes for the
-/// life of the process, however many walkers are built).
-pub(crate) fn intern(s: &str) -> &'static str {
-    static NAMES: Mutex<Vec<&'static str>> = Mutex::new(Vec::new());
-    let mut names = NAMES.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(n) = names.iter().find(|n| **n == s) {
-        return n;
-    }
-    let n: &'static str = Box::leak(s.to_owned().into_boxed_str());
-    names.push(n);
-    n
-}
-
-pub(crate) fn intern_guards(guards: Vec<Guard>) -> &'static [Guard] {
-    static TABLES: Mutex<Vec<&'static [Guard]>> = Mutex::new(Vec::new());
-    let same = |a: &[Guard], b: &[Guard]| {
-        a.len() == b.len()
-            && a.iter()
-                .zip(b)
-                .all(|(x, y)| x.id == y.id && x.direction == y.direction && x.kind == y.kind)
-    };
-    let mut tables = TABLES.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(t) = tables.iter().find(|t| same(t, &guards)) {
-        return t;
-    }
-    let t: &'static [Guard] = Box::leak(guards.into_boxed_slice());
-    tables.push(t);
-    t
-}
 
 /// A point fixed on a body: (body, body-frame position).
 type Fixed = (usize, C3);
@@ -193,7 +160,7 @@ pub struct ImpactReport2D {
 
 #[derive(Clone, Debug)]
 struct CompiledMode {
-    guards: &'static [Guard],
+    guards: Vec<Guard>,
     specs: Vec<CompiledGuard>,
     /// Per body: the relative angle its joint is held at (None: free).
     held: Vec<Option<f64>>,
@@ -515,7 +482,7 @@ impl DescribedWalker {
                     guards.push(Guard {
                         id,
                         direction: g.direction,
-                        kind: intern(&g.name),
+                        kind: Name::from(g.name.as_str()),
                     });
                     let f = match &g.kind {
                         GuardKind::ContactHeight { contact } => {
@@ -553,9 +520,10 @@ impl DescribedWalker {
                         GuardOutcome::Impact { impact } => {
                             (Transition::EndStride, Reset::Impact(impact_index(impact)))
                         }
-                        GuardOutcome::Fall { reason } => {
-                            (Transition::Fall(intern(reason)), Reset::Identity)
-                        }
+                        GuardOutcome::Fall { reason } => (
+                            Transition::Fall(Name::from(reason.as_str())),
+                            Reset::Identity,
+                        ),
                         GuardOutcome::Continue { mode, lock } => (
                             Transition::Continue {
                                 mode: mode_index(mode),
@@ -589,7 +557,7 @@ impl DescribedWalker {
                     *acc = ind.iter().position(|&j| j == a).expect("a free body");
                 }
                 CompiledMode {
-                    guards: intern_guards(guards),
+                    guards,
                     specs,
                     held,
                     ind,
@@ -1550,8 +1518,8 @@ impl HybridModel for DescribedWalker {
             crate::hybrid::tangent_from_jacobian(self, mode, x, psi, m, dx, dpsi)
         }
     }
-    fn guards(&self, mode: usize) -> &'static [Guard] {
-        self.modes[mode].guards
+    fn guards(&self, mode: usize) -> &[Guard] {
+        &self.modes[mode].guards
     }
     fn guard(&self, mode: usize, id: usize, x: &[f64]) -> f64 {
         self.guard_generic(mode, id, x)
@@ -1566,7 +1534,7 @@ impl HybridModel for DescribedWalker {
             .all(|(a, b)| self.point_at(x, a).0 > self.point_at(x, b).0)
     }
     fn transition(&self, mode: usize, id: usize) -> Transition {
-        self.modes[mode].specs[id].transition
+        self.modes[mode].specs[id].transition.clone()
     }
     fn reset(&self, mode: usize, id: usize, x: &[f64], out: &mut [f64]) {
         match self.modes[mode].specs[id].reset {

@@ -69,8 +69,8 @@ use crate::description::{
 };
 use crate::dual::{Dual, Real, factor_spd, solve_spd, solve3, substitute_spd, tangent};
 use crate::error::CoreError;
-use crate::hybrid::{Direction, Guard, HybridModel, Transition};
-use crate::models::described::{intern, intern_guards, knee_modes, section_root, settled_mode};
+use crate::hybrid::{Direction, Guard, HybridModel, Name, Transition};
+use crate::models::described::{knee_modes, section_root, settled_mode};
 use crate::models::walker3d::{Leg3D, Walker3DParams};
 use crate::multibody::banked_form::BankedForm;
 use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion, spring_energy};
@@ -138,7 +138,7 @@ struct CompiledGuard {
 
 #[derive(Clone, Debug)]
 struct CompiledMode {
-    guards: &'static [Guard],
+    guards: Vec<Guard>,
     specs: Vec<CompiledGuard>,
     /// The joints the mode holds and its own coordinates (None: it holds
     /// none, the walker's coordinates).
@@ -363,7 +363,7 @@ impl DescribedWalker3D {
                     guards.push(Guard {
                         id,
                         direction: g.direction,
-                        kind: intern(&g.name),
+                        kind: Name::from(g.name.as_str()),
                     });
                     let f = match &g.kind {
                         GuardKind::ContactHeight { contact } => {
@@ -404,7 +404,7 @@ impl DescribedWalker3D {
                             (Transition::EndStride, Some(impact_index(impact)), None)
                         }
                         GuardOutcome::Fall { reason } => {
-                            (Transition::Fall(intern(reason)), None, None)
+                            (Transition::Fall(Name::from(reason.as_str())), None, None)
                         }
                         GuardOutcome::Continue { mode, lock } => (
                             Transition::Continue {
@@ -427,7 +427,7 @@ impl DescribedWalker3D {
                     });
                 }
                 CompiledMode {
-                    guards: intern_guards(guards),
+                    guards,
                     specs,
                     held: held_mode(&r.parents, m, body_index),
                 }
@@ -1304,8 +1304,8 @@ impl HybridModel for DescribedWalker3D {
         }
         self.tangent_mode(mode, x, psi, dx, dpsi);
     }
-    fn guards(&self, mode: usize) -> &'static [Guard] {
-        self.modes[mode].guards
+    fn guards(&self, mode: usize) -> &[Guard] {
+        &self.modes[mode].guards
     }
     fn guard(&self, mode: usize, id: usize, x: &[f64]) -> f64 {
         self.guard_generic(mode, id, x)
@@ -1322,7 +1322,7 @@ impl HybridModel for DescribedWalker3D {
         })
     }
     fn transition(&self, mode: usize, id: usize) -> Transition {
-        self.modes[mode].specs[id].transition
+        self.modes[mode].specs[id].transition.clone()
     }
     fn reset(&self, mode: usize, id: usize, x: &[f64], out: &mut [f64]) {
         let g = &self.modes[mode].specs[id];

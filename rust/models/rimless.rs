@@ -9,7 +9,7 @@
 //! `theta_dot+ = eta theta_dot-`, `eta = (cos 2 alpha + r^2) / (1 + r^2)`.
 
 use crate::error::{CoreError, non_negative, slope};
-use crate::hybrid::{Direction, Guard, HybridModel, Transition};
+use crate::hybrid::{Direction, Guard, HybridModel, Name, Transition};
 
 pub const SPOKE_STRIKE: usize = 0;
 pub const ROLL_BACK: usize = 1;
@@ -18,12 +18,12 @@ static GUARDS: [Guard; 2] = [
     Guard {
         id: SPOKE_STRIKE,
         direction: Direction::Falling,
-        kind: "heelstrike",
+        kind: Name::Static("heelstrike"),
     },
     Guard {
         id: ROLL_BACK,
         direction: Direction::Rising,
-        kind: "stopped",
+        kind: Name::Static("stopped"),
     },
 ];
 
@@ -148,7 +148,7 @@ impl HybridModel for RimlessWheel {
         j[2] = (x[0] - self.slope).cos() / self.inertia;
         j[3] = 0.0;
     }
-    fn guards(&self, _mode: usize) -> &'static [Guard] {
+    fn guards(&self, _mode: usize) -> &[Guard] {
         &GUARDS
     }
     fn guard(&self, _mode: usize, id: usize, x: &[f64]) -> f64 {
@@ -172,7 +172,7 @@ impl HybridModel for RimlessWheel {
     fn transition(&self, _mode: usize, id: usize) -> Transition {
         match id {
             SPOKE_STRIKE => Transition::EndStride,
-            _ => Transition::Fall("stopped and rolled back"),
+            _ => Transition::Fall(Name::Static("stopped and rolled back")),
         }
     }
     fn reset(&self, _mode: usize, _id: usize, x: &[f64], out: &mut [f64]) {

@@ -19,7 +19,7 @@
 //! - `hip_stiffness = k`: a torsional hip spring; `phi_ddot` gets `-k phi`.
 
 use crate::error::{CoreError, finite, slope};
-use crate::hybrid::{Direction, Guard, HybridModel, Transition};
+use crate::hybrid::{Direction, Guard, HybridModel, Name, Transition};
 
 pub const HEELSTRIKE: usize = 0;
 pub const FALL: usize = 1;
@@ -28,12 +28,12 @@ static GUARDS: [Guard; 2] = [
     Guard {
         id: HEELSTRIKE,
         direction: Direction::Rising,
-        kind: "heelstrike",
+        kind: Name::Static("heelstrike"),
     },
     Guard {
         id: FALL,
         direction: Direction::Falling,
-        kind: "fall",
+        kind: Name::Static("fall"),
     },
 ];
 
@@ -110,7 +110,7 @@ impl HybridModel for Simplest {
         j[13] = 2.0 * sp * x[1];
         j[14] = cp * (x[1] * x[1] - c) - self.hip_stiffness;
     }
-    fn guards(&self, _mode: usize) -> &'static [Guard] {
+    fn guards(&self, _mode: usize) -> &[Guard] {
         &GUARDS
     }
     fn guard(&self, _mode: usize, id: usize, x: &[f64]) -> f64 {
@@ -137,7 +137,7 @@ impl HybridModel for Simplest {
         match id {
             HEELSTRIKE if mode + 1 < self.swings => Transition::Continue { mode: mode + 1 },
             HEELSTRIKE => Transition::EndStride,
-            _ => Transition::Fall("stance leg reached the slope"),
+            _ => Transition::Fall(Name::Static("stance leg reached the slope")),
         }
     }
     fn reset(&self, mode: usize, id: usize, x: &[f64], out: &mut [f64]) {

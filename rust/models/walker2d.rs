@@ -245,6 +245,11 @@ impl Walker2D {
         y
     }
 
+    /// The described walker's mode of our `mode`.
+    pub fn described_mode(&self, mode: usize) -> usize {
+        self.modes[mode]
+    }
+
     /// Our internal state `x` as the described walker's state (every
     /// body's angle, then rate): for its name-keyed quantities.
     pub fn described_state(&self, x: &[f64]) -> Vec<f64> {
@@ -488,7 +493,7 @@ impl HybridModel for Walker2D {
         self.pick.apply(&d, dx);
         self.pick.rows(&dp, m, dpsi);
     }
-    fn guards(&self, mode: usize) -> &'static [Guard] {
+    fn guards(&self, mode: usize) -> &[Guard] {
         self.inner.guards(self.modes[mode])
     }
     fn guard(&self, mode: usize, id: usize, x: &[f64]) -> f64 {

@@ -72,7 +72,7 @@ impl Joint {
 /// A rigid body.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Body {
-    pub name: &'static str,
+    pub name: String,
     pub mass: f64,
     /// Centre of mass in the body frame, from the frame origin.
     pub com: C3,
@@ -87,10 +87,10 @@ pub struct Body {
 impl Body {
     /// A planar segment: mass, radius of gyration about its centre of mass
     /// (about the joint axis y), centre of mass at `com`.
-    pub fn segment(name: &'static str, mass: f64, gyration: f64, com: C3) -> Self {
+    pub fn segment(name: impl Into<String>, mass: f64, gyration: f64, com: C3) -> Self {
         let i = mass * gyration * gyration;
         Body {
-            name,
+            name: name.into(),
             mass,
             com,
             inertia: [[i, 0.0, 0.0], [0.0, i, 0.0], [0.0, 0.0, i]],
@@ -101,9 +101,9 @@ impl Body {
 
     /// A body with principal radii of gyration (rx, ry, rz) about its
     /// centre of mass along the body axes.
-    pub fn with_radii(name: &'static str, mass: f64, radii: C3, com: C3) -> Self {
+    pub fn with_radii(name: impl Into<String>, mass: f64, radii: C3, com: C3) -> Self {
         Body {
-            name,
+            name: name.into(),
             mass,
             com,
             inertia: [
@@ -174,7 +174,7 @@ impl BaseKind {
 /// drawing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NamedPoint {
-    pub name: &'static str,
+    pub name: String,
     pub body: usize,
     pub local: C3,
 }
@@ -208,8 +208,12 @@ impl Tree {
     }
 
     /// Name a point on a body.
-    pub fn name_point(&mut self, name: &'static str, body: usize, local: C3) {
-        self.points.push(NamedPoint { name, body, local });
+    pub fn name_point(&mut self, name: impl Into<String>, body: usize, local: C3) {
+        self.points.push(NamedPoint {
+            name: name.into(),
+            body,
+            local,
+        });
     }
 
     /// The named point (body, local position); panics on a name the model

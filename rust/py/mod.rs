@@ -137,6 +137,8 @@ pub struct StrideResult {
     reason: String,
     /// A tuple of (time, kind), built once.
     events: Py<pyo3::types::PyTuple>,
+    /// Each event's id: its kind's index in `Engine.event_names`.
+    event_ids: Vec<usize>,
     jacobian: Option<Py<numpy::PyArray2<f64>>>,
     period_gradient: Option<Py<numpy::PyArray1<f64>>>,
     rhs_evaluations: usize,
@@ -151,7 +153,9 @@ pub struct WalkResult {
     states: Py<numpy::PyArray2<f64>>,
     modes: Py<numpy::PyArray1<usize>>,
     event_times: Py<numpy::PyArray1<f64>>,
-    event_kinds: Vec<&'static str>,
+    event_kinds: Vec<String>,
+    /// Each event's id: its kind's index in `Engine.event_names`.
+    event_ids: Py<numpy::PyArray1<usize>>,
     section_states: Py<numpy::PyArray2<f64>>,
     periods: Py<numpy::PyArray1<f64>>,
     status: &'static str,
@@ -168,8 +172,9 @@ pub struct WalkResult {
 #[pyclass(module = "passivewalk._core", frozen, get_all)]
 pub struct ImpactReport {
     impulse: Vec<f64>,
-    stance_knee_impulse: Option<f64>,
-    swing_knee_impulse: Option<f64>,
+    /// The impulsive torque at each joint held through the impact, by the
+    /// joint's body (planar described walkers and Walker2D; empty in 3-D).
+    held_impulses: Vec<(String, f64)>,
     takeoff_speed: f64,
     kinetic_before: f64,
     kinetic_after: f64,
@@ -305,25 +310,6 @@ impl Engine {
                 self.name
             ))),
         }
-    }
-
-    fn planar_model(&self) -> PyResult<&Walker2D> {
-        match &self.family {
-            Family::Planar(w) => Ok(w),
-            _ => Err(PyValueError::new_err(format!(
-                "model: {} is not a planar walker",
-                self.name
-            ))),
-        }
-    }
-
-    /// The planar walker and a checked internal state from `x`.
-    fn planar_state<'a>(
-        &'a self,
-        x: &'a PyReadonlyArray1<'_, f64>,
-    ) -> PyResult<(&'a Walker2D, &'a [f64])> {
-        let w = self.planar_model()?;
-        Ok((w, state(x, w.dim(), "x")?))
     }
 }
 
@@ -707,8 +693,7 @@ impl Engine {
                 .ok_or_else(|| unknown(w.description()))?;
             return Ok(ImpactReport {
                 impulse: r.impulse.to_vec(),
-                stance_knee_impulse: None,
-                swing_knee_impulse: None,
+                held_impulses: r.held_impulses,
                 takeoff_speed: r.takeoff_speed,
                 kinetic_before: r.kinetic_before,
                 kinetic_after: r.kinetic_after,
@@ -722,8 +707,7 @@ impl Engine {
             .ok_or_else(|| unknown(w.description()))?;
         Ok(ImpactReport {
             impulse: r.impulse.to_vec(),
-            stance_knee_impulse: None,
-            swing_knee_impulse: None,
+            held_impulses: Vec::new(),
             takeoff_speed: r.takeoff_speed,
             kinetic_before: r.kinetic_before,
             kinetic_after: r.kinetic_after,
@@ -735,6 +719,13 @@ impl Engine {
     #[getter]
     fn state_dim(&self) -> usize {
         self.model().state_dim()
+    }
+
+    /// The model's kinds of event, the distinct guard names over its modes:
+    /// an event's id (`event_ids`) is its kind's index here.
+    #[getter]
+    fn event_names(&self) -> Vec<String> {
+        hybrid::event_names(self.model())
     }
 
     /// Section state -> internal state.
@@ -749,80 +740,38 @@ impl Engine {
         Ok(out.into_pyarray(py))
     }
 
-    /// Planar walkers: (hip, stance foot centre, swing foot centre, stance contact,
-    /// swing contact) at internal state `x`, slope frame, as a (5, 2) array.
-    fn points<'py>(
-        &self,
-        py: Python<'py>,
-        x: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
-        let (w, x) = self.planar_state(&x)?;
-        let (h, c1, c2) = w.points(x);
-        let s = w.stance_contact(x);
-        let c = w.swing_contact(x);
-        let v = vec![h.0, h.1, c1.0, c1.1, c2.0, c2.1, s.0, s.1, c.0, c.1];
-        Ok(Array2::from_shape_vec((5, 2), v)
-            .map_err(|e| EngineError::new_err(e.to_string()))?
-            .into_pyarray(py))
-    }
-
-    /// Planar walkers: (swing foot height, swing foot ahead of stance foot,
-    /// stance knee locking torque, swing knee stop torque) at internal state `x`.
-    #[pyo3(signature = (x, mode=2))]
-    fn monitors(
+    /// Described walkers and Walker2D (its internal state and modes): the
+    /// torque the joint of body `joint` carries in `mode` at internal state
+    /// `x` (a held joint's holding torque, from the mode's accelerations;
+    /// positive: the parent pushes the body's angle up).
+    fn joint_torque(
         &self,
         x: PyReadonlyArray1<'_, f64>,
         mode: usize,
-    ) -> PyResult<(f64, f64, f64, f64)> {
+        joint: &str,
+    ) -> PyResult<f64> {
         let mode = self.mode(mode)?;
-        let (w, x) = self.planar_state(&x)?;
-        let (_, c1, c2) = w.points(x);
-        let height = w.swing_contact(x).1;
-        let (ks, kw) = w.knee_torques(mode, x);
-        Ok((height, c2.0 - c1.0, ks, kw))
-    }
-
-    /// Planar walkers: heelstrike from internal pre-impact state `x`: dict with
-    /// impulse, knee impulses, takeoff speed, kinetic energy before and after.
-    fn heelstrike_report(&self, x: PyReadonlyArray1<'_, f64>) -> PyResult<ImpactReport> {
-        let (w, x) = self.planar_state(&x)?;
-        let r = w.heelstrike_report(x);
-        let kneed = w.kneed();
-        Ok(ImpactReport {
-            impulse: r.impulse.to_vec(),
-            stance_knee_impulse: kneed.then_some(r.stance_knee_impulse),
-            swing_knee_impulse: kneed.then_some(r.swing_knee_impulse),
-            takeoff_speed: r.takeoff_speed,
-            kinetic_before: r.kinetic_before,
-            kinetic_after: r.kinetic_after,
-            momentum_before: None,
-            momentum_after: None,
+        let (w, y) = self.described_state(&x)?;
+        let mode = match &self.family {
+            Family::Planar(p) => p.described_mode(mode),
+            _ => mode,
+        };
+        w.joint_torque(mode, joint, &y).ok_or_else(|| {
+            let d = w.description();
+            let known: Vec<&str> = d.bodies[1..].iter().map(|b| b.name.as_str()).collect();
+            PyValueError::new_err(format!(
+                "joint: no joint on a body named {joint:?}; joints: {known:?}"
+            ))
         })
     }
 
-    /// Planar walkers: angular momentum of the whole walker about `about`, of the
-    /// swing leg about the hip and of the stance leg about the hip.
-    fn angular_momenta(
-        &self,
-        x: PyReadonlyArray1<'_, f64>,
-        about: (f64, f64),
-    ) -> PyResult<(f64, f64, f64)> {
-        let (w, x) = self.planar_state(&x)?;
-        Ok(w.angular_momenta(x, about))
-    }
-
-    /// Planar kneed walkers: angular momentum of each shank about its own
-    /// knee (stance, swing) at internal state `x`.
-    fn shank_momenta(&self, x: PyReadonlyArray1<'_, f64>) -> PyResult<(f64, f64)> {
-        let (w, x) = self.planar_state(&x)?;
-        Ok(w.shank_momenta(x))
-    }
-
-    /// Planar walkers: (total mass, leg length, beta), beta the angle of the
-    /// hip-to-foot-centre line from the thigh axis.
-    fn planar_constants(&self) -> PyResult<(f64, f64, f64)> {
-        let w = self.planar_model()?;
-        Ok((w.total_mass(), w.leg_length(), w.beta()))
+    /// Described walkers and Walker2D: the description's length scale.
+    #[getter]
+    fn leg_length(&self) -> PyResult<f64> {
+        match &self.family {
+            Family::Described3D(w) => Ok(w.description().leg_length),
+            _ => Ok(self.described_model()?.description().leg_length),
+        }
     }
 
     #[getter]
@@ -880,8 +829,12 @@ impl Engine {
             period: r.period,
             status: r.status.label(),
             reason: r.status.reason().to_string(),
-            events: pyo3::types::PyTuple::new(py, r.events.iter().map(|e| (e.time, e.kind)))?
+            events: pyo3::types::PyTuple::new(py, r.events.iter().map(|e| (e.time, &*e.kind)))?
                 .unbind(),
+            event_ids: {
+                let names = hybrid::event_names(model);
+                r.events.iter().map(|e| e.id(&names)).collect()
+            },
             jacobian,
             period_gradient,
             rhs_evaluations: r.rhs_evaluations,
@@ -999,7 +952,16 @@ impl Engine {
                 .collect::<Vec<_>>()
                 .into_pyarray(py)
                 .unbind(),
-            event_kinds: w.events.iter().map(|e| e.kind).collect(),
+            event_kinds: w.events.iter().map(|e| e.kind.to_string()).collect(),
+            event_ids: {
+                let names = hybrid::event_names(model);
+                w.events
+                    .iter()
+                    .map(|e| e.id(&names))
+                    .collect::<Vec<_>>()
+                    .into_pyarray(py)
+                    .unbind()
+            },
             section_states: Array2::from_shape_vec((k, ns), w.section_states)
                 .map_err(shape)?
                 .into_pyarray(py)
