@@ -136,3 +136,24 @@ def test_analyses_with_default_arguments_on_a_walker_a_user_builds() -> None:
     sprung = w.replace(hip_stiffness=0.1)
     ctl = pw.stabilize(sprung, pw.find_gait(sprung))
     assert np.max(np.abs(ctl.closed_loop_eigenvalues)) < 1e-3
+
+
+def test_a_kneed_walker_without_free_knee_gaits_is_told_where_they_end():
+    """A user's kneed walker whose knees cannot be freed at its slope: the
+    search frees them on a steeper slope and follows that gait back down;
+    the error names the walker where the free-knee family ends (a fold),
+    and above that slope the default search finds the gait."""
+    seg = pw.Segment
+    m = pw.Walker2D(0.02, seg(1.0, 0.15, 0.5, 0.2), seg(0.5, 0.15, 0.5, 0.25), 3.0, 0.1)
+    with pytest.raises(pw.GaitNotFound) as info:
+        pw.find_gait(m)
+    err = info.value
+    assert "after freeing the knees (made at slope" in err.where
+    end = err.model.slope
+    assert m.slope < end < 0.3
+    assert err.model.replace(slope=m.slope) == m  # the same walker, steeper
+    # on the family's steeper side the search finds the free-knee gait
+    g = pw.find_gait(m.replace(slope=end + 0.004))
+    assert g.max_abs_eigenvalue < 1.0 and g.step_periods
+    # and the locked-knee walker has its gait at the user's slope
+    pw.find_gait(m.replace(lock_knees=True))

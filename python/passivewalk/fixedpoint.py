@@ -45,6 +45,9 @@ class GaitNotFound(RuntimeError):
         The last iterate, a full section state.
     where : str
         Where a homotopy stopped ("" otherwise).
+    model : Model or None
+        The walker the homotopy stopped on (its gait there is ``state``;
+        None otherwise): on a fold, where the gait family ends.
     """
 
     def __init__(
@@ -54,6 +57,7 @@ class GaitNotFound(RuntimeError):
         residual: float,
         state: FloatArray | None,
         where: str = "",
+        model: Any = None,
     ) -> None:
         tail = f"; last residual {residual:.3e}" if not math.isnan(residual) else ""
         super().__init__(f"gait not found ({reason}): {message}{tail}")
@@ -62,10 +66,14 @@ class GaitNotFound(RuntimeError):
         self.residual = residual
         self.state = state
         self.where = where
+        self.model = model
 
     def __reduce__(self) -> tuple[Any, ...]:
         # pickled whole (a process pool sends it back from a worker)
-        return (type(self), (self.reason, self.message, self.residual, self.state, self.where))
+        return (
+            type(self),
+            (self.reason, self.message, self.residual, self.state, self.where, self.model),
+        )
 
 
 class SectionMap:

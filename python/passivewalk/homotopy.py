@@ -147,6 +147,7 @@ def _stuck(
             math.nan,
             model.lift(z),
             where=where,
+            model=model,
         )
     reason = error.reason if error is not None else "no convergence"
     return GaitNotFound(
@@ -155,6 +156,7 @@ def _stuck(
         math.nan,
         model.lift(z),
         where=where,
+        model=model,
     )
 
 
@@ -693,4 +695,58 @@ def _switch(
             return follow(back, zt, opt)[0]
         except GaitNotFound:
             continue
-    raise _stuck(s, 0.0, z, first, None)
+    # the changed walker's gaits may begin only on steeper slopes: the
+    # unchanged gait up the slope, the change there, the slope back down
+    detour = _steeper_switch(s, z, previous.at(1.0), slope_end, opt)
+    if isinstance(detour, np.ndarray):
+        return detour
+    raise detour or _stuck(s, 0.0, z, first, None)
+
+
+#: how much steeper than the walker's slope a discrete change is tried, when
+#: it fails on the slopes the route passed (kneed walkers' free-knee gaits
+#: often begin only on steeper slopes than their locked-knee ones)
+STEEPER = (1.5, 2.5, 4.0)
+
+
+def _steeper_switch(
+    s: Stretch, z: FloatArray, before: Model, slope_end: float, opt: Options
+) -> FloatArray | GaitNotFound | None:
+    """The discrete change ``s`` made on a steeper slope (the gait before it
+    followed up there), then the slope followed back to ``slope_end``: the
+    gait, or why the way back stopped (it says how far down the changed
+    walker's gaits go), or None when no steeper slope had a changed gait."""
+    target = s.at(1.0)
+    if not slope_end > 0.0:
+        return None
+    stopped: GaitNotFound | None = None
+    z_up, slope_up = z, slope_end
+    for factor in STEEPER:
+        steeper = min(factor * slope_end, 0.3)
+        if steeper <= slope_up:
+            continue
+        up = Stretch(
+            f"the slope before {s.name}",
+            functools.partial(_slope_between, before, slope_up, steeper),
+            ("slope",),
+        )
+        try:
+            z_up = follow(up, z_up, opt)[0]
+        except GaitNotFound:
+            return stopped
+        slope_up = steeper
+        zt = s.lift(z_up) if s.lift is not None else z_up
+        try:
+            zt = _solve(target.replace(slope=steeper), zt, opt).z
+        except GaitNotFound:
+            continue
+        back = Stretch(
+            f"the slope after {s.name} (made at slope {steeper:.4g})",
+            functools.partial(_slope_between, target, steeper, slope_end),
+            ("slope",),
+        )
+        try:
+            return follow(back, zt, opt)[0]
+        except GaitNotFound as exc:
+            stopped = stopped or exc
+    return stopped
