@@ -346,6 +346,35 @@ pub fn solve3<T: Real>(a: &[T], b: &mut [T]) -> bool {
     true
 }
 
+/// [`solve3`] for a symmetric A (a mass matrix): the same cofactors from
+/// the upper triangle, bit for bit (a symmetric A's cofactor matrix is
+/// symmetric), three fewer.
+#[inline(always)]
+pub fn solve3_symmetric<T: Real>(a: &[T], b: &mut [T]) -> bool {
+    debug_assert!(
+        a[1].value() == a[3].value()
+            && a[2].value() == a[6].value()
+            && a[5].value() == a[7].value()
+    );
+    let c00 = a[4] * a[8] - a[5] * a[7];
+    let c01 = a[5] * a[6] - a[3] * a[8];
+    let c02 = a[3] * a[7] - a[4] * a[6];
+    let det = a[0] * c00 + a[1] * c01 + a[2] * c02;
+    if det.value() == 0.0 || !det.value().is_finite() {
+        return false;
+    }
+    let c11 = a[0] * a[8] - a[2] * a[6];
+    let c12 = a[1] * a[6] - a[0] * a[7];
+    let c22 = a[0] * a[4] - a[1] * a[3];
+    let x0 = (c00 * b[0] + c01 * b[1] + c02 * b[2]) / det;
+    let x1 = (c01 * b[0] + c11 * b[1] + c12 * b[2]) / det;
+    let x2 = (c02 * b[0] + c12 * b[1] + c22 * b[2]) / det;
+    b[0] = x0;
+    b[1] = x1;
+    b[2] = x2;
+    true
+}
+
 /// Solve A x = b in place for a symmetric positive definite N x N matrix A
 /// (row-major; a mass matrix) by an LDL^T factorisation without pivoting.
 /// Returns false when a pivot is not positive (A is not positive definite).

@@ -57,7 +57,7 @@ use crate::description::{
     ImpactSpec, JointSpec, MAX_DESCRIBED_BODIES, MAX_PLANAR_STATE, ModeSpec, PointMass, PointSpec,
     Release, SectionSpec, SwapEntry,
 };
-use crate::dual::{self, Dual, Real, solve, solve2, solve3, tangent};
+use crate::dual::{self, Dual, Real, solve, solve2, solve3, solve3_symmetric, tangent};
 use crate::error::CoreError;
 use crate::hybrid::{Direction, Guard, HybridModel, Name, Transition};
 use crate::models::planar::PlanarParams;
@@ -797,7 +797,8 @@ impl DescribedWalker {
                 a[..2].copy_from_slice(&b2);
                 ok
             }
-            3 => solve3(m.as_flattened(), a),
+            // the closed form's mass matrix is symmetric to the bit
+            3 => solve3_symmetric(m.as_flattened(), a),
             _ => {
                 let mut mc = *m;
                 solve(mc.as_flattened_mut(), a, K, 1)

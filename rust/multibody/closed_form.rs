@@ -265,22 +265,22 @@ impl PlanarClosedForm {
             if a == r {
                 ha = ha - T::cst(self.mass * beta * g.0);
             }
+            h[a] = ha;
             m[a * N + a] = T::cst(self.c[a][a] + self.inertia[a]);
-            for b in 0..N {
-                if b == a {
-                    continue;
-                }
-                // cos and sin of q_b - q_a
+        }
+        // each pair once: cos(q_b - q_a) is the pair's, sin(q_a - q_b) is
+        // -sin(q_b - q_a) exactly, and every h[a] takes its terms in the
+        // order of b as before (the values are bit for bit the same)
+        for a in 0..N {
+            for b in a + 1..N {
                 let cd = cs[b] * cs[a] + sn[b] * sn[a];
                 let sd = sn[b] * cs[a] - cs[b] * sn[a];
-                if b > a {
-                    let v = cd * self.c[a][b] - sd * self.s[a][b];
-                    m[a * N + b] = v;
-                    m[b * N + a] = v;
-                }
-                ha = ha - qd2[b] * (cd * self.s[a][b] + sd * self.c[a][b]);
+                let v = cd * self.c[a][b] - sd * self.s[a][b];
+                m[a * N + b] = v;
+                m[b * N + a] = v;
+                h[a] = h[a] - qd2[b] * (cd * self.s[a][b] + sd * self.c[a][b]);
+                h[b] = h[b] - qd2[a] * (cd * self.s[b][a] - sd * self.c[b][a]);
             }
-            h[a] = ha;
         }
         if beta != 0.0 {
             // the rolling base: beta = (beta, 0), so beta . v = beta v.x,
