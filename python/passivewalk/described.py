@@ -35,7 +35,7 @@ from . import _core, asymptotics
 from . import _validate as v
 from ._validate import FloatArray
 from .models import Model
-from .params import Parameter
+from .params import Parameter, slope_parameter
 
 #: keys of list items named by their ``name`` (paths use the name)
 _NAMED_LISTS = ("bodies", "points", "contacts", "modes", "guards", "impacts")
@@ -217,15 +217,7 @@ class DescribedWalker(Model):
     #: a description's numeric fields, by the last part of their paths
     #: (``bodies.swing_leg.mass`` is a ``mass``)
     PARAMETERS = (
-        Parameter(
-            "slope",
-            "angle",
-            "slope of the ground",
-            "slope",
-            title="slope {}",
-            title_format=".6g",
-            always_shown=True,
-        ),
+        slope_parameter(),
         Parameter("gravity", "acceleration", "", "positive", 1.0),
         Parameter("leg_length", "length", "the length scale (a stride's time limit)", "positive"),
         Parameter("mass", "mass", "", "non-negative"),

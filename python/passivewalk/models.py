@@ -10,7 +10,7 @@ import numpy as np
 from . import _core, _hooks, asymptotics
 from . import _validate as v
 from ._validate import FloatArray
-from .params import Parameter, checked
+from .params import Parameter, checked, slope_parameter
 from .results import Step, Strides, Trajectory, step_from_result
 from .swings import multi_swing_guess
 
@@ -706,18 +706,8 @@ class Simplest(Model):
         return ("theta", "phi")
 
     PARAMETERS = (
-        Parameter(
-            "slope",
-            "angle",
-            "slope of the ground",
-            "slope",
-            0.009,
-            title="slope {}",
-            title_format=".6g",
-            always_shown=True,
-            # the simplest walker falls beyond slope ~0.019 (chaos ends near 0.0192)
-            gaits=(0.0, 0.0195),
-        ),
+        # the simplest walker falls beyond slope ~0.019 (chaos ends near 0.0192)
+        slope_parameter(0.009, (0.0, 0.0195)),
         Parameter(
             "swings",
             "count",
@@ -869,17 +859,7 @@ class RimlessWheel(Model):
     section_names = ("theta_rate",)
 
     PARAMETERS = (
-        Parameter(
-            "slope",
-            "angle",
-            "slope of the ground",
-            "slope",
-            0.1,
-            title="slope {}",
-            title_format=".6g",
-            always_shown=True,
-            gaits=(0.0, math.pi / 2),
-        ),
+        slope_parameter(0.1, (0.0, math.pi / 2)),
         Parameter(
             "half_angle",
             "angle",

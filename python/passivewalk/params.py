@@ -138,6 +138,40 @@ class Parameter:
         return VALID_TEXT[self.valid]
 
 
+def slope_parameter(
+    default: float | None = None,
+    gaits: tuple[float, float] | None = None,
+    title_format: str = ".6g",
+) -> Parameter:
+    """The slope's entry, which every kind has (always in titles).
+
+    Parameters
+    ----------
+    default : float, optional
+        The constructor's default (None: it must be given).
+    gaits : tuple of float, optional
+        Where the kind is known to walk.
+    title_format : str, optional
+        The value's format in titles.
+
+    Returns
+    -------
+    Parameter
+        The entry.
+    """
+    return Parameter(
+        "slope",
+        "angle",
+        "slope of the ground",
+        "slope",
+        default,
+        title="slope {}",
+        title_format=title_format,
+        always_shown=True,
+        gaits=gaits,
+    )
+
+
 def checked(parameters: Sequence[Parameter], values: Mapping[str, Any]) -> dict[str, Any]:
     """Each of ``parameters`` checked from ``values`` (in the registry's
     order; a parameter missing from ``values`` is left out)."""

@@ -25,7 +25,7 @@ from ._validate import FloatArray
 from .described import DescribedWalker, parameters
 from .inertia import combine
 from .models import Model
-from .params import Parameter, checked, split_path
+from .params import Parameter, checked, slope_parameter, split_path
 from .preset_files import read_preset
 from .results import HeelstrikeReport
 
@@ -205,17 +205,8 @@ class Walker2D(Model):
     _STATE_NAMES = ("q_stance", "q_swing", "q_stance_rate", "q_swing_rate")
     _extras = ("reference_gait", "source")
     PARAMETERS = (
-        Parameter(
-            "slope",
-            "angle",
-            "slope of the ground",
-            "slope",
-            title="slope {}",
-            title_format=".6g",
-            always_shown=True,
-            # passive planar walkers: downhill slopes, far below the legs' angle
-            gaits=(0.0, 0.3),
-        ),
+        # passive planar walkers: downhill slopes, far below the legs' angle
+        slope_parameter(gaits=(0.0, 0.3)),
         Parameter("hip_mass", "mass", "point mass at the hip", "non-negative", 0.0),
         Parameter(
             "foot_radius",

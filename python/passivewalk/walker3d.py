@@ -50,7 +50,7 @@ from ._validate import FloatArray
 from .described import DescribedWalker, parameters
 from .gait import find_gait
 from .models import Model
-from .params import Parameter, checked, split_path
+from .params import Parameter, checked, slope_parameter, split_path
 from .planar import Segment, Walker2D
 from .preset_files import read_preset
 from .results import HeelstrikeReport
@@ -325,15 +325,7 @@ class Walker3D(Model):
         return STATE_NAMES[:4]
 
     PARAMETERS = (
-        Parameter(
-            "slope",
-            "angle",
-            "slope of the ground",
-            "slope",
-            title="slope {}",
-            always_shown=True,
-            gaits=(0.0, 0.3),
-        ),
+        slope_parameter(gaits=(0.0, 0.3), title_format=".4g"),
         Parameter("hip_mass", "mass", "point mass at the hip centre", "non-negative", 0.0),
         Parameter(
             "hip_spacing",
