@@ -250,6 +250,41 @@ impl Walker2D {
         self.modes[mode]
     }
 
+    /// [`HybridModel::rhs_tangent`] of a kneed walker with `M` sensitivity
+    /// columns: the described rows (stance shank, stance thigh, swing
+    /// thigh, swing shank, their rates) from ours (the stance shank's rows
+    /// the stance thigh's: its angle is the thigh's plus the stop), and ours
+    /// picked back (the stance shank's left out); the same values as
+    /// [`Select`]'s general copies.
+    #[inline(always)]
+    fn tangent_kneed<const M: usize>(
+        &self,
+        mode: usize,
+        x: &[f64],
+        psi: &[f64],
+        dx: &mut [f64],
+        dpsi: &mut [f64],
+    ) {
+        let y = self.full(x);
+        let (r, _) = psi[..6 * M].as_chunks::<M>();
+        let p = [r[0], r[0], r[1], r[2], r[3], r[3], r[4], r[5]];
+        let mut d = [0.0; 8];
+        let mut dp = [[0.0; M]; 8];
+        self.inner.rhs_tangent(
+            self.modes[mode],
+            &y[..8],
+            p.as_flattened(),
+            M,
+            &mut d,
+            dp.as_flattened_mut(),
+        );
+        dx[..6].copy_from_slice(&[d[1], d[2], d[3], d[5], d[6], d[7]]);
+        let (out, _) = dpsi[..6 * M].as_chunks_mut::<M>();
+        for (o, k) in out.iter_mut().zip([1, 2, 3, 5, 6, 7]) {
+            *o = dp[k];
+        }
+    }
+
     /// Our internal state `x` as the described walker's state (every
     /// body's angle, then rate): for its name-keyed quantities.
     pub fn described_state(&self, x: &[f64]) -> Vec<f64> {
@@ -476,6 +511,15 @@ impl HybridModel for Walker2D {
         dx: &mut [f64],
         dpsi: &mut [f64],
     ) {
+        if !self.same {
+            // the kneed layout's rows written out, for the driver's sizes
+            match m {
+                4 => return self.tangent_kneed::<4>(mode, x, psi, dx, dpsi),
+                5 => return self.tangent_kneed::<5>(mode, x, psi, dx, dpsi),
+                6 => return self.tangent_kneed::<6>(mode, x, psi, dx, dpsi),
+                _ => {}
+            }
+        }
         let y = self.full(x);
         let nd = self.nd();
         // the sensitivities in the described coordinates: rows selected
