@@ -486,9 +486,20 @@ impl HybridModel for Walker2D {
         if self.same {
             return self.inner.rhs(m, x, dx);
         }
-        let y = self.full(x);
+        // full()'s first 8 entries, without the rest of its array
+        let x: &[f64; 6] = x[..6].try_into().expect("a kneed state of 6");
+        let y = [
+            x[0] + self.p.knee_stop,
+            x[0],
+            x[1],
+            x[2],
+            x[3],
+            x[3],
+            x[4],
+            x[5],
+        ];
         let mut d = [0.0; 8];
-        self.inner.rhs(m, &y[..8], &mut d);
+        self.inner.rhs(m, &y, &mut d);
         // the stance shank's entries (0, 4) left out
         dx[..6].copy_from_slice(&[d[1], d[2], d[3], d[5], d[6], d[7]]);
     }

@@ -66,6 +66,8 @@ pub struct PlanarClosedForm {
     s: [[f64; NC]; NC],
     f: [(f64, f64); NC],
     inertia: [f64; NC],
+    /// The mass matrix's constant diagonal, c_aa + inertia_a.
+    diag: [f64; NC],
     mass: f64,
     sprung: [Sprung; MAX_BODIES],
     nsprung: usize,
@@ -133,6 +135,7 @@ impl PlanarClosedForm {
             s: [[0.0; NC]; NC],
             f: [(0.0, 0.0); NC],
             inertia: [0.0; NC],
+            diag: [0.0; NC],
             mass: 0.0,
             sprung: [Sprung {
                 stiffness: 0.0,
@@ -201,6 +204,9 @@ impl PlanarClosedForm {
                 cf.nsprung += 1;
             }
         }
+        for a in 0..NC {
+            cf.diag[a] = cf.c[a][a] + cf.inertia[a];
+        }
         Some(cf)
     }
 
@@ -266,7 +272,7 @@ impl PlanarClosedForm {
                 ha = ha - T::cst(self.mass * beta * g.0);
             }
             h[a] = ha;
-            m[a * N + a] = T::cst(self.c[a][a] + self.inertia[a]);
+            m[a * N + a] = T::cst(self.diag[a]);
         }
         // each pair once: cos(q_b - q_a) is the pair's, sin(q_a - q_b) is
         // -sin(q_b - q_a) exactly, and every h[a] takes its terms in the
