@@ -230,19 +230,26 @@ impl Walker2D {
         if self.same {
             y[..4].copy_from_slice(&x[..4]);
         } else {
-            let x: &[f64; 6] = x[..6].try_into().expect("a kneed state of 6");
-            y[..8].copy_from_slice(&[
-                x[0] + self.p.knee_stop,
-                x[0],
-                x[1],
-                x[2],
-                x[3],
-                x[3],
-                x[4],
-                x[5],
-            ]);
+            y[..8].copy_from_slice(&self.kneed8(x));
         }
         y
+    }
+
+    /// A kneed walker's described state (stance shank, stance thigh, swing
+    /// thigh, swing shank, their rates) from our 6 entries.
+    #[inline(always)]
+    fn kneed8(&self, x: &[f64]) -> [f64; 8] {
+        let x: &[f64; 6] = x[..6].try_into().expect("a kneed state of 6");
+        [
+            x[0] + self.p.knee_stop,
+            x[0],
+            x[1],
+            x[2],
+            x[3],
+            x[3],
+            x[4],
+            x[5],
+        ]
     }
 
     /// The described walker's mode of our `mode`.
@@ -265,14 +272,14 @@ impl Walker2D {
         dx: &mut [f64],
         dpsi: &mut [f64],
     ) {
-        let y = self.full(x);
+        let y = self.kneed8(x);
         let (r, _) = psi[..6 * M].as_chunks::<M>();
         let p = [r[0], r[0], r[1], r[2], r[3], r[3], r[4], r[5]];
         let mut d = [0.0; 8];
         let mut dp = [[0.0; M]; 8];
         self.inner.rhs_tangent(
             self.modes[mode],
-            &y[..8],
+            &y,
             p.as_flattened(),
             M,
             &mut d,
@@ -487,17 +494,7 @@ impl HybridModel for Walker2D {
             return self.inner.rhs(m, x, dx);
         }
         // full()'s first 8 entries, without the rest of its array
-        let x: &[f64; 6] = x[..6].try_into().expect("a kneed state of 6");
-        let y = [
-            x[0] + self.p.knee_stop,
-            x[0],
-            x[1],
-            x[2],
-            x[3],
-            x[3],
-            x[4],
-            x[5],
-        ];
+        let y = self.kneed8(x);
         let mut d = [0.0; 8];
         self.inner.rhs(m, &y, &mut d);
         // the stance shank's entries (0, 4) left out
