@@ -34,7 +34,7 @@ pub enum Direction {
 /// A guard's, an event's or a fall's name: static for the hand-written
 /// models, the description's own (shared, owned) for described walkers;
 /// cloning it never allocates.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug)]
 pub enum Name {
     Static(&'static str),
     Shared(Arc<str>),
@@ -55,6 +55,15 @@ impl Deref for Name {
         }
     }
 }
+
+/// Names are equal by their text, however they are held.
+impl PartialEq for Name {
+    fn eq(&self, other: &Name) -> bool {
+        **self == **other
+    }
+}
+
+impl Eq for Name {}
 
 impl PartialEq<str> for Name {
     fn eq(&self, other: &str) -> bool {

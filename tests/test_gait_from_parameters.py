@@ -157,3 +157,21 @@ def test_a_kneed_walker_without_free_knee_gaits_is_told_where_they_end():
     assert g.max_abs_eigenvalue < 1.0 and g.step_periods
     # and the locked-knee walker has its gait at the user's slope
     pw.find_gait(m.replace(lock_knees=True))
+
+
+def test_a_released_knee_detour_is_a_gait_not_found_not_a_value_error():
+    """The steeper-slope detour starts from the gait before the change (not
+    the state lifted for the released walker): the search ends in a
+    GaitNotFound naming where, and the other routes are tried."""
+    seg = pw.Segment
+    m = pw.Walker2D(
+        0.058,
+        seg(1.0, 0.15, 0.5, 0.2),
+        seg(0.5, 0.15, 0.5, 0.25),
+        3.0,
+        0.1,
+        release_swing_knee=True,
+    )
+    with pytest.raises(pw.GaitNotFound) as info:
+        pw.homotopy.gait_state(m)
+    assert info.value.where and info.value.model is not None

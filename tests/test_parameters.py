@@ -130,3 +130,14 @@ def test_the_command_line_lists_and_sets_parameters(capsys: pytest.CaptureFixtur
     ):
         assert cli.main(["params", "--model", "compass", "--set", bad]) == 2
         assert message in capsys.readouterr().err
+
+
+def test_a_straight_walkers_leg_is_listed_and_set_as_its_file_names_it(capsys) -> None:
+    assert cli.main(["params", "--model", "compass", "--set", "leg.mass=4", "--json"]) == 0
+    rows = {r["name"]: r for r in json.loads(capsys.readouterr().out)}
+    assert rows["leg.mass"]["value"] == 4.0 and "thigh.mass" not in rows
+    assert "knee_stop" not in rows and "lock_knees" not in rows
+    assert cli.main(["params", "--model", "simplest", "--set", "swings=2.5"]) == 2
+    assert "--set swings: must be an integer" in capsys.readouterr().err
+    # a label without its model: the units of the first kind listing it
+    assert param_label(None, "slope") == "slope [rad]"

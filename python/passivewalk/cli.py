@@ -46,6 +46,7 @@ from .files import header, json_safe
 from .gait import Gait, GaitNotFound, find_gait
 from .models import Model, Simplest
 from .params import parameter
+from .planar import Walker2D
 from .plotting import FIGURE_DPI, animate, describe_model, plot_angles, plot_strobe
 from .plotting3d import plot_angles_3d, plot_strobe_3d
 from .units import gait_units, model_units, quantity_unit
@@ -217,10 +218,14 @@ def parameter_rows(model: Model) -> list[dict[str, Any]]:
     """The walker's parameters as the registry describes them: name, value,
     unit, valid values, default and meaning (``passivewalk params``)."""
     rows = []
+    straight = isinstance(model, Walker2D) and not model.kneed
     for name, value in model.params.items():
+        if straight and name in ("knee_stop", "lock_knees", "release_swing_knee"):
+            continue  # a straight walker has no knees
         tables = type(model).PARAMETER_TABLES
         if name in tables and dataclasses.is_dataclass(value) and not isinstance(value, type):
-            items = [(f"{name}.{f.name}", getattr(value, f.name, None)) for f in tables[name]]
+            shown = "leg" if straight and name == "thigh" else name  # as model files name it
+            items = [(f"{shown}.{f.name}", getattr(value, f.name, None)) for f in tables[name]]
             # a leg gives its inertia or its radii of gyration
             skip = ".radii" if getattr(value, "inertia", None) is not None else ".inertia"
             items = [(k, x) for k, x in items if x is not None and not k.endswith(skip)]

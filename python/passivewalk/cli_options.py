@@ -152,6 +152,8 @@ def set_parameter(model: Model, text: str) -> Model:
                 raise ValueError(f"must be true or false, got {raw!r}")
             value = raw.lower() == "true"
         elif entry is not None and entry.quantity == "count":
+            if not raw.lstrip("+-").isdigit():
+                raise ValueError(f"must be an integer, got {raw!r}")
             value = int(raw)
         else:
             value = finite_float(raw)

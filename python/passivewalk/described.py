@@ -225,6 +225,7 @@ class DescribedWalker(Model):
             "gyration", "length", "radius of gyration about the centre of mass", "non-negative"
         ),
         Parameter("com", "length", "body frame (forward, 0, up)"),
+        Parameter("inertia", "inertia", "about the centre of mass, body frame"),
         Parameter("local", "length", "body frame (forward, 0, up)"),
         Parameter("origin", "length", "in the parent's frame"),
         Parameter("at", "length", "body frame (forward, 0, up)"),

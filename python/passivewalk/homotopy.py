@@ -697,7 +697,8 @@ def _switch(
             continue
     # the changed walker's gaits may begin only on steeper slopes: the
     # unchanged gait up the slope, the change there, the slope back down
-    detour = _steeper_switch(s, z, previous.at(1.0), slope_end, opt)
+    # from the gait before the change (z is already lifted for it)
+    detour = _steeper_switch(s, branch[-1][1], previous.at(1.0), slope_end, opt)
     if isinstance(detour, np.ndarray):
         return detour
     raise detour or _stuck(s, 0.0, z, first, None)
@@ -712,8 +713,9 @@ STEEPER = (1.5, 2.5, 4.0)
 def _steeper_switch(
     s: Stretch, z: FloatArray, before: Model, slope_end: float, opt: Options
 ) -> FloatArray | GaitNotFound | None:
-    """The discrete change ``s`` made on a steeper slope (the gait before it
-    followed up there), then the slope followed back to ``slope_end``: the
+    """The discrete change ``s`` made on a steeper slope (the gait ``z``
+    before it, unlifted, followed up there), then the slope followed back
+    to ``slope_end``: the
     gait, or why the way back stopped (it says how far down the changed
     walker's gaits go), or None when no steeper slope had a changed gait."""
     target = s.at(1.0)

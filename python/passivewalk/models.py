@@ -720,7 +720,7 @@ class Simplest(Model):
         Parameter(
             "impulse",
             "momentum",
-            "push-off impulse per unit hip mass",
+            "push-off impulse along the trailing leg",
             default=0.0,
             title="push-off {}",
         ),

@@ -204,7 +204,7 @@ def parameter(model: Any, path: str) -> Parameter | None:
     if field is not None and part in tables:
         return {p.name: p for p in tables[part]}.get(field)
     if getattr(cls, "FIELDS_BY_LAST_PART", False):
-        return own.get(re.sub(r"\[\d+\]$", "", path.rsplit(".", 1)[-1]))
+        return own.get(re.sub(r"(\[\d+\])+$", "", path.rsplit(".", 1)[-1]))
     return None
 
 

@@ -307,13 +307,16 @@ class Walker2D(Model):
     _SWING_BODIES = {True: ("swing_thigh", "swing_shank"), False: ("swing_leg",)}
 
     def _foot_line_angle(self) -> float:
-        """beta: the angle of the line from the foot centre to the hip from
-        the stance thigh's axis (the thigh along the slope normal, the knee
-        at its stop), from the description's points."""
-        x = np.zeros(self.internal_dim)
-        hip = self._engine.point(x, "hip")
-        foot = self._engine.point(x, "stance_foot_centre")
-        return math.atan2(foot[0] - hip[0], hip[1] - foot[1])
+        """beta: the angle of the line from the hip to the foot centre from
+        the thigh's axis, the knee at its stop (the leg's geometry)."""
+        p = self._params
+        last = p["shank"] if p["shank"] is not None else p["thigh"]
+        lf = last.length - p["foot_radius"]
+        if p["shank"] is None:
+            return math.atan2(p["foot_offset"], lf)
+        s0, c0 = math.sin(p["knee_stop"]), math.cos(p["knee_stop"])
+        down = p["thigh"].length + lf * c0 - p["foot_offset"] * s0
+        return math.atan2(lf * s0 + p["foot_offset"] * c0, down)
 
     def title_name(self) -> str:
         """What figure titles call this walker: its source, else its kind.
@@ -473,7 +476,8 @@ class Walker2D(Model):
         ----------
         **changes
             New values by parameter name; a segment's fields as ``"thigh.mass"``,
-            ``"shank.com_offset"`` and so on.
+            ``"shank.com_offset"`` and so on (a straight walker's leg as
+            ``"leg.mass"`` or ``"thigh.mass"``).
 
         Returns
         -------
@@ -489,6 +493,8 @@ class Walker2D(Model):
         p = dict(self._params)
         for key, val in changes.items():
             seg, field = split_path(key)
+            if seg == "leg" and p["shank"] is None:
+                seg = "thigh"  # a straight walker's one segment, as model files name it
             if field is not None:
                 if seg not in ("thigh", "shank") or p.get(seg) is None:
                     raise ValueError(f"param: unknown parameter {key!r} for Walker2D")

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .models import Model
 from .names import current_name
 from .params import parameter
 from .results import Trajectory
@@ -136,10 +137,23 @@ def param_label(model: Any, param: str) -> str:
     """An axis label for a model parameter: its name and unit (``slope
     [rad]``), from the registry (``passivewalk.params``); the name alone for
     a parameter the kind does not list, a count or a switch."""
-    entry = parameter(model, param) if model is not None else None
+    entry = parameter(model, param) if model is not None else _any_kind(param)
     if entry is None or entry.quantity == "switch":
         return param
     return f"{param} [{unit_of(model, entry.quantity)}]"
+
+
+def _any_kind(param: str) -> Any:
+    """A parameter's entry in the first kind of walker that lists it (a
+    result without its model: nondimensional units)."""
+    kinds: list[type] = [Model]
+    while kinds:
+        cls = kinds.pop(0)
+        entry = parameter(cls, param)
+        if entry is not None:
+            return entry
+        kinds += cls.__subclasses__()
+    return None
 
 
 def describe_model(model: Any, swept: str | None = None, values: Any = None) -> str:

@@ -129,14 +129,14 @@ class Step(Result):
     events : tuple of (float, str)
         The events of the step: time and kind ("heelstrike", "kneestrike",
         ...).
-    event_ids : tuple of int
-        Each event's id: its kind's index in ``model.event_names``.
     jacobian : numpy.ndarray, shape ``(dim, dim)``, or None
         d state / d start state (with ``jacobian=True``).
     period_gradient : numpy.ndarray, shape ``(dim,)``, or None
         d period / d start state.
     rhs_evaluations : int
         Vector-field evaluations the integrator used.
+    event_ids : tuple of int
+        Each event's id: its kind's index in ``model.event_names``.
     """
 
     state: FloatArray
@@ -145,10 +145,10 @@ class Step(Result):
     status: str
     reason: str = ""
     events: tuple[tuple[float, str], ...] = ()
-    event_ids: tuple[int, ...] = ()
     jacobian: FloatArray | None = None
     period_gradient: FloatArray | None = None
     rhs_evaluations: int = 0
+    event_ids: tuple[int, ...] = ()
 
     @property
     def ok(self) -> bool:

@@ -4,9 +4,11 @@
 //! embedded at compile time, so a preset's numbers are written once, for
 //! both languages.
 //!
-//! [`planar_from_toml`] and [`walker3d_from_toml`] read any `Walker2D` or
-//! `Walker3D` model file (what `model.to_toml()` writes): the parameters,
-//! the source and the gait guess. A bad file is an error naming the field.
+//! [`planar_from_toml`] and [`walker3d_from_toml`] read `Walker2D` and
+//! `Walker3D` model files (what `model.to_toml()` writes): the parameters,
+//! the source and the gait guess. Defaults are the Python constructors',
+//! except a 3-D leg's: its mass, length, centre of mass and inertia (or
+//! radii of gyration) must be given. A bad file is an error naming the field.
 
 use serde::Deserialize;
 
