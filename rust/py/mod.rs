@@ -233,6 +233,8 @@ enum Family {
 pub struct Engine {
     family: Family,
     name: &'static str,
+    /// The model's kinds of event (`hybrid::event_names`), once.
+    event_names: Vec<String>,
 }
 
 fn segment(t: (f64, f64, f64, f64, f64)) -> Segment {
@@ -246,6 +248,16 @@ fn segment(t: (f64, f64, f64, f64, f64)) -> Segment {
 }
 
 impl Engine {
+    fn new(family: Family, name: &'static str) -> Self {
+        let mut e = Engine {
+            family,
+            name,
+            event_names: Vec::new(),
+        };
+        e.event_names = hybrid::event_names(e.model());
+        e
+    }
+
     /// A checked mode of this model.
     fn mode(&self, mode: usize) -> PyResult<usize> {
         let m = self.model().modes();
@@ -343,12 +355,12 @@ impl Engine {
     #[staticmethod]
     #[pyo3(signature = (slope, swings=1, impulse=0.0, hip_stiffness=0.0))]
     fn simplest(slope: f64, swings: usize, impulse: f64, hip_stiffness: f64) -> PyResult<Self> {
-        Ok(Engine {
-            family: Family::Simplest(
+        Ok(Engine::new(
+            Family::Simplest(
                 Simplest::with_options(slope, swings, impulse, hip_stiffness).map_err(to_py)?,
             ),
-            name: "simplest",
-        })
+            "simplest",
+        ))
     }
 
     /// The rimless wheel on slope `slope` with spoke half-angle `half_angle`
@@ -356,12 +368,12 @@ impl Engine {
     #[staticmethod]
     #[pyo3(signature = (slope, half_angle, gyration=0.0))]
     fn rimless(slope: f64, half_angle: f64, gyration: f64) -> PyResult<Self> {
-        Ok(Engine {
-            family: Family::Rimless(
+        Ok(Engine::new(
+            Family::Rimless(
                 RimlessWheel::with_gyration(slope, half_angle, gyration).map_err(to_py)?,
             ),
-            name: "rimless",
-        })
+            "rimless",
+        ))
     }
 
     /// The rimless wheel's closed forms: (rolling fixed point theta_rate*,
@@ -410,10 +422,7 @@ impl Engine {
             release_swing_knee,
         })
         .map_err(to_py)?;
-        Ok(Engine {
-            family: Family::Planar(Box::new(w)),
-            name: "planar",
-        })
+        Ok(Engine::new(Family::Planar(Box::new(w)), "planar"))
     }
 
     /// The 3-D straight-legged walker with disk feet. `leg` is (mass, length,
@@ -460,10 +469,10 @@ impl Engine {
             steering_damping,
         };
         let d = described3d::walker3d(&p).map_err(to_py)?;
-        Ok(Engine {
-            family: Family::Described3D(Box::new(DescribedWalker3D::new(d).map_err(to_py)?)),
-            name: "walker3d",
-        })
+        Ok(Engine::new(
+            Family::Described3D(Box::new(DescribedWalker3D::new(d).map_err(to_py)?)),
+            "walker3d",
+        ))
     }
 
     /// A walker from its description, as JSON (the layout of a TOML walker
@@ -477,10 +486,7 @@ impl Engine {
         } else {
             Family::Described(Box::new(DescribedWalker::new(d).map_err(to_py)?))
         };
-        Ok(Engine {
-            family,
-            name: "described",
-        })
+        Ok(Engine::new(family, "described"))
     }
 
     /// The walker's description as JSON: a described walker's own, a planar
@@ -725,7 +731,7 @@ impl Engine {
     /// an event's id (`event_ids`) is its kind's index here.
     #[getter]
     fn event_names(&self) -> Vec<String> {
-        hybrid::event_names(self.model())
+        self.event_names.clone()
     }
 
     /// Section state -> internal state.
@@ -831,10 +837,7 @@ impl Engine {
             reason: r.status.reason().to_string(),
             events: pyo3::types::PyTuple::new(py, r.events.iter().map(|e| (e.time, &*e.kind)))?
                 .unbind(),
-            event_ids: {
-                let names = hybrid::event_names(model);
-                r.events.iter().map(|e| e.id(&names)).collect()
-            },
+            event_ids: r.events.iter().map(|e| e.id(&self.event_names)).collect(),
             jacobian,
             period_gradient,
             rhs_evaluations: r.rhs_evaluations,
@@ -954,10 +957,9 @@ impl Engine {
                 .unbind(),
             event_kinds: w.events.iter().map(|e| e.kind.to_string()).collect(),
             event_ids: {
-                let names = hybrid::event_names(model);
                 w.events
                     .iter()
-                    .map(|e| e.id(&names))
+                    .map(|e| e.id(&self.event_names))
                     .collect::<Vec<_>>()
                     .into_pyarray(py)
                     .unbind()
