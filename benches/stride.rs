@@ -179,6 +179,81 @@ fn mcgeer_3d(c: &mut Criterion) {
     g.finish();
 }
 
+/// The fastest of 7 rounds of `count` calls of `f`, per call.
+fn fastest_call(count: usize, f: &mut dyn FnMut()) -> f64 {
+    use std::time::Instant;
+    let mut best = f64::INFINITY;
+    for _ in 0..7 {
+        let t = Instant::now();
+        for _ in 0..count {
+            f();
+        }
+        best = best.min(t.elapsed().as_secs_f64() / count as f64);
+    }
+    best
+}
+
+/// The kneed 3-D walker (`described3d::kneed_walker3d`, four bodies) on the
+/// banked tree, per right-hand side in its two kinds of mode (both knees
+/// held: the knees welded, two bodies and four coordinates; the swing knee
+/// free: three bodies, five coordinates), against McGeer's two-legged walker
+/// on the banked form, at McGeer's gait with straight knees; the ratios
+/// printed (the fastest of rounds of each, alternating).
+fn kneed_3d(c: &mut Criterion) {
+    use _core::models::described3d::{
+        DescribedWalker3D, KneedWalker3DParams, kneed_walker3d, walker3d,
+    };
+    use _core::models::walker3d::{Walker3DParams, mcgeer_gait};
+    let legs = DescribedWalker3D::new(walker3d(&Walker3DParams::mcgeer()).unwrap()).unwrap();
+    let kneed =
+        DescribedWalker3D::new(kneed_walker3d(&KneedWalker3DParams::mcgeer()).unwrap()).unwrap();
+    let g = mcgeer_gait();
+    let x10 = [g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], 0.0, 0.0];
+    let x14 = [
+        g[0], g[1], g[2], g[2], g[3], g[3], g[4], g[5], g[6], g[6], g[7], g[7], 0.0, 0.0,
+    ];
+    let held = kneed.mode_index("knee_locked").unwrap();
+    let free = kneed.mode_index("knee_free").unwrap();
+    const NAME: &str = "kneed_3d";
+    let mut group = c.benchmark_group(NAME);
+    group.sample_size(20);
+    let (mut d10, mut d14) = ([0.0; 10], [0.0; 14]);
+    group.bench_function("rhs two legs (banked form)", |b| {
+        b.iter(|| legs.rhs(0, black_box(&x10), &mut d10))
+    });
+    group.bench_function("rhs kneed, knees held (banked tree)", |b| {
+        b.iter(|| kneed.rhs(held, black_box(&x14), &mut d14))
+    });
+    group.bench_function("rhs kneed, swing knee free (banked tree)", |b| {
+        b.iter(|| kneed.rhs(free, black_box(&x14), &mut d14))
+    });
+    group.finish();
+    if selected(NAME) {
+        let count = 20_000;
+        let (mut a, mut h, mut f) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        for _ in 0..3 {
+            a = a.min(fastest_call(count, &mut || {
+                legs.rhs(0, black_box(&x10), &mut d10)
+            }));
+            h = h.min(fastest_call(count, &mut || {
+                kneed.rhs(held, black_box(&x14), &mut d14)
+            }));
+            f = f.min(fastest_call(count, &mut || {
+                kneed.rhs(free, black_box(&x14), &mut d14)
+            }));
+        }
+        println!(
+            "kneed_3d: rhs banked form {:.0} ns; kneed, knees held {:.0} ns (ratio {:.2}); \
+             swing knee free {:.0} ns (ratio {:.2})",
+            a * 1e9,
+            h * 1e9,
+            h / a,
+            f * 1e9,
+            f / a
+        );
+    }
+}
+
 /// The fastest of 7 rounds of `count` strides of `model` from `gait`, per stride.
 fn fastest(model: &dyn HybridModel, gait: &[f64], opts: &StrideOptions, count: usize) -> f64 {
     use std::time::Instant;
@@ -258,6 +333,7 @@ criterion_group!(
     compass,
     mcgeer_kneed,
     mcgeer_3d,
+    kneed_3d,
     described
 );
 criterion_main!(benches);

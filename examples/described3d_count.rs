@@ -5,9 +5,10 @@
 //! (first argument `rhs`, `rhsjac`, `plain` or `jac` strides; then the count;
 //! then `described3d`, the banked form, `recursive`, or `kneed3d`: the
 //! kneed 3-D walker of `KneedWalker3DParams::mcgeer()`, its right-hand side
-//! in its initial mode (both knees held: four coordinates on the recursive
-//! passes), at McGeer's gait with straight knees; strides only for the first
-//! two). `describe` prints the kneed walker's description (JSON).
+//! in its initial mode (both knees held: four coordinates on the banked
+//! tree), or `kneed3d_free` in its mode with the swing knee free (five), at
+//! McGeer's gait with straight knees; strides only for the first two).
+//! `describe` prints the kneed walker's description (JSON).
 use _core::hybrid::{HybridModel, StrideOptions, stride};
 use _core::models::described3d::{
     DescribedWalker3D, KneedWalker3DParams, kneed_walker3d, walker3d,
@@ -30,8 +31,12 @@ fn main() {
     let kneed = DescribedWalker3D::new(kneed_description).expect("the kneed walker");
     let model: &dyn HybridModel = match args.get(3).map(|s| s.as_str()) {
         Some("recursive") => &recursive,
-        Some("kneed3d") => &kneed,
+        Some("kneed3d" | "kneed3d_free") => &kneed,
         _ => &banked,
+    };
+    let mode = match args.get(3).map(|s| s.as_str()) {
+        Some("kneed3d_free") => kneed.mode_index("knee_free").expect("its free-knee mode"),
+        _ => 0,
     };
     let gait = mcgeer_gait();
     let mut x10 = [0.0; 14];
@@ -53,8 +58,10 @@ fn main() {
     };
     for _ in 0..count {
         match what {
-            "rhs" => model.rhs(0, std::hint::black_box(&x10[..n]), &mut out[..n]),
-            "rhsjac" => model.rhs_jacobian(0, std::hint::black_box(&x10[..n]), &mut out[..n * n]),
+            "rhs" => model.rhs(mode, std::hint::black_box(&x10[..n]), &mut out[..n]),
+            "rhsjac" => {
+                model.rhs_jacobian(mode, std::hint::black_box(&x10[..n]), &mut out[..n * n])
+            }
             _ => {
                 let o = stride(model, std::hint::black_box(&gait), &opts).expect("a stride");
                 out[5] = o.state[5];

@@ -380,6 +380,8 @@ pub fn solve3_symmetric<T: Real>(a: &[T], b: &mut [T]) -> bool {
 /// Returns false when a pivot is not positive (A is not positive definite).
 #[inline(always)]
 pub fn solve_spd<T: Real, const N: usize>(a: &mut [T], b: &mut [T]) -> bool {
+    // exact lengths: the indices below are then known in range
+    let (a, b) = (&mut a[..N * N], &mut b[..N]);
     // factor in place: L below the diagonal (unit diagonal implied), D on it
     for j in 0..N {
         let mut d = a[j * N + j];

@@ -535,3 +535,135 @@ fn bad_kneed_walkers_name_the_field() {
     d.bodies.push(extra);
     expect(d, "bodies");
 }
+
+/// `x` with the joints `mode` holds at their angles (a held body's pitch
+/// its parent's plus the angle, its rate its parent's), as the walker keeps
+/// them.
+fn held_at(d: &Description, mode: usize, mut x: [f64; 14]) -> [f64; 14] {
+    let index = |name: &str| d.bodies.iter().position(|b| b.name == name).unwrap();
+    for h in &d.modes[mode].held {
+        let i = index(&h.joint);
+        let p = index(d.bodies[i].parent.as_deref().unwrap());
+        x[2 + i] = x[2 + p] + h.angle;
+        x[8 + i] = x[8 + p];
+    }
+    x
+}
+
+/// The n x n Jacobian `j` (n = 14, or 12 without the disk centre) along
+/// the perturbations of the state that keep the joints `mode` holds held:
+/// each held body's columns (angle and rate) added to its parent's, then
+/// set to zero.
+fn held_columns(d: &Description, mode: usize, j: &[f64]) -> Vec<f64> {
+    let n = (j.len() as f64).sqrt() as usize;
+    let index = |name: &str| d.bodies.iter().position(|b| b.name == name).unwrap();
+    let mut out = j.to_vec();
+    // children after parents: add the deepest first
+    let mut held: Vec<(usize, usize)> = d.modes[mode]
+        .held
+        .iter()
+        .map(|h| {
+            let i = index(&h.joint);
+            (i, index(d.bodies[i].parent.as_deref().unwrap()))
+        })
+        .collect();
+    held.sort();
+    for &(i, p) in held.iter().rev() {
+        for r in 0..n {
+            for off in [2, 8] {
+                out[r * n + off + p] += out[r * n + off + i];
+                out[r * n + off + i] = 0.0;
+            }
+        }
+    }
+    out
+}
+
+/// The kneed walker's vector field on the banked tree (held knees welded to
+/// their thighs) equals the recursive passes in every mode, at a generic
+/// state and at a symmetric one (no heading, bank or their rates), with its
+/// exact Jacobian; so do whole strides and their Jacobians.
+#[test]
+fn banked_tree_equals_the_recursive_passes_in_every_mode() {
+    let (p, fast) = kneed_free();
+    let slow = DescribedWalker3D::recursive(fast.description().clone()).unwrap();
+    let locked = DescribedWalker3D::new(kneed_walker3d(&params()).unwrap()).unwrap();
+    let locked_slow = DescribedWalker3D::recursive(locked.description().clone()).unwrap();
+    let mut symmetric = free_state(&p);
+    for i in [0, 1, 6, 7, 12, 13] {
+        symmetric[i] = 0.0;
+    }
+    for (name, a, b) in [
+        ("free knees", &fast, &slow),
+        ("locked", &locked, &locked_slow),
+    ] {
+        for mode in 0..a.modes() {
+            assert_eq!(a.vector_field_path(mode), "banked tree", "{name}");
+            assert_eq!(b.vector_field_path(mode), "recursive passes", "{name}");
+            for x in [free_state(&p), symmetric] {
+                let x = held_at(a.description(), mode, x);
+                let (mut fa, mut fb) = ([0.0; 14], [0.0; 14]);
+                a.rhs(mode, &x, &mut fa);
+                b.rhs(mode, &x, &mut fb);
+                check(&format!("{name}, mode {mode}: rhs"), &fa, &fb, 1e-13);
+                // along perturbations that keep the held joints held (a held
+                // body's entries move with its parent's): the recursive passes
+                // read a held body's own entries, the banked tree its parent's
+                let (mut ja, mut jb) = ([0.0; 196], [0.0; 196]);
+                a.rhs_jacobian(mode, &x, &mut ja);
+                b.rhs_jacobian(mode, &x, &mut jb);
+                let (ja, jb) = (
+                    held_columns(a.description(), mode, &ja),
+                    held_columns(a.description(), mode, &jb),
+                );
+                check(
+                    &format!("{name}, mode {mode}: rhs Jacobian"),
+                    &ja,
+                    &jb,
+                    1e-12,
+                );
+            }
+        }
+    }
+    // strides from McGeer's gait lifted (knees straight)
+    let opts = StrideOptions {
+        jacobian: true,
+        ..StrideOptions::default()
+    };
+    let straight = DescribedWalker3D::new(walker3d(&combined(&params())).unwrap()).unwrap();
+    let mut z = [0.0; 7];
+    straight.project(&mcgeer_gait(), &mut z);
+    for (name, a, b) in [
+        ("free knees", &fast, &slow),
+        ("locked", &locked, &locked_slow),
+    ] {
+        let mut x0 = vec![0.0; 12];
+        a.lift(&z, &mut x0);
+        let (ra, rb) = (
+            stride(a, &x0, &opts).unwrap(),
+            stride(b, &x0, &opts).unwrap(),
+        );
+        assert_eq!(ra.status, rb.status, "{name}");
+        assert_eq!(ra.events.len(), rb.events.len(), "{name}");
+        // the free swing knee through kneestrike (its unlock already past at
+        // the start) to heelstrike
+        let kinds: Vec<String> = ra.events.iter().map(|e| e.kind.to_string()).collect();
+        let expect: &[&str] = if name == "locked" {
+            &["heelstrike"]
+        } else {
+            &["kneestrike", "heelstrike"]
+        };
+        assert_eq!(kinds, expect, "{name}");
+        check(&format!("{name}: stride"), &ra.state, &rb.state, 1e-11);
+        assert!((ra.period - rb.period).abs() < 1e-11, "{name}: period");
+        // along perturbations that keep the initial mode's held joints held
+        let mut x14 = x0.clone();
+        x14.extend([0.0, 0.0]);
+        let first = a.initial_mode(&x14);
+        let (ja, jb) = (
+            held_columns(a.description(), first, &ra.jacobian.unwrap()),
+            held_columns(a.description(), first, &rb.jacobian.unwrap()),
+        );
+        check(&format!("{name}: stride Jacobian"), &ja, &jb, 1e-9);
+    }
+}

@@ -73,6 +73,7 @@ use crate::hybrid::{Direction, Guard, HybridModel, Name, Transition};
 use crate::models::described::{knee_modes, section_root, settled_mode};
 use crate::models::walker3d::{Leg3D, Walker3DParams};
 use crate::multibody::banked_form::BankedForm;
+use crate::multibody::banked_tree::BankedTree;
 use crate::multibody::dynamics::{Pose, chain_point, equations_of_motion, spring_energy};
 use crate::multibody::impact::{contact_rows, extended_mass, free_tree, solve_impact};
 use crate::multibody::tree::{BaseKind, Body, CoordinateMap, Joint, MAX_VARS, Tree};
@@ -156,6 +157,11 @@ struct HeldMode {
     ind: Vec<usize>,
     /// Joint variables from the mode's coordinates.
     map: CoordinateMap,
+    /// The mode's vector field in the banked frame (None: the recursive
+    /// passes).
+    form: Option<BankedTree>,
+    /// (held body, its parent), parents first.
+    follows: Vec<(usize, usize)>,
 }
 
 /// A compiled impact: the new stance disk (centre, radius) and the bodies
@@ -174,8 +180,12 @@ pub struct DescribedWalker3D {
     tree: Tree,
     free: Tree,
     map: CoordinateMap,
-    /// The vector field's fast path (None: the recursive passes).
+    /// The vector field's fast path (None: the banked tree or the
+    /// recursive passes).
     form: Option<BankedForm>,
+    /// The general fast path when the two-body one does not apply (None:
+    /// the recursive passes).
+    tree_form: Option<BankedTree>,
     /// Every joint turns about its parent's y axis: all bodies share the
     /// heading and bank, and a disk's normal is the banked y axis.
     shared_bank: bool,
@@ -215,6 +225,20 @@ fn named<T>(items: &[T], name: &str, key: impl Fn(&T) -> &String, what: &str) ->
         .iter()
         .position(|item| key(item) == name)
         .unwrap_or_else(|| unreachable!("validated: a {what} called {name:?}"))
+}
+
+/// Solve the n x n symmetric positive definite system (n = 1 to [`NC`]) in
+/// place; false if it is not positive definite.
+fn solve_n<T: Real>(n: usize, m: &mut [T], b: &mut [T]) -> bool {
+    match n {
+        1 => solve_spd::<T, 1>(m, b),
+        2 => solve_spd::<T, 2>(m, b),
+        3 => solve_spd::<T, 3>(m, b),
+        4 => solve_spd::<T, 4>(m, b),
+        5 => solve_spd::<T, 5>(m, b),
+        6 => solve_spd::<T, 6>(m, b),
+        _ => unreachable!("validated: at most {NC} coordinates"),
+    }
 }
 
 fn sub3<T: Real>(a: [T; 3], b: [T; 3]) -> [T; 3] {
@@ -269,7 +293,17 @@ fn held_mode(
             }
         }
     }
-    Some(HeldMode { held, ind, map })
+    let follows = (1..nb)
+        .filter(|&i| held[i].is_some())
+        .map(|i| (i, parents[i]))
+        .collect();
+    Some(HeldMode {
+        held,
+        ind,
+        map,
+        form: None,
+        follows,
+    })
 }
 
 impl DescribedWalker3D {
@@ -344,6 +378,11 @@ impl DescribedWalker3D {
         }
         let form = if fast {
             BankedForm::compile(&tree, &map)
+        } else {
+            None
+        };
+        let tree_form = if fast && form.is_none() {
+            BankedTree::compile(&tree, &map)
         } else {
             None
         };
@@ -426,10 +465,14 @@ impl DescribedWalker3D {
                         lock,
                     });
                 }
+                let mut held = held_mode(&r.parents, m, body_index);
+                if let Some(h) = held.as_mut().filter(|_| fast) {
+                    h.form = BankedTree::compile(&tree, &h.map);
+                }
                 CompiledMode {
                     guards,
                     specs,
-                    held: held_mode(&r.parents, m, body_index),
+                    held,
                 }
             })
             .collect();
@@ -467,6 +510,7 @@ impl DescribedWalker3D {
             tree,
             map,
             form,
+            tree_form,
             shared_bank,
             gravity: [d.gravity * gs, 0.0, -d.gravity * gc],
             radius,
@@ -503,6 +547,22 @@ impl DescribedWalker3D {
     /// Whether the vector field runs on the banked form.
     pub fn has_banked_form(&self) -> bool {
         self.form.is_some()
+    }
+
+    /// The path the vector field of `mode` runs on: "banked form" (a leg
+    /// pair on a disk), "banked tree" (any tree with one bank, held joints
+    /// welded) or "recursive passes".
+    pub fn vector_field_path(&self, mode: usize) -> &'static str {
+        let tree = match &self.modes[mode].held {
+            Some(h) => h.form.is_some(),
+            None if self.form.is_some() => return "banked form",
+            None => self.tree_form.is_some(),
+        };
+        if tree {
+            "banked tree"
+        } else {
+            "recursive passes"
+        }
     }
 
     // ----- the multibody core on this walker -------------------------------
@@ -625,14 +685,7 @@ impl DescribedWalker3D {
         for (bi, hi) in b.iter_mut().zip(h.iter()) {
             *bi = -*hi;
         }
-        let solved = match nc {
-            3 => solve_spd::<T, 3>(m, b),
-            4 => solve_spd::<T, 4>(m, b),
-            5 => solve_spd::<T, 5>(m, b),
-            6 => solve_spd::<T, 6>(m, b),
-            _ => unreachable!("validated: at most {NC} coordinates"),
-        };
-        if !solved {
+        if !solve_n(nc, m, b) {
             b.fill(T::cst(f64::NAN));
         }
         let sd = self.map.apply(&x[nc..ns], false);
@@ -648,10 +701,32 @@ impl DescribedWalker3D {
         dx[ns + 1] = v[1];
     }
 
+    /// The vector field in the walker's own coordinates on the banked tree
+    /// (as [`Self::rhs_recursive`]).
+    fn rhs_tree<T: Real + Send + Sync + 'static>(&self, f: &BankedTree, x: &[T], dx: &mut [T]) {
+        let zero = T::cst(0.0);
+        let (nc, ns) = (self.nc, self.ns);
+        let mut m = [zero; NC * NC];
+        let mut b = [zero; NC];
+        let v = f.equations(&x[..nc], &x[nc..ns], &self.gravity, &mut m, &mut b);
+        let (m, b) = (&mut m[..nc * nc], &mut b[..nc]);
+        for bi in b.iter_mut() {
+            *bi = -*bi;
+        }
+        if !solve_n(nc, m, b) {
+            b.fill(T::cst(f64::NAN));
+        }
+        dx[..nc].copy_from_slice(&x[nc..ns]);
+        dx[nc..ns].copy_from_slice(b);
+        dx[ns] = v[0];
+        dx[ns + 1] = v[1];
+    }
+
     fn rhs_generic<T: Real + Send + Sync + 'static>(&self, x: &[T], dx: &mut [T]) {
-        match &self.form {
-            Some(f) => self.rhs_banked(f, x, dx),
-            None => self.rhs_recursive(x, dx),
+        match (&self.form, &self.tree_form) {
+            (Some(f), _) => self.rhs_banked(f, x, dx),
+            (None, Some(f)) => self.rhs_tree(f, x, dx),
+            (None, None) => self.rhs_recursive(x, dx),
         }
     }
 
@@ -765,12 +840,12 @@ impl DescribedWalker3D {
 
     /// The vector field and its derivative along the `ns` columns of `psi`
     /// (nx x ns): the held-accelerations pass with the banked form, else one
-    /// dual pass through the recursive field.
+    /// dual pass through the field (the banked tree or the recursive passes).
     fn tangent_section(&self, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
         match &self.form {
             Some(f) => self.tangent_held_dispatch(f, x, psi, dx, dpsi),
             None => {
-                with_ns!(self.ns, K => tangent::<K>(x, psi, dx, dpsi, |xd, o| self.rhs_recursive(xd, o)))
+                with_ns!(self.ns, K => tangent::<K>(x, psi, dx, dpsi, |xd, o| self.rhs_generic(xd, o)))
             }
         }
     }
@@ -907,33 +982,38 @@ impl DescribedWalker3D {
     /// parent's (so does its acceleration); the disk centre as
     /// [`Self::rhs_recursive`].
     fn rhs_held<T: Real + Send + Sync + 'static>(&self, hm: &HeldMode, x: &[T], dx: &mut [T]) {
+        if let Some(f) = &hm.form {
+            self.rhs_held_tree(hm, f, x, dx);
+            return;
+        }
         let zero = T::cst(0.0);
         let (nc, ns) = (self.nc, self.ns);
         let k = hm.ind.len();
-        let pose = self.pose(x);
         let mut qd = [zero; NC];
         for (c, &i) in hm.ind.iter().enumerate() {
             qd[c] = x[nc + i];
         }
+        let mut m = [zero; NC * NC];
+        let mut h = [zero; NC];
+        let pose = self.pose(x);
         let g = [
             T::cst(self.gravity[0]),
             T::cst(self.gravity[1]),
             T::cst(self.gravity[2]),
         ];
-        let mut m = [zero; NC * NC];
-        let mut h = [zero; NC];
         equations_of_motion(&pose, &hm.map, &qd[..k], g, &mut m[..k * k], &mut h[..k]);
+        let sd = hm.map.apply(&qd[..k], false);
+        let mut v = [zero; 3];
+        for kk in 0..3 {
+            for (i, vi) in v.iter_mut().enumerate() {
+                *vi = *vi + pose.base_v[kk][i] * sd[kk];
+            }
+        }
         let mut b = [zero; NC];
         for (bi, hi) in b.iter_mut().zip(&h[..k]) {
             *bi = -*hi;
         }
-        let solved = match k {
-            3 => solve_spd::<T, 3>(&mut m[..9], &mut b[..3]),
-            4 => solve_spd::<T, 4>(&mut m[..16], &mut b[..4]),
-            5 => solve_spd::<T, 5>(&mut m[..25], &mut b[..5]),
-            _ => unreachable!("a held joint leaves at most {} coordinates", NC - 1),
-        };
-        if !solved {
+        if !solve_n(k, &mut m[..k * k], &mut b[..k]) {
             b.fill(T::cst(f64::NAN));
         }
         let mut acc = [zero; NC];
@@ -945,15 +1025,47 @@ impl DescribedWalker3D {
                 acc[2 + i] = acc[2 + self.parents[i]];
             }
         }
-        let sd = hm.map.apply(&qd[..k], false);
-        let mut v = [zero; 3];
-        for kk in 0..3 {
-            for (i, vi) in v.iter_mut().enumerate() {
-                *vi = *vi + pose.base_v[kk][i] * sd[kk];
-            }
-        }
         dx[..nc].copy_from_slice(&x[nc..ns]);
         dx[nc..ns].copy_from_slice(&acc[..nc]);
+        dx[ns] = v[0];
+        dx[ns + 1] = v[1];
+    }
+
+    /// [`Self::rhs_held`] on the mode's banked tree.
+    fn rhs_held_tree<T: Real + Send + Sync + 'static>(
+        &self,
+        hm: &HeldMode,
+        f: &BankedTree,
+        x: &[T],
+        dx: &mut [T],
+    ) {
+        let zero = T::cst(0.0);
+        let (nc, ns) = (self.nc, self.ns);
+        let k = hm.ind.len();
+        let (mut q, mut qd) = ([zero; NC], [zero; NC]);
+        for (c, &i) in hm.ind.iter().enumerate() {
+            q[c] = x[i];
+            qd[c] = x[nc + i];
+        }
+        // a held joint leaves at most NC - 1 coordinates
+        let mut m = [zero; (NC - 1) * (NC - 1)];
+        let mut h = [zero; NC];
+        let v = f.equations(&q[..k], &qd[..k], &self.gravity, &mut m, &mut h);
+        let h = &mut h[..k];
+        for hi in h.iter_mut() {
+            *hi = -*hi;
+        }
+        if !solve_n(k, &mut m[..k * k], h) {
+            h.fill(T::cst(f64::NAN));
+        }
+        dx[..nc].copy_from_slice(&x[nc..ns]);
+        for (c, &i) in hm.ind.iter().enumerate() {
+            dx[nc + i] = h[c];
+        }
+        // a held body's pitch follows its parent's
+        for &(i, p) in &hm.follows {
+            dx[nc + 2 + i] = dx[nc + 2 + p];
+        }
         dx[ns] = v[0];
         dx[ns + 1] = v[1];
     }
@@ -1013,6 +1125,8 @@ impl DescribedWalker3D {
                     held: vec![None; nc - 2],
                     ind: all,
                     map: self.map.clone(),
+                    form: None,
+                    follows: Vec::new(),
                 };
                 &own
             }

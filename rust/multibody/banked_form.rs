@@ -74,7 +74,7 @@ pub struct BankedForm {
     damping: f64,
 }
 
-type V<T> = [T; 3];
+pub(super) type V<T> = [T; 3];
 
 /// `[e(0), e(1), e(2)]` for an expression `e` of index `i`, written out: a
 /// closure returning a dual number (`std::array::from_fn`) is not always
@@ -99,7 +99,7 @@ macro_rules! vec3 {
 }
 
 #[inline(always)]
-fn cross<T: Real>(a: &V<T>, b: &V<T>) -> V<T> {
+pub(super) fn cross<T: Real>(a: &V<T>, b: &V<T>) -> V<T> {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -108,41 +108,41 @@ fn cross<T: Real>(a: &V<T>, b: &V<T>) -> V<T> {
 }
 
 #[inline(always)]
-fn dot<T: Real>(a: &V<T>, b: &V<T>) -> T {
+pub(super) fn dot<T: Real>(a: &V<T>, b: &V<T>) -> T {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 #[inline(always)]
-fn add<T: Real>(a: &V<T>, b: &V<T>) -> V<T> {
+pub(super) fn add<T: Real>(a: &V<T>, b: &V<T>) -> V<T> {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
 /// (0, sin phi, cos phi) x r, (sf, cf) = sin_cos(phi).
 #[inline(always)]
-fn heading_cross<T: Real>(sf: T, cf: T, r: &V<T>) -> V<T> {
+pub(super) fn heading_cross<T: Real>(sf: T, cf: T, r: &V<T>) -> V<T> {
     [sf * r[2] - cf * r[1], cf * r[0], -(sf * r[0])]
 }
 
 /// Ry(-theta) v with (s, c) = sin_cos(theta): a body vector in B.
 #[inline(always)]
-fn to_banked<T: Real>(s: T, c: T, v: &C3) -> V<T> {
+pub(super) fn to_banked<T: Real>(s: T, c: T, v: &C3) -> V<T> {
     [c * v[0] - s * v[2], T::cst(v[1]), s * v[0] + c * v[2]]
 }
 
 /// Ry(theta) v: a B vector in the body's frame.
 #[inline(always)]
-fn to_body<T: Real>(s: T, c: T, v: &V<T>) -> V<T> {
+pub(super) fn to_body<T: Real>(s: T, c: T, v: &V<T>) -> V<T> {
     [c * v[0] + s * v[2], v[1], c * v[2] - s * v[0]]
 }
 
 #[inline(always)]
-fn times<T: Real>(i: &[C3; 3], v: &V<T>) -> V<T> {
+pub(super) fn times<T: Real>(i: &[C3; 3], v: &V<T>) -> V<T> {
     vec3!(|r| v[0] * i[r][0] + v[1] * i[r][1] + v[2] * i[r][2])
 }
 
 /// a + alpha x r + w x (w x r), |w|^2 = ww
 #[inline(always)]
-fn carried<T: Real>(a: &V<T>, alpha: &V<T>, w: &V<T>, ww: T, r: &V<T>) -> V<T> {
+pub(super) fn carried<T: Real>(a: &V<T>, alpha: &V<T>, w: &V<T>, ww: T, r: &V<T>) -> V<T> {
     // w x (w x r) = w (w . r) - r |w|^2
     let wr = dot(w, r);
     let ar = cross(alpha, r);
@@ -156,7 +156,7 @@ fn carried<T: Real>(a: &V<T>, alpha: &V<T>, w: &V<T>, ww: T, r: &V<T>) -> V<T> {
 /// heading axis is (s cos phi, sin phi, c cos phi), the bank axis (c, 0, -s)
 /// and a pitch turns about -e_y.
 #[inline(always)]
-fn rotation_rows<T: Real>(
+pub(super) fn rotation_rows<T: Real>(
     s: T,
     c: T,
     sf: T,

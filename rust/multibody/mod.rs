@@ -14,7 +14,10 @@
 //! - [`closed_form`]: a planar tree's equations of motion compiled once into
 //!   constants (the fast path of the planar walkers' vector field);
 //! - [`banked_form`]: a leg pair on a rolling disk written in its banked
-//!   frame (the fast path of the 3-D walker's vector field).
+//!   frame (the fast path of the 3-D walker's vector field);
+//! - [`banked_tree`]: any tree on a rolling disk whose joints all turn
+//!   about their parents' y axes, in the same frame (the general 3-D fast
+//!   path: the kneed 3-D walker, held joints included).
 //!
 //! A walker model (see `models::planar`, `models::described3d`) fills a
 //! [`tree::Tree`] once, at construction; every right-hand side, guard and
@@ -23,6 +26,7 @@
 
 pub mod algebra;
 pub mod banked_form;
+pub mod banked_tree;
 pub mod closed_form;
 pub mod dynamics;
 pub mod impact;
