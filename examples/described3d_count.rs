@@ -7,7 +7,7 @@
 //! kneed 3-D walker of `KneedWalker3DParams::mcgeer()`, its right-hand side
 //! in its initial mode (both knees held: four coordinates on the banked
 //! tree), or `kneed3d_free` in its mode with the swing knee free (five), at
-//! McGeer's gait with straight knees; strides only for the first two).
+//! McGeer's gait with straight knees; its strides from there).
 //! `describe` prints the kneed walker's description (JSON).
 use _core::hybrid::{HybridModel, StrideOptions, stride};
 use _core::models::described3d::{
@@ -50,6 +50,17 @@ fn main() {
         x10[..8].copy_from_slice(&gait);
     }
     let n = model.dim();
+    // a stride's start: McGeer's gait, for the kneed walker lifted from the
+    // two-legged walker's section state (knees straight)
+    let start: Vec<f64> = if model.dim() == 14 {
+        let mut z = [0.0; 7];
+        banked.project(&gait, &mut z);
+        let mut x = vec![0.0; 12];
+        kneed.lift(&z, &mut x);
+        x
+    } else {
+        gait.to_vec()
+    };
     let mut out = [0.0; 196];
     let mut acc = 0.0;
     let opts = StrideOptions {
@@ -63,7 +74,7 @@ fn main() {
                 model.rhs_jacobian(mode, std::hint::black_box(&x10[..n]), &mut out[..n * n])
             }
             _ => {
-                let o = stride(model, std::hint::black_box(&gait), &opts).expect("a stride");
+                let o = stride(model, std::hint::black_box(&start[..]), &opts).expect("a stride");
                 out[5] = o.state[5];
             }
         }

@@ -477,6 +477,59 @@ pub fn substitute_spd<const N: usize, const L: usize>(a: &[f64], b: &mut [[f64; 
     }
 }
 
+/// [`factor_spd`] for an n x n matrix, n known at run time.
+pub fn factor_spd_n(n: usize, a: &mut [f64]) -> bool {
+    let a = &mut a[..n * n];
+    for j in 0..n {
+        let mut d = a[j * n + j];
+        for k in 0..j {
+            d -= a[j * n + k] * a[j * n + k] * a[k * n + k];
+        }
+        if d.is_nan() || d <= 0.0 || !d.is_finite() {
+            return false;
+        }
+        a[j * n + j] = d;
+        for i in j + 1..n {
+            let mut v = a[i * n + j];
+            for k in 0..j {
+                v -= a[i * n + k] * a[j * n + k] * a[k * n + k];
+            }
+            a[i * n + j] = v / d;
+        }
+    }
+    true
+}
+
+/// [`substitute_spd`] for an n x n factor (`b`: its first n rows), n known
+/// at run time.
+pub fn substitute_spd_n<const L: usize>(n: usize, a: &[f64], b: &mut [[f64; L]]) {
+    let (a, b) = (&a[..n * n], &mut b[..n]);
+    for i in 0..n {
+        for k in 0..i {
+            let l = a[i * n + k];
+            let bk = b[k];
+            for (x, y) in b[i].iter_mut().zip(bk) {
+                *x -= l * y;
+            }
+        }
+    }
+    for i in 0..n {
+        let d = a[i * n + i];
+        for x in b[i].iter_mut() {
+            *x /= d;
+        }
+    }
+    for i in (0..n).rev() {
+        for k in i + 1..n {
+            let l = a[k * n + i];
+            let bk = b[k];
+            for (x, y) in b[i].iter_mut().zip(bk) {
+                *x -= l * y;
+            }
+        }
+    }
+}
+
 /// Solve A X = B in place by Gaussian elimination with partial pivoting
 /// (A: n x n row-major, B: n x m row-major). Returns false when A is singular.
 pub fn solve<T: Real>(a: &mut [T], b: &mut [T], n: usize, m: usize) -> bool {

@@ -5,7 +5,8 @@
 //! free and held joints, steering damping, a point pivot (radius 0),
 //! centres of mass off every axis and on them, full inertias, gravity with
 //! a sideways part, at generic states and at symmetric ones (zero bank,
-//! zero rates). Its derivatives on dual numbers equal central differences.
+//! zero rates); so does M q'' + h formed without M (`residual`). Its
+//! derivatives on dual numbers equal central differences.
 mod common;
 use common::close;
 
@@ -130,6 +131,15 @@ fn compare(t: &Tree, m: &CoordinateMap, x: &[f64], what: &str) {
     for i in 0..n {
         close(h[i], h_rec[i], 1e-13, &format!("{what}: h[{i}]"));
     }
+    // M q'' + h without M, at some accelerations
+    let qdd: Vec<f64> = (0..n).map(|k| 0.3 - 0.17 * k as f64).collect();
+    let mut r = [0.0; 8];
+    let vr = form.residual(&x[..n], &x[n..2 * n], &qdd, &g, &mut r);
+    for i in 0..n {
+        let expect = h[i] + (0..n).map(|k| mm[i * n + k] * qdd[k]).sum::<f64>();
+        close(r[i], expect, 1e-13, &format!("{what}: (M q'' + h)[{i}]"));
+    }
+    assert_eq!(vr, v, "{what}: the centre's velocity");
     // the disk centre's ground velocity
     let sd = m.apply(&x[n..2 * n], false);
     for (k, vk) in v.iter().enumerate() {

@@ -67,7 +67,10 @@ use crate::description::{
     ImpactSpec, JointSpec, MirrorSpec, ModeSpec, PLANAR_AXIS, PointMass, PointSpec, SectionSpec,
     SwapEntry,
 };
-use crate::dual::{Dual, Real, factor_spd, solve_spd, solve3, substitute_spd, tangent};
+use crate::dual::{
+    Dual, Real, factor_spd, factor_spd_n, solve_spd, solve3, substitute_spd, substitute_spd_n,
+    tangent,
+};
 use crate::error::CoreError;
 use crate::hybrid::{Direction, Guard, HybridModel, Name, Transition};
 use crate::models::described::{knee_modes, section_root, settled_mode};
@@ -1078,10 +1081,131 @@ impl DescribedWalker3D {
         }
     }
 
-    /// [`Self::tangent_section`] in `mode` (one dual pass through
-    /// [`Self::rhs_held`] when it holds joints).
+    /// The tangent of [`Self::rhs_held_tree`] along the K = ns columns of
+    /// `psi` by the held-accelerations pass (as [`Self::tangent_held`]): the
+    /// accelerations a from the plain M and h (M factored once), then
+    /// M a + h on dual numbers with a held, d a = -M^-1 d(M a + h).
+    #[inline(always)]
+    fn tangent_held_tree<const K: usize>(
+        &self,
+        hm: &HeldMode,
+        f: &BankedTree,
+        x: &[f64],
+        psi: &[f64],
+        dx: &mut [f64],
+        dpsi: &mut [f64],
+    ) {
+        let (nc, ns) = (self.nc, self.ns);
+        let k = hm.ind.len();
+        let (mut q, mut qd) = ([0.0; NC], [0.0; NC]);
+        for (c, &i) in hm.ind.iter().enumerate() {
+            q[c] = x[i];
+            qd[c] = x[nc + i];
+        }
+        let mut m = [0.0; (NC - 1) * (NC - 1)];
+        let mut h = [0.0; NC];
+        let v = f.equations(&q[..k], &qd[..k], &self.gravity, &mut m, &mut h);
+        let mut a = [[0.0]; NC];
+        for c in 0..k {
+            a[c][0] = -h[c];
+        }
+        let ok = factor_spd_n(k, &mut m);
+        if ok {
+            substitute_spd_n::<1>(k, &m, &mut a);
+        }
+        let acc: [f64; NC] = std::array::from_fn(|c| a[c][0]);
+        let seeded = |i: usize| {
+            let mut d = Dual::<K>::constant(x[i]);
+            d.d.copy_from_slice(&psi[i * K..(i + 1) * K]);
+            d
+        };
+        let (mut qn, mut un) = (
+            [Dual::<K>::constant(0.0); NC],
+            [Dual::<K>::constant(0.0); NC],
+        );
+        for (c, &i) in hm.ind.iter().enumerate() {
+            qn[c] = seeded(i);
+            un[c] = seeded(nc + i);
+        }
+        let mut r = [Dual::<K>::constant(0.0); NC];
+        let vd = f.residual(&qn[..k], &un[..k], &acc[..k], &self.gravity, &mut r);
+        let mut da = [[0.0; K]; NC];
+        for c in 0..k {
+            for (o, d) in da[c].iter_mut().zip(r[c].d) {
+                *o = -d;
+            }
+        }
+        if ok {
+            substitute_spd_n::<K>(k, &m, &mut da);
+        } else {
+            da = [[f64::NAN; K]; NC];
+        }
+        dx[..nc].copy_from_slice(&x[nc..ns]);
+        dpsi[..nc * K].copy_from_slice(&psi[nc * K..ns * K]);
+        for (c, &i) in hm.ind.iter().enumerate() {
+            dx[nc + i] = if ok { acc[c] } else { f64::NAN };
+            dpsi[(nc + i) * K..(nc + i + 1) * K].copy_from_slice(&da[c]);
+        }
+        // a held body's pitch follows its parent's
+        for &(i, p) in &hm.follows {
+            dx[nc + 2 + i] = dx[nc + 2 + p];
+            dpsi.copy_within((nc + 2 + p) * K..(nc + 3 + p) * K, (nc + 2 + i) * K);
+        }
+        dx[ns] = v[0];
+        dx[ns + 1] = v[1];
+        dpsi[ns * K..(ns + 1) * K].copy_from_slice(&vd[0].d);
+        dpsi[(ns + 1) * K..(ns + 2) * K].copy_from_slice(&vd[1].d);
+    }
+
+    /// [`Self::tangent_held_tree`] compiled for AVX where the processor has
+    /// it (the same operations, so the same result).
+    #[inline(always)]
+    fn tangent_held_tree_dispatch<const K: usize>(
+        &self,
+        hm: &HeldMode,
+        f: &BankedTree,
+        x: &[f64],
+        psi: &[f64],
+        dx: &mut [f64],
+        dpsi: &mut [f64],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx") {
+                // SAFETY: the processor has AVX (checked just above)
+                unsafe { self.tangent_held_tree_avx::<K>(hm, f, x, psi, dx, dpsi) };
+                return;
+            }
+        }
+        self.tangent_held_tree::<K>(hm, f, x, psi, dx, dpsi);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn tangent_held_tree_avx<const K: usize>(
+        &self,
+        hm: &HeldMode,
+        f: &BankedTree,
+        x: &[f64],
+        psi: &[f64],
+        dx: &mut [f64],
+        dpsi: &mut [f64],
+    ) {
+        self.tangent_held_tree::<K>(hm, f, x, psi, dx, dpsi);
+    }
+
+    /// [`Self::tangent_section`] in `mode` (the held-accelerations pass on
+    /// the mode's banked tree, else one dual pass through [`Self::rhs_held`],
+    /// when it holds joints).
     fn tangent_mode(&self, mode: usize, x: &[f64], psi: &[f64], dx: &mut [f64], dpsi: &mut [f64]) {
         match &self.modes[mode].held {
+            Some(hm) if hm.form.is_some() => {
+                let f = hm
+                    .form
+                    .as_ref()
+                    .unwrap_or_else(|| unreachable!("just checked"));
+                with_ns!(self.ns, K => self.tangent_held_tree_dispatch::<K>(hm, f, x, psi, dx, dpsi))
+            }
             Some(hm) => {
                 with_ns!(self.ns, K => tangent::<K>(x, psi, dx, dpsi, |xd, o| self.rhs_held(hm, xd, o)))
             }

@@ -227,7 +227,7 @@ struct Kinematics<T> {
 /// rotation part of M q'' + h.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn rotation_torques<T: Real>(
+pub(super) fn rotation_torques<T: Real>(
     s: T,
     c: T,
     sf: T,

@@ -30,7 +30,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::C3;
-use super::banked_form::{V, add, carried, dot, heading_cross, rotation_rows, to_banked};
+use super::banked_form::{
+    V, add, carried, dot, heading_cross, rotation_rows, rotation_torques, to_banked,
+};
 use super::tree::{BaseKind, CoordinateMap, MAX_BODIES, MAX_COORDS, Tree};
 use crate::dual::Real;
 
@@ -167,27 +169,50 @@ impl BankedTree {
     /// gravity `g`; returns the disk centre's ground velocity (x, y).
     pub fn equations<T: Real>(&self, q: &[T], u: &[T], g: &C3, m: &mut [T], h: &mut [T]) -> [T; 2] {
         match self.n {
-            3 => self.equations_n::<T, 3>(q, u, g, m, h),
-            4 => self.equations_n::<T, 4>(q, u, g, m, h),
-            5 => self.equations_n::<T, 5>(q, u, g, m, h),
-            6 => self.equations_n::<T, 6>(q, u, g, m, h),
-            _ => self.equations_n::<T, NQ>(q, u, g, m, h),
+            3 => self.equations_n::<T, 3>(q, u, g, None, m, h),
+            4 => self.equations_n::<T, 4>(q, u, g, None, m, h),
+            5 => self.equations_n::<T, 5>(q, u, g, None, m, h),
+            6 => self.equations_n::<T, 6>(q, u, g, None, m, h),
+            _ => self.equations_n::<T, NQ>(q, u, g, None, m, h),
+        }
+    }
+
+    /// M q'' + h (in `r[..n]`) at coordinates `q`, rates `u` and the given
+    /// accelerations `acc` = q'' (plain numbers), without forming M: the
+    /// accelerations' terms join the bodies' accelerations (inverse dynamics
+    /// in Kane's form, as [`super::banked_form::BankedForm::residual`]).
+    /// Returns the disk centre's ground velocity. On dual numbers, at the
+    /// solution of M q'' + h = 0, d q'' = -M^-1 d(M q'' + h) with q'' held.
+    #[inline(always)]
+    pub fn residual<T: Real>(&self, q: &[T], u: &[T], acc: &[f64], g: &C3, r: &mut [T]) -> [T; 2] {
+        let acc = Some(acc);
+        match self.n {
+            3 => self.equations_n::<T, 3>(q, u, g, acc, &mut [], r),
+            4 => self.equations_n::<T, 4>(q, u, g, acc, &mut [], r),
+            5 => self.equations_n::<T, 5>(q, u, g, acc, &mut [], r),
+            6 => self.equations_n::<T, 6>(q, u, g, acc, &mut [], r),
+            _ => self.equations_n::<T, NQ>(q, u, g, acc, &mut [], r),
         }
     }
 
     /// [`Self::equations`] for N coordinates (N = [`NQ`]: any number up to
-    /// it), the sizes known to the compiler.
+    /// it), the sizes known to the compiler; with `qdd` given,
+    /// [`Self::residual`] (M not formed, `m` not touched).
     #[inline(always)]
     fn equations_n<T: Real, const N: usize>(
         &self,
         q: &[T],
         u: &[T],
         g: &C3,
+        qdd: Option<&[f64]>,
         m: &mut [T],
         h: &mut [T],
     ) -> [T; 2] {
         let n = if N == NQ { self.n } else { N };
-        let (q, u, m, h) = (&q[..n], &u[..n], &mut m[..n * n], &mut h[..n]);
+        let form_m = qdd.is_none();
+        let qdd = qdd.map(|a| &a[..n]);
+        let m = if form_m { &mut m[..n * n] } else { m };
+        let (q, u, h) = (&q[..n], &u[..n], &mut h[..n]);
         let zero = T::cst(0.0);
         let rr = self.radius;
         let (sp, cp) = q[0].sin_cos();
@@ -201,7 +226,7 @@ impl BankedTree {
         let gb = cp * g[1] - sp * g[0];
         let gz = T::cst(g[2]);
         let gbk = [ga, cf * gb + sf * gz, cf * gz - sf * gb];
-        for v in m[..n * n].iter_mut() {
+        for v in m.iter_mut() {
             *v = zero;
         }
         for v in h[..n].iter_mut() {
@@ -270,12 +295,6 @@ impl BankedTree {
             // the centre of mass: position, acceleration, partial velocities
             let r = to_banked(s, c, &l.com);
             let d = add(&o[i], &r);
-            let acc = carried(&ao[i], &al[i], &w, ww[i], &r);
-            let f: V<T> = [
-                (acc[0] - gbk[0]) * l.mass,
-                (acc[1] - gbk[1]) * l.mass,
-                (acc[2] - gbk[2]) * l.mass,
-            ];
             let hx = heading_cross(sf, cf, &d);
             let vh = [hx[0] + sf * rr, hx[1], hx[2]];
             let vb = [zero, -d[2] - T::cst(rr), d[1]];
@@ -289,12 +308,54 @@ impl BankedTree {
                     }
                 }
             }
+            let mut acc = carried(&ao[i], &al[i], &w, ww[i], &r);
+            if let Some(qdd) = qdd {
+                for j in 0..3 {
+                    acc[j] = acc[j] + vh[j] * qdd[0] + vb[j] * qdd[1];
+                }
+                for k in 2..n {
+                    acc[0] = acc[0] + vp[k][0] * qdd[k];
+                    acc[2] = acc[2] + vp[k][1] * qdd[k];
+                }
+            }
+            let f: V<T> = [
+                (acc[0] - gbk[0]) * l.mass,
+                (acc[1] - gbk[1]) * l.mass,
+                (acc[2] - gbk[2]) * l.mass,
+            ];
             let mm = l.mass;
+            h[0] = h[0] + dot(&vh, &f);
+            h[1] = h[1] + dot(&vb, &f);
+            for k in 2..n {
+                let v = vp[k];
+                h[k] = h[k] + v[0] * f[0] + v[1] * f[2];
+            }
+            if !form_m {
+                // rotation with the accelerations: heading'', bank'', pitch''
+                let pitch = match l.unit {
+                    Some(k) => qdd_at(qdd, k),
+                    None => (2..n).map(|k| l.kappa[k] * qdd_at(qdd, k)).sum(),
+                };
+                let hn = rotation_torques(
+                    s,
+                    c,
+                    sf,
+                    cf,
+                    &l.inertia,
+                    &w,
+                    &a,
+                    [qdd_at(qdd, 0), qdd_at(qdd, 1), pitch],
+                );
+                h[0] = h[0] + hn[0];
+                h[1] = h[1] + hn[1];
+                for k in 2..n {
+                    h[k] = h[k] + hn[2] * l.kappa[k];
+                }
+                continue;
+            }
             m[0] = m[0] + dot(&vh, &vh) * mm;
             m[1] = m[1] + dot(&vh, &vb) * mm;
             m[n + 1] = m[n + 1] + dot(&vb, &vb) * mm;
-            h[0] = h[0] + dot(&vh, &f);
-            h[1] = h[1] + dot(&vb, &f);
             for k in 2..n {
                 let v = vp[k];
                 m[k] = m[k] + (vh[0] * v[0] + vh[2] * v[1]) * mm;
@@ -303,7 +364,6 @@ impl BankedTree {
                     let v2 = vp[k2];
                     m[k * n + k2] = m[k * n + k2] + (v[0] * v2[0] + v[1] * v2[1]) * mm;
                 }
-                h[k] = h[k] + v[0] * f[0] + v[1] * f[2];
             }
 
             // rotation: heading, bank, then the pitch coordinates through kappa
@@ -357,13 +417,21 @@ impl BankedTree {
                 }
             }
         }
-        for k in 0..n {
-            for l in 0..k {
-                m[k * n + l] = m[l * n + k];
+        if form_m {
+            for k in 0..n {
+                for l in 0..k {
+                    m[k * n + l] = m[l * n + k];
+                }
             }
         }
         ground_velocity
     }
+}
+
+/// qdd[k] (0 when there are none).
+#[inline(always)]
+fn qdd_at(qdd: Option<&[f64]>, k: usize) -> f64 {
+    qdd.map_or(0.0, |a| a[k])
 }
 
 /// Ry(-d) v: a vector of a frame turned by the pitch d, in the unturned one.
