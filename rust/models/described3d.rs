@@ -1034,7 +1034,11 @@ impl DescribedWalker3D {
         dx[ns + 1] = v[1];
     }
 
-    /// [`Self::rhs_held`] on the mode's banked tree.
+    /// [`Self::rhs_held`] on the mode's banked tree: a held joint at the
+    /// mode's angle (the tree welds the bodies there), where the recursive
+    /// passes read the held body's own angle in the state; the two agree on
+    /// the states a stride visits (a held body's angle its parent's plus the
+    /// held angle).
     fn rhs_held_tree<T: Real + Send + Sync + 'static>(
         &self,
         hm: &HeldMode,
